@@ -1,0 +1,7 @@
+# One static library per folder; dependencies point one way:
+# core <- model, terrain, control <- sim <- app (render and report read what sim writes).
+add_subdirectory(core)
+add_subdirectory(model)
+add_subdirectory(terrain)
+add_subdirectory(control)
+add_subdirectory(sim)

@@ -1,0 +1,2 @@
+add_executable(stonewalk main.cc)
+target_link_libraries(stonewalk PRIVATE stonewalk_sim stonewalk_render stonewalk_report stonewalk_flags)

@@ -1,0 +1,1 @@
+add_library(stonewalk_terrain INTERFACE)  # placeholder until the module's sources land
