@@ -1,1 +1,21 @@
-add_library(stonewalk_core INTERFACE)  # placeholder until the module's sources land
+# Embed the built-in scenarios so the binary works outside the source tree.
+set(BUILTIN_SCENARIO_CASES "")
+foreach(name flat case1 case2 case3)
+  set(scenario_file ${PROJECT_SOURCE_DIR}/assets/scenarios/${name}.toml)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${scenario_file})
+  file(READ ${scenario_file} text)
+  string(APPEND BUILTIN_SCENARIO_CASES
+         "  if (std::strcmp(name, \"${name}\") == 0) return R\"toml(${text})toml\";\n")
+endforeach()
+configure_file(builtin_scenarios.cc.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cc @ONLY)
+
+add_library(stonewalk_core STATIC
+  csv.cc
+  json_file.cc
+  run_directory.cc
+  scenario.cc
+  ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cc)
+target_include_directories(stonewalk_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(stonewalk_core
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE tomlplusplus::tomlplusplus stonewalk_flags)

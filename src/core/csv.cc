@@ -1,0 +1,127 @@
+#include "core/csv.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+
+#include "core/error.h"
+
+namespace stonewalk {
+namespace {
+
+std::vector<std::string> SplitLine(const std::string& line) {
+  std::vector<std::string> fields;
+  size_t start = 0;
+  while (true) {
+    const size_t comma = line.find(',', start);
+    if (comma == std::string::npos) {
+      fields.push_back(line.substr(start));
+      return fields;
+    }
+    fields.push_back(line.substr(start, comma - start));
+    start = comma + 1;
+  }
+}
+
+}  // namespace
+
+int CsvTable::column(const std::string& name) const {
+  for (size_t i = 0; i < header.size(); ++i) {
+    if (header[i] == name) return static_cast<int>(i);
+  }
+  throw InputError(path, 1, name, "missing column");
+}
+
+bool CsvTable::has_column(const std::string& name) const {
+  for (const auto& h : header) {
+    if (h == name) return true;
+  }
+  return false;
+}
+
+double CsvTable::number(size_t row, int col) const {
+  const std::string& text = rows.at(row).at(static_cast<size_t>(col));
+  const char* begin = text.c_str();
+  char* end = nullptr;
+  errno = 0;
+  const double value = std::strtod(begin, &end);
+  if (text.empty() || end != begin + text.size() || errno == ERANGE) {
+    throw InputError(path, line_of(row), header[static_cast<size_t>(col)],
+                     "expected a number, found '" + text + "'");
+  }
+  return value;
+}
+
+std::vector<double> CsvTable::numbers(const std::string& name) const {
+  const int col = column(name);
+  std::vector<double> out(rows.size());
+  for (size_t r = 0; r < rows.size(); ++r) out[r] = number(r, col);
+  return out;
+}
+
+CsvTable ReadCsv(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "", "cannot open file");
+  CsvTable table;
+  table.path = path;
+  std::string line;
+  int line_number = 0;
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line_number == 1) {
+      table.header = SplitLine(line);
+      continue;
+    }
+    if (line.empty()) continue;
+    auto fields = SplitLine(line);
+    if (fields.size() != table.header.size()) {
+      throw InputError(path, line_number, "",
+                       "expected " + std::to_string(table.header.size()) + " columns, found " +
+                           std::to_string(fields.size()));
+    }
+    table.rows.push_back(std::move(fields));
+  }
+  if (line_number == 0 || table.header.empty() || table.header[0].empty()) {
+    throw InputError(path, 1, "", "empty file or missing header");
+  }
+  return table;
+}
+
+CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& header)
+    : file_(std::fopen(path.c_str(), "wb")), path_(path) {
+  if (!file_) throw std::runtime_error("cannot write " + path);
+  for (const auto& name : header) field(name);
+  end_row();
+}
+
+void CsvWriter::field(double value) {
+  if (row_started_) std::fputc(',', file_.get());
+  if (std::isnan(value)) {
+    std::fputs("nan", file_.get());
+  } else if (std::isinf(value)) {
+    std::fputs(value > 0 ? "inf" : "-inf", file_.get());
+  } else {
+    std::fprintf(file_.get(), "%.9g", value);
+  }
+  row_started_ = true;
+}
+
+void CsvWriter::field(const char* text) {
+  if (row_started_) std::fputc(',', file_.get());
+  std::fputs(text, file_.get());
+  row_started_ = true;
+}
+
+void CsvWriter::end_row() {
+  std::fputc('\n', file_.get());
+  row_started_ = false;
+}
+
+void CsvWriter::close() {
+  if (file_ && std::fflush(file_.get()) != 0) throw std::runtime_error("cannot write " + path_);
+  file_.reset();
+}
+
+}  // namespace stonewalk

@@ -1,0 +1,55 @@
+// Reading and writing the run directory's CSV files (trace.csv, steps.csv).
+// The reader is strict: every row must have the header's column count, and a value
+// read as a number must be one; errors name the file, line and column.
+#pragma once
+
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace stonewalk {
+
+struct CsvTable {
+  std::string path;
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+
+  // Index of a column; throws InputError naming the file and the column if absent.
+  int column(const std::string& name) const;
+  // True when the header has this column.
+  bool has_column(const std::string& name) const;
+  // The value at (row, col) parsed as a double ("nan"/"inf" allowed); throws
+  // InputError naming file:line:column when it is not a number.
+  double number(size_t row, int col) const;
+  // The same for a whole column.
+  std::vector<double> numbers(const std::string& name) const;
+  // The line in the file of a data row (the header is line 1).
+  static int line_of(size_t row) { return static_cast<int>(row) + 2; }
+};
+
+// Reads a comma-separated file with a header line; throws InputError on a missing
+// file, an empty file, or a row whose column count differs from the header's.
+CsvTable ReadCsv(const std::string& path);
+
+// Appends rows to a CSV file with a fixed number format (%.9g), so equal inputs give
+// byte-identical files. Not thread-safe; one writer per file.
+class CsvWriter {
+ public:
+  CsvWriter(const std::string& path, const std::vector<std::string>& header);
+  void field(double value);
+  void field(const char* text);
+  void field(const std::string& text) { field(text.c_str()); }
+  void end_row();
+  void close();
+
+ private:
+  struct FileCloser {
+    void operator()(std::FILE* f) const { std::fclose(f); }
+  };
+  std::unique_ptr<std::FILE, FileCloser> file_;
+  std::string path_;
+  bool row_started_ = false;
+};
+
+}  // namespace stonewalk

@@ -1,0 +1,56 @@
+// A scenario: what the robot walks over, how fast, and how the run is rendered.
+// Filled from a TOML file (BRIEF §7 keys) or from a built-in name; every field has a
+// default, unknown keys and out-of-range values are InputErrors naming file:line:key.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace stonewalk {
+
+struct Range {
+  double min = 0.0;
+  double max = 0.0;
+};
+
+struct WalkSettings {
+  double speed = 0.6;  // desired forward hip velocity vd [m/s] (paper §VI)
+  int steps = 20;      // number of steps, one stone each
+};
+
+struct TerrainSettings {
+  std::uint64_t seed = 1;          // seed of the course generator
+  double tolerance = 0.025;        // half-size of the foothold window [m], eq. (37)
+  Range length{0.366, 0.366};      // per-step length ld, uniform in [min, max] [m]
+  Range width{0.233, 0.233};       // per-step width wd, uniform in [min, max] [m]
+  // Explicit (length, width) per step; when non-empty it replaces the ranges and
+  // sets the number of steps.
+  std::vector<std::array<double, 2>> targets;
+};
+
+struct RenderSettings {
+  int width = 1280;   // video and snapshot width [px]
+  int height = 720;   // video and snapshot height [px]
+  double fps = 30.0;  // video frames per simulated second
+};
+
+struct Scenario {
+  std::string name;    // built-in name or file stem
+  std::string source;  // "builtin:<name>" or the file path
+  WalkSettings walk;
+  TerrainSettings terrain;
+  RenderSettings render;
+};
+
+// Names of the built-in scenarios, in demo order.
+const std::vector<std::string>& BuiltinScenarioNames();
+
+// Parses TOML text; `file` is used in error messages only.
+Scenario ParseScenario(const std::string& toml_text, const std::string& file);
+
+// A built-in name (flat, case1, ...) or a path to a .toml file.
+Scenario LoadScenario(const std::string& name_or_path);
+
+}  // namespace stonewalk
