@@ -1,0 +1,105 @@
+#include "core/scenario.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace stonewalk {
+namespace {
+
+// Parses `text` and returns the InputError it raises (fails the test if none).
+InputError ErrorOf(const std::string& text) {
+  try {
+    ParseScenario(text, "bad.toml");
+  } catch (const InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no error for:\n" << text;
+  return InputError("", 0, "", "");
+}
+
+TEST(Scenario, BuiltinsMatchTheFilesUnderAssets) {
+  for (const auto& name : BuiltinScenarioNames()) {
+    std::ifstream in(std::string(STONEWALK_SOURCE_DIR) + "/assets/scenarios/" + name + ".toml");
+    std::stringstream text;
+    text << in.rdbuf();
+    const Scenario from_file = ParseScenario(text.str(), name + ".toml");
+    const Scenario builtin = LoadScenario(name);
+    EXPECT_EQ(builtin.name, name);
+    EXPECT_EQ(builtin.walk.steps, from_file.walk.steps);
+    EXPECT_DOUBLE_EQ(builtin.terrain.length.min, from_file.terrain.length.min);
+    EXPECT_DOUBLE_EQ(builtin.terrain.width.max, from_file.terrain.width.max);
+  }
+}
+
+TEST(Scenario, PaperRangesOfTheBuiltinCases) {
+  const Scenario c1 = LoadScenario("case1"), c2 = LoadScenario("case2"),
+                 c3 = LoadScenario("case3");
+  EXPECT_DOUBLE_EQ(c1.terrain.length.min, 0.22);
+  EXPECT_DOUBLE_EQ(c1.terrain.length.max, 0.50);
+  EXPECT_DOUBLE_EQ(c2.terrain.width.min, 0.12);
+  EXPECT_DOUBLE_EQ(c2.terrain.width.max, 0.33);
+  EXPECT_DOUBLE_EQ(c3.terrain.length.min, 0.24);
+  EXPECT_DOUBLE_EQ(c3.terrain.width.min, 0.20);
+  EXPECT_DOUBLE_EQ(c3.terrain.tolerance, 0.025);
+}
+
+TEST(Scenario, ExplicitTargetsSetTheStepCount) {
+  const Scenario s = ParseScenario("[terrain]\ntargets = [[0.22, 0.12], [0.5, 0.33], [0.3, 0.2]]\n",
+                                   "t.toml");
+  ASSERT_EQ(s.terrain.targets.size(), 3u);
+  EXPECT_EQ(s.walk.steps, 3);
+  EXPECT_DOUBLE_EQ(s.terrain.targets[1][0], 0.5);
+  EXPECT_DOUBLE_EQ(s.terrain.targets[1][1], 0.33);
+}
+
+TEST(Scenario, UnknownKeyIsNamedWithItsLine) {
+  const InputError e = ErrorOf("[walk]\nspeed = 0.6\nstesp = 3\n");
+  EXPECT_EQ(e.key(), "walk.stesp");
+  EXPECT_EQ(e.line(), 3);
+  EXPECT_EQ(e.file(), "bad.toml");
+  EXPECT_NE(std::string(e.what()).find("bad.toml:3: walk.stesp: unknown key"), std::string::npos);
+}
+
+TEST(Scenario, BadValuesAreNamed) {
+  struct Case {
+    const char* text;
+    const char* key;
+  };
+  const Case cases[] = {
+      {"[walk]\nsteps = 0\n", "walk.steps"},
+      {"[walk]\nsteps = 2.5\n", "walk.steps"},
+      {"[walk]\nspeed = nan\n", "walk.speed"},
+      {"[walk]\nspeed = \"fast\"\n", "walk.speed"},
+      {"[terrain]\nlength = { min = -0.3, max = 0.4 }\n", "terrain.length.min"},
+      {"[terrain]\nlength = { min = 0.5, max = 0.3 }\n", "terrain.length"},
+      {"[terrain]\nwidth = { min = 0.1 }\n", "terrain.width"},
+      {"[terrain]\ntolerance = 0.5\n", "terrain.tolerance"},
+      {"[terrain]\ntolerance = inf\n", "terrain.tolerance"},
+      {"[terrain]\ntargets = [[0.3]]\n", "terrain.targets[0]"},
+      {"[terrain]\ntargets = [[0.3, 0.2], [nan, 0.2]]\n", "terrain.targets[1]"},
+      {"[terrain]\ntargets = []\n", "terrain.targets"},
+      {"[render]\nwidth = 100000\n", "render.width"},
+      {"walk = 3\n", "walk"},
+      {"[physics]\n", "physics"},
+  };
+  for (const Case& c : cases) {
+    EXPECT_EQ(ErrorOf(c.text).key(), c.key) << c.text;
+  }
+}
+
+TEST(Scenario, MalformedTomlNamesTheLine) {
+  const InputError e = ErrorOf("[walk]\nspeed = 0.6\nsteps = = 3\n");
+  EXPECT_EQ(e.line(), 3);
+}
+
+TEST(Scenario, UnknownNameAndMissingFile) {
+  EXPECT_THROW(LoadScenario("case9"), InputError);
+  EXPECT_THROW(LoadScenario("/nonexistent/x.toml"), InputError);
+}
+
+}  // namespace
+}  // namespace stonewalk
