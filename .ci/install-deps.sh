@@ -6,6 +6,7 @@ set -euo pipefail
 packages=(
   cmake g++ make pkg-config
   libmujoco-dev libmujoco-samples     # MuJoCo 2.2.2 physics + its record.cc sample
+  libqhull-dev                        # MuJoCo's CMake config names its headers
   libosmesa6-dev                      # off-screen OpenGL for headless rendering
   libeigen3-dev                       # linear algebra
   libopencv-dev                       # video encoding, image I/O, SSIM (contrib quality)
@@ -19,6 +20,7 @@ packages=(
   libgtest-dev libbenchmark-dev       # tests and benchmarks
   libalglib-dev                       # QP oracle in tests
   ffmpeg                              # ffprobe in video tests
+  chromium                            # headless screenshot of report.html
 )
 
 missing=()

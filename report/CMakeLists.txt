@@ -1,1 +1,11 @@
-add_library(stonewalk_report INTERFACE)  # placeholder until the module's sources land
+# Figures, metrics and HTML pages of a run, read from the run directory's files.
+add_library(stonewalk_report STATIC
+  figures.cc
+  html_report.cc
+  metrics.cc
+  run_data.cc
+  statistics.cc)
+target_include_directories(stonewalk_report PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(stonewalk_report
+  PUBLIC stonewalk_core nlohmann_json::nlohmann_json
+  PRIVATE mgl stonewalk_flags)

@@ -1,2 +1,5 @@
-add_executable(stonewalk main.cc)
-target_link_libraries(stonewalk PRIVATE stonewalk_sim stonewalk_render stonewalk_report stonewalk_flags)
+add_executable(stonewalk main.cc commands.cc)
+target_include_directories(stonewalk PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(stonewalk PRIVATE stonewalk_sim stonewalk_render stonewalk_report
+                      CLI11::CLI11 stonewalk_flags)
+set_target_properties(stonewalk PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -1,1 +1,15 @@
-add_library(stonewalk_sim INTERFACE)  # placeholder until the module's sources land
+add_library(stonewalk_sim STATIC
+  mujoco_adapter.cc)
+target_include_directories(stonewalk_sim PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(stonewalk_sim
+  PUBLIC stonewalk_core stonewalk_control mujoco::mujoco
+  PRIVATE stonewalk_flags)
+
+# The run loop (lead): contacts, domains, controllers, trace and run files.
+target_sources(stonewalk_sim PRIVATE
+  contact_monitor.cc
+  hybrid_tracker.cc
+  joint_hold_controller.cc
+  run_loop.cc
+  trace_writer.cc)
+target_link_libraries(stonewalk_sim PUBLIC stonewalk_model stonewalk_terrain)

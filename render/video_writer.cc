@@ -1,0 +1,122 @@
+#include "render/video_writer.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <stdexcept>
+#include <thread>
+
+namespace stonewalk {
+namespace {
+
+int Fourcc(const std::string& code) {
+  return cv::VideoWriter::fourcc(code[0], code[1], code[2], code[3]);
+}
+
+double Seconds(std::chrono::steady_clock::duration d) {
+  return std::chrono::duration<double>(d).count();
+}
+
+class Progress {
+ public:
+  Progress(std::string label, int total)
+      : label_(std::move(label)), total_(total), terminal_(isatty(STDERR_FILENO) == 1) {}
+
+  void Report(int done) {
+    if (terminal_) {
+      std::fprintf(stderr, "\r%s: %d/%d frames", label_.c_str(), done, total_);
+      if (done == total_) std::fputc('\n', stderr);
+      return;
+    }
+    // Print when `done` crosses the next tenth of the total (and at the end).
+    const int tenth = static_cast<int>((10LL * done) / std::max(total_, 1));
+    if (tenth > last_tenth_ || done == total_) {
+      std::fprintf(stderr, "%s: %d/%d frames\n", label_.c_str(), done, total_);
+      last_tenth_ = tenth;
+    }
+  }
+
+ private:
+  std::string label_;
+  int total_;
+  bool terminal_;
+  int last_tenth_ = 0;
+};
+
+}  // namespace
+
+VideoEncoder::VideoEncoder(const std::string& path, int width, int height, double fps)
+    : width_(width), height_(height) {
+  const cv::Size size(width, height);
+  for (const std::string code : {"avc1", "mp4v"}) {
+    if (writer_.open(path, cv::CAP_FFMPEG, Fourcc(code), fps, size, true)) {
+      fourcc_ = code;
+      break;
+    }
+  }
+  if (fourcc_.empty()) throw std::runtime_error("cannot open video writer for " + path);
+  if (fourcc_ != "avc1") {
+    std::fprintf(stderr, "warning: H.264 (avc1) encoding unavailable, wrote %s with %s\n",
+                 path.c_str(), fourcc_.c_str());
+  }
+}
+
+VideoEncoder::~VideoEncoder() { Close(); }
+
+void VideoEncoder::Write(const cv::Mat& bgr) {
+  if (bgr.cols != width_ || bgr.rows != height_ || bgr.type() != CV_8UC3) {
+    throw std::runtime_error("VideoEncoder: frame is not " + std::to_string(width_) + "x" +
+                             std::to_string(height_) + " BGR");
+  }
+  writer_.write(bgr);
+  ++frames_written_;
+}
+
+void VideoEncoder::Close() { writer_.release(); }
+
+PipelineTiming RenderAndEncode(int frame_count, const std::function<cv::Mat(int)>& render_frame,
+                               VideoEncoder& encoder, size_t queue_capacity,
+                               const std::string& label) {
+  const auto start = std::chrono::steady_clock::now();
+  BoundedQueue<cv::Mat> queue(queue_capacity);
+  std::exception_ptr encode_error;
+  Progress progress(label, frame_count);
+  std::thread encoding([&] {
+    try {
+      cv::Mat frame;
+      int encoded = 0;
+      while (queue.Pop(frame)) {
+        encoder.Write(frame);
+        progress.Report(++encoded);
+      }
+    } catch (...) {
+      encode_error = std::current_exception();
+      queue.Close();
+    }
+  });
+
+  PipelineTiming timing;
+  std::exception_ptr render_error;
+  try {
+    for (int i = 0; i < frame_count; ++i) {
+      const auto render_start = std::chrono::steady_clock::now();
+      cv::Mat frame = render_frame(i);
+      timing.render_s += Seconds(std::chrono::steady_clock::now() - render_start);
+      if (!queue.Push(std::move(frame))) break;
+      ++timing.frames;
+    }
+  } catch (...) {
+    render_error = std::current_exception();
+  }
+  queue.Close();
+  encoding.join();
+  if (render_error) std::rethrow_exception(render_error);
+  if (encode_error) std::rethrow_exception(encode_error);
+  timing.wall_s = Seconds(std::chrono::steady_clock::now() - start);
+  return timing;
+}
+
+}  // namespace stonewalk

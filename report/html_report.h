@@ -1,0 +1,23 @@
+// The run's HTML report and the demo's index page. Both are self-contained pages
+// with relative links (figures, strip, video), so a run directory can be moved or
+// served as it is. Inputs are read and validated before anything is written, and
+// outputs are staged and renamed into place, so bad input or a failure leaves no
+// partial report and an old report stays as it was.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace stonewalk {
+
+// Writes run_dir/figures/ (SVG and PNG of every figure) and run_dir/report.html from
+// the run's trace.csv, steps.csv, stones.json and run.json. Throws InputError on a
+// missing or malformed input file.
+void WriteRunReport(const std::string& run_dir);
+
+// Writes out_dir/index.html linking each run's report.html, with a summary table
+// next to the paper's ranges and results (BRIEF §1). Throws InputError like
+// WriteRunReport for any run directory.
+void WriteDemoIndex(const std::string& out_dir, const std::vector<std::string>& run_dirs);
+
+}  // namespace stonewalk

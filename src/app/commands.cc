@@ -1,0 +1,100 @@
+#include "app/commands.h"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "core/error.h"
+#include "core/json_file.h"
+#include "core/run_directory.h"
+#include "core/scenario.h"
+#include "model/model.h"
+#include "sim/joint_hold_controller.h"
+#include "sim/run_loop.h"
+
+namespace stonewalk {
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+
+void OnSignal(int) { g_interrupted = true; }
+
+int ExitStatusFor(RunStatus status) { return status == RunStatus::kCompleted ? 0 : 1; }
+
+// Progress on stderr when it is a terminal: one line, rewritten in place.
+std::function<void(double, int, int)> ProgressPrinter(const std::string& label) {
+  if (!isatty(STDERR_FILENO)) return nullptr;
+  return [label](double t, int done, int planned) {
+    std::fprintf(stderr, "\r%s: t = %5.2f s, step %d/%d", label.c_str(), t, done, planned);
+    std::fflush(stderr);
+  };
+}
+
+ControllerFactory DefaultController() {
+  return [](const mjModel* m, const terrain::Course&) -> std::unique_ptr<Controller> {
+    return std::make_unique<JointHoldController>(m, "stand", JointHoldSettings{});
+  };
+}
+
+}  // namespace
+
+bool Interrupted() { return g_interrupted.load(); }
+
+void InstallSignalHandlers() {
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+}
+
+int RunCommand(const RunCommandOptions& options) {
+  Scenario scenario = LoadScenario(options.scenario);
+  if (options.seed) scenario.terrain.seed = *options.seed;
+  if (options.steps) {
+    if (*options.steps < 1 || *options.steps > 10000) {
+      throw InputError("<command line>", 0, "--steps", "expected 1 to 10000");
+    }
+    if (!scenario.terrain.targets.empty()) {
+      throw InputError("<command line>", 0, "--steps",
+                       "the scenario lists explicit targets; their count sets the steps");
+    }
+    scenario.walk.steps = *options.steps;
+  }
+  const std::string out = options.out.empty() ? "output/" + scenario.name : options.out;
+  StagedDirectory staged(out);
+
+  RunSettings settings;
+  settings.robot_xml = DefaultModelPath();
+  settings.progress = ProgressPrinter("run " + scenario.name);
+  settings.interrupted = Interrupted;
+  const RunOutcome outcome = SimulateRun(scenario, settings, DefaultController(), staged.path());
+  if (settings.progress) std::fputc('\n', stderr);
+  if (Interrupted()) {
+    std::fprintf(stderr, "stonewalk: interrupted; %s left as it was\n", out.c_str());
+    return 130;
+  }
+  staged.Commit();
+  const auto& counts = outcome.summary["counts"];
+  std::printf("%s: %s, %d/%d touchdowns on their stones -> %s\n", scenario.name.c_str(),
+              ToString(outcome.status), counts["on_stone"].get<int>(),
+              counts["steps_planned"].get<int>(), staged.final_path().c_str());
+  return ExitStatusFor(outcome.status);
+}
+
+int DemoCommand(const std::string& out_dir) {
+  std::filesystem::create_directories(out_dir);
+  int worst = 0;
+  for (const auto& name : BuiltinScenarioNames()) {
+    RunCommandOptions options;
+    options.scenario = name;
+    options.out = (std::filesystem::path(out_dir) / name).string();
+    const int status = RunCommand(options);
+    if (status > 1) return status;
+    worst = std::max(worst, status);
+  }
+  return worst;
+}
+
+}  // namespace stonewalk

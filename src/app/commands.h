@@ -1,0 +1,28 @@
+// The stonewalk commands. Each returns the process exit status (BRIEF §7):
+// 0 walked the whole course, 1 the run finished but fell, missed a stone or timed
+// out (outputs written), 2 bad input (nothing written), 3 internal error.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace stonewalk {
+
+struct RunCommandOptions {
+  std::string scenario;                // built-in name or TOML path
+  std::optional<std::uint64_t> seed;   // overrides [terrain] seed
+  std::optional<int> steps;            // overrides [walk] steps
+  std::string out;                     // run directory (default output/<scenario>)
+  bool video = true;
+  bool report = true;
+};
+
+int RunCommand(const RunCommandOptions& options);
+int DemoCommand(const std::string& out_dir);
+
+// Set by the SIGINT/SIGTERM handler; long work polls it and stops.
+bool Interrupted();
+void InstallSignalHandlers();
+
+}  // namespace stonewalk

@@ -1,0 +1,43 @@
+// Bézier polynomials of the desired outputs y2^d(τ, α) of eq. (3): each output is a
+// polynomial of order M (7 for the gait) in the phase s ∈ [0, 1] written in the
+// Bernstein basis, b(s) = Σ_k α_k C(M,k) s^k (1−s)^(M−k). A Bezier holds one row of
+// M+1 coefficients per output and evaluates all outputs with their first and second
+// derivatives with respect to s; the chain rule to time (ẏd = b′ṡ, ÿd = b″ṡ² + b′s̈)
+// is the caller's. Evaluation into caller-provided vectors does not allocate.
+#pragma once
+
+#include <Eigen/Core>
+
+namespace stonewalk {
+
+// The phase τ(q) clamped to [0, 1], so desired outputs hold their end values when the
+// swing foot is kept in the air past τ = 1 (BRIEF §8).
+double SaturatePhase(double phase);
+
+struct BezierValue {
+  Eigen::VectorXd value;  // b(s), one entry per output
+  Eigen::VectorXd first;  // db/ds
+  Eigen::VectorXd second;  // d²b/ds²
+};
+
+class Bezier {
+ public:
+  // coefficients: outputs × (M+1), column k holds α_k; M ≥ 1. Throws
+  // std::invalid_argument on an empty or non-finite matrix.
+  explicit Bezier(Eigen::MatrixXd coefficients);
+
+  int order() const { return static_cast<int>(coefficients_.cols()) - 1; }
+  int num_outputs() const { return static_cast<int>(coefficients_.rows()); }
+  const Eigen::MatrixXd& coefficients() const { return coefficients_; }
+
+  // Writes b(s), b′(s), b″(s) into vectors of size num_outputs(). s is used as given
+  // (the polynomial extends outside [0, 1]); saturate it first where that matters.
+  void Evaluate(double s, Eigen::Ref<Eigen::VectorXd> value, Eigen::Ref<Eigen::VectorXd> first,
+                Eigen::Ref<Eigen::VectorXd> second) const;
+  BezierValue Evaluate(double s) const;
+
+ private:
+  Eigen::MatrixXd coefficients_;
+};
+
+}  // namespace stonewalk

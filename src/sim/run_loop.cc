@@ -1,0 +1,284 @@
+#include "sim/run_loop.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include "core/error.h"
+#include "core/json_file.h"
+#include "model/model.h"
+#include "model/scene.h"
+#include "sim/contact_monitor.h"
+#include "sim/hybrid_tracker.h"
+#include "sim/trace_writer.h"
+#include "terrain/course_mesh_export.h"
+#include "terrain/polygon.h"
+#include "terrain/stones_json.h"
+#include "terrain/stones_mjcf.h"
+
+namespace stonewalk {
+namespace {
+
+constexpr const char* kStandKeyframe = "stand";
+
+Foot ToFoot(terrain::Foot f) { return f == terrain::Foot::kLeft ? Foot::kLeft : Foot::kRight; }
+
+// Median and 99th percentile of a sample (nearest rank); zeros when empty.
+std::pair<double, double> MedianP99(std::vector<double> v) {
+  if (v.empty()) return {0.0, 0.0};
+  std::sort(v.begin(), v.end());
+  const auto at = [&](double q) {
+    return v[std::min(v.size() - 1, static_cast<size_t>(std::ceil(q * v.size())) - 1)];
+  };
+  return {at(0.5), at(0.99)};
+}
+
+// True when every corner of the sole (site frame, half sizes from the course spec)
+// lies on the polygon.
+bool SoleOnPolygon(const mjData* d, int site, const terrain::CourseSpec& spec,
+                   const terrain::Polygon& top) {
+  const mjtNum* p = d->site_xpos + 3 * site;
+  const mjtNum* r = d->site_xmat + 9 * site;  // row-major, columns are the site axes
+  for (double sx : {-1.0, 1.0}) {
+    for (double sy : {-1.0, 1.0}) {
+      const double lx = sx * spec.foot_length / 2, ly = sy * spec.foot_width / 2;
+      const Eigen::Vector2d corner(p[0] + r[0] * lx + r[1] * ly, p[1] + r[3] * lx + r[4] * ly);
+      if (!terrain::ContainsPoint(top, corner, 1e-6)) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+const char* ToString(RunStatus status) {
+  switch (status) {
+    case RunStatus::kCompleted:
+      return "completed";
+    case RunStatus::kFell:
+      return "fell";
+    case RunStatus::kMissedStone:
+      return "missed_stone";
+    case RunStatus::kTimeout:
+      return "timeout";
+  }
+  return "unknown";
+}
+
+terrain::CourseSpec CourseSpecFor(const Scenario& scenario) {
+  terrain::CourseSpec spec;
+  spec.seed = scenario.terrain.seed;
+  spec.steps = scenario.walk.steps;
+  spec.tolerance = scenario.terrain.tolerance;
+  spec.length = {scenario.terrain.length.min, scenario.terrain.length.max};
+  spec.width = {scenario.terrain.width.min, scenario.terrain.width.max};
+  spec.targets = scenario.terrain.targets;
+  spec.source = scenario.source;
+  return spec;
+}
+
+RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
+                       const ControllerFactory& make_controller, const std::string& dir) {
+  namespace fs = std::filesystem;
+  if (!fs::exists(settings.robot_xml)) {
+    throw InputError(settings.robot_xml, 0, "model", "model file not found");
+  }
+  const auto wall_start = std::chrono::steady_clock::now();
+
+  // The course and the exact scene that is simulated.
+  const terrain::Course course = terrain::GenerateCourse(CourseSpecFor(scenario));
+  const terrain::MjcfFragments stones = terrain::StonesToMjcf(course);
+  const std::string scene_path = (fs::path(dir) / "scene.xml").string();
+  {
+    std::ofstream(scene_path, std::ios::binary)
+        << ComposeSceneXml(settings.robot_xml, stones.assets, stones.worldbody, false);
+  }
+  WriteJson((fs::path(dir) / "stones.json").string(), terrain::StonesToJson(course));
+  terrain::ExportCourseGlb(course, (fs::path(dir) / "course.glb").string());
+
+  ModelPtr model = LoadModel(scene_path);
+  const mjModel* m = model.get();
+  DataPtr data(mj_makeData(m));
+  mjData* d = data.get();
+  const int key = mj_name2id(m, mjOBJ_KEY, kStandKeyframe);
+  if (key < 0) throw InputError(settings.robot_xml, 0, "keyframe", "no keyframe 'stand'");
+  mj_resetDataKeyframe(m, d, key);
+  mj_forward(m, d);
+
+  const std::array<int, 2> sole_site = {mj_name2id(m, mjOBJ_SITE, "left_sole"),
+                                        mj_name2id(m, mjOBJ_SITE, "right_sole")};
+  const int pelvis = mj_name2id(m, mjOBJ_BODY, "pelvis");
+  const auto sole_xy = [&](Foot f) {
+    const mjtNum* p = d->site_xpos + 3 * sole_site[static_cast<size_t>(f)];
+    return Eigen::Vector2d(p[0], p[1]);
+  };
+
+  std::unique_ptr<Controller> controller = make_controller(m, course);
+  ContactMonitor monitor(m);
+  // Step 0 is made by the foot of stone 0; the other foot stands.
+  const Foot first_swing = ToFoot(course.stones.front().foot);
+  HybridTracker tracker(Other(first_swing), HybridTrackerSettings{});
+  TraceWriter trace((fs::path(dir) / "trace.csv").string(), m);
+
+  StepContext context;
+  context.stance = tracker.stance();
+  context.tolerance = course.spec.tolerance;
+  context.walk_speed = scenario.walk.speed;
+  context.target = course.stones.front().target;
+  context.stance_sole = sole_xy(context.stance);
+
+  const int planned = static_cast<int>(course.stones.size());
+  const int substeps = std::max(1, static_cast<int>(std::lround(settings.control_period /
+                                                                m->opt.timestep)));
+  double time_limit = settings.initial_time_budget + settings.time_per_step * planned;
+  RunStatus status = RunStatus::kTimeout;
+  std::string failure_reason;
+  double failure_time = kNotApplicable;
+  double end_time = std::numeric_limits<double>::infinity();
+
+  std::vector<TouchdownRow> touchdowns;
+  std::vector<double> qp_times;
+  int qp_failures = 0, ticks = 0;
+  std::array<double, 4> h_min;
+  h_min.fill(std::numeric_limits<double>::infinity());
+  double next_progress = 0.0;
+  TickRecord record;
+
+  while (d->time < std::min(time_limit, end_time)) {
+    if (settings.interrupted && settings.interrupted()) break;
+    const ContactSummary contacts = monitor.Read(m, d);
+    const HybridEvent event = tracker.Update(d->time, contacts);
+    if (event == HybridEvent::kTouchdown && !context.course_done) {
+      const Foot foot = tracker.stance();  // the foot that just landed
+      const terrain::Stone& stone = course.stones[static_cast<size_t>(context.step)];
+      const Eigen::Vector2d sole = sole_xy(foot);
+      const FootContact& fc = contacts.feet[static_cast<size_t>(foot)];
+      TouchdownRow row;
+      row.step = context.step;
+      row.foot = foot;
+      row.t = d->time;
+      row.target_length = stone.target_length;
+      row.target_width = stone.target_width;
+      row.length = sole.x() - context.stance_sole.x();
+      row.width = std::abs(sole.y() - context.stance_sole.y());
+      row.length_error = sole.x() - stone.target.x();
+      row.width_error = sole.y() - stone.target.y();
+      row.within_tolerance = std::abs(row.length_error) <= stone.tolerance + 1e-9 &&
+                             std::abs(row.width_error) <= stone.tolerance + 1e-9;
+      row.on_stone = fc.surface == Surface::kStone && foot == ToFoot(stone.foot) &&
+                     SoleOnPolygon(d, sole_site[static_cast<size_t>(foot)], course.spec,
+                                   stone.support_polygon);
+      touchdowns.push_back(row);
+      if (!row.on_stone) {
+        status = RunStatus::kMissedStone;
+        failure_reason = "touchdown of step " + std::to_string(row.step) + " not on its stone";
+        failure_time = d->time;
+        break;
+      }
+      context.stance_sole = sole;
+      ++context.step;
+      if (context.step == planned) {
+        context.course_done = true;
+        end_time = d->time + settings.settle_time;
+      } else {
+        context.target = course.stones[static_cast<size_t>(context.step)].target;
+      }
+    }
+    context.domain = tracker.domain();
+    context.stance = tracker.stance();
+    context.domain_start_time = tracker.domain_start_time();
+
+    const bool pit = contacts.feet[0].surface == Surface::kPit ||
+                     contacts.feet[1].surface == Surface::kPit;
+    if (d->xpos[3 * pelvis + 2] < settings.fall_height || contacts.body_touches_world || pit) {
+      status = RunStatus::kFell;
+      failure_reason = pit ? "a foot reached the pit floor"
+                           : contacts.body_touches_world ? "a body other than a foot hit the world"
+                                                         : "pelvis below fall height";
+      failure_time = d->time;
+      break;
+    }
+
+    record = TickRecord{};
+    controller->Tick(d, context, record);
+    for (int i = 0; i < m->nu; ++i) {
+      const double u = record.ctrl[i];
+      d->ctrl[i] = std::isfinite(u) ? u : 0.0;
+    }
+    trace.Write(d, context, record);
+    ++ticks;
+    const std::string qp_status = record.qp_status;
+    if (qp_status == "ok") qp_times.push_back(record.qp_us);
+    if (qp_status != "ok" && qp_status != "none") ++qp_failures;
+    for (size_t i = 0; i < 4; ++i) {
+      if (std::isfinite(record.h[i])) h_min[i] = std::min(h_min[i], record.h[i]);
+    }
+    for (int s = 0; s < substeps; ++s) mj_step(m, d);
+
+    bool finite = true;
+    for (int i = 0; i < m->nq; ++i) finite = finite && std::isfinite(d->qpos[i]);
+    if (!finite) {
+      status = RunStatus::kFell;
+      failure_reason = "the simulation diverged (non-finite state)";
+      failure_time = d->time;
+      break;
+    }
+    if (settings.progress && d->time >= next_progress) {
+      settings.progress(d->time, context.step, planned);
+      next_progress += 0.25;
+    }
+  }
+  if (context.course_done && failure_reason.empty()) status = RunStatus::kCompleted;
+  trace.Close();
+  WriteSteps((fs::path(dir) / "steps.csv").string(), touchdowns);
+
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start)
+                          .count();
+  int within = 0, on_stone = 0;
+  for (const auto& r : touchdowns) {
+    within += r.within_tolerance;
+    on_stone += r.on_stone;
+  }
+  const auto [qp_median, qp_p99] = MedianP99(qp_times);
+  nlohmann::json barrier_min = nlohmann::json::object();
+  for (size_t i = 0; i < 4; ++i) {
+    barrier_min["h" + std::to_string(i + 1)] =
+        std::isfinite(h_min[i]) ? nlohmann::json(h_min[i]) : nlohmann::json(nullptr);
+  }
+  RunOutcome outcome;
+  outcome.status = status;
+  nlohmann::json& j = outcome.summary;
+  j["status"] = ToString(status);
+  j["scenario"] = scenario.name;
+  j["scenario_source"] = scenario.source;
+  j["seed"] = scenario.terrain.seed;
+  j["controller"] = controller->name();
+  j["vd"] = scenario.walk.speed;
+  j["counts"] = {{"steps_planned", planned},
+                 {"touchdowns", touchdowns.size()},
+                 {"within_tolerance", within},
+                 {"on_stone", on_stone},
+                 {"ticks", ticks}};
+  j["barrier_min"] = barrier_min;
+  j["qp"] = {{"solves", qp_times.size()},
+             {"failures", qp_failures},
+             {"median_us", qp_median},
+             {"p99_us", qp_p99},
+             {"max_us", qp_times.empty() ? 0.0
+                                         : *std::max_element(qp_times.begin(), qp_times.end())}};
+  j["simulated_time_s"] = d->time;
+  j["timings"] = {{"simulate_wall_s", wall}};
+  j["versions"] = {{"stonewalk", STONEWALK_VERSION}, {"mujoco", mj_versionString()}};
+  j["failure"] = failure_reason.empty()
+                     ? nlohmann::json(nullptr)
+                     : nlohmann::json{{"reason", failure_reason},
+                                      {"step", context.step},
+                                      {"t", failure_time}};
+  WriteJson((fs::path(dir) / "run.json").string(), j);
+  return outcome;
+}
+
+}  // namespace stonewalk

@@ -1,0 +1,53 @@
+// The closed-loop simulation of one scenario: builds the course and the scene,
+// simulates the robot under a controller at 1 kHz (physics at the model's timestep),
+// tracks domains and touchdowns from the simulated contact, detects falls and missed
+// stones, and writes scene.xml, stones.json, course.glb, trace.csv, steps.csv and
+// run.json into a directory. Video and report are made afterwards from these files.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/scenario.h"
+#include "sim/controller.h"
+#include "terrain/course.h"
+
+namespace stonewalk {
+
+// How a run ended (run.json "status"; the CLI's exit status follows from it).
+enum class RunStatus { kCompleted, kFell, kMissedStone, kTimeout };
+const char* ToString(RunStatus status);
+
+struct RunSettings {
+  std::string robot_xml;           // the robot's MJCF (models/durus/durus.xml)
+  double control_period = 0.001;   // controller period [s] (1 kHz)
+  double settle_time = 0.5;        // simulated time after the last touchdown [s]
+  double time_per_step = 1.0;      // time budget per step before a timeout [s]
+  double initial_time_budget = 2.0;  // extra budget for getting into the first step [s]
+  double fall_height = 0.55;       // pelvis height below which the robot has fallen [m]
+  // Called about every simulated 0.25 s with (time, steps done, steps planned).
+  std::function<void(double, int, int)> progress;
+  // Polled every tick; returning true stops the run (SIGINT/SIGTERM).
+  std::function<bool()> interrupted;
+};
+
+// Builds the controller for a loaded scene model. The run loop owns the result.
+using ControllerFactory =
+    std::function<std::unique_ptr<Controller>(const mjModel* m, const terrain::Course& course)>;
+
+struct RunOutcome {
+  RunStatus status = RunStatus::kTimeout;
+  nlohmann::json summary;  // the content written to run.json
+};
+
+// The course a scenario describes (start poses from the `stand` keyframe).
+terrain::CourseSpec CourseSpecFor(const Scenario& scenario);
+
+// Simulates `scenario` and writes the run files into `dir` (which must exist).
+// Throws InputError for bad input (missing model file) before writing anything.
+RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
+                       const ControllerFactory& make_controller, const std::string& dir);
+
+}  // namespace stonewalk

@@ -1,0 +1,108 @@
+#include "control/bezier.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <stdexcept>
+
+namespace stonewalk {
+namespace {
+
+TEST(BezierTest, CubicMatchesHandComputedValues) {
+  // α = (0, 1, 3, 2): b(s) = 3s(1−s)² + 9s²(1−s) + 2s³ = 3s + 3s² − 4s³.
+  Bezier curve(Eigen::RowVector4d(0.0, 1.0, 3.0, 2.0));
+  for (double s : {0.0, 0.25, 0.5, 0.8, 1.0}) {
+    const BezierValue b = curve.Evaluate(s);
+    EXPECT_NEAR(b.value[0], 3 * s + 3 * s * s - 4 * s * s * s, 1e-14);
+    EXPECT_NEAR(b.first[0], 3 + 6 * s - 12 * s * s, 1e-13);
+    EXPECT_NEAR(b.second[0], 6 - 24 * s, 1e-12);
+  }
+}
+
+TEST(BezierTest, SeventhOrderMatchesHandComputedValues) {
+  // α_k = k² (k = 0..7) at s = 1/2: every basis weight is C(7,k)/128, so
+  // b = Σ C(7,k) k² / 128 = 7·8·2⁵ / 128 = 14 (Σ C(n,k)k² = n(n+1)2^(n−2)).
+  Eigen::RowVectorXd alpha(8);
+  for (int k = 0; k < 8; ++k) alpha[k] = k * k;
+  // Second row: α_k = 1 for all k, so b ≡ 1 (partition of unity).
+  Eigen::MatrixXd coefficients(2, 8);
+  coefficients << alpha, Eigen::RowVectorXd::Ones(8);
+  const BezierValue b = Bezier(coefficients).Evaluate(0.5);
+  EXPECT_NEAR(b.value[0], 14.0, 1e-13);
+  // Differences Δα_k = 2k+1: b′(½) = 7 Σ C(6,k)(2k+1)/64 = 7·(2·3 + 1) = 49.
+  EXPECT_NEAR(b.first[0], 49.0, 1e-12);
+  // Second differences are all 2: b″ = 7·6·2 = 84.
+  EXPECT_NEAR(b.second[0], 84.0, 1e-11);
+  EXPECT_NEAR(b.value[1], 1.0, 1e-14);
+  EXPECT_NEAR(b.first[1], 0.0, 1e-13);
+  EXPECT_NEAR(b.second[1], 0.0, 1e-12);
+}
+
+TEST(BezierTest, EndpointProperties) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> uniform(-2.0, 2.0);
+  for (int order : {1, 3, 7}) {
+    Eigen::MatrixXd a(5, order + 1);
+    for (int i = 0; i < a.size(); ++i) a(i) = uniform(rng);
+    const Bezier curve(a);
+    const BezierValue start = curve.Evaluate(0.0);
+    const BezierValue end = curve.Evaluate(1.0);
+    const double m = order;
+    EXPECT_LT((start.value - a.col(0)).norm(), 1e-14);
+    EXPECT_LT((end.value - a.col(order)).norm(), 1e-14);
+    EXPECT_LT((start.first - m * (a.col(1) - a.col(0))).norm(), 1e-13);
+    EXPECT_LT((end.first - m * (a.col(order) - a.col(order - 1))).norm(), 1e-13);
+    if (order >= 2) {
+      const Eigen::VectorXd second_start = m * (m - 1) * (a.col(2) - 2 * a.col(1) + a.col(0));
+      EXPECT_LT((start.second - second_start).norm(), 1e-12);
+    } else {
+      EXPECT_EQ(start.second.norm(), 0.0);
+    }
+  }
+}
+
+TEST(BezierTest, DerivativesMatchCentralDifferences) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  Eigen::MatrixXd a(14, 8);
+  for (int i = 0; i < a.size(); ++i) a(i) = uniform(rng);
+  const Bezier curve(a);
+  const double step = 1e-5;
+  for (double s : {0.05, 0.3, 0.5, 0.77, 0.95}) {
+    const BezierValue b = curve.Evaluate(s);
+    const BezierValue plus = curve.Evaluate(s + step);
+    const BezierValue minus = curve.Evaluate(s - step);
+    EXPECT_LT((b.first - (plus.value - minus.value) / (2 * step)).cwiseAbs().maxCoeff(), 1e-7);
+    EXPECT_LT((b.second - (plus.first - minus.first) / (2 * step)).cwiseAbs().maxCoeff(), 1e-6);
+  }
+}
+
+TEST(BezierTest, InPlaceEvaluationMatches) {
+  Eigen::MatrixXd a(3, 8);
+  for (int i = 0; i < a.size(); ++i) a(i) = std::sin(1.0 + i);
+  const Bezier curve(a);
+  Eigen::VectorXd value(3), first(3), second(3);
+  curve.Evaluate(0.4, value, first, second);
+  const BezierValue b = curve.Evaluate(0.4);
+  EXPECT_EQ((value - b.value).norm(), 0.0);
+  EXPECT_EQ((first - b.first).norm(), 0.0);
+  EXPECT_EQ((second - b.second).norm(), 0.0);
+}
+
+TEST(BezierTest, SaturatePhaseClampsToUnitInterval) {
+  EXPECT_EQ(SaturatePhase(-0.2), 0.0);
+  EXPECT_EQ(SaturatePhase(0.35), 0.35);
+  EXPECT_EQ(SaturatePhase(1.4), 1.0);
+}
+
+TEST(BezierTest, RejectsBadCoefficients) {
+  EXPECT_THROW(Bezier(Eigen::MatrixXd(2, 1)), std::invalid_argument);
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(1, 4);
+  a(0, 2) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(Bezier{a}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace stonewalk
