@@ -1,5 +1,7 @@
 #include "app/commands.h"
 
+#include "app/command_registry.h"
+
 #include <unistd.h>
 
 #include <atomic>
@@ -7,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 
 #include "core/error.h"
 #include "core/json_file.h"
@@ -95,6 +98,37 @@ int DemoCommand(const std::string& out_dir) {
     worst = std::max(worst, status);
   }
   return worst;
+}
+
+void AddRunCommands(CLI::App& app, CommandAction* selected) {
+  auto run = std::make_shared<RunCommandOptions>();
+  auto seed = std::make_shared<std::uint64_t>(0);
+  auto steps = std::make_shared<int>(0);
+  CLI::App* run_cmd = app.add_subcommand("run", "Simulate one scenario into a run directory");
+  run_cmd->add_option("SCENARIO", run->scenario, "flat, case1, case2, case3 or a .toml file")
+      ->required();
+  CLI::Option* seed_opt =
+      run_cmd->add_option("--seed", *seed, "terrain seed (overrides the scenario)");
+  CLI::Option* steps_opt =
+      run_cmd->add_option("--steps", *steps, "number of steps (overrides the scenario)");
+  run_cmd->add_option("--out", run->out, "run directory (default output/<scenario>)");
+  auto no_video = std::make_shared<bool>(false);
+  auto no_report = std::make_shared<bool>(false);
+  run_cmd->add_flag("--no-video", *no_video, "do not render video.mp4 and strip.png");
+  run_cmd->add_flag("--no-report", *no_report, "do not write figures/ and report.html");
+  run_cmd->callback([=] {
+    if (*seed_opt) run->seed = *seed;
+    if (*steps_opt) run->steps = *steps;
+    run->video = !*no_video;
+    run->report = !*no_report;
+    *selected = [run] { return RunCommand(*run); };
+  });
+
+  auto demo_out = std::make_shared<std::string>("output");
+  CLI::App* demo_cmd =
+      app.add_subcommand("demo", "Run flat, case1, case2 and case3 with an index page");
+  demo_cmd->add_option("--out", *demo_out, "output directory (default output)");
+  demo_cmd->callback([=] { *selected = [demo_out] { return DemoCommand(*demo_out); }; });
 }
 
 }  // namespace stonewalk

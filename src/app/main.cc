@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <exception>
 
+#include "app/command_registry.h"
 #include "app/commands.h"
 #include "core/error.h"
 
@@ -10,26 +11,15 @@ int main(int argc, char** argv) {
   using namespace stonewalk;
   CLI::App app{
       "stonewalk: dynamic walking of a DURUS-like humanoid over stepping stones with a\n"
-      "CLF-ECBF-QP controller (Nguyen et al., CDC 2016), simulated in MuJoCo."};
+      "CLF-ECBF-QP controller (Nguyen et al., CDC 2016), simulated in MuJoCo.\n"
+      "Exit status: 0 success, 1 the robot fell or missed a stone (outputs written),\n"
+      "2 bad input (nothing written), 3 internal error, 130 interrupted."};
   app.require_subcommand(1);
 
-  RunCommandOptions run;
-  std::uint64_t seed = 0;
-  int steps = 0;
-  CLI::App* run_cmd = app.add_subcommand("run", "Simulate one scenario into a run directory");
-  run_cmd->add_option("SCENARIO", run.scenario, "flat, case1, case2, case3 or a .toml file")
-      ->required();
-  auto* seed_opt = run_cmd->add_option("--seed", seed, "terrain seed (overrides the scenario)");
-  auto* steps_opt = run_cmd->add_option("--steps", steps, "number of steps (overrides the scenario)");
-  run_cmd->add_option("--out", run.out, "run directory (default output/<scenario>)");
-  bool no_video = false, no_report = false;
-  run_cmd->add_flag("--no-video", no_video, "do not render video.mp4");
-  run_cmd->add_flag("--no-report", no_report, "do not write figures/ and report.html");
-
-  std::string demo_out = "output";
-  CLI::App* demo_cmd =
-      app.add_subcommand("demo", "Run flat, case1, case2 and case3 with an index page");
-  demo_cmd->add_option("--out", demo_out, "output directory (default output)");
+  CommandAction selected;
+  AddRunCommands(app, &selected);
+  AddRenderCommands(app, &selected);
+  AddReportCommands(app, &selected);
 
   try {
     app.parse(argc, argv);
@@ -40,14 +30,7 @@ int main(int argc, char** argv) {
 
   InstallSignalHandlers();
   try {
-    if (*run_cmd) {
-      if (*seed_opt) run.seed = seed;
-      if (*steps_opt) run.steps = steps;
-      run.video = !no_video;
-      run.report = !no_report;
-      return RunCommand(run);
-    }
-    if (*demo_cmd) return DemoCommand(demo_out);
+    return selected ? selected() : 3;
   } catch (const InputError& e) {
     std::fprintf(stderr, "stonewalk: %s\n", e.what());
     return 2;
@@ -55,5 +38,4 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "stonewalk: internal error: %s\n", e.what());
     return 3;
   }
-  return 3;
 }
