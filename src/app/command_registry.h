@@ -17,5 +17,7 @@ using CommandAction = std::function<int()>;
 void AddRunCommands(CLI::App& app, CommandAction* selected);      // run, demo
 void AddRenderCommands(CLI::App& app, CommandAction* selected);   // render, snapshot
 void AddReportCommands(CLI::App& app, CommandAction* selected);   // report
+void AddGaitCommands(CLI::App& app, CommandAction* selected);     // gait optimize
+void AddBenchCommands(CLI::App& app, CommandAction* selected);    // bench
 
 }  // namespace stonewalk

@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
   AddRunCommands(app, &selected);
   AddRenderCommands(app, &selected);
   AddReportCommands(app, &selected);
+  AddGaitCommands(app, &selected);
+  AddBenchCommands(app, &selected);
 
   try {
     app.parse(argc, argv);

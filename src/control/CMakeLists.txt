@@ -11,3 +11,4 @@ target_link_libraries(stonewalk_control PUBLIC Eigen3::Eigen stonewalk_flags)
 
 include(${CMAKE_CURRENT_LIST_DIR}/qp.cmake OPTIONAL)
 include(${CMAKE_CURRENT_LIST_DIR}/dynamics.cmake OPTIONAL)
+include(${CMAKE_CURRENT_LIST_DIR}/controller.cmake OPTIONAL)

@@ -1,0 +1,5 @@
+# Simulator-side tests: the MuJoCo adapter (adapter.cmake) and the closed-loop
+# controller tests (closed_loop.cmake), each added by the module that owns it.
+foreach(part adapter closed_loop)
+  include(${CMAKE_CURRENT_LIST_DIR}/${part}.cmake OPTIONAL)
+endforeach()
