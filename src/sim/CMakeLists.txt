@@ -13,3 +13,4 @@ target_sources(stonewalk_sim PRIVATE
   run_loop.cc
   trace_writer.cc)
 target_link_libraries(stonewalk_sim PUBLIC stonewalk_model stonewalk_terrain)
+include(${CMAKE_CURRENT_LIST_DIR}/controller.cmake OPTIONAL)
