@@ -1,8 +1,147 @@
-// `stonewalk bench`: the performance figures of BRIEF §7.
+// `stonewalk bench`: the performance figures of BRIEF §7, measured on this machine.
+// Each figure comes from real work: a real closed-loop run, real mj_step calls on the
+// run's own scene, and the whole demo in a child process (wall time, peak memory).
+// Timings are medians of many samples because the machine is shared and noisy.
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
 #include "app/command_registry.h"
+#include "app/commands.h"
+#include "core/error.h"
+#include "core/json_file.h"
+#include "core/scenario.h"
+#include "model/model.h"
+#include "sim/run_loop.h"
 
 namespace stonewalk {
+namespace {
 
-void AddBenchCommands(CLI::App&, CommandAction*) {}
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+// Nearest-rank quantile of an unsorted sample.
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const size_t rank = static_cast<size_t>(std::ceil(q * static_cast<double>(v.size())));
+  return v[std::min(v.size() - 1, rank > 0 ? rank - 1 : 0)];
+}
+
+// A scratch directory removed when the benchmark ends.
+struct ScratchDir {
+  fs::path path;
+  ScratchDir() {
+    path = fs::temp_directory_path() / ("stonewalk-bench-" + std::to_string(getpid()));
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+
+// Closed loop on the flat course with rendering off, on this thread (one core):
+// simulated seconds per wall second of SimulateRun.
+double MeasureRealtimeFactor(const fs::path& run_dir) {
+  Scenario scenario = LoadScenario("flat");
+  scenario.walk.steps = 10;
+  RunSettings settings;
+  settings.robot_xml = DefaultModelPath();
+  fs::create_directories(run_dir);
+  const RunOutcome outcome = SimulateRun(scenario, settings, DefaultController(), run_dir);
+  return outcome.summary["simulated_time_s"].get<double>() /
+         outcome.summary["timings"]["simulate_wall_s"].get<double>();
+}
+
+// mj_step alone on the run's own scene, from the `stand` keyframe with the motors
+// holding their keyframe commands, so contacts are those of standing on the course.
+nlohmann::json MeasurePhysicsStep(const fs::path& run_dir) {
+  ModelPtr model = LoadModel((run_dir / "scene.xml").string());
+  DataPtr data = MakeData(model.get());
+  ResetToKeyframe(model.get(), data.get(), "stand");
+  std::vector<double> us;
+  const int steps = 4000;
+  us.reserve(steps);
+  for (int i = 0; i < steps; ++i) {
+    const auto start = Clock::now();
+    mj_step(model.get(), data.get());
+    us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - start).count());
+  }
+  return {{"median", Quantile(us, 0.5)}, {"p99", Quantile(us, 0.99)}, {"samples", steps}};
+}
+
+// The whole `stonewalk demo` in a child process: wall time and peak resident memory.
+nlohmann::json MeasureDemo(const fs::path& out_dir) {
+  const auto start = Clock::now();
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    const std::string out = out_dir.string();
+    execl("/proc/self/exe", "stonewalk", "demo", "--out", out.c_str(),
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  rusage usage{};
+  wait4(pid, &status, 0, &usage);
+  const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return {{"demo_wall_s", wall},
+          {"demo_peak_rss_mb", static_cast<double>(usage.ru_maxrss) / 1024.0},
+          {"demo_exit_status", code}};
+}
+
+int BenchCommand(const std::string& only, const std::string& json_path, bool with_demo) {
+  if (!only.empty() && only != "physics" && only != "demo") {
+    throw InputError("<command line>", 0, "--only", "expected physics or demo, got '" + only + "'");
+  }
+  ScratchDir scratch;
+  nlohmann::json j;
+  const fs::path run_dir = scratch.path / "flat";
+  if (only.empty() || only == "physics") {
+    std::fprintf(stderr, "bench: closed loop on flat (rendering off)...\n");
+    j["realtime_factor"] = MeasureRealtimeFactor(run_dir);
+    j["controller"] = ReadJson((run_dir / "run.json").string())["controller"];
+    std::fprintf(stderr, "bench: mj_step on the same scene...\n");
+    j["physics_step_us"] = MeasurePhysicsStep(run_dir);
+  }
+  if ((only.empty() && with_demo) || only == "demo") {
+    std::fprintf(stderr, "bench: the whole demo...\n");
+    for (const auto& [key, value] : MeasureDemo(scratch.path / "demo").items()) j[key] = value;
+  }
+  j["versions"] = {{"stonewalk", STONEWALK_VERSION}, {"mujoco", mj_versionString()}};
+  const std::string text = j.dump(2);
+  std::printf("%s\n", text.c_str());
+  if (!json_path.empty()) WriteJson(json_path, j);
+  return 0;
+}
+
+}  // namespace
+
+void AddBenchCommands(CLI::App& app, CommandAction* selected) {
+  auto only = std::make_shared<std::string>();
+  auto json_path = std::make_shared<std::string>();
+  auto no_demo = std::make_shared<bool>(false);
+  CLI::App* bench = app.add_subcommand(
+      "bench", "Measure physics, closed-loop real-time factor and the whole demo");
+  bench->add_option("--only", *only, "measure one part: physics or demo");
+  bench->add_option("--json", *json_path, "also write the figures to this JSON file");
+  bench->add_flag("--no-demo", *no_demo, "skip the whole-demo measurement (it takes minutes)");
+  bench->callback([=] {
+    *selected = [=] { return BenchCommand(*only, *json_path, !*no_demo); };
+  });
+}
 
 }  // namespace stonewalk

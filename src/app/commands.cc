@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <thread>
+#include <vector>
 
 #include "core/error.h"
 #include "core/json_file.h"
@@ -37,13 +39,13 @@ std::function<void(double, int, int)> ProgressPrinter(const std::string& label) 
   };
 }
 
+}  // namespace
+
 ControllerFactory DefaultController() {
   return [](const mjModel* m, const terrain::Course&) -> std::unique_ptr<Controller> {
     return std::make_unique<JointHoldController>(m, "stand", JointHoldSettings{});
   };
 }
-
-}  // namespace
 
 bool Interrupted() { return g_interrupted.load(); }
 
@@ -88,14 +90,33 @@ int RunCommand(const RunCommandOptions& options) {
 
 int DemoCommand(const std::string& out_dir) {
   std::filesystem::create_directories(out_dir);
+  const std::vector<std::string> names = BuiltinScenarioNames();
+  // The four runs are independent: two workers (this machine's two cores) take them in
+  // order. Each run owns its model, data and files, so the files are those of a serial run.
+  std::vector<int> status(names.size(), 0);
+  std::vector<std::string> errors(names.size());
+  std::atomic<size_t> next{0};
+  const auto worker = [&] {
+    for (size_t i = next++; i < names.size(); i = next++) {
+      RunCommandOptions options;
+      options.scenario = names[i];
+      options.out = (std::filesystem::path(out_dir) / names[i]).string();
+      try {
+        status[i] = RunCommand(options);
+      } catch (const std::exception& e) {
+        status[i] = 3;
+        errors[i] = e.what();
+      }
+    }
+  };
+  std::vector<std::thread> workers;
+  for (unsigned w = 0; w < std::min<size_t>(2, names.size()); ++w) workers.emplace_back(worker);
+  for (auto& t : workers) t.join();
   int worst = 0;
-  for (const auto& name : BuiltinScenarioNames()) {
-    RunCommandOptions options;
-    options.scenario = name;
-    options.out = (std::filesystem::path(out_dir) / name).string();
-    const int status = RunCommand(options);
-    if (status > 1) return status;
-    worst = std::max(worst, status);
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (!errors[i].empty()) std::fprintf(stderr, "stonewalk: %s: %s\n", names[i].c_str(),
+                                         errors[i].c_str());
+    worst = std::max(worst, status[i]);
   }
   return worst;
 }

@@ -7,6 +7,8 @@
 #include <optional>
 #include <string>
 
+#include "sim/run_loop.h"
+
 namespace stonewalk {
 
 struct RunCommandOptions {
@@ -17,6 +19,9 @@ struct RunCommandOptions {
   bool video = true;
   bool report = true;
 };
+
+// The controller `run` and `demo` use.
+ControllerFactory DefaultController();
 
 int RunCommand(const RunCommandOptions& options);
 int DemoCommand(const std::string& out_dir);

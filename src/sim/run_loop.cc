@@ -257,6 +257,10 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
   j["seed"] = scenario.terrain.seed;
   j["controller"] = controller->name();
   j["vd"] = scenario.walk.speed;
+  j["steps"] = scenario.walk.steps;
+  j["render"] = {{"width", scenario.render.width},
+                 {"height", scenario.render.height},
+                 {"fps", scenario.render.fps}};
   j["counts"] = {{"steps_planned", planned},
                  {"touchdowns", touchdowns.size()},
                  {"within_tolerance", within},
