@@ -8,6 +8,7 @@ target_link_libraries(stonewalk_sim
 # The run loop (lead): contacts, domains, controllers, trace and run files.
 target_sources(stonewalk_sim PRIVATE
   contact_monitor.cc
+  fault_monitor.cc
   hybrid_tracker.cc
   joint_hold_controller.cc
   run_loop.cc

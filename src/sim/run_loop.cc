@@ -12,6 +12,7 @@
 #include "model/model.h"
 #include "model/scene.h"
 #include "sim/contact_monitor.h"
+#include "sim/fault_monitor.h"
 #include "sim/hybrid_tracker.h"
 #include "sim/trace_writer.h"
 #include "terrain/course_mesh_export.h"
@@ -118,6 +119,7 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
 
   std::unique_ptr<Controller> controller = make_controller(m, course);
   ContactMonitor monitor(m);
+  FaultMonitor faults(m);
   // Step 0 is made by the foot of stone 0; the other foot stands.
   const Foot first_swing = ToFoot(course.stones.front().foot);
   HybridTracker tracker(Other(first_swing), HybridTrackerSettings{});
@@ -209,6 +211,7 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
       d->ctrl[i] = std::isfinite(u) ? u : 0.0;
     }
     trace.Write(d, context, record);
+    faults.Check(m, d, contacts, context, record);
     ++ticks;
     const std::string qp_status = record.qp_status;
     if (qp_status == "ok") qp_times.push_back(record.qp_us);
@@ -281,6 +284,7 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
                      : nlohmann::json{{"reason", failure_reason},
                                       {"step", context.step},
                                       {"t", failure_time}};
+  j["faults"] = faults.ToJson();
   WriteJson((fs::path(dir) / "run.json").string(), j);
   return outcome;
 }

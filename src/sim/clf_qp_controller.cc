@@ -1,0 +1,114 @@
+#include "sim/clf_qp_controller.h"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+namespace stonewalk {
+namespace {
+
+Side ToSide(Foot foot) { return foot == Foot::kLeft ? Side::kLeft : Side::kRight; }
+
+}  // namespace
+
+ClfQpController::ClfQpController(const mjModel* m, const GaitReference& reference,
+                                 const ClfQpControllerSettings& settings)
+    : settings_(settings),
+      adapter_(m),
+      state_(adapter_.MakeState()),
+      constraints_(MakeJointMap(m), settings.legs),
+      actual_(constraints_.MakeOutputs()),
+      tracker_(reference, m->nv, m->nu, settings.blend_time),
+      double_support_(m->nv, m->nu, 12),
+      single_support_(m->nv, m->nu, 6),
+      qp_(m->nu, settings.qp),
+      swing_(m->nu) {}
+
+void ClfQpController::Tick(const mjData* d, const StepContext& context, TickRecord& record) {
+  adapter_.Update(d, &state_);
+  const Side stance = ToSide(context.stance);
+  const bool single = context.domain == Domain::kSingleSupport;
+  const SupportDomain domain = single ? SupportDomain::kSingle : SupportDomain::kDouble;
+  const bool entering = !started_ || context.domain != last_domain_ ||
+                        context.stance != last_stance_ ||
+                        context.domain_start_time != last_domain_start_;
+  started_ = true;
+  last_domain_ = context.domain;
+  last_stance_ = context.stance;
+  last_domain_start_ = context.domain_start_time;
+
+  const SoleKinematics& stance_sole =
+      stance == Side::kLeft ? state_.left_sole : state_.right_sole;
+  const SoleKinematics& swing_sole = stance == Side::kLeft ? state_.right_sole : state_.left_sole;
+  const ConstrainedDynamicsResult& dynamics =
+      single ? single_support_.Solve(state_.dynamics, stance_sole)
+             : double_support_.Solve(state_.dynamics, stance_sole, swing_sole);
+
+  constraints_.Evaluate(state_, domain, stance, &actual_);
+  const OutputDynamics& outputs = tracker_.Update(domain, entering, state_.time,
+                                                  context.domain_start_time, actual_,
+                                                  state_.qvel, dynamics);
+  record.tau = outputs.tau;
+
+  // Swing coordinates and, once per step, the barriers of eqs. (31), (36).
+  const StepBarriers* barriers = nullptr;
+  const SwingKinematics* swing = nullptr;
+  if (single) {
+    const double stance_yaw = std::atan2(stance_sole.rotation(1, 0), stance_sole.rotation(0, 0));
+    const Eigen::Matrix3d to_swing = SwingCoordinateMatrix(stance_yaw, stance == Side::kRight);
+    ComputeSwingKinematics(stance_sole, swing_sole, to_swing, state_.qvel, dynamics, &swing_);
+    if (entering) {
+      barriers_.reset();
+      if (settings_.step_barriers && !context.course_done) {
+        const Eigen::Vector3d target =
+            to_swing * Eigen::Vector3d(context.target.x() - stance_sole.position.x(),
+                                       context.target.y() - stance_sole.position.y(), 0.0);
+        StepWindow window;
+        window.length_min = target.x() - context.tolerance;
+        window.length_max = target.x() + context.tolerance;
+        window.width_min = target.y() - context.tolerance;
+        window.width_max = target.y() + context.tolerance;
+        try {
+          barriers_.emplace(window, SwingStart{swing_.p.x(), swing_.p.y()},
+                            settings_.barrier_params);
+        } catch (const std::invalid_argument&) {
+          barriers_.reset();  // no window ahead of the foot: this step has no barriers
+        }
+      }
+    }
+    if (barriers_) {
+      barriers = &*barriers_;
+      swing = &swing_;
+    }
+  } else {
+    barriers_.reset();
+  }
+
+  QpContacts contacts;
+  contacts.feet = single ? 1 : 2;
+  contacts.rotation[0] = stance_sole.rotation;
+  contacts.rotation[1] = swing_sole.rotation;
+  contacts.min_normal_force[0] = single ? settings_.stance_min_normal_force : 0.0;
+  contacts.min_normal_force[1] = 0.0;
+
+  if (!dynamics.ok) {
+    // Singular mass matrix or non-finite state: hold the previous command.
+    record.ctrl = qp_.result().u;
+    record.qp_status = ToString(QpStatus::kInvalidInput);
+    return;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const ClfEcbfQpResult& result = qp_.Solve(domain, outputs, dynamics, contacts, barriers, swing);
+  record.qp_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+
+  record.ctrl = result.u;
+  record.V = result.V;
+  record.delta = result.delta;
+  record.delta_gamma = barriers != nullptr ? result.delta_gamma : kNotApplicable;
+  record.h = result.h;
+  record.B = result.B;
+  record.qp_status = ToString(result.status);
+}
+
+}  // namespace stonewalk

@@ -1,0 +1,77 @@
+// The paper's controller as a Controller for the run loop: each tick the MuJoCo adapter
+// fills a RobotState, the constrained dynamics of the current domain (double support:
+// stance and swing soles held; single support: stance sole held) give q̈ and λ affine in
+// u, the virtual constraints and the gait reference give η, A and L²f, and the
+// CLF–ECBF–QP (control/clf_ecbf_qp.h) gives the torques. In single support with
+// step barriers enabled, h1..h4 (eqs. (31), (36)) are built once per step, at the first
+// single-support tick, from the window of ±tolerance around context.target and the
+// swing sole's lift-off position; they act until touchdown.
+//
+// StepContext fields read: domain, stance, domain_start_time (τ for time-based phases,
+// and the detection of a new domain), target, tolerance, course_done (no barriers
+// after the last stone). walk_speed is not used: vd is the gait reference's.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <optional>
+#include <string>
+
+#include "control/clf_ecbf_qp.h"
+#include "control/constrained_dynamics.h"
+#include "control/step_barriers.h"
+#include "control/virtual_constraints.h"
+#include "core/robot_state.h"
+#include "model/joint_map.h"
+#include "sim/controller.h"
+#include "sim/mujoco_adapter.h"
+
+namespace stonewalk {
+
+struct ClfQpControllerSettings {
+  ClfEcbfQpSettings qp;
+  LegLengths legs;                     // for δp_hip and the swing slope
+  double blend_time = 0.15;            // decay of the domain-entry output offsets [s]
+  double stance_min_normal_force = 20.0;  // f_z floor of the stance sole in ss [N]
+  bool step_barriers = true;           // h1..h4 toward context.target in ss
+  StepBarrierParams barrier_params;    // l1, d2, O3/O4 radii (step_barriers.h)
+};
+
+class ClfQpController : public Controller {
+ public:
+  // Throws InputError for a model without the DURUS names, std::invalid_argument for a
+  // bad reference or settings.
+  ClfQpController(const mjModel* m, const GaitReference& reference,
+                  const ClfQpControllerSettings& settings = ClfQpControllerSettings());
+
+  std::string name() const override { return "clf_ecbf_qp"; }
+
+  // Fills ctrl (finite, within ±torque_limit), tau, h, B, V, delta, delta_gamma,
+  // qp_status ("ok", or the failure word of the full QP when the fallback of
+  // clf_ecbf_qp.h was applied) and qp_us (the QP solve time).
+  void Tick(const mjData* d, const StepContext& context, TickRecord& record) override;
+
+  const RobotState& state() const { return state_; }
+  const ActualOutputs& outputs() const { return actual_; }
+  const ClfEcbfQpResult& qp_result() const { return qp_.result(); }
+  bool barriers_active() const { return barriers_.has_value(); }
+
+ private:
+  ClfQpControllerSettings settings_;
+  MujocoAdapter adapter_;
+  RobotState state_;
+  VirtualConstraints constraints_;
+  ActualOutputs actual_;
+  OutputTracker tracker_;
+  ConstrainedDynamics double_support_;
+  ConstrainedDynamics single_support_;
+  ClfEcbfQp qp_;
+  SwingKinematics swing_;
+  std::optional<StepBarriers> barriers_;
+  bool started_ = false;
+  Domain last_domain_ = Domain::kDoubleSupport;
+  Foot last_stance_ = Foot::kLeft;
+  double last_domain_start_ = 0.0;
+};
+
+}  // namespace stonewalk

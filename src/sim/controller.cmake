@@ -1,0 +1,3 @@
+# The CLF-ECBF-QP controller (src/sim/clf_qp_controller.*); included by
+# src/sim/CMakeLists.txt.
+target_sources(stonewalk_sim PRIVATE ${CMAKE_CURRENT_LIST_DIR}/clf_qp_controller.cc)
