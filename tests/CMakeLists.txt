@@ -2,15 +2,17 @@ find_package(GTest REQUIRED CONFIG)
 include(GoogleTest)
 
 # stonewalk_test(NAME SOURCES ... LIBS ...): one GoogleTest binary, each TEST a ctest entry.
+# STONEWALK_BIN names the command-line binary (a plain path, so only the tests that run it
+# depend on it, through add_dependencies).
 function(stonewalk_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main stonewalk_flags)
   gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60
-                       PROPERTIES ENVIRONMENT "STONEWALK_BIN=$<TARGET_FILE:stonewalk>")
+                       PROPERTIES ENVIRONMENT "STONEWALK_BIN=${CMAKE_BINARY_DIR}/stonewalk")
 endfunction()
 
-foreach(dir core model terrain control gait sim app render report)
+foreach(dir core model terrain control gait sim app render report reliability fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

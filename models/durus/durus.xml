@@ -11,6 +11,13 @@
   links 0.75 each) summing to the published 79.5 kg. Inertias are explicit, computed from
   the box / solid-cylinder formula named next to each body (all estimates).
 
+  Other values, all estimates: joint ranges (rad) cover what DURUS-style gaits use with
+  margin (waist yaw +-0.5, roll +-0.3, pitch -0.3..0.5; hip yaw +-0.6, roll +-0.5, pitch
+  -1.6..0.8; knee 0..2.4; ankle pitch +-0.8, roll +-0.5); link offsets follow the lengths
+  above (waist links 0.08 and 0.04 above the pelvis, hips 0.07 below it); collision
+  geoms are boxes, capsules and a sphere sized to the visual shells; the pelvis starts
+  1.05 m up so that with straight legs (qpos0) the soles touch z = 0.
+
   Joints (qpos 7 free + 17 = 24, nv = 23), in this order: root; waist_yaw, waist_roll,
   waist_pitch; per leg (left then right) hip_yaw, hip_roll, hip_pitch, knee_pitch,
   ankle_pitch, ankle_roll, spring. Yaw about z, roll about x, pitch about y (MuJoCo's
@@ -19,8 +26,10 @@
   sole normal, positive = compression (springref 0 = unloaded), travel 0..0.035 m; the
   upper joint limit is the bottom-out bumper, with a stiff limit solref.
 
-  Contact: feet are boxes with priority 1, so their stiff solref/solimp and friction 1.0
-  win against any stone or floor geom. Collision bits: world geoms use the default 1/1;
+  Contact (estimates after BRIEF section 8): feet are boxes with priority 1, so their
+  stiff solref (2 ms time constant, critically damped), solimp (0.95..0.99 over 1 mm),
+  condim 3 and friction 1.0 (torsional 0.005, rolling 1e-4, unused at condim 3) win
+  against any stone or floor geom. Collision bits: world geoms use the default 1/1;
   feet contype 2 / conaffinity 7 (hit the world, each other and the shins); shins 4 / 3
   (world and feet); all other collision geoms 8 / 1 (world only), so no other
   self-collision. Collision geoms are in group 3 (hidden); visual meshes in group 1.
@@ -31,12 +40,18 @@
   the durus_meshes tool); the composer writes them inline.
 
   Integrator: Euler, which already treats joint damping (including the spring's
-  1200 N.s/m) implicitly; timestep 0.5 ms (2 kHz physics).
+  1200 N.s/m) implicitly; timestep 0.5 ms (2 kHz physics); pyramidal cones and the
+  Newton solver (50 iterations, tolerance 1e-10) for stiff, repeatable contact;
+  multiccd so a box sole on a convex mesh stone gets several contact points. The
+  <visual> settings, light, camera and colours only affect rendering.
 -->
 <mujoco model="durus">
   <compiler angle="radian" meshdir="../../assets/meshes" inertiafromgeom="false"/>
   <option timestep="0.0005" integrator="Euler" cone="pyramidal" solver="Newton"
-          iterations="50" tolerance="1e-10"/>
+          iterations="50" tolerance="1e-10">
+    <!-- several contact points between a box sole and a convex mesh stone (not one) -->
+    <flag multiccd="enable"/>
+  </option>
 
   <visual>
     <global offwidth="1920" offheight="1080"/>
@@ -93,7 +108,7 @@
     <!-- standalone floor, removed by ComposeSceneXml(..., keep_floor = false) -->
     <geom name="floor" type="plane" size="0 0 0.05" material="floor"/>
 
-    <body name="pelvis" childclass="durus" pos="0 0 1.03">
+    <body name="pelvis" childclass="durus" pos="0 0 1.05">
       <!-- 10 kg pelvis (estimate); box 0.18 x 0.30 x 0.14 m: I = m(b^2+c^2)/12, ... -->
       <inertial pos="0 0 0" mass="10" diaginertia="0.0913333 0.0433333 0.102"/>
       <freejoint name="root"/>

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <random>
 
@@ -32,8 +33,7 @@ void CheckNumber(const CourseSpec& spec, double value, const std::string& key, d
   }
 }
 
-void CheckRange(const CourseSpec& spec, const Range& range, const std::string& key,
-                double high) {
+void CheckRange(const CourseSpec& spec, const Range& range, const std::string& key, double high) {
   CheckNumber(spec, range.min, key + ".min", 0.0, high);
   CheckNumber(spec, range.max, key + ".max", 0.0, high);
   if (range.min > range.max) Fail(spec, key, "min is larger than max");
@@ -68,8 +68,8 @@ Polygon RandomStoneTop(const Polygon& window, const CourseSpec& spec, std::mt199
       const double jitter = 0.6 * (UnitIntervalFromBits(rng()) - 0.5);
       const double angle = rotation + 2.0 * kPi * (i + jitter) / n;
       const Eigen::Vector2d normal(std::cos(angle), std::sin(angle));
-      const double support = normal.dot(center) + half.x() * std::abs(normal.x()) +
-                             half.y() * std::abs(normal.y());
+      const double support =
+          normal.dot(center) + half.x() * std::abs(normal.x()) + half.y() * std::abs(normal.y());
       top = ClipToHalfPlane(top, {normal, support + Uniform(rng, spec.stone_padding)});
     }
     top = Simplify(top, 1e-3);
@@ -181,18 +181,60 @@ void ClipNeighbouringGroups(std::vector<Group>& groups, double seam) {
   });
 }
 
-// The part of a merged top closest to `own` among `centers` (a Voronoi cell), minus
-// half a seam along each bisector.
-Polygon VoronoiCell(const Polygon& top, const std::vector<Eigen::Vector2d>& centers, size_t own,
-                    double seam) {
-  Polygon cell = top;
-  for (size_t other = 0; other < centers.size(); ++other) {
-    if (other == own) continue;
+// The boundary between two members of a merged top, as the half-plane `own` keeps.
+// Two stones split along the bisector of their targets (a Voronoi edge). The platform
+// and a stone split along a line that keeps the stone's whole window on the stone's
+// side (so a touchdown inside the window touches that stone only). Among the axis
+// directions, the line of centres and the separating axis of the window and the
+// standing sole, it takes the one that leaves the platform the standing sole whole and
+// then the most of both start soles; the seam comes off the platform's side.
+HalfPlane MemberBoundary(const std::vector<Polygon>& required,
+                         const std::vector<Eigen::Vector2d>& centers, const Polygon& standing_sole,
+                         int own, int other, double seam) {
+  if (own != 0 && other != 0) {
     Eigen::Vector2d normal = centers[other] - centers[own];
     if (normal.norm() < 1e-9) normal = Eigen::Vector2d(other > own ? 1.0 : -1.0, 0.0);
     normal.normalize();
-    const double middle = normal.dot(0.5 * (centers[own] + centers[other]));
-    cell = ClipToHalfPlane(cell, {normal, middle - 0.5 * seam});
+    return {normal, normal.dot(0.5 * (centers[own] + centers[other])) - 0.5 * seam};
+  }
+  const int stone = own == 0 ? other : own;
+  const Polygon& window = required[stone];
+  const Polygon& soles = required[0];
+  const Eigen::Vector2d towards = centers[stone] - centers[0];
+  std::vector<Eigen::Vector2d> candidates = {Eigen::Vector2d::UnitX(), Eigen::Vector2d::UnitY(),
+                                             SeparatingAxis(standing_sole, window).normal};
+  if (towards.norm() > 1e-9) candidates.push_back(towards.normalized());
+  const double standing_area = std::abs(SignedArea(standing_sole));
+  HalfPlane best{Eigen::Vector2d::UnitX(), 0.0};
+  double best_score = -1.0;
+  for (Eigen::Vector2d normal : candidates) {
+    if (normal.dot(towards) < 0.0) normal = -normal;  // points from the platform to the stone
+    double window_min = std::numeric_limits<double>::infinity();
+    for (const Eigen::Vector2d& p : window) window_min = std::min(window_min, normal.dot(p));
+    const HalfPlane platform_side{normal, window_min - seam};
+    const bool keeps_standing_sole =
+        std::abs(SignedArea(ClipToHalfPlane(standing_sole, platform_side))) >
+        (1.0 - 1e-9) * standing_area;
+    const double score = (keeps_standing_sole ? 1e3 : 0.0) +
+                         std::abs(SignedArea(ClipToHalfPlane(soles, platform_side)));
+    if (score > best_score) {
+      best_score = score;
+      best = own == 0 ? platform_side : HalfPlane{-normal, -window_min};
+    }
+  }
+  return best;
+}
+
+// Member `own`'s share of a merged top (regions index `required` and `centers`).
+Polygon MemberCell(const Polygon& top, const std::vector<int>& regions,
+                   const std::vector<Polygon>& required,
+                   const std::vector<Eigen::Vector2d>& centers, const Polygon& standing_sole,
+                   size_t own, double seam) {
+  Polygon cell = top;
+  for (size_t other = 0; other < regions.size(); ++other) {
+    if (other == own) continue;
+    cell = ClipToHalfPlane(
+        cell, MemberBoundary(required, centers, standing_sole, regions[own], regions[other], seam));
   }
   return Simplify(cell, 1e-4);
 }
@@ -243,8 +285,7 @@ void ValidateCourseSpec(const CourseSpec& spec) {
   CheckNumber(spec, spec.window_margin, "terrain.window_margin", 0.0, 0.1);
   CheckNumber(spec, spec.seam, "terrain.seam", 1e-4, 0.01);
   CheckNumber(spec, spec.top_z, "terrain.top_z", -100.0, 100.0);
-  CheckNumber(spec, spec.pit_floor_z, "terrain.pit_floor_z", spec.top_z - 100.0,
-              spec.top_z - 0.1);
+  CheckNumber(spec, spec.pit_floor_z, "terrain.pit_floor_z", spec.top_z - 100.0, spec.top_z - 0.1);
   CheckRange(spec, spec.stone_padding, "terrain.stone_padding", 0.2);
   if (spec.min_stone_vertices < 3 || spec.max_stone_vertices > 64 ||
       spec.min_stone_vertices > spec.max_stone_vertices) {
@@ -294,6 +335,7 @@ Course GenerateCourse(const CourseSpec& spec) {
   // Region 0 is the platform, region k + 1 is stone k.
   std::vector<Group> groups;
   std::vector<Eigen::Vector2d> centers;
+  std::vector<Polygon> required;  // per region, before merging
   const Eigen::Vector2d sole_half(0.5 * spec.foot_length, 0.5 * spec.foot_width);
   const Eigen::AlignedBox2d soles(spec.left_start.cwiseMin(spec.right_start) - sole_half,
                                   spec.left_start.cwiseMax(spec.right_start) + sole_half);
@@ -304,24 +346,29 @@ Course GenerateCourse(const CourseSpec& spec) {
       soles.min() - Eigen::Vector2d(spec.platform_back, spec.platform_side) - platform_margin;
   const Eigen::Vector2d platform_high =
       soles.max() + Eigen::Vector2d::Constant(spec.platform_side) + platform_margin;
-  groups.push_back({{0},
-                    platform_required,
-                    Rectangle(0.5 * (platform_low + platform_high),
-                              0.5 * (platform_high - platform_low)),
-                    {}});
+  groups.push_back(
+      {{0},
+       platform_required,
+       Rectangle(0.5 * (platform_low + platform_high), 0.5 * (platform_high - platform_low)),
+       {}});
   centers.push_back(soles.center());
+  required.push_back(platform_required);
   for (const Stone& stone : course.stones) {
     const Polygon window = WindowRectangle(stone, spec);
     groups.push_back({{stone.index + 1}, window, RandomStoneTop(window, spec, shape_rng), {}});
     centers.push_back(stone.target);
+    required.push_back(window);
   }
+
+  // The sole that stands while step 0 is taken (with the window margin).
+  const Eigen::Vector2d standing_start =
+      course.stones.front().foot == Foot::kLeft ? spec.right_start : spec.left_start;
+  const Polygon standing_sole = Rectangle(standing_start, sole_half + platform_margin);
 
   groups = MergeTouchingGroups(std::move(groups), spec.seam);
   ClipNeighbouringGroups(groups, spec.seam);
 
   for (const Group& group : groups) {
-    std::vector<Eigen::Vector2d> member_centers;
-    for (int region : group.regions) member_centers.push_back(centers[region]);
     const Polygon support = Quantise(group.top);
     std::vector<int> stone_members;
     for (int region : group.regions) {
@@ -329,10 +376,10 @@ Course GenerateCourse(const CourseSpec& spec) {
     }
     const bool has_platform = group.regions.front() == 0;
     for (size_t m = 0; m < group.regions.size(); ++m) {
-      const Polygon cell =
-          group.regions.size() == 1
-              ? support
-              : Quantise(VoronoiCell(group.top, member_centers, m, spec.seam));
+      const Polygon cell = group.regions.size() == 1
+                               ? support
+                               : Quantise(MemberCell(group.top, group.regions, required, centers,
+                                                     standing_sole, m, spec.seam));
       const int region = group.regions[m];
       if (region == 0) {
         Platform& platform = course.start_platform;

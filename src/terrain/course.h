@@ -10,9 +10,11 @@
 // themselves touch (very short and narrow steps, or stone 0 right in front of the
 // platform), the stones (and possibly the platform) merge: their common top is the
 // convex hull of their shapes (`support_polygon`, the same for every member), and each
-// member's own geom is the Voronoi cell of its target inside that top, again with a
-// seam. Windows are always inside `support_polygon`; for unmerged stones
-// `top_polygon == support_polygon`.
+// member's own geom is its share of that top, again with a seam: two stones split along
+// the bisector of their targets; the platform and a stone split along a line that
+// keeps the stone's whole window on the stone's geom, so a touchdown inside the window
+// touches that stone only (the start soles may then reach onto it). Windows are always
+// inside `support_polygon`; for unmerged stones `top_polygon == support_polygon`.
 #pragma once
 
 #include <Eigen/Core>
