@@ -50,13 +50,15 @@ ContactSummary ContactMonitor::Read(const mjModel* m, const mjData* d) const {
     mj_contactForce(m, d, i, wrench);  // wrench[0] is the normal force
     FootContact& fc = out.feet[static_cast<size_t>(foot)];
     fc.normal_force += wrench[0];
+    // A foot touching several surfaces reports the most telling one: the pit (a fall),
+    // then a stone (a touchdown to score), then the platform.
     if (world == pit_geom_) {
       fc.surface = Surface::kPit;
-    } else if (world == platform_geom_ && fc.surface != Surface::kPit) {
-      fc.surface = Surface::kPlatform;
-    } else if (stone_of_geom_[static_cast<size_t>(world)] >= 0 && fc.surface == Surface::kNone) {
+    } else if (stone_of_geom_[static_cast<size_t>(world)] >= 0 && fc.surface != Surface::kPit) {
       fc.surface = Surface::kStone;
       fc.stone = stone_of_geom_[static_cast<size_t>(world)];
+    } else if (world == platform_geom_ && fc.surface == Surface::kNone) {
+      fc.surface = Surface::kPlatform;
     }
   }
   return out;
