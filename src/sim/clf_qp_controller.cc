@@ -20,7 +20,9 @@ ClfQpController::ClfQpController(const mjModel* m, const GaitReference& referenc
       actual_(constraints_.MakeOutputs()),
       tracker_(reference, m->nv, m->nu, settings.blend_time),
       double_support_(m->nv, m->nu, 12),
-      single_support_(m->nv, m->nu, 6),
+      single_support_(m->nv, m->nu, 7),
+      single_support_jacobian_(Eigen::MatrixXd::Zero(7, m->nv)),
+      single_support_jdot_qdot_(Eigen::VectorXd::Zero(7)),
       qp_(m->nu, settings.qp),
       swing_(m->nu) {}
 
@@ -40,14 +42,23 @@ void ClfQpController::Tick(const mjData* d, const StepContext& context, TickReco
   const SoleKinematics& stance_sole =
       stance == Side::kLeft ? state_.left_sole : state_.right_sole;
   const SoleKinematics& swing_sole = stance == Side::kLeft ? state_.right_sole : state_.left_sole;
+  if (single) {
+    single_support_jacobian_.topRows<6>() = stance_sole.jacobian;
+    single_support_jacobian_.row(6).setZero();
+    single_support_jacobian_(6, constraints_.joint_map().dof[LegJointOf(Opposite(stance), kSpring)]) =
+        1.0;
+    single_support_jdot_qdot_.head<6>() = stance_sole.jdot_qdot;
+  }
   const ConstrainedDynamicsResult& dynamics =
-      single ? single_support_.Solve(state_.dynamics, stance_sole)
+      single ? single_support_.Solve(state_.dynamics, single_support_jacobian_,
+                                     single_support_jdot_qdot_)
              : double_support_.Solve(state_.dynamics, stance_sole, swing_sole);
 
   constraints_.Evaluate(state_, domain, stance, &actual_);
   const OutputDynamics& outputs = tracker_.Update(domain, entering, state_.time,
                                                   context.domain_start_time, actual_,
                                                   state_.qvel, dynamics);
+  output_dynamics_ = &outputs;
   record.tau = outputs.tau;
 
   // Swing coordinates and, once per step, the barriers of eqs. (31), (36).

@@ -5,7 +5,10 @@
 // CLF–ECBF–QP (control/clf_ecbf_qp.h) gives the torques. In single support with
 // step barriers enabled, h1..h4 (eqs. (31), (36)) are built once per step, at the first
 // single-support tick, from the window of ±tolerance around context.target and the
-// swing sole's lift-off position; they act until touchdown.
+// swing sole's lift-off position; they act until touchdown. In single support the swing
+// foot's spring rests on its lower joint limit (the unloaded sole hangs on it), so the
+// dynamics hold it there as a seventh constraint; otherwise the model would let the sole
+// fall freely and mispredict the whole swing leg.
 //
 // StepContext fields read: domain, stance, domain_start_time (τ for time-based phases,
 // and the detection of a new domain), target, tolerance, course_done (no barriers
@@ -51,10 +54,10 @@ class ClfQpController : public Controller {
   // clf_ecbf_qp.h was applied) and qp_us (the QP solve time).
   void Tick(const mjData* d, const StepContext& context, TickRecord& record) override;
 
+  // The state read at the last tick.
   const RobotState& state() const { return state_; }
-  const ActualOutputs& outputs() const { return actual_; }
-  const ClfEcbfQpResult& qp_result() const { return qp_.result(); }
-  bool barriers_active() const { return barriers_.has_value(); }
+  // η, A, L²f and the desired outputs of the last tick (nullptr before the first).
+  const OutputDynamics* output_dynamics() const { return output_dynamics_; }
 
  private:
   ClfQpControllerSettings settings_;
@@ -65,9 +68,12 @@ class ClfQpController : public Controller {
   OutputTracker tracker_;
   ConstrainedDynamics double_support_;
   ConstrainedDynamics single_support_;
+  Eigen::MatrixXd single_support_jacobian_;   // 7 × nv: stance sole, swing spring
+  Eigen::VectorXd single_support_jdot_qdot_;  // 7
   ClfEcbfQp qp_;
   SwingKinematics swing_;
   std::optional<StepBarriers> barriers_;
+  const OutputDynamics* output_dynamics_ = nullptr;
   bool started_ = false;
   Domain last_domain_ = Domain::kDoubleSupport;
   Foot last_stance_ = Foot::kLeft;

@@ -1,0 +1,236 @@
+#include "control/clf_ecbf_qp.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace stonewalk {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+ResClf MakeClf(SupportDomain domain, const ClfEcbfQpSettings& s) {
+  const int n2 = OutputCount(domain);
+  const int n = 1 + 2 * n2;
+  return ResClf(1, n2, s.epsilon, s.clf_state_weight * Eigen::MatrixXd::Identity(n, n));
+}
+
+void SizeProblem(QpProblem* p, int n, int m_in, double torque_limit, int nu) {
+  p->H = Eigen::MatrixXd::Zero(n, n);
+  p->g = Eigen::VectorXd::Zero(n);
+  p->A_eq.resize(0, n);
+  p->b_eq.resize(0);
+  p->A_in = Eigen::MatrixXd::Zero(m_in, n);
+  p->b_in = Eigen::VectorXd::Constant(m_in, -1.0);
+  p->lb = Eigen::VectorXd::Constant(n, -kInf);
+  p->ub = Eigen::VectorXd::Constant(n, kInf);
+  p->lb.head(nu).setConstant(-torque_limit);
+  p->ub.head(nu).setConstant(torque_limit);
+}
+
+}  // namespace
+
+SwingKinematics::SwingKinematics(int nu)
+    : p_ddot_input(Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, nu)) {}
+
+void ComputeSwingKinematics(const SoleKinematics& stance, const SoleKinematics& swing,
+                            const Eigen::Matrix3d& to_swing, const Eigen::VectorXd& qvel,
+                            const ConstrainedDynamicsResult& dynamics, SwingKinematics* out) {
+  out->p = to_swing * (swing.position - stance.position);
+  // The stance sole's velocity and acceleration are zero under its constraint.
+  out->p_dot.noalias() = to_swing * (swing.jacobian.topRows<3>() * qvel);
+  const Eigen::Vector3d swing_acc_drift =
+      swing.jacobian.topRows<3>() * dynamics.qacc_offset + swing.jdot_qdot.head<3>();
+  out->p_ddot_drift.noalias() = to_swing * swing_acc_drift;
+  out->p_ddot_input.noalias() = to_swing * (swing.jacobian.topRows<3>() * dynamics.qacc_gain);
+}
+
+ClfEcbfQp::ClfEcbfQp(int nu, const ClfEcbfQpSettings& settings)
+    : nu_(nu),
+      settings_(settings),
+      clf_{MakeClf(SupportDomain::kDouble, settings), MakeClf(SupportDomain::kSingle, settings)},
+      solver_(nu + 2, 0, kInequalities, settings.solver),
+      fallback_solver_(nu + 2, 0, 1, settings.solver),
+      empty_input_(3, 0),
+      wrench_row_(Eigen::RowVectorXd::Zero(nu)) {
+  if (!(settings.clf_penalty > 0.0 && settings.gamma_penalty > 0.0 &&
+        settings.torque_limit > 0.0 && settings.torque_regularisation > 0.0)) {
+    throw std::invalid_argument("ClfEcbfQp: penalties, limit and regularisation must be > 0");
+  }
+  SizeProblem(&problem_, nu + 2, kInequalities, settings.torque_limit, nu);
+  SizeProblem(&fallback_problem_, nu + 2, 1, settings.torque_limit, nu);
+  for (size_t d = 0; d < 2; ++d) {
+    p_eta_[d] = Eigen::VectorXd::Zero(clf_[d].num_states());
+    f_eta_[d] = Eigen::VectorXd::Zero(clf_[d].num_states());
+    lie_g_[d] = Eigen::RowVectorXd::Zero(clf_[d].num_outputs());
+  }
+  result_.u = Eigen::VectorXd::Zero(nu);
+  result_.h.fill(kNaN);
+  result_.B.fill(kNaN);
+}
+
+void ClfEcbfQp::AddWrenchCost(int foot, const Eigen::Matrix<double, 6, 1>& direction,
+                              double weight, const ConstrainedDynamicsResult& dynamics) {
+  const int block = 6 * foot;
+  wrench_row_.noalias() = direction.transpose() * dynamics.force_gain.middleRows<6>(block);
+  const double offset = direction.dot(dynamics.force_offset.segment<6>(block));
+  problem_.H.topLeftCorner(nu_, nu_).noalias() += (2.0 * weight) * wrench_row_.transpose() * wrench_row_;
+  problem_.g.head(nu_).noalias() += (2.0 * weight * offset) * wrench_row_.transpose();
+}
+
+void ClfEcbfQp::AddContactRows(int foot, const Eigen::Matrix3d& rotation,
+                               double min_normal_force,
+                               const ConstrainedDynamicsResult& dynamics, int first_row) {
+  const ContactLimits& c = settings_.contact;
+  // Each row: cfᵀ f + cmᵀ m ≥ rhs in the sole frame; λ holds [f; m] in world coordinates.
+  struct SoleRow {
+    Eigen::Vector3d cf, cm;
+    double rhs;
+  };
+  const SoleRow rows[kContactRowsPerFoot] = {
+      {{0, 0, 1}, {0, 0, 0}, min_normal_force},
+      {{-1, 0, c.friction}, {0, 0, 0}, 0.0},
+      {{1, 0, c.friction}, {0, 0, 0}, 0.0},
+      {{0, -1, c.friction}, {0, 0, 0}, 0.0},
+      {{0, 1, c.friction}, {0, 0, 0}, 0.0},
+      {{0, 0, c.cop_half_length}, {0, -1, 0}, 0.0},
+      {{0, 0, c.cop_half_length}, {0, 1, 0}, 0.0},
+      {{0, 0, c.cop_half_width}, {-1, 0, 0}, 0.0},
+      {{0, 0, c.cop_half_width}, {1, 0, 0}, 0.0},
+      {{0, 0, c.yaw_moment_arm}, {0, 0, -1}, 0.0},
+      {{0, 0, c.yaw_moment_arm}, {0, 0, 1}, 0.0},
+  };
+  const int block = 6 * foot;
+  for (int k = 0; k < kContactRowsPerFoot; ++k) {
+    Eigen::Matrix<double, 6, 1> world;
+    world.head<3>() = rotation * rows[k].cf;
+    world.tail<3>() = rotation * rows[k].cm;
+    problem_.A_in.row(first_row + k).head(nu_).noalias() =
+        world.transpose() * dynamics.force_gain.middleRows<6>(block);
+    problem_.A_in(first_row + k, nu_) = 0.0;
+    problem_.A_in(first_row + k, nu_ + 1) = 0.0;
+    problem_.b_in(first_row + k) =
+        rows[k].rhs - world.dot(dynamics.force_offset.segment<6>(block));
+  }
+}
+
+const ClfEcbfQpResult& ClfEcbfQp::Solve(SupportDomain domain, const OutputDynamics& outputs,
+                                        const ConstrainedDynamicsResult& dynamics,
+                                        const QpContacts& contacts,
+                                        const StepBarriers* barriers,
+                                        const SwingKinematics* swing) {
+  const size_t d = static_cast<size_t>(domain);
+  const ResClf& clf = clf_[d];
+  if (outputs.eta.size() != clf.num_states() || outputs.A.cols() != nu_ ||
+      (barriers == nullptr) != (swing == nullptr) || contacts.feet < 1 || contacts.feet > 2 ||
+      dynamics.force_offset.size() < 6 * contacts.feet) {
+    throw std::invalid_argument("ClfEcbfQp::Solve: inputs do not match the domain");
+  }
+  const int n = nu_ + 2;
+
+  // Cost of eq. (9)/(24): ½xᵀHx + gᵀx with H = 2AᵀA + 2ρI, 2p, 2pγ and g = 2AᵀL²f.
+  auto H = problem_.H.topLeftCorner(nu_, nu_);
+  H.noalias() = 2.0 * outputs.A.transpose() * outputs.A;
+  H.diagonal().array() += 2.0 * settings_.torque_regularisation;
+  problem_.H(nu_, nu_) = 2.0 * settings_.clf_penalty;
+  problem_.H(nu_ + 1, nu_ + 1) = 2.0 * settings_.gamma_penalty;
+  problem_.g.head(nu_).noalias() = 2.0 * outputs.A.transpose() * outputs.drift;
+  if (contacts.feet == 2) {
+    for (int foot = 0; foot < 2; ++foot) {
+      const Eigen::Matrix3d& rotation = contacts.rotation[static_cast<size_t>(foot)];
+      for (int axis = 0; axis < 3; ++axis) {
+        Eigen::Matrix<double, 6, 1> direction = Eigen::Matrix<double, 6, 1>::Zero();
+        direction.tail<3>() = rotation.col(axis);
+        AddWrenchCost(foot, direction, settings_.sole_moment_weight, dynamics);
+        if (axis == 2) continue;
+        direction.setZero();
+        direction.head<3>() = rotation.col(axis);
+        AddWrenchCost(foot, direction, settings_.sole_shear_weight, dynamics);
+      }
+    }
+  }
+
+  // CLF row (10): −L_G V A u + δ ≥ (λ/ε)V + L_F V + L_G V L²f.
+  Eigen::VectorXd& p_eta = p_eta_[d];
+  Eigen::RowVectorXd& lie_g = lie_g_[d];
+  p_eta.noalias() = clf.P_eps * outputs.eta;
+  const double V = outputs.eta.dot(p_eta);
+  f_eta_[d].noalias() = clf.F * outputs.eta;
+  const double lie_f = 2.0 * f_eta_[d].dot(p_eta);  // ηᵀ(FᵀP_ε + P_εF)η
+  lie_g.noalias() = 2.0 * p_eta.transpose() * clf.G;
+  problem_.A_in.row(0).head(nu_).noalias() = -lie_g * outputs.A;
+  problem_.A_in(0, nu_) = 1.0;
+  problem_.A_in(0, nu_ + 1) = 0.0;
+  problem_.b_in(0) = (clf.rate / clf.epsilon) * V + lie_f + lie_g.dot(outputs.drift);
+
+  // Contact rows; the second foot's rows are inert (0 ≥ −1) in single support.
+  for (int foot = 0; foot < 2; ++foot) {
+    const int first = 1 + foot * kContactRowsPerFoot;
+    if (foot < contacts.feet) {
+      AddContactRows(foot, contacts.rotation[static_cast<size_t>(foot)],
+                     contacts.min_normal_force[static_cast<size_t>(foot)], dynamics, first);
+    } else {
+      problem_.A_in.middleRows(first, kContactRowsPerFoot).setZero();
+      problem_.b_in.segment(first, kContactRowsPerFoot).setConstant(-1.0);
+    }
+  }
+
+  // ECBF rows (16)/(25): ḧ = a + b·u gives b·u − B·δγ ≥ −(a + βḣ + γd B).
+  const int barrier_row = 1 + 2 * kContactRowsPerFoot;
+  result_.h.fill(kNaN);
+  result_.B.fill(kNaN);
+  if (barriers != nullptr) {
+    const StepBarrierValues values = barriers->Evaluate(swing->p);
+    for (int i = 0; i < 4; ++i) {
+      const BarrierValue& value = values[static_cast<size_t>(i)];
+      // The input part ∇h·p̈_u is formed here, in place; the drift part and B come
+      // from PositionBarrierInput and BuildEcbfConstraint with an empty input matrix.
+      const EcbfInput input =
+          PositionBarrierInput(value, swing->p_dot, swing->p_ddot_drift, empty_input_);
+      const EcbfConstraint row = BuildEcbfConstraint(input, settings_.ecbf);
+      problem_.A_in.row(barrier_row + i).head(nu_).noalias() =
+          value.gradient.transpose() * swing->p_ddot_input;
+      problem_.A_in(barrier_row + i, nu_) = 0.0;
+      problem_.A_in(barrier_row + i, nu_ + 1) = -row.a_gamma;
+      problem_.b_in(barrier_row + i) = -row.b;
+      result_.h[static_cast<size_t>(i)] = value.value;
+      result_.B[static_cast<size_t>(i)] = row.barrier;
+      problem_.lb(nu_ + 1) = row.gamma_slack_min;
+      problem_.ub(nu_ + 1) = row.gamma_slack_max;
+    }
+  } else {
+    problem_.A_in.middleRows(barrier_row, 4).setZero();
+    problem_.b_in.segment(barrier_row, 4).setConstant(-1.0);
+    problem_.lb(nu_ + 1) = -kInf;
+    problem_.ub(nu_ + 1) = kInf;
+  }
+
+  const QpResult& qp = solver_.Solve(problem_);
+  result_.V = V;
+  result_.status = qp.status;
+  result_.iterations = qp.iterations;
+  result_.fallback = qp.status != QpStatus::kOptimal;
+  const QpResult* used = &qp;
+  if (result_.fallback) {
+    // The reduced QP: same cost and torque bounds, the CLF row only (δ makes it feasible).
+    fallback_problem_.H = problem_.H;
+    fallback_problem_.g = problem_.g;
+    fallback_problem_.A_in.row(0) = problem_.A_in.row(0);
+    fallback_problem_.b_in(0) = problem_.b_in(0);
+    used = &fallback_solver_.Solve(fallback_problem_);
+  }
+  if (used->status == QpStatus::kOptimal && used->x.allFinite()) {
+    result_.u = used->x.head(nu_).cwiseMax(-settings_.torque_limit)
+                    .cwiseMin(settings_.torque_limit);
+    result_.delta = used->x(nu_);
+    result_.delta_gamma = used == &qp ? used->x(n - 1) : 0.0;
+  } else {
+    // Hold the previous command (already finite and within bounds).
+    result_.delta = kNaN;
+    result_.delta_gamma = kNaN;
+  }
+  return result_;
+}
+
+}  // namespace stonewalk

@@ -1,0 +1,279 @@
+#include "control/virtual_constraints.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace stonewalk {
+namespace {
+
+constexpr int kBezierColumns = 8;  // 7th order
+
+int Index(SupportDomain domain) { return static_cast<int>(domain); }
+
+// The swing-sole orientation outputs y = sign · e_kᵀ R c (c a sole axis, k a world axis):
+// ẏ = sign · (R c × e_k)ᵀ ω and ÿ at q̈ = 0 is sign · e_kᵀ(α₀ × R c + ω × (ω × R c)).
+void OrientationRow(const SoleKinematics& sole, const Eigen::Vector3d& omega, int sole_axis,
+                    int world_axis, double sign, int row, ActualOutputs* out) {
+  const Eigen::Vector3d r = sole.rotation.col(sole_axis);
+  const Eigen::Vector3d e = Eigen::Vector3d::Unit(world_axis);
+  out->value(row) = sign * r(world_axis);
+  out->jacobian.row(row).noalias() = sign * r.cross(e).transpose() * sole.jacobian.bottomRows<3>();
+  const Eigen::Vector3d alpha0 = sole.jdot_qdot.tail<3>();
+  out->jdot_qdot(row) = sign * (alpha0.cross(r) + omega.cross(omega.cross(r)))(world_axis);
+}
+
+}  // namespace
+
+ActualOutputs::ActualOutputs(int nv)
+    : value(Eigen::Matrix<double, kOutputRowCount, 1>::Zero()),
+      jacobian(Eigen::Matrix<double, kOutputRowCount, Eigen::Dynamic>::Zero(kOutputRowCount, nv)),
+      jdot_qdot(Eigen::Matrix<double, kOutputRowCount, 1>::Zero()),
+      hip_jacobian(Eigen::RowVectorXd::Zero(nv)) {}
+
+VirtualConstraints::VirtualConstraints(const JointMap& map, const LegLengths& legs) : map_(map) {
+  if (!(legs.ankle > 0.0 && legs.calf > 0.0 && legs.thigh > 0.0)) {
+    throw std::invalid_argument("VirtualConstraints: leg lengths must be positive");
+  }
+  for (Side stance : {Side::kLeft, Side::kRight}) {
+    const Side swing = Opposite(stance);
+    // Relabelling: a right stance foot is the mirror image of a left one, under which
+    // roll and yaw angles change sign (model/symmetry.h).
+    const double mirror = stance == Side::kLeft ? 1.0 : -1.0;
+    const auto s = [stance](LegJoint j) { return LegJointOf(stance, j); };
+    const auto n = [swing](LegJoint j) { return LegJointOf(swing, j); };
+    auto& c = linear_[static_cast<int>(stance)];
+    c.setZero();
+    c(kStanceKnee, s(kKneePitch)) = 1.0;
+    for (LegJoint j : {kAnklePitch, kKneePitch, kHipPitch}) {
+      c(kStanceTorsoPitch, s(j)) = -1.0;
+      c(kSwingSlope, s(j)) = -1.0;
+    }
+    c(kStanceAnkleRoll, s(kAnkleRoll)) = mirror;
+    c(kStanceTorsoRoll, s(kAnkleRoll)) = -mirror;
+    c(kStanceTorsoRoll, s(kHipRoll)) = -mirror;
+    c(kStanceHipYaw, s(kHipYaw)) = mirror;
+    c(kWaistRollOutput, kWaistRoll) = mirror;
+    c(kWaistPitchOutput, kWaistPitch) = 1.0;
+    c(kWaistYawOutput, kWaistYaw) = mirror;
+    c(kSwingKnee, n(kKneePitch)) = 1.0;
+    c(kSwingSlope, n(kKneePitch)) = legs.calf / (legs.calf + legs.thigh);
+    c(kSwingSlope, n(kHipPitch)) = 1.0;
+    c(kSwingLegRoll, s(kHipRoll)) = mirror;
+    c(kSwingLegRoll, n(kHipRoll)) = -mirror;
+
+    auto& hip = hip_[static_cast<int>(stance)];
+    hip.setZero();
+    hip(s(kAnklePitch)) = legs.ankle;
+    hip(s(kKneePitch)) = legs.ankle + legs.calf;
+    hip(s(kHipPitch)) = legs.ankle + legs.calf + legs.thigh;
+  }
+}
+
+void VirtualConstraints::Evaluate(const RobotState& state, SupportDomain domain, Side stance,
+                                  ActualOutputs* out) const {
+  const int rows = OutputCount(domain);
+  const int linear_rows = std::min(rows, static_cast<int>(kLinearOutputRows));
+  const auto& c = linear_[static_cast<int>(stance)];
+  const auto& hip = hip_[static_cast<int>(stance)];
+  out->count = rows;
+  out->jacobian.setZero();
+  out->jdot_qdot.setZero();
+  out->hip_jacobian.setZero();
+  out->value.setZero();
+  out->hip_position = 0.0;
+  for (int j = 0; j < kJointCount; ++j) {
+    const double angle = state.qpos(map_.qpos[j]);
+    const int dof = map_.dof[j];
+    for (int i = 0; i < linear_rows; ++i) {
+      out->value(i) += c(i, j) * angle;
+      out->jacobian(i, dof) = c(i, j);
+    }
+    out->hip_position += hip(j) * angle;
+    out->hip_jacobian(dof) = hip(j);
+  }
+  if (domain == SupportDomain::kDouble) return;
+
+  const SoleKinematics& sole = stance == Side::kLeft ? state.right_sole : state.left_sole;
+  const double mirror = stance == Side::kLeft ? 1.0 : -1.0;
+  const Eigen::Vector3d omega = sole.jacobian.bottomRows<3>() * state.qvel;
+  OrientationRow(sole, omega, 1, 2, mirror, kSwingFootRoll, out);   // (R e_y)_z
+  OrientationRow(sole, omega, 0, 2, 1.0, kSwingFootPitch, out);     // (R e_x)_z
+  OrientationRow(sole, omega, 0, 1, mirror, kSwingFootYaw, out);    // (R e_x)_y
+}
+
+void ValidateGaitReference(const GaitReference& reference) {
+  for (SupportDomain domain : {SupportDomain::kDouble, SupportDomain::kSingle}) {
+    const DomainReference& d = reference.domains[Index(domain)];
+    const std::string name = domain == SupportDomain::kDouble ? "ds" : "ss";
+    if (d.alpha.rows() != OutputCount(domain) || d.alpha.cols() != kBezierColumns ||
+        !d.alpha.allFinite()) {
+      throw std::invalid_argument("GaitReference: " + name + " needs " +
+                                  std::to_string(OutputCount(domain)) +
+                                  " x 8 finite Bezier coefficients");
+    }
+    const bool state_phase = reference.phase == PhaseSource::kHipPosition;
+    if ((state_phase && !(d.hip_end != d.hip_start)) || !(d.duration > 0.0) ||
+        !std::isfinite(d.hip_start) || !std::isfinite(d.hip_end)) {
+      throw std::invalid_argument("GaitReference: " + name +
+                                  " needs finite hip_start != hip_end and duration > 0");
+    }
+  }
+  if (!std::isfinite(reference.vd) || !(reference.hip_position_gain >= 0.0)) {
+    throw std::invalid_argument("GaitReference: vd not finite or hip_position_gain < 0");
+  }
+}
+
+GaitReference WeightShiftReference(const Eigen::Matrix<double, kOutputRowCount, 1>& start,
+                                   double start_hip, const WeightShiftSpec& spec) {
+  GaitReference reference;
+  reference.vd = 0.0;
+  reference.phase = PhaseSource::kTime;
+
+  Eigen::Matrix<double, kOutputRowCount, 1> shifted = start;
+  shifted(kStanceAnkleRoll) = spec.ankle_roll;
+  shifted(kStanceTorsoRoll) = 0.0;
+  shifted(kStanceHipYaw) = 0.0;
+  shifted(kWaistRollOutput) = 0.0;
+  shifted(kWaistPitchOutput) = 0.0;
+  shifted(kWaistYawOutput) = 0.0;
+  shifted(kSwingLegRoll) = spec.swing_leg_roll;
+  shifted(kSwingFootRoll) = 0.0;
+  shifted(kSwingFootPitch) = 0.0;
+  shifted(kSwingFootYaw) = 0.0;
+  shifted(kSwingKnee) += spec.unload_knee;
+  Eigen::Matrix<double, kOutputRowCount, 1> lifted = shifted;
+  lifted(kSwingKnee) += spec.knee_lift;
+
+  DomainReference& ds = reference.domains[Index(SupportDomain::kDouble)];
+  ds.alpha.resize(OutputCount(SupportDomain::kDouble), kBezierColumns);
+  for (int k = 0; k < kBezierColumns; ++k) {
+    ds.alpha.col(k) = (k < 4 ? start : shifted).head(OutputCount(SupportDomain::kDouble));
+  }
+  ds.hip_start = start_hip;
+  ds.hip_end = start_hip;
+  ds.duration = spec.shift_time;
+
+  DomainReference& ss = reference.domains[Index(SupportDomain::kSingle)];
+  ss.alpha.resize(kOutputRowCount, kBezierColumns);
+  for (int k = 0; k < kBezierColumns; ++k) ss.alpha.col(k) = k < 1 ? shifted : lifted;
+  ss.hip_start = start_hip;
+  ss.hip_end = start_hip;
+  ss.duration = spec.lift_time;
+  return reference;
+}
+
+OutputDynamics::OutputDynamics(int n2_in, int nu)
+    : n2(n2_in),
+      eta(Eigen::VectorXd::Zero(1 + 2 * n2_in)),
+      A(Eigen::MatrixXd::Zero(1 + n2_in, nu)),
+      drift(Eigen::VectorXd::Zero(1 + n2_in)),
+      desired(Eigen::VectorXd::Zero(n2_in)) {}
+
+OutputTracker::OutputTracker(const GaitReference& reference, int nv, int nu, double blend_time)
+    : reference_(reference),
+      blend_time_(blend_time),
+      out_{OutputDynamics(OutputCount(SupportDomain::kDouble), nu),
+           OutputDynamics(OutputCount(SupportDomain::kSingle), nu)},
+      offset0_(Eigen::Matrix<double, kOutputRowCount, 1>::Zero()),
+      offset_rate0_(Eigen::Matrix<double, kOutputRowCount, 1>::Zero()),
+      bez_(Eigen::Matrix<double, kOutputRowCount, 1>::Zero()),
+      bez1_(Eigen::Matrix<double, kOutputRowCount, 1>::Zero()),
+      bez2_(Eigen::Matrix<double, kOutputRowCount, 1>::Zero()),
+      jacobian_(Eigen::Matrix<double, kOutputRowCount, Eigen::Dynamic>::Zero(kOutputRowCount, nv)),
+      curvature_(Eigen::Matrix<double, kOutputRowCount, 1>::Zero()) {
+  ValidateGaitReference(reference_);
+  if (!(blend_time > 0.0)) throw std::invalid_argument("OutputTracker: blend_time must be > 0");
+  curves_.emplace_back(reference_.domains[0].alpha);
+  curves_.emplace_back(reference_.domains[1].alpha);
+}
+
+const OutputDynamics& OutputTracker::Update(SupportDomain domain, bool entering, double time,
+                                            double domain_start, const ActualOutputs& actual,
+                                            const Eigen::VectorXd& qvel,
+                                            const ConstrainedDynamicsResult& dynamics) {
+  const int d = Index(domain);
+  const int n2 = OutputCount(domain);
+  OutputDynamics& o = out_[d];
+  const DomainReference& ref = reference_.domains[d];
+
+  // Phase τ and τ̇; τ̈ = J_τ q̈ for the state-based phase (linear in q).
+  double tau_raw = 0.0, tau_dot = 0.0, phase_gain = 0.0;
+  if (reference_.phase == PhaseSource::kHipPosition) {
+    phase_gain = 1.0 / (ref.hip_end - ref.hip_start);
+    tau_raw = (actual.hip_position - ref.hip_start) * phase_gain;
+    tau_dot = actual.hip_jacobian.dot(qvel) * phase_gain;
+  } else {
+    tau_raw = (time - domain_start) / ref.duration;
+    tau_dot = 1.0 / ref.duration;
+  }
+  const double tau = SaturatePhase(tau_raw);
+  curves_[static_cast<size_t>(d)].Evaluate(tau, bez_.head(n2), bez1_.head(n2), bez2_.head(n2));
+  if (tau != tau_raw) {  // past either end the desired outputs hold their end values
+    bez1_.setZero();
+    bez2_.setZero();
+    tau_dot = 0.0;
+    phase_gain = 0.0;
+  }
+  o.tau = tau;
+
+  // J_eff = J_a − b′ J_τ and the velocity-product terms J̇q̇ − b″τ̇².
+  jacobian_.topRows(n2) = actual.jacobian.topRows(n2);
+  if (phase_gain != 0.0) {
+    jacobian_.topRows(n2).noalias() -= (phase_gain * bez1_.head(n2)) * actual.hip_jacobian;
+  }
+  curvature_.head(n2) = actual.jdot_qdot.head(n2) - (tau_dot * tau_dot) * bez2_.head(n2);
+
+  const auto actual_rate = [&](int i) { return actual.jacobian.row(i).dot(qvel); };
+  if (entering) {
+    blend_start_ = time;
+    for (int i = 0; i < n2; ++i) {
+      offset0_(i) = actual.value(i) - bez_(i);
+      offset_rate0_(i) = actual_rate(i) - bez1_(i) * tau_dot;
+    }
+  }
+  // Quintic w(x) = 1 − 10x³ + 15x⁴ − 6x⁵: w(0) = 1, w′(0) = w″(0) = 0, w(1) = 0.
+  const double elapsed = time - blend_start_;
+  double w = 0.0, w1 = 0.0, w2 = 0.0;
+  if (elapsed < blend_time_) {
+    const double x = std::max(0.0, elapsed) / blend_time_;
+    const double x2 = x * x, x3 = x2 * x;
+    w = 1.0 - 10.0 * x3 + 15.0 * x3 * x - 6.0 * x3 * x2;
+    w1 = (-30.0 * x2 + 60.0 * x3 - 30.0 * x3 * x) / blend_time_;
+    w2 = (-60.0 * x + 180.0 * x2 - 120.0 * x3) / (blend_time_ * blend_time_);
+  }
+
+  // y1 = δṗ_hip − vd, with the hip position term of GaitReference for a time-based τ.
+  const double hip_rate = actual.hip_jacobian.dot(qvel);
+  double hip_feedback = 0.0, hip_feedback_rate = 0.0;
+  if (reference_.phase == PhaseSource::kTime) {
+    const double gain = reference_.hip_position_gain;
+    const double hip_desired = ref.hip_start + tau * (ref.hip_end - ref.hip_start);
+    const double hip_desired_rate = tau_dot * (ref.hip_end - ref.hip_start);
+    hip_feedback = gain * (hip_desired - actual.hip_position);
+    hip_feedback_rate = gain * (hip_desired_rate - hip_rate);
+  }
+  o.eta(0) = hip_rate - reference_.vd - hip_feedback;
+  for (int i = 0; i < n2; ++i) {
+    const double linear = offset0_(i) + offset_rate0_(i) * elapsed;
+    const double offset = w * linear;
+    const double offset_rate = w1 * linear + w * offset_rate0_(i);
+    const double offset_acc = w2 * linear + 2.0 * w1 * offset_rate0_(i);
+    o.desired(i) = bez_(i) + offset;
+    o.eta(1 + i) = actual.value(i) - o.desired(i);
+    o.eta(1 + n2 + i) = actual_rate(i) - bez1_(i) * tau_dot - offset_rate;
+    curvature_(i) -= offset_acc;
+  }
+
+  // ẏ1 = J_hip q̈ and ÿ2 = J_eff q̈ + curvature with q̈ = a_q + B_q u (eq. (4)).
+  o.A.row(0).noalias() = actual.hip_jacobian * dynamics.qacc_gain;
+  o.drift(0) = actual.hip_jacobian.dot(dynamics.qacc_offset) - hip_feedback_rate;
+  o.A.bottomRows(n2).noalias() = jacobian_.topRows(n2) * dynamics.qacc_gain;
+  o.drift.tail(n2).noalias() = jacobian_.topRows(n2) * dynamics.qacc_offset;
+  o.drift.tail(n2) += curvature_.head(n2);
+  return o;
+}
+
+}  // namespace stonewalk

@@ -1,0 +1,187 @@
+// Virtual constraints of the HZD controller (paper §II-C, BRIEF §2): DURUS's output set
+// for double support (9 relative-degree-2 outputs) and single support (14), the
+// relative-degree-1 linearised hip velocity y1 = δṗ_hip − vd, the phase τ, the 7th-order
+// Bézier desired outputs of eq. (3), and the output dynamics η = (y1, y2, ẏ2) with
+// μ = A u + L²f (eqs. (4)–(5)) that the CLF of eqs. (7)–(10) is built on.
+//
+// Outputs are written for a left stance foot; a right stance foot is handled by
+// relabelling (mirroring through y = 0): the legs swap and every roll and yaw
+// coordinate changes sign, so one Bézier design serves both feet. Apart from the three
+// swing-foot orientation outputs the outputs are linear in the joint angles, so their
+// Jacobians are constant and their J̇q̇ is zero. Pure Eigen: no MuJoCo.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <vector>
+
+#include "control/bezier.h"
+#include "control/constrained_dynamics.h"
+#include "core/robot_state.h"
+#include "model/joint_map.h"
+
+namespace stonewalk {
+
+enum class SupportDomain { kDouble = 0, kSingle = 1 };
+
+// Row order of the relative-degree-2 outputs (BRIEF §2). Double support uses the
+// first 9 rows, single support all 14.
+enum OutputRow : int {
+  kStanceKnee,        // θsk
+  kStanceTorsoPitch,  // −θsa − θsk − θsh
+  kStanceAnkleRoll,   // φsa
+  kStanceTorsoRoll,   // −φsa − φsh
+  kStanceHipYaw,      // ψsh
+  kWaistRollOutput,
+  kWaistPitchOutput,
+  kWaistYawOutput,
+  kSwingKnee,         // θnsk
+  kSwingSlope,        // −θsa − θsk − θsh + Lc/(Lc+Lt)·θnsk + θnsh
+  kSwingLegRoll,      // φsh − φnsh
+  kSwingFootRoll,     // sole inner − outer height, per metre of separation
+  kSwingFootPitch,    // sole toe − heel height, per metre of separation
+  kSwingFootYaw,      // sole toe − heel lateral offset (world y), per metre
+  kOutputRowCount
+};
+
+constexpr int kLinearOutputRows = kSwingFootRoll;  // rows 0..10 are linear in q
+constexpr int OutputCount(SupportDomain domain) {
+  return domain == SupportDomain::kDouble ? 9 : kOutputRowCount;
+}
+
+// Segment lengths of δp_hip = La·θsa + (La+Lc)·θsk + (La+Lc+Lt)·θsh (BRIEF §2) and of
+// the swing slope; defaults are the model's (models/durus/durus.xml).
+struct LegLengths {
+  double ankle = 0.10;  // La: ankle pitch axis to sole [m]
+  double calf = 0.44;   // Lc: knee to ankle [m]
+  double thigh = 0.44;  // Lt: hip to knee [m]
+};
+
+// The actual outputs ya(q) with ẏa = J q̇ and ÿa = J q̈ + J̇q̇, and δp_hip(q), the
+// forward position of the hip over the stance sole in the pelvis frame, linearised
+// (its J̇q̇ is zero). Rows beyond `count` are unused.
+struct ActualOutputs {
+  ActualOutputs() = default;
+  explicit ActualOutputs(int nv);
+
+  int count = 0;
+  Eigen::Matrix<double, kOutputRowCount, 1> value;
+  Eigen::Matrix<double, kOutputRowCount, Eigen::Dynamic> jacobian;  // rows × nv
+  Eigen::Matrix<double, kOutputRowCount, 1> jdot_qdot;
+  double hip_position = 0.0;        // δp_hip [m]
+  Eigen::RowVectorXd hip_jacobian;  // ∂δp_hip/∂q over qvel, 1 × nv
+};
+
+class VirtualConstraints {
+ public:
+  explicit VirtualConstraints(const JointMap& map, const LegLengths& legs = LegLengths());
+
+  ActualOutputs MakeOutputs() const { return ActualOutputs(map_.nv); }
+
+  // Fills *out for `domain` with `stance` on the ground. Uses state.qpos and the swing
+  // sole's rotation, Jacobian and J̇q̇; no heap allocation.
+  void Evaluate(const RobotState& state, SupportDomain domain, Side stance,
+                ActualOutputs* out) const;
+
+  const JointMap& joint_map() const { return map_; }
+
+ private:
+  JointMap map_;
+  // Per stance side, coefficients of the linear rows on the 17 joint angles, with the
+  // relabelling signs already applied.
+  std::array<Eigen::Matrix<double, kLinearOutputRows, kJointCount>, 2> linear_;
+  std::array<Eigen::Matrix<double, 1, kJointCount>, 2> hip_;
+};
+
+// How τ advances: from the hip position (the paper's state-based τ(q)), or from the time
+// spent in the domain (for motions where the hip does not progress, such as standing and
+// shifting weight).
+enum class PhaseSource { kHipPosition, kTime };
+
+// One domain of a gait, in the left-stance frame.
+struct DomainReference {
+  Eigen::MatrixXd alpha;   // OutputCount(domain) × 8 Bézier coefficients (7th order)
+  double hip_start = 0.0;  // δp_hip(q⁺), where τ = 0 [m]
+  double hip_end = 0.1;    // δp_hip(q⁻), where τ = 1 [m]
+  double duration = 0.3;   // nominal time in the domain [s]; sets τ for PhaseSource::kTime
+};
+
+// The gait the controller tracks: per domain (indexed by SupportDomain) the Bézier
+// coefficients and phase range, and the desired hip velocity.
+struct GaitReference {
+  std::array<DomainReference, 2> domains;
+  double vd = 0.6;  // desired forward hip velocity [m/s]
+  PhaseSource phase = PhaseSource::kHipPosition;
+  // PhaseSource::kTime only: δp_hip then has a desired value too, hip_start + τ·(hip_end −
+  // hip_start), and the velocity output becomes y1 = δṗ_hip − vd − k·(δp_hip^d − δp_hip)
+  // with k this gain [1/s], so a standing robot does not drift (y1 stays relative degree 1).
+  double hip_position_gain = 2.0;
+};
+
+// Throws std::invalid_argument when a domain has the wrong number of rows, not 8
+// columns, non-finite entries, duration ≤ 0, or (state-based phase) hip_start == hip_end.
+void ValidateGaitReference(const GaitReference& reference);
+
+// A hand-made reference for standing and shifting the weight onto the left foot
+// (relabelled for the right by the controller), τ time-based, vd = 0, the hip held at
+// `start_hip` (δp_hip). Double support moves the hip over the stance foot by rolling
+// the stance ankle, keeping the torso upright, and bends the swing knee: the feet's
+// normal forces are carried by the passive springs, so the load only moves to the
+// stance foot when the geometry lets the swing spring extend; the trailing foot's force
+// then crosses zero (the ds→ss guard). Single support bends the swing knee further
+// (with the defaults the sole rises by about 5 cm) and holds it. `start` are the actual ss
+// outputs at the initial double-support pose, left-stance frame.
+struct WeightShiftSpec {
+  double shift_time = 2.5;        // double support duration [s]
+  double lift_time = 1.5;         // single support duration until the hold [s]
+  double ankle_roll = 0.15;       // stance ankle roll at the end of the shift [rad]
+  double unload_knee = 0.15;      // extra swing knee bend in double support [rad]
+  double knee_lift = 0.35;        // extra swing knee bend in single support [rad]
+  double swing_leg_roll = 0.0;    // φsh − φnsh in ss; 0 keeps the legs parallel [rad]
+};
+GaitReference WeightShiftReference(const Eigen::Matrix<double, kOutputRowCount, 1>& start,
+                                   double start_hip,
+                                   const WeightShiftSpec& spec = WeightShiftSpec());
+
+// η = (y1, y2, ẏ2) of eq. (5) and the terms of μ = A u + L²f for one domain.
+struct OutputDynamics {
+  OutputDynamics() = default;
+  OutputDynamics(int n2, int nu);
+
+  int n2 = 0;
+  Eigen::VectorXd eta;    // 1 + 2·n2
+  Eigen::MatrixXd A;      // decoupling matrix, (1 + n2) × nu
+  Eigen::VectorXd drift;  // L²f, 1 + n2
+  double tau = 0.0;       // phase, saturated to [0, 1]
+  Eigen::VectorXd desired;  // y2^d including the entry blend, n2
+};
+
+// Desired outputs in τ, the decaying entry offset (BRIEF §8: after a domain switch the
+// desired outputs start at the actual ones and blend into the Bézier curves), and the
+// assembly of η, A and L²f from the constrained dynamics q̈ = a_q + B_q u.
+class OutputTracker {
+ public:
+  // blend_time > 0 [s]. Throws what ValidateGaitReference throws.
+  OutputTracker(const GaitReference& reference, int nv, int nu, double blend_time);
+
+  // entering: the first tick of this domain (records the blend offsets);
+  // time: now; domain_start: when the domain began (for PhaseSource::kTime).
+  const OutputDynamics& Update(SupportDomain domain, bool entering, double time,
+                               double domain_start, const ActualOutputs& actual,
+                               const Eigen::VectorXd& qvel,
+                               const ConstrainedDynamicsResult& dynamics);
+
+ private:
+  GaitReference reference_;
+  std::vector<Bezier> curves_;  // by SupportDomain
+  double blend_time_;
+  std::array<OutputDynamics, 2> out_;
+  // Entry offset o(t) = w(t − t0)·(o0 + ȯ0 (t − t0)), w a quintic from 1 to 0.
+  double blend_start_ = 0.0;
+  Eigen::Matrix<double, kOutputRowCount, 1> offset0_, offset_rate0_;
+  Eigen::Matrix<double, kOutputRowCount, 1> bez_, bez1_, bez2_;
+  Eigen::Matrix<double, kOutputRowCount, Eigen::Dynamic> jacobian_;  // J_a − b′ J_τ
+  Eigen::Matrix<double, kOutputRowCount, 1> curvature_;            // J̇q̇ − b″τ̇² − ö
+};
+
+}  // namespace stonewalk

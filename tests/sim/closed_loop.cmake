@@ -1,0 +1,11 @@
+# The CLF-ECBF-QP controller in closed loop on the DURUS model (closed_loop_tests) and
+# the timing of one control tick (control_tick_benchmark, reports only); included by
+# tests/sim/CMakeLists.txt.
+stonewalk_test(closed_loop_tests
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/closed_loop_test.cc
+  LIBS stonewalk_sim stonewalk_control stonewalk_model)
+
+find_package(benchmark REQUIRED CONFIG)
+add_executable(control_tick_benchmark ${CMAKE_CURRENT_LIST_DIR}/control_tick_benchmark.cc)
+target_link_libraries(control_tick_benchmark
+  PRIVATE stonewalk_sim stonewalk_control stonewalk_model benchmark::benchmark stonewalk_flags)
