@@ -54,6 +54,40 @@ BarrierCircle WidthMaxCircle(const StepWindow& window, const SwingStart& start,
   return {center, radius};
 }
 
+// O4 (see the header): centre below the window's middle, arc through
+// (lmin − overhang, wmin) and (lmax + overhang, wmin). The radius is width_min_radius,
+// or the largest smaller one that leaves the lift-off point start_margin outside the
+// disk (the distance minus the radius shrinks as the radius grows; bisection).
+BarrierCircle WidthMinCircle(const StepWindow& window, const SwingStart& start,
+                             const StepBarrierParams& params) {
+  const double half_span =
+      0.5 * (window.length_max - window.length_min) + params.width_min_overhang;
+  if (params.width_min_radius <= half_span) {
+    throw std::invalid_argument("StepBarriers: width_min_radius smaller than the window");
+  }
+  const double middle = 0.5 * (window.length_min + window.length_max);
+  const Eigen::Vector2d lift_off(start.length, start.width);
+  const auto circle = [&](double radius) {
+    const double depth = std::sqrt(radius * radius - half_span * half_span);
+    return BarrierCircle{Eigen::Vector2d(middle, window.width_min - depth), radius};
+  };
+  const auto clearance = [&](double radius) {
+    const BarrierCircle c = circle(radius);
+    return (lift_off - c.center).norm() - radius - params.start_margin;
+  };
+  if (clearance(params.width_min_radius) >= 0.0) return circle(params.width_min_radius);
+  double low = half_span;
+  double high = params.width_min_radius;
+  if (clearance(low) < 0.0) {
+    throw std::invalid_argument("StepBarriers: lift-off point inside the width window");
+  }
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (low + high);
+    (clearance(mid) >= 0.0 ? low : high) = mid;
+  }
+  return circle(low);
+}
+
 }  // namespace
 
 StepBarriers::StepBarriers(const StepWindow& window, const SwingStart& start,
@@ -74,19 +108,10 @@ StepBarriers::StepBarriers(const StepWindow& window, const SwingStart& start,
   const double l1 = params.length_circle_offset;
   const double d2 = params.length_dome_depth;
   const double half_lmin = 0.5 * window.length_min;
-  circles_[0] = {Eigen::Vector2d(-l1, 0.0), l1 + window.length_max};                     // eq. (29)
-  circles_[1] = {Eigen::Vector2d(half_lmin, -d2), std::hypot(d2, half_lmin)};           // eq. (29)
-  circles_[2] = WidthMaxCircle(window, start, params);                                  // eq. (35)
-  const double half_span =
-      0.5 * (window.length_max - window.length_min) + params.width_min_overhang;
-  if (params.width_min_radius <= half_span) {
-    throw std::invalid_argument("StepBarriers: width_min_radius smaller than the window");
-  }
-  const double depth = std::sqrt(params.width_min_radius * params.width_min_radius -
-                                 half_span * half_span);
-  circles_[3] = {Eigen::Vector2d(0.5 * (window.length_min + window.length_max),
-                                 window.width_min - depth),
-                 params.width_min_radius};
+  circles_[0] = {Eigen::Vector2d(-l1, 0.0), l1 + window.length_max};           // eq. (29)
+  circles_[1] = {Eigen::Vector2d(half_lmin, -d2), std::hypot(d2, half_lmin)};  // eq. (29)
+  circles_[2] = WidthMaxCircle(window, start, params);                         // eq. (35)
+  circles_[3] = WidthMinCircle(window, start, params);
 }
 
 StepBarrierValues StepBarriers::Evaluate(const Eigen::Vector3d& swing) const {
@@ -101,8 +126,8 @@ Eigen::Matrix3d SwingCoordinateMatrix(double stance_yaw, bool swing_is_left) {
   const double s = std::sin(stance_yaw);
   const double side = swing_is_left ? 1.0 : -1.0;
   Eigen::Matrix3d matrix;
-  matrix << c, s, 0.0,                  //
-      -side * s, side * c, 0.0,         //
+  matrix << c, s, 0.0,           //
+      -side * s, side * c, 0.0,  //
       0.0, 0.0, 1.0;
   return matrix;
 }

@@ -20,7 +20,10 @@
 // O4: the disk to stay out of, whose upper arc crosses wf = wmin a little before
 // lmin and after lmax, so over [lmin, lmax] its arc lies above wmin. Eq. (35)'s
 // analogue (tangent to wmin through the lift-off point) does not exist when the step
-// widens past w0, hence this form.
+// widens past w0, hence this form. Its radius is width_min_radius unless the lift-off
+// point would then be less than start_margin outside it (a short step that widens a
+// lot); then it is the largest radius that leaves that margin. h4 ≥ 0 implies
+// wf ≥ wmin for touchdown points above the disk's bottom, 2·√(R4² − span²) below wmin.
 #pragma once
 
 #include <Eigen/Core>
@@ -55,11 +58,13 @@ struct StepBarrierParams {
   // Radius of O3 before the cap of eq. (35), m. Large makes wmax nearly a straight
   // wall; small lets the foot swing wider mid-step.
   double width_max_radius = 3.0;
-  // R4, m. Small keeps the lift-off point well outside O4 when the step widens a lot.
+  // Largest R4, m. Large makes wmin nearly a straight wall; the constructor shrinks it
+  // when the lift-off point would otherwise not be start_margin outside O4.
   double width_min_radius = 1.0;
   // How far before lmin and after lmax O4's arc crosses wf = wmin, m.
   double width_min_overhang = 0.02;
-  // m: O3 passes this far outside the lift-off point, so h3 > 0 at lift-off.
+  // m: O3 passes this far outside the lift-off point and O4 this far from it, so
+  // h3, h4 > 0 at lift-off.
   double start_margin = 0.01;
 };
 
@@ -81,7 +86,8 @@ using StepBarrierValues = std::array<BarrierValue, 4>;  // h1..h4
 class StepBarriers {
  public:
   // Builds O1..O4 for one step. Throws std::invalid_argument when the window is empty
-  // or not ahead of the lift-off point, or a parameter is non-positive.
+  // or not ahead of the lift-off point, a parameter is non-positive, or the lift-off
+  // point is so close to the window that no O4 leaves it start_margin outside.
   StepBarriers(const StepWindow& window, const SwingStart& start,
                const StepBarrierParams& params = StepBarrierParams());
 

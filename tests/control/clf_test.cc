@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
 #include <random>
 #include <stdexcept>
 
@@ -30,8 +32,8 @@ TEST(ClfTest, StructureOfScaledLyapunovMatrix) {
   scaling.segment(1, 3).setConstant(10.0);
   EXPECT_LT((clf.P_eps - scaling.asDiagonal() * clf.P * scaling.asDiagonal()).norm(), 1e-12);
   // λ = λmin(Q)/λmax(P) with Q = I.
-  const double p_max = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(clf.P).eigenvalues()
-                           .maxCoeff();
+  const double p_max =
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(clf.P).eigenvalues().maxCoeff();
   EXPECT_NEAR(clf.rate, 1.0 / p_max, 1e-12);
   EXPECT_GT(clf.rate, 0.0);
 }
@@ -69,6 +71,35 @@ TEST_P(ClfRateTest, ClfStabilisingAndMinNormMuMeetTheRate) {
 
 INSTANTIATE_TEST_SUITE_P(OutputCounts, ClfRateTest, ::testing::Values(8, 14));
 
+TEST(ClfTest, ClfMinNormClosedLoopDecaysAtTheRate) {
+  // Integrating η̇ = Fη + G μ_min(η) (RK4) gives V(t) ≤ V(0) e^{−λt/ε}: the min-norm
+  // control of eqs. (7)–(8) exponentially stabilises the outputs at rate λ/ε.
+  const int n2 = 4;
+  const int n = 1 + 2 * n2;
+  const double epsilon = 0.1;
+  const ResClf clf(1, n2, epsilon, Eigen::MatrixXd::Identity(n, n));
+  std::mt19937 rng(31);
+  const auto eta_dot = [&clf](const Eigen::VectorXd& eta) {
+    return Eigen::VectorXd(clf.F * eta + clf.G * clf.MinNormMu(eta));
+  };
+  for (int trial = 0; trial < 5; ++trial) {
+    Eigen::VectorXd eta = RandomVector(n, rng);
+    const double v0 = clf.Value(eta);
+    const double dt = 1e-4;
+    double worst = 0.0;
+    for (int k = 1; k <= 5000; ++k) {
+      const Eigen::VectorXd k1 = eta_dot(eta);
+      const Eigen::VectorXd k2 = eta_dot(eta + 0.5 * dt * k1);
+      const Eigen::VectorXd k3 = eta_dot(eta + 0.5 * dt * k2);
+      const Eigen::VectorXd k4 = eta_dot(eta + dt * k3);
+      eta += (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+      const double bound = v0 * std::exp(-(clf.rate / epsilon) * k * dt);
+      worst = std::max(worst, clf.Value(eta) / bound - 1.0);
+    }
+    EXPECT_LE(worst, 1e-6) << "trial " << trial;
+  }
+}
+
 TEST(ClfTest, ClfRateIsTightForSomeState) {
   // The bound λ = λmin(Q)/λmax(P) is not loose by orders of magnitude: along the top
   // eigenvector of P (scaled back by I_ε⁻¹), V̇/V under μ = −GᵀP_εη/ε is at most
@@ -99,8 +130,8 @@ TEST(ClfTest, ClfConstraintMatchesMuSpaceCondition) {
     const Eigen::VectorXd u = A.partialPivLu().solve(mu - drift);  // Au + L²f = μ
     const ClfConstraint row = clf.Constraint(eta, A, drift);
     // a·u − b equals L_F V + L_G V μ + (λ/ε)V, the μ-space CLF slack.
-    const double mu_space = clf.LieF(eta) + clf.LieG(eta).dot(mu) +
-                            (clf.rate / clf.epsilon) * clf.Value(eta);
+    const double mu_space =
+        clf.LieF(eta) + clf.LieG(eta).dot(mu) + (clf.rate / clf.epsilon) * clf.Value(eta);
     const double scale = 1.0 + std::abs(mu_space);
     EXPECT_NEAR(row.a.dot(u) - row.b, mu_space, 1e-10 * scale);
     // The min-norm μ mapped to u satisfies the row with δ = 0.
@@ -119,8 +150,8 @@ TEST(ClfTest, ClfTrackingCostEqualsSquaredMuNorm) {
   const double regularisation = 1e-3;
   const ClfCost cost = TrackingCost(A, drift, regularisation);
   const double quadratic = 0.5 * u.dot(cost.H * u) + cost.g.dot(u);
-  const double expected = (A * u + drift).squaredNorm() - drift.squaredNorm() +
-                          0.5 * regularisation * u.squaredNorm();
+  const double expected =
+      (A * u + drift).squaredNorm() - drift.squaredNorm() + 0.5 * regularisation * u.squaredNorm();
   EXPECT_NEAR(quadratic, expected, 1e-12 * (1.0 + std::abs(expected)));
   EXPECT_LT((cost.H - cost.H.transpose()).norm(), 1e-14);
 }

@@ -114,7 +114,8 @@ KktErrors CheckKkt(const QpProblem& problem, const QpResult& result) {
     const double slack_lb = (x(i) - problem.lb(i)) / (1.0 + std::abs(problem.lb(i)));
     const double slack_ub = (problem.ub(i) - x(i)) / (1.0 + std::abs(problem.ub(i)));
     errors.primal = std::max({errors.primal, -slack_lb, -slack_ub});
-    errors.dual = std::max({errors.dual, -lambda_lb(i) / lambda_scale, -lambda_ub(i) / lambda_scale});
+    errors.dual =
+        std::max({errors.dual, -lambda_lb(i) / lambda_scale, -lambda_ub(i) / lambda_scale});
     if (std::isfinite(slack_lb)) {
       errors.complementarity =
           std::max(errors.complementarity, std::abs(slack_lb * lambda_lb(i)) / lambda_scale);
@@ -335,14 +336,32 @@ TEST(QpSolverTest, ContradictoryControllerRowsAreInfeasible) {
   std::mt19937 rng(7);
   for (int trial = 0; trial < 50; ++trial) {
     QpProblem problem = qp_instances::BuildProblem(qp_instances::RandomParameters(rng, 0));
-    // The contact row (5) becomes the negation of itself, shifted past its bound.
-    problem.A_in.row(5) = -problem.A_in.row(4);
-    problem.b_in(5) = -problem.b_in(4) + 1.0;
+    // The second contact row becomes the negation of the first, shifted past its bound.
+    const int first = qp_instances::kFirstContactRow;
+    problem.A_in.row(first + 1) = -problem.A_in.row(first);
+    problem.b_in(first + 1) = -problem.b_in(first) + 1.0;
     QpSolver solver = MakeSolverFor(problem);
     const QpResult& result = solver.Solve(problem);
     EXPECT_EQ(result.status, QpStatus::kInfeasible) << "trial " << trial;
     EXPECT_TRUE(result.x.allFinite());
     EXPECT_TRUE(result.multipliers.allFinite());
+  }
+}
+
+TEST(QpSolverTest, ControllerRowBeyondTorqueLimitsIsInfeasible) {
+  // A contact row asking for more than any torque within ±250 N·m can give: the rows are
+  // consistent, the bounds are consistent, together they are not.
+  std::mt19937 rng(8);
+  for (int trial = 0; trial < 50; ++trial) {
+    QpProblem problem = qp_instances::BuildProblem(qp_instances::RandomParameters(rng, 0));
+    const int row = qp_instances::kFirstContactRow + trial % kContactRowCount;
+    const double reachable = problem.A_in.row(row).head(qp_instances::kTorques).cwiseAbs().sum() *
+                             qp_instances::kTorqueLimit;
+    problem.b_in(row) = 1.01 * reachable + 1.0;
+    QpSolver solver = MakeSolverFor(problem);
+    const QpResult& result = solver.Solve(problem);
+    EXPECT_EQ(result.status, QpStatus::kInfeasible) << "trial " << trial;
+    EXPECT_TRUE(result.x.allFinite());
   }
 }
 
@@ -380,6 +399,8 @@ TEST(QpSolverTest, ControllerInstancesSatisfyKktAndMatchAlglib) {
   double worst_x_error = 0.0;
   double worst_objective_error = 0.0;
   int active_barrier_instances = 0;
+  int active_contact_instances = 0;
+  int loose_x_instances = 0;  // x within 1e-5 but not 1e-6 of the oracle's
   int active_bound_total = 0;
   int equality_instances = 0;
   int max_iterations = 0;
@@ -405,17 +426,38 @@ TEST(QpSolverTest, ControllerInstancesSatisfyKktAndMatchAlglib) {
     const double x_scale = std::max(1.0, result.x.cwiseAbs().maxCoeff());
     const double x_error = (result.x - oracle.x).cwiseAbs().maxCoeff() / x_scale;
     const double oracle_objective = Objective(problem, oracle.x);
-    const double objective_error = std::abs(result.objective - oracle_objective) /
-                                   std::max(1.0, std::abs(oracle_objective));
-    EXPECT_LE(x_error, 1e-6) << "instance " << k;
+    const double objective_error =
+        std::abs(result.objective - oracle_objective) / std::max(1.0, std::abs(oracle_objective));
+    // A strictly convex QP has one minimiser x*, and every feasible y has
+    // f(y) − f(x*) ≥ ½‖y − x*‖²_H. So the solver's x must be at least as good as the
+    // oracle's, and their distance in the H-norm must be explained by the oracle's
+    // excess objective (the interior-point oracle is the less accurate one along
+    // directions where H is nearly flat).
+    const double rounding = 1e-11 * (1.0 + std::abs(oracle_objective));
+    const Eigen::VectorXd difference = result.x - oracle.x;
+    const double excess = oracle_objective - result.objective;
+    EXPECT_GE(excess, -rounding) << "instance " << k;
+    EXPECT_LE(0.5 * difference.dot(problem.H * difference), std::max(excess, 0.0) + rounding)
+        << "instance " << k;
+    EXPECT_LE(x_error, 1e-5) << "instance " << k;
     EXPECT_LE(objective_error, 1e-8) << "instance " << k;
+    if (x_error > 1e-6) ++loose_x_instances;
     worst_x_error = std::max(worst_x_error, x_error);
     worst_objective_error = std::max(worst_objective_error, objective_error);
 
     for (int id : result.active_set) {
-      const int first_barrier = static_cast<int>(problem.b_eq.size()) + 1;
+      const int first_barrier =
+          static_cast<int>(problem.b_eq.size()) + qp_instances::kFirstBarrierRow;
       if (id >= first_barrier && id < first_barrier + qp_instances::kBarrierRows) {
         ++active_barrier_instances;
+        break;
+      }
+    }
+    for (int id : result.active_set) {
+      const int first_contact =
+          static_cast<int>(problem.b_eq.size()) + qp_instances::kFirstContactRow;
+      if (id >= first_contact && id < first_contact + qp_instances::kContactRows) {
+        ++active_contact_instances;
         break;
       }
     }
@@ -427,14 +469,16 @@ TEST(QpSolverTest, ControllerInstancesSatisfyKktAndMatchAlglib) {
   }
   std::printf(
       "worst KKT: stationarity %.2e primal %.2e dual %.2e complementarity %.2e\n"
-      "worst vs ALGLIB: x %.2e objective %.2e\n"
-      "instances %zu, with equalities %d, with an active barrier row %d, "
-      "mean active bounds %.1f, max iterations %d\n",
+      "worst vs ALGLIB: x %.2e objective %.2e (x beyond 1e-6: %d instances)\n"
+      "instances %zu, with equalities %d, with an active barrier row %d, with an active "
+      "contact row %d, mean active bounds %.1f, max iterations %d\n",
       worst.stationarity, worst.primal, worst.dual, worst.complementarity, worst_x_error,
-      worst_objective_error, problems.size(), equality_instances, active_barrier_instances,
+      worst_objective_error, loose_x_instances, problems.size(), equality_instances,
+      active_barrier_instances, active_contact_instances,
       static_cast<double>(active_bound_total) / problems.size(), max_iterations);
   // The instances exercise what they claim to.
   EXPECT_GE(active_barrier_instances, kInstanceCount / 5);
+  EXPECT_GE(active_contact_instances, kInstanceCount / 5);
   EXPECT_GE(active_bound_total, 3 * kInstanceCount);
   EXPECT_GE(equality_instances, kInstanceCount / 5);
 }
@@ -458,8 +502,8 @@ TEST(QpSolverTest, WarmStartGivesTheColdSolution) {
     cold_iterations += cold_result.iterations;
     warm_iterations += warm_result.iterations;
   }
-  std::printf("iterations over %zu ticks: cold %ld, warm %ld\n", problems.size(),
-              cold_iterations, warm_iterations);
+  std::printf("iterations over %zu ticks: cold %ld, warm %ld\n", problems.size(), cold_iterations,
+              warm_iterations);
   // Same random instances too: a warm list from an unrelated problem is harmless.
   const std::vector<QpProblem> unrelated = qp_instances::RandomInstances(200, 5);
   for (size_t k = 0; k < unrelated.size(); k += 4) {

@@ -1,7 +1,9 @@
 // Models and random states for the dynamics tests: a small inline biped with the DURUS
 // names (free pelvis, waist, 6 hinges and a slide spring per leg, box feet with sole
-// sites, tilted axes so no Jacobian entry is trivially zero) and the real
-// models/durus/durus.xml, each optionally with extra MJCF (e.g. an equality weld).
+// sites, tilted axes so no Jacobian entry is trivially zero), the real
+// models/durus/durus.xml, each optionally with extra MJCF, and FootRootedXml: the same
+// robot re-rooted at one sole, which is welded to the world exactly (no soft
+// constraint), so its mj_forward accelerations are the flat-foot constrained dynamics.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -9,10 +11,12 @@
 
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <random>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace stonewalk::testing {
 
@@ -78,7 +82,7 @@ inline std::string InlineLeg(const std::string& side, double y) {
       << "<geom name='" << side << "_foot' type='box' size='0.12 0.05 0.015' pos='0 0 0.015'"
       << " contype='2' conaffinity='1' condim='3' friction='1'/>"
       << "<site name='" << side << "_sole' pos='0 0 0'/>"
-      << "</body></body></body></body></body></body>";
+      << "</body></body></body></body></body>";
   return leg.str();
 }
 
@@ -193,6 +197,98 @@ inline void SetStandingState(const mjModel* m, mjData* d, double depth) {
   const int sole = mj_name2id(m, mjOBJ_SITE, "left_sole");
   d->qpos[2] -= d->site_xpos[3 * sole + 2] + depth;
   mj_forward(m, d);
+}
+
+// The robot of (m, d) re-rooted at the body carrying `sole_site`, at d's configuration:
+// that body is fixed to the world at its current pose, the chain from it to the free
+// body is reversed (each joint moves into its former parent, axis negated, so its angle
+// and velocity keep their meaning), every other body keeps its parent, and the free
+// joint is dropped. Body frames and inertias are d's; joint zero is d's configuration
+// (springref shifted to match); damping, armature and stiffness are copied; each
+// actuator becomes an unlimited motor on the same joint with the same gear. No geoms,
+// so no contacts; no joint limits.
+inline std::string FootRootedXml(const mjModel* m, const mjData* d, const char* sole_site) {
+  const int root = m->site_bodyid[mj_name2id(m, mjOBJ_SITE, sole_site)];
+  std::vector<int> parent(m->nbody), joint_of(m->nbody, -1);
+  for (int b = 1; b < m->nbody; ++b) {
+    EXPECT_LE(m->body_jntnum[b], 1) << "FootRootedXml needs one joint per body";
+    parent[b] = m->body_parentid[b];
+    if (m->body_jntnum[b] == 1 && m->jnt_type[m->body_jntadr[b]] != mjJNT_FREE) {
+      joint_of[b] = m->body_jntadr[b];
+    }
+  }
+  // Reverse the path root → ... → free body: the joint that joined b to its parent now
+  // joins the parent (a child of b) to b.
+  std::vector<bool> flipped(m->njnt, false);
+  for (int b = root; m->body_parentid[b] != 0; b = m->body_parentid[b]) {
+    const int up = m->body_parentid[b];
+    joint_of[up] = m->body_jntadr[b];
+    flipped[m->body_jntadr[b]] = true;
+    parent[up] = b;
+  }
+  parent[root] = 0;
+  joint_of[root] = -1;
+
+  std::ostringstream xml;
+  xml.precision(17);
+  const auto vec = [&xml](const mjtNum* v, int n) {
+    for (int i = 0; i < n; ++i) xml << (i ? " " : "") << v[i];
+  };
+  // Children of each body, for a depth-first write.
+  std::vector<std::vector<int>> children(m->nbody);
+  for (int b = 1; b < m->nbody; ++b) {
+    if (b == root || parent[b] != 0) children[parent[b]].push_back(b);
+  }
+  const std::function<void(int)> write_body = [&](int b) {
+    const int p = parent[b];
+    mjtNum pos[3], diff[3], inverse[4], quat[4];
+    mju_sub3(diff, d->xpos + 3 * b, d->xpos + 3 * p);
+    mju_rotVecMatT(pos, diff, d->xmat + 9 * p);
+    mju_negQuat(inverse, d->xquat + 4 * p);
+    mju_mulQuat(quat, inverse, d->xquat + 4 * b);
+    xml << "<body name='" << mj_id2name(m, mjOBJ_BODY, b) << "' pos='";
+    vec(pos, 3);
+    xml << "' quat='";
+    vec(quat, 4);
+    xml << "'><inertial pos='";
+    vec(m->body_ipos + 3 * b, 3);
+    xml << "' quat='";
+    vec(m->body_iquat + 4 * b, 4);
+    xml << "' mass='" << m->body_mass[b] << "' diaginertia='";
+    vec(m->body_inertia + 3 * b, 3);
+    xml << "'/>";
+    if (const int j = joint_of[b]; j >= 0) {
+      mjtNum anchor[3], axis[3], world_axis[3];
+      mju_sub3(diff, d->xanchor + 3 * j, d->xpos + 3 * b);
+      mju_rotVecMatT(anchor, diff, d->xmat + 9 * b);
+      mju_scl3(world_axis, d->xaxis + 3 * j, flipped[j] ? -1.0 : 1.0);
+      mju_rotVecMatT(axis, world_axis, d->xmat + 9 * b);
+      const int dof = m->jnt_dofadr[j];
+      const mjtNum q_now = d->qpos[m->jnt_qposadr[j]];
+      xml << "<joint name='" << mj_id2name(m, mjOBJ_JOINT, j) << "' type='"
+          << (m->jnt_type[j] == mjJNT_SLIDE ? "slide" : "hinge") << "' pos='";
+      vec(anchor, 3);
+      xml << "' axis='";
+      vec(axis, 3);
+      xml << "' damping='" << m->dof_damping[dof] << "' armature='" << m->dof_armature[dof]
+          << "' stiffness='" << m->jnt_stiffness[j] << "' springref='"
+          << m->qpos_spring[m->jnt_qposadr[j]] - q_now << "'/>";
+    }
+    for (int c : children[b]) write_body(c);
+    xml << "</body>";
+  };
+  xml << "<mujoco model='foot_rooted'><compiler angle='radian' inertiafromgeom='false'/>"
+      << "<option gravity='";
+  vec(m->opt.gravity, 3);
+  xml << "'/><worldbody>";
+  write_body(root);
+  xml << "</worldbody><actuator>";
+  for (int a = 0; a < m->nu; ++a) {
+    xml << "<motor joint='" << mj_id2name(m, mjOBJ_JOINT, m->actuator_trnid[2 * a]) << "' gear='"
+        << m->actuator_gear[6 * a] << "'/>";
+  }
+  xml << "</actuator></mujoco>";
+  return xml.str();
 }
 
 }  // namespace stonewalk::testing
