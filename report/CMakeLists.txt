@@ -1,4 +1,6 @@
 # Figures, metrics and HTML pages of a run, read from the run directory's files.
+# OpenMP only to keep MathGL's OpenMP drawing loops on one thread (figures.cc).
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 add_library(stonewalk_report STATIC
   figures.cc
   html_report.cc
@@ -8,4 +10,4 @@ add_library(stonewalk_report STATIC
 target_include_directories(stonewalk_report PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(stonewalk_report
   PUBLIC stonewalk_core nlohmann_json::nlohmann_json
-  PRIVATE mgl stonewalk_flags)
+  PRIVATE mgl OpenMP::OpenMP_CXX stonewalk_flags)

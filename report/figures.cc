@@ -1,8 +1,10 @@
 #include "report/figures.h"
 
 #include <mgl2/mgl.h>
+#include <omp.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -19,16 +21,21 @@ namespace fs = std::filesystem;
 
 constexpr int kWidth = 1200;
 constexpr int kHeight = 720;
+constexpr int kTwoPanelHeight = 960;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kCm = 100.0;
 
 struct Range {
   double lo = 0;
   double hi = 1;
 };
 
-// "#0072b2" -> MathGL's "{x0072b2}" colour spec.
+// "#0072b2" -> MathGL's "{x0072B2}" colour spec (MathGL misreads lower-case hex),
+// followed by line/marker style.
 std::string Pen(const char* hex, const std::string& style = "") {
-  return "{x" + std::string(hex + 1) + "}" + style;
+  std::string digits(hex + 1);
+  for (char& c : digits) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return "{x" + digits + "}" + style;
 }
 
 mglData ToData(const std::vector<double>& values, double scale = 1.0) {
@@ -38,23 +45,30 @@ mglData ToData(const std::vector<double>& values, double scale = 1.0) {
   return data;
 }
 
-// The finite span of the given series (each scaled), padded by 5% on each side;
-// optionally stretched to contain `include`. A degenerate span widens to ±1 or ±10%.
-Range SpanOf(std::initializer_list<const std::vector<double>*> series, double scale = 1.0,
+bool AnyFinite(std::initializer_list<const std::vector<double>*> series) {
+  for (const auto* values : series) {
+    if (std::isfinite(FiniteMin(*values))) return true;
+  }
+  return false;
+}
+
+// The finite span of the given series (each scaled), stretched to contain
+// `include`, padded by 5% on each side. A degenerate span widens to ±1 or ±10%.
+Range SpanOf(const std::vector<const std::vector<double>*>& series, double scale = 1.0,
              std::initializer_list<double> include = {}) {
   double lo = kNaN;
   double hi = kNaN;
-  for (const auto* values : series) {
-    const double series_lo = FiniteMin(*values) * scale;
-    const double series_hi = FiniteMax(*values) * scale;
-    if (std::isfinite(series_lo)) lo = std::isfinite(lo) ? std::min(lo, series_lo) : series_lo;
-    if (std::isfinite(series_hi)) hi = std::isfinite(hi) ? std::max(hi, series_hi) : series_hi;
-  }
-  for (double value : include) {
+  auto stretch = [&](double value) {
+    if (!std::isfinite(value)) return;
     lo = std::isfinite(lo) ? std::min(lo, value) : value;
     hi = std::isfinite(hi) ? std::max(hi, value) : value;
+  };
+  for (const auto* values : series) {
+    stretch(FiniteMin(*values) * scale);
+    stretch(FiniteMax(*values) * scale);
   }
-  if (!std::isfinite(lo)) return {0, 1};
+  for (double value : include) stretch(value);
+  if (!std::isfinite(lo)) return {-1, 1};
   if (hi - lo <= 1e-12 * std::max(1.0, std::abs(hi))) {
     const double half = lo == 0 ? 1.0 : 0.1 * std::abs(lo);
     return {lo - half, hi + half};
@@ -70,13 +84,52 @@ Range TimeSpan(const FigureData& data) {
   return {first, last};
 }
 
-// One MathGL canvas; Save() writes <stem>.svg and <stem>.png (opaque white).
+// Room above the data for a legend box of `entries` lines in one of `panels`
+// stacked panels, so the legend does not hide the curves.
+Range WithLegendRoom(Range y, int entries, int panels) {
+  const double share = (panels == 1 ? 0.062 : 0.07) * entries + 0.05;
+  return {y.lo, y.hi + share / (1 - share) * (y.hi - y.lo)};
+}
+
+// Creating an mglGraph loads its font (about 0.2 s of CPU), so the figures of a
+// process share one graph, reset, resized and cleared for each figure.
+mglGraph& SharedGraph() {
+  static mglGraph graph = [] {
+    mgl_set_num_thr(1);
+    return mglGraph(0, kWidth, kHeight);
+  }();
+  return graph;
+}
+
+// MathGL draws in OpenMP loops whose idle workers spin, costing more CPU than they
+// save on these plots; while one of these lives, this thread's OpenMP team is one
+// thread, and the previous size comes back for the rest of the program.
+class SingleThreadedOpenMp {
+ public:
+  SingleThreadedOpenMp() : previous_(omp_get_max_threads()) { omp_set_num_threads(1); }
+  ~SingleThreadedOpenMp() { omp_set_num_threads(previous_); }
+  SingleThreadedOpenMp(const SingleThreadedOpenMp&) = delete;
+  SingleThreadedOpenMp& operator=(const SingleThreadedOpenMp&) = delete;
+
+ private:
+  int previous_;
+};
+
+// One figure on the shared MathGL graph; Save() writes <stem>.svg and <stem>.png
+// (opaque white).
 class Canvas {
  public:
-  Canvas(int width = kWidth, int height = kHeight) : graph_(0, width, height) {
-    graph_.SetFontSizePT(7.5);
-    graph_.SetTickLen(0.08);
+  explicit Canvas(int height = kHeight) : graph_(SharedGraph()) {
+    graph_.DefaultPlotParam();
+    graph_.SetSize(kWidth, height);
+    graph_.Clf();
+    graph_.ClearLegend();
+    // MathGL scales text with the panel; stacked panels need a larger base size.
+    graph_.SetFontSizePT(height > kHeight ? 9.5 : 7.5);
+    graph_.SetTickLen(0.02);
   }
+  Canvas(const Canvas&) = delete;
+  Canvas& operator=(const Canvas&) = delete;
 
   mglGraph& graph() { return graph_; }
 
@@ -94,20 +147,24 @@ class Canvas {
   }
 
  private:
-  mglGraph graph_;
+  SingleThreadedOpenMp single_thread_;  // before graph_: set before any drawing
+  mglGraph& graph_;
 };
 
-// A panel of the canvas: title, ranges, grid, box, axes and axis labels with units.
-void Frame(mglGraph& graph, const std::string& title, Range x, Range y,
-           const std::string& x_label, const std::string& y_label) {
-  graph.Title(title.c_str(), "", -1.6);
+// Panel `index` of `count` stacked panels: title, ranges, grid, box, axes and axis
+// labels with units. Returns what the frame stands for.
+PanelRange Frame(mglGraph& graph, int index, int count, const std::string& title, Range x, Range y,
+                 const std::string& x_label, const std::string& y_label) {
+  graph.SubPlot(1, count, index, "<_");
+  graph.Title(title.c_str(), "", -1.3);
   graph.SetRanges(x.lo, x.hi, y.lo, y.hi);
   graph.SetOrigin(x.lo, y.lo);
-  graph.Grid("xy", "{xDDDDDD}");
+  graph.Grid("xy", Pen(kGridColor).c_str());
   graph.Box("k", false);
   graph.Axis("xy");
   graph.Label('x', x_label.c_str(), 0);
   graph.Label('y', y_label.c_str(), 0);
+  return {x.lo, x.hi, y.lo, y.hi};
 }
 
 void VerticalLine(mglGraph& graph, double x, Range y, const std::string& pen) {
@@ -120,11 +177,12 @@ void HorizontalLine(mglGraph& graph, double y, Range x, const std::string& pen) 
 
 // Touchdowns (steps.csv) as dashed verticals: the step boundaries.
 void StepBoundaries(mglGraph& graph, const FigureData& data, Range x, Range y) {
+  const std::string pen = Pen(kStepLineColor, ";1");
   bool first = true;
   for (double t : data.touchdown_times) {
     if (!(t >= x.lo && t <= x.hi)) continue;
-    VerticalLine(graph, t, y, Pen(kStepLineColor, ";1"));
-    if (first) graph.AddLegend("touchdown", Pen(kStepLineColor, ";1").c_str());
+    VerticalLine(graph, t, y, pen);
+    if (first) graph.AddLegend("touchdown (step boundary)", pen.c_str());
     first = false;
   }
 }
@@ -135,43 +193,47 @@ void Series(mglGraph& graph, const std::vector<double>& x, const std::vector<dou
   graph.AddLegend(legend.c_str(), pen.c_str());
 }
 
-void NoDataNote(mglGraph& graph, Range x, Range y, bool empty) {
-  if (!empty) return;
-  graph.Puts(mglPoint(0.5 * (x.lo + x.hi), 0.5 * (y.lo + y.hi)), "no data in the run", ":C",
-             -1.4);
+void NoDataNote(mglGraph& graph, Range x, Range y, bool has_data) {
+  if (has_data) return;
+  graph.Puts(mglPoint(0.5 * (x.lo + x.hi), 0.5 * (y.lo + y.hi)), "no data in this run", ":C", -1.6);
 }
 
-// Legend in a box at the panel's top right.
-void BoxedLegend(mglGraph& graph) { graph.Legend(3, "#", "size 1.15"); }
+// Legend in a box at the panel's top right; cleared for the next panel.
+void BoxedLegend(mglGraph& graph) {
+  graph.Legend(3, "#", "size -1.1");
+  graph.ClearLegend();
+}
 
-// A time plot of several series with step boundaries.
 struct TimeSeries {
   const std::vector<double>* values;
   const char* color;
   std::string legend;
 };
 
-void TimePanel(mglGraph& graph, const FigureData& data, const std::string& title,
-               const std::string& y_label, const std::vector<TimeSeries>& series, double scale,
-               std::initializer_list<double> include) {
+// Several series against time with step boundaries; `scale` converts the stored
+// unit to the plotted one, `include` are values the y range must show (e.g. 0).
+// `extra_legends` counts the legend lines the caller adds after the series.
+PanelRange TimePanel(mglGraph& graph, int index, int count, const FigureData& data,
+                     const std::string& title, const std::string& y_label,
+                     const std::vector<TimeSeries>& series, double scale,
+                     std::initializer_list<double> include, int extra_legends = 0) {
   const Range x = TimeSpan(data);
-  Range y{0, 1};
-  if (!series.empty()) {
-    std::vector<const std::vector<double>*> all;
-    for (const auto& s : series) all.push_back(s.values);
-    y = {kNaN, kNaN};
-    for (const auto* values : all) {
-      const Range r = SpanOf({values}, scale, include);
-      y.lo = std::isfinite(y.lo) ? std::min(y.lo, r.lo) : r.lo;
-      y.hi = std::isfinite(y.hi) ? std::max(y.hi, r.hi) : r.hi;
-    }
+  std::vector<const std::vector<double>*> all;
+  bool has_data = false;
+  for (const auto& s : series) {
+    all.push_back(s.values);
+    has_data = has_data || AnyFinite({s.values});
   }
-  // Headroom for the legend above the data.
-  y.hi += 0.18 * (y.hi - y.lo);
-  Frame(graph, title, x, y, "time t (s)", y_label);
+  const int legends =
+      static_cast<int>(series.size()) + extra_legends + (data.touchdown_times.empty() ? 0 : 1);
+  const Range y = WithLegendRoom(SpanOf(all, scale, include), legends, count);
+  const PanelRange range = Frame(graph, index, count, title, x, y, "time t (s)", y_label);
   StepBoundaries(graph, data, x, y);
-  for (const auto& s : series) Series(graph, data.time, *s.values, Pen(s.color, "-2"), s.legend, scale);
-  NoDataNote(graph, x, y, data.time.empty());
+  for (const auto& s : series) {
+    Series(graph, data.time, *s.values, Pen(s.color, "-2"), s.legend, scale);
+  }
+  NoDataNote(graph, x, y, has_data);
+  return range;
 }
 
 std::string FormatNumber(const char* format, double value) {
@@ -180,64 +242,79 @@ std::string FormatNumber(const char* format, double value) {
   return buffer;
 }
 
+// The tick nearest to time t (the trace is sorted by time).
+size_t NearestTick(const std::vector<double>& time, double t) {
+  const auto after = std::lower_bound(time.begin(), time.end(), t);
+  if (after == time.begin()) return 0;
+  if (after == time.end()) return time.size() - 1;
+  const auto before = after - 1;
+  return static_cast<size_t>((t - *before <= *after - t ? before : after) - time.begin());
+}
+
 }  // namespace
 
-void PlotBarriers(const FigureData& data, const std::string& stem) {
+std::vector<PanelRange> PlotBarriers(const FigureData& data, const std::string& stem) {
   Canvas canvas;
   mglGraph& graph = canvas.graph();
+  const char* names[] = {"h_1: inside O_1 (l_{max})", "h_2: outside O_2 (l_{min})",
+                         "h_3: inside O_3 (w_{max})", "h_4: outside O_4 (w_{min})"};
   std::vector<TimeSeries> series;
-  const char* names[] = {"h_1 (inside O_1, l_{max})", "h_2 (outside O_2, l_{min})",
-                         "h_3 (inside O_3, w_{max})", "h_4 (outside O_4, w_{min})"};
   for (int i = 0; i < 4; ++i) series.push_back({&data.barrier[i], kBarrierColors[i], names[i]});
-  constexpr double kCm = 100.0;
-  TimePanel(graph, data, "Step-length and step-width barriers h_i \\ge 0 (eqs. 26-36)",
-            "barrier h_i (cm)", series, kCm, {0.0});
-  const Range x = TimeSpan(data);
-  HorizontalLine(graph, 0.0, x, Pen(kZeroLineColor, "-1"));
-  graph.AddLegend("h = 0", Pen(kZeroLineColor, "-1").c_str());
+  const PanelRange range =
+      TimePanel(graph, 0, 1, data, "Step-length and step-width barriers h_i \\ge 0 (eqs. 26-36)",
+                "barrier h_i (cm)", series, kCm, {0.0}, 1);
+  HorizontalLine(graph, 0.0, {range.x_lo, range.x_hi}, Pen(kZeroLineColor, "-2"));
+  graph.AddLegend("h = 0", Pen(kZeroLineColor, "-2").c_str());
   BoxedLegend(graph);
   canvas.Save(stem);
+  return {range};
 }
 
-void PlotTorqueNorm(const FigureData& data, const std::string& stem) {
+std::vector<PanelRange> PlotTorqueNorm(const FigureData& data, const std::string& stem) {
   Canvas canvas;
-  TimePanel(canvas.graph(), data, "Torque norm", "\\||u\\|| (N m)",
-            {{&data.torque_norm, "#0072b2", "\\||u\\|| over the 15 actuators"}}, 1.0, {0.0});
+  const PanelRange range = TimePanel(
+      canvas.graph(), 0, 1, data, "Torque norm \\parallel u\\parallel  (Fig. 10)",
+      "\\parallel u\\parallel  (N m)",
+      {{&data.torque_norm, "#0072b2", "\\parallel u\\parallel  over the 15 motors"}}, 1.0, {0.0});
   BoxedLegend(canvas.graph());
   canvas.Save(stem);
+  return {range};
 }
 
-void PlotLeftLegJoints(const FigureData& data, const std::string& stem) {
+std::vector<PanelRange> PlotLeftLegJoints(const FigureData& data, const std::string& stem) {
   Canvas canvas;
-  TimePanel(canvas.graph(), data, "Left leg joint angles", "joint angle (rad)",
-            {{&data.left_hip_pitch, "#0072b2", "hip pitch q_{12}"},
-             {&data.left_knee_pitch, "#d55e00", "knee pitch q_{13}"},
-             {&data.left_ankle_pitch, "#009e73", "ankle pitch q_{14}"}},
-            1.0, {});
+  const PanelRange range =
+      TimePanel(canvas.graph(), 0, 1, data, "Left leg joint angles (Fig. 11)", "joint angle (rad)",
+                {{&data.left_hip_pitch, "#0072b2", "hip pitch (qpos_{12})"},
+                 {&data.left_knee_pitch, "#d55e00", "knee pitch (qpos_{13})"},
+                 {&data.left_ankle_pitch, "#009e73", "ankle pitch (qpos_{14})"}},
+                1.0, {});
   BoxedLegend(canvas.graph());
   canvas.Save(stem);
+  return {range};
 }
 
-void PlotHipVelocity(const FigureData& data, const std::string& stem) {
+std::vector<PanelRange> PlotHipVelocity(const FigureData& data, const std::string& stem) {
   Canvas canvas;
   mglGraph& graph = canvas.graph();
-  TimePanel(graph, data, "Forward hip velocity", "velocity (m/s)",
-            {{&data.hip_velocity, "#0072b2", "pelvis \\dot{x} (qvel_0)"}}, 1.0,
-            {0.0, data.desired_velocity});
+  const PanelRange range =
+      TimePanel(graph, 0, 1, data, "Forward hip velocity against v_d (Fig. 12)", "velocity (m/s)",
+                {{&data.hip_velocity, "#0072b2", "pelvis forward velocity (qvel_0)"}}, 1.0,
+                {0.0, data.desired_velocity}, 1);
   const std::string pen = Pen("#d55e00", "|2");
-  HorizontalLine(graph, data.desired_velocity, TimeSpan(data), pen);
+  HorizontalLine(graph, data.desired_velocity, {range.x_lo, range.x_hi}, pen);
   graph.AddLegend(("v_d = " + FormatNumber("%.2f", data.desired_velocity) + " m/s").c_str(),
                   pen.c_str());
   BoxedLegend(graph);
   canvas.Save(stem);
+  return {range};
 }
 
-void PlotKneePhase(const FigureData& data, const std::string& stem) {
-  Canvas canvas;
+std::vector<PanelRange> PlotKneePhase(const FigureData& data, const std::string& stem) {
+  Canvas canvas(kTwoPanelHeight);
   mglGraph& graph = canvas.graph();
   const Range angle = SpanOf({&data.left_knee_pitch, &data.right_knee_pitch});
-  Range rate = SpanOf({&data.left_knee_rate, &data.right_knee_rate});
-  rate.hi += 0.15 * (rate.hi - rate.lo);
+  const Range rate = WithLegendRoom(SpanOf({&data.left_knee_rate, &data.right_knee_rate}), 2, 2);
   struct Side {
     const char* title;
     const std::vector<double>* angle;
@@ -245,73 +322,94 @@ void PlotKneePhase(const FigureData& data, const std::string& stem) {
     const char* color;
     const char* legend;
   };
-  const Side sides[] = {
-      {"Left knee phase portrait", &data.left_knee_pitch, &data.left_knee_rate, "#0072b2",
-       "left knee (q_{13}, \\dot{q}_{12})"},
-      {"Right knee phase portrait", &data.right_knee_pitch, &data.right_knee_rate, "#d55e00",
-       "right knee (q_{20}, \\dot{q}_{19})"}};
+  const Side sides[] = {{"Left knee pitch phase portrait (Fig. 13)", &data.left_knee_pitch,
+                         &data.left_knee_rate, "#0072b2", "left knee (qpos_{13}, qvel_{12})"},
+                        {"Right knee pitch phase portrait (Fig. 13)", &data.right_knee_pitch,
+                         &data.right_knee_rate, "#d55e00", "right knee (qpos_{20}, qvel_{19})"}};
+  std::vector<PanelRange> ranges;
   for (int i = 0; i < 2; ++i) {
-    graph.SubPlot(2, 1, i, "<_");
-    Frame(graph, sides[i].title, angle, rate, "knee pitch \\theta (rad)",
-          "\\dot{\\theta} (rad/s)");
-    Series(graph, *sides[i].angle, *sides[i].rate, Pen(sides[i].color, "-2"), sides[i].legend);
-    NoDataNote(graph, angle, rate, sides[i].angle->empty());
+    const Side& side = sides[i];
+    ranges.push_back(Frame(graph, i, 2, side.title, angle, rate, "knee pitch \\theta{} (rad)",
+                           "\\dot{\\theta}{} (rad/s)"));
+    Series(graph, *side.angle, *side.rate, Pen(side.color, "-2"), side.legend);
+    // The state at each touchdown: where the impact map (eq. 3) resets the orbit.
+    std::vector<double> touch_angle;
+    std::vector<double> touch_rate;
+    for (double t : data.touchdown_times) {
+      if (side.angle->empty()) break;
+      const size_t k = NearestTick(data.time, t);
+      touch_angle.push_back((*side.angle)[k]);
+      touch_rate.push_back((*side.rate)[k]);
+    }
+    if (!touch_angle.empty()) {
+      Series(graph, touch_angle, touch_rate, Pen(kStepLineColor, " #o"), "touchdown");
+    }
+    NoDataNote(graph, angle, rate, AnyFinite({side.angle, side.rate}));
     BoxedLegend(graph);
-    graph.ClearLegend();
   }
   canvas.Save(stem);
+  return ranges;
 }
 
-void PlotPlacement(const FigureData& data, const std::string& stem) {
-  Canvas canvas(kWidth, 640);
+std::vector<PanelRange> PlotPlacement(const FigureData& data, const std::string& stem) {
+  Canvas canvas(kTwoPanelHeight);
   mglGraph& graph = canvas.graph();
-  std::vector<double> xs;
-  std::vector<double> ys;
-  for (const auto& p : data.placements) {
-    xs.insert(xs.end(), {p.target_x - p.tolerance, p.target_x + p.tolerance, p.achieved_x});
-    ys.insert(ys.end(), {p.target_y - p.tolerance, p.target_y + p.tolerance, p.achieved_y});
+  struct Panel {
+    const char* title;
+    const char* y_label;
+    double Placement::*target;
+    double Placement::*achieved;
+  };
+  const Panel panels[] = {{"Step length: target window l_d \\pm tolerance and touchdowns",
+                           "step length (cm)", &Placement::target_length, &Placement::length},
+                          {"Step width: target window w_d \\pm tolerance and touchdowns",
+                           "step width (cm)", &Placement::target_width, &Placement::width}};
+  double first_step = 0;
+  double last_step = 1;
+  if (!data.placements.empty()) {
+    first_step = data.placements.front().step;
+    last_step = data.placements.back().step;
   }
-  const Range x = SpanOf({&xs});
-  Range y = SpanOf({&ys}, 1.0, {0.0});
-  y.hi += 0.35 * (y.hi - y.lo);
-  Frame(graph, "Foot placement, top view: targets \\pm tolerance and touchdowns", x, y, "x (m)",
-        "y (m)");
-
-  // Windows: closed rectangles separated by NaN, one Plot call.
-  std::vector<double> window_x;
-  std::vector<double> window_y;
-  std::vector<double> target_x;
-  std::vector<double> target_y;
-  std::array<std::vector<double>, 2> touch_x;  // [0] left, [1] right
-  std::array<std::vector<double>, 2> touch_y;
-  for (const auto& p : data.placements) {
-    const double x0 = p.target_x - p.tolerance;
-    const double x1 = p.target_x + p.tolerance;
-    const double y0 = p.target_y - p.tolerance;
-    const double y1 = p.target_y + p.tolerance;
-    window_x.insert(window_x.end(), {x0, x1, x1, x0, x0, kNaN});
-    window_y.insert(window_y.end(), {y0, y0, y1, y1, y0, kNaN});
-    target_x.push_back(p.target_x);
-    target_y.push_back(p.target_y);
-    touch_x[p.left_foot ? 0 : 1].push_back(p.achieved_x);
-    touch_y[p.left_foot ? 0 : 1].push_back(p.achieved_y);
+  const Range x{first_step - 0.7, last_step + 0.7};
+  std::vector<PanelRange> ranges;
+  for (int i = 0; i < 2; ++i) {
+    const Panel& panel = panels[i];
+    std::vector<double> steps;
+    std::vector<double> values;  // window edges and touchdowns, for the range
+    std::vector<double> target;
+    std::vector<double> achieved;
+    std::vector<double> window_x;  // closed rectangles separated by NaN, one Plot call
+    std::vector<double> window_y;
+    for (const auto& p : data.placements) {
+      const double centre = p.*panel.target * kCm;
+      const double lo = centre - p.tolerance * kCm;
+      const double hi = centre + p.tolerance * kCm;
+      const double x0 = p.step - 0.3;
+      const double x1 = p.step + 0.3;
+      window_x.insert(window_x.end(), {x0, x1, x1, x0, x0, kNaN});
+      window_y.insert(window_y.end(), {lo, lo, hi, hi, lo, kNaN});
+      steps.push_back(p.step);
+      target.push_back(centre);
+      achieved.push_back(p.*panel.achieved * kCm);
+      values.insert(values.end(), {lo, hi, achieved.back()});
+    }
+    const Range y = WithLegendRoom(SpanOf({&values}), 3, 2);
+    ranges.push_back(Frame(graph, i, 2, panel.title, x, y, "step k", panel.y_label));
+    Series(graph, window_x, window_y, Pen(kWindowColor, "-2"), "window \\pm tolerance");
+    Series(graph, steps, target, Pen(kWindowColor, " +"), "target (stone centre)");
+    Series(graph, steps, achieved, Pen(kTouchdownColor, " #o"), "achieved touchdown");
+    NoDataNote(graph, x, y, !data.placements.empty());
+    BoxedLegend(graph);
   }
-  Series(graph, window_x, window_y, Pen(kWindowColor, "-2"), "target window \\pm tolerance");
-  Series(graph, target_x, target_y, Pen(kWindowColor, " +"), "target (stone centre)");
-  Series(graph, touch_x[0], touch_y[0], Pen(kLeftTouchdownColor, " #o"), "left touchdown");
-  Series(graph, touch_x[1], touch_y[1], Pen(kRightTouchdownColor, " #s"), "right touchdown");
-  NoDataNote(graph, x, y, data.placements.empty());
-  BoxedLegend(graph);
   canvas.Save(stem);
+  return ranges;
 }
 
-void PlotPlacementErrorHistogram(const FigureData& data, const std::string& stem) {
-  Canvas canvas;
+std::vector<PanelRange> PlotPlacementErrorHistogram(const FigureData& data,
+                                                    const std::string& stem) {
+  Canvas canvas(kTwoPanelHeight);
   mglGraph& graph = canvas.graph();
-  constexpr double kCm = 100.0;
-  double tolerance = kNaN;
-  for (const auto& p : data.placements) tolerance = std::isfinite(tolerance) ? tolerance : p.tolerance;
-  if (!std::isfinite(tolerance)) tolerance = 0.025;
+  const double tolerance = data.placements.empty() ? 0.025 : data.placements.front().tolerance;
   double reach = 1.4 * tolerance;
   for (const auto* errors : {&data.length_error, &data.width_error}) {
     for (double e : *errors) {
@@ -326,47 +424,51 @@ void PlotPlacementErrorHistogram(const FigureData& data, const std::string& stem
     const char* color;
     const char* legend;
   };
-  const Panel panels[] = {
-      {"Step-length error", &data.length_error, "#0072b2", "l - l_d per touchdown"},
-      {"Step-width error", &data.width_error, "#d55e00", "w - w_d per touchdown"}};
+  const Panel panels[] = {{"Forward placement error (x, step length)", &data.length_error,
+                           "#0072b2", "touchdowns per bin"},
+                          {"Lateral placement error (y, step width)", &data.width_error, "#d55e00",
+                           "touchdowns per bin"}};
   std::array<std::vector<double>, 2> counts;
   double max_count = 1;
   for (int i = 0; i < 2; ++i) {
     counts[i].assign(kBins, 0.0);
     for (double e : *panels[i].errors) {
       if (!std::isfinite(e)) continue;
-      const int bin = std::clamp(static_cast<int>(std::floor((e + reach) / bin_width)), 0, kBins - 1);
-      counts[i][bin] += 1;
-      max_count = std::max(max_count, counts[i][bin]);
+      const int bin =
+          std::clamp(static_cast<int>(std::floor((e + reach) / bin_width)), 0, kBins - 1);
+      counts[i][static_cast<size_t>(bin)] += 1;
+      max_count = std::max(max_count, counts[i][static_cast<size_t>(bin)]);
     }
   }
   std::vector<double> centres(kBins);
-  for (int b = 0; b < kBins; ++b) centres[b] = (-reach + (b + 0.5) * bin_width) * kCm;
+  for (int b = 0; b < kBins; ++b)
+    centres[static_cast<size_t>(b)] = (-reach + (b + 0.5) * bin_width) * kCm;
   const Range x{-reach * kCm, reach * kCm};
-  const Range y{0, std::ceil(max_count * 1.3)};
+  const Range y{0, std::ceil(max_count * 1.4)};
+  std::vector<PanelRange> ranges;
   for (int i = 0; i < 2; ++i) {
-    graph.SubPlot(2, 1, i, "<_");
-    Frame(graph, panels[i].title, x, y, "error (cm)", "touchdowns");
-    graph.Bars(ToData(centres), ToData(counts[i]), Pen(panels[i].color, "").c_str());
+    ranges.push_back(
+        Frame(graph, i, 2, panels[i].title, x, y, "touchdown minus target (cm)", "touchdowns"));
+    graph.Bars(ToData(centres), ToData(counts[i]), Pen(panels[i].color).c_str());
     graph.AddLegend(panels[i].legend, Pen(panels[i].color, "-4").c_str());
     const std::string tolerance_pen = Pen("#000000", ";2");
     for (double sign : {-1.0, 1.0}) VerticalLine(graph, sign * tolerance * kCm, y, tolerance_pen);
     graph.AddLegend(("\\pm tolerance " + FormatNumber("%.1f", tolerance * kCm) + " cm").c_str(),
                     tolerance_pen.c_str());
-    NoDataNote(graph, x, y, panels[i].errors->empty());
+    NoDataNote(graph, x, y, AnyFinite({panels[i].errors}));
     BoxedLegend(graph);
-    graph.ClearLegend();
   }
   canvas.Save(stem);
+  return ranges;
 }
 
-void PlotQpTimes(const FigureData& data, const std::string& stem) {
+std::vector<PanelRange> PlotQpTimes(const FigureData& data, const std::string& stem) {
   Canvas canvas;
   mglGraph& graph = canvas.graph();
   const Range x = TimeSpan(data);
-  Range y = SpanOf({&data.qp_solve_us}, 1.0, {0.0});
-  y.hi += 0.2 * (y.hi - y.lo);
-  Frame(graph, "QP solve time per control tick", x, y, "time t (s)", "QP solve time (\\mu{}s)");
+  const Range y = WithLegendRoom(SpanOf({&data.qp_solve_us}, 1.0, {0.0}), 4, 1);
+  const PanelRange range = Frame(graph, 0, 1, "QP solve time per control tick", x, y, "time t (s)",
+                                 "QP solve time (\\mu{}s)");
   StepBoundaries(graph, data, x, y);
   Series(graph, data.qp_solve_time, data.qp_solve_us, Pen("#0072b2", "-1"), "qp\\_us per tick");
   const double median = Percentile(data.qp_solve_us, 0.5);
@@ -379,39 +481,40 @@ void PlotQpTimes(const FigureData& data, const std::string& stem) {
     graph.AddLegend(("p99 " + FormatNumber("%.1f", p99) + " \\mu{}s").c_str(),
                     Pen("#d55e00", "|2").c_str());
   }
-  NoDataNote(graph, x, y, data.qp_solve_us.empty());
+  NoDataNote(graph, x, y, AnyFinite({&data.qp_solve_us}));
   BoxedLegend(graph);
   canvas.Save(stem);
+  return {range};
 }
 
-void PlotClf(const FigureData& data, const std::string& stem) {
-  Canvas canvas(kWidth, 900);
+std::vector<PanelRange> PlotClf(const FigureData& data, const std::string& stem) {
+  Canvas canvas(kTwoPanelHeight);
   mglGraph& graph = canvas.graph();
-  graph.SubPlot(1, 2, 0, "<_");
-  TimePanel(graph, data, "Control Lyapunov function V_\\epsilon (eq. 7)", "V",
-            {{&data.clf_value, "#0072b2", "V"}}, 1.0, {0.0});
+  std::vector<PanelRange> ranges;
+  ranges.push_back(TimePanel(graph, 0, 2, data, "Control Lyapunov function V_\\epsilon{} (eq. 7)",
+                             "V_\\epsilon", {{&data.clf_value, "#0072b2", "V_\\epsilon"}}, 1.0,
+                             {0.0}));
   BoxedLegend(graph);
-  graph.ClearLegend();
-  graph.SubPlot(1, 2, 1, "<_");
-  TimePanel(graph, data, "CLF relaxation \\delta (eq. 10)", "\\delta",
-            {{&data.clf_relaxation, "#d55e00", "\\delta"}}, 1.0, {0.0});
+  ranges.push_back(TimePanel(graph, 1, 2, data, "CLF relaxation \\delta{} (eq. 10)", "\\delta",
+                             {{&data.clf_relaxation, "#d55e00", "\\delta"}}, 1.0, {0.0}));
   BoxedLegend(graph);
   canvas.Save(stem);
+  return ranges;
 }
 
 const std::vector<FigureSpec>& FigureSet() {
   static const std::vector<FigureSpec> figures = {
       {"barriers", "Barriers h1..h4 with the zero line (paper Figs. 7-9).", PlotBarriers},
-      {"torque_norm", "Torque norm ||u|| over the 15 actuators (Fig. 10).", PlotTorqueNorm},
+      {"torque_norm", "Torque norm ||u|| over the 15 motors (Fig. 10).", PlotTorqueNorm},
       {"left_leg_joints", "Left hip, knee and ankle pitch (Fig. 11).", PlotLeftLegJoints},
       {"hip_velocity", "Forward pelvis velocity against vd (Fig. 12).", PlotHipVelocity},
       {"knee_phase", "Knee-pitch phase portraits, left and right (Fig. 13).", PlotKneePhase},
-      {"placement", "Targets with their tolerance windows and the achieved touchdowns (top view).",
+      {"placement", "Target step length and width with their windows and the achieved touchdowns.",
        PlotPlacement},
-      {"placement_error_hist", "Histograms of the step-length and step-width errors.",
+      {"placement_error_hist", "Histograms of the forward and lateral placement errors.",
        PlotPlacementErrorHistogram},
       {"qp_times", "QP solve time per control tick with median and p99.", PlotQpTimes},
-      {"clf", "CLF value V and relaxation delta.", PlotClf},
+      {"clf", "CLF value V and relaxation delta (eqs. 7, 10).", PlotClf},
   };
   return figures;
 }

@@ -24,11 +24,20 @@ std::string Escape(const std::string& text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -93,6 +102,7 @@ std::string PageStart(const std::string& title) {
          "figure{margin:1.5em 0}\nfigure img{max-width:100%;border:1px solid #ddd}\n"
          ".ok{color:#05792b;font-weight:bold}.bad{color:#b00020;font-weight:bold}\n"
          "video,.strip{max-width:100%}\n"
+         ".thumbs figure{display:inline-block;width:49%;margin:0.5em 0}\n"
          "</style>\n"
          "<script>\n"
          "window.addEventListener('load', function () {\n"
@@ -113,6 +123,11 @@ std::string StatusClass(const std::string& status) {
   return status == "ok" || status == "walked" || status == "completed" ? "ok" : "bad";
 }
 
+std::string BarrierVerdict(const RunMetrics& m) {
+  if (!m.barriers_computed()) return "not computed (the controller wrote no barriers)";
+  return m.barriers_satisfied() ? "<span class=\"ok\">yes</span>" : "<span class=\"bad\">no</span>";
+}
+
 void Row(std::ostringstream& html, const std::string& name, const std::string& value) {
   html << "<tr><th>" << name << "</th><td>" << value << "</td></tr>\n";
 }
@@ -120,29 +135,29 @@ void Row(std::ostringstream& html, const std::string& name, const std::string& v
 std::string MetricsTable(const RunMetrics& m) {
   std::ostringstream html;
   html << "<table id=\"metrics\">\n";
-  Row(html, "status", "<span class=\"" + StatusClass(m.status) + "\">" + Escape(m.status) +
-                          "</span>");
+  Row(html, "status",
+      "<span class=\"" + StatusClass(m.status) + "\">" + Escape(m.status) + "</span>");
   Row(html, "steps (touchdowns / stones)",
       std::to_string(m.steps) + " / " + std::to_string(m.planned_steps));
   Row(html, "missed stones", std::to_string(m.missed_stones));
   Row(html, "falls", std::to_string(m.falls));
-  Row(html, "step-length error |l &minus; l<sub>d</sub>| max / mean",
+  if (!m.failure_reason.empty()) Row(html, "stopped because", Escape(m.failure_reason));
+  Row(html, "forward placement error |x &minus; x<sub>target</sub>| max / mean",
       Centimetres(m.length_error_max) + " / " + Centimetres(m.length_error_mean));
-  Row(html, "step-width error |w &minus; w<sub>d</sub>| max / mean",
+  Row(html, "lateral placement error |y &minus; y<sub>target</sub>| max / mean",
       Centimetres(m.width_error_max) + " / " + Centimetres(m.width_error_mean));
   Row(html, "touchdowns within tolerance", Percent(m.within_tolerance_fraction));
   for (int i = 0; i < 4; ++i) {
     Row(html, "min h<sub>" + std::to_string(i + 1) + "</sub>", Centimetres(m.barrier_min[i]));
   }
-  Row(html, "barriers h &ge; 0 throughout",
-      m.barriers_satisfied() ? "<span class=\"ok\">yes</span>" : "<span class=\"bad\">no</span>");
+  Row(html, "barriers h &ge; 0 throughout", BarrierVerdict(m));
   std::string statuses;
   for (const auto& [status, count] : m.qp_status_counts) {
     statuses += (statuses.empty() ? "" : ", ") + Escape(status) + " " + std::to_string(count);
   }
-  Row(html, "QP failures (status &ne; ok) / ticks",
-      std::to_string(m.qp_failures) + " / " + std::to_string(m.ticks) +
-          (statuses.empty() ? "" : " (" + statuses + ")"));
+  Row(html, "QP failures / QP solves / control ticks",
+      std::to_string(m.qp_failures) + " / " + std::to_string(m.qp_solves) + " / " +
+          std::to_string(m.ticks) + (statuses.empty() ? "" : " (" + statuses + ")"));
   Row(html, "QP solve time median / p99 / max",
       Microseconds(m.qp_us_median) + " / " + Microseconds(m.qp_us_p99) + " / " +
           Microseconds(m.qp_us_max));
@@ -164,9 +179,9 @@ std::string RunReportHtml(const RunMetrics& m, bool has_strip, bool has_video) {
   html << "<h2>Figures</h2>\n";
   for (const auto& figure : FigureSet()) {
     const std::string name = figure.name;
-    html << "<figure id=\"" << name << "\"><a href=\"figures/" << name << ".svg\"><img src=\"figures/"
-         << name << ".png\" alt=\"" << Escape(figure.caption) << "\"></a>\n<figcaption>"
-         << Escape(figure.caption) << " (<a href=\"figures/" << name
+    html << "<figure id=\"" << name << "\"><a href=\"figures/" << name
+         << ".svg\"><img src=\"figures/" << name << ".png\" alt=\"" << Escape(figure.caption)
+         << "\"></a>\n<figcaption>" << Escape(figure.caption) << " (<a href=\"figures/" << name
          << ".svg\">SVG</a>)</figcaption></figure>\n";
   }
   html << "<h2>Snapshot strip</h2>\n";
@@ -199,8 +214,7 @@ struct PaperCase {
 // BRIEF §1: the paper's per-step ranges and outcome.
 PaperCase PaperCaseFor(const std::string& scenario) {
   if (scenario == "flat") {
-    return {"nominal: l<sub>d</sub> 36.6 cm, w<sub>d</sub> 23.3 cm, 0.6 m/s",
-            "periodic walking"};
+    return {"nominal: l<sub>d</sub> 36.6 cm, w<sub>d</sub> 23.3 cm, 0.6 m/s", "periodic walking"};
   }
   if (scenario == "case1") {
     return {"l<sub>d</sub> 22&ndash;50 cm, w<sub>d</sub> nominal",
@@ -231,8 +245,9 @@ std::string IndexHtml(const fs::path& out_dir, const std::vector<std::string>& r
           "paper's case.</p>\n";
   html << "<table id=\"summary\">\n<tr><th>run</th><th>paper's range</th><th>targets "
           "drawn (l<sub>d</sub> / w<sub>d</sub>)</th><th>paper's result</th><th>steps / "
-          "stones</th><th>status</th><th>min h (cm)</th><th>h &ge; 0</th><th>max |error| "
-          "length / width</th><th>within tolerance</th><th>QP failures</th><th>QP median / "
+          "stones</th><th>status</th><th>min h (cm)</th><th>h &ge; 0</th><th>max |placement "
+          "error| forward / lateral</th><th>within tolerance</th><th>QP failures</th><th>QP median "
+          "/ "
           "p99</th></tr>\n";
   for (size_t i = 0; i < run_dirs.size(); ++i) {
     const RunMetrics& m = metrics[i];
@@ -252,14 +267,13 @@ std::string IndexHtml(const fs::path& out_dir, const std::vector<std::string>& r
          << CmRange(m.target_width_min, m.target_width_max) << "</td><td>" << paper.result
          << "</td><td>" << m.steps << " / " << m.planned_steps << "</td><td class=\""
          << StatusClass(m.status) << "\">" << Escape(m.status) << "</td><td>"
-         << Format("%.2f", min_h * 100.0) << "</td><td class=\""
-         << (m.barriers_satisfied() ? "ok\">yes" : "bad\">no") << "</td><td>"
+         << Format("%.2f", min_h * 100.0) << "</td><td>" << BarrierVerdict(m) << "</td><td>"
          << Centimetres(m.length_error_max) << " / " << Centimetres(m.width_error_max)
          << "</td><td>" << Percent(m.within_tolerance_fraction) << "</td><td>" << m.qp_failures
          << "</td><td>" << Microseconds(m.qp_us_median) << " / " << Microseconds(m.qp_us_p99)
          << "</td></tr>\n";
   }
-  html << "</table>\n";
+  html << "</table>\n<h2>Barriers of each run</h2>\n<div class=\"thumbs\">\n";
   for (size_t i = 0; i < run_dirs.size(); ++i) {
     const fs::path barriers = fs::path(run_dirs[i]) / "figures" / "barriers.png";
     if (!IsFile(barriers)) continue;
@@ -269,7 +283,7 @@ std::string IndexHtml(const fs::path& out_dir, const std::vector<std::string>& r
          << Escape(metrics[i].scenario) << "\"><figcaption>" << Escape(metrics[i].scenario)
          << ": barriers h<sub>1</sub>..h<sub>4</sub></figcaption></figure>\n";
   }
-  html << "</body>\n</html>\n";
+  html << "</div>\n</body>\n</html>\n";
   return html.str();
 }
 
@@ -288,7 +302,9 @@ void WriteRunReport(const std::string& run_dir) {
   report.Commit();
 }
 
-void WriteDemoIndex(const std::string& out_dir, const std::vector<std::string>& run_dirs) {
+void WriteDemoIndex(const std::string& out_dir, const std::vector<std::string>& run_names) {
+  std::vector<std::string> run_dirs;
+  for (const auto& name : run_names) run_dirs.push_back((fs::path(out_dir) / name).string());
   std::vector<RunMetrics> metrics;
   for (const auto& run_dir : run_dirs) metrics.push_back(ComputeMetrics(ReadRunData(run_dir)));
   StagedFile index(fs::path(out_dir) / "index.html");

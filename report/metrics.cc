@@ -26,6 +26,13 @@ std::pair<double, double> AbsMaxMean(const std::vector<double>& values) {
 
 }  // namespace
 
+bool RunMetrics::barriers_computed() const {
+  for (double h : barrier_min) {
+    if (std::isfinite(h)) return true;
+  }
+  return false;
+}
+
 bool RunMetrics::barriers_satisfied() const {
   for (double h : barrier_min) {
     if (!(h >= 0)) return false;
@@ -51,7 +58,8 @@ RunMetrics ComputeMetrics(const RunData& run) {
     target_lengths.push_back(step.target_length);
     target_widths.push_back(step.target_width);
   }
-  m.falls = run.info.falls_reported >= 0 ? run.info.falls_reported : m.missed_stones;
+  m.falls = run.info.falls_reported >= 0 ? run.info.falls_reported : m.status == "fell" ? 1 : 0;
+  m.failure_reason = run.info.failure_reason;
   std::tie(m.length_error_max, m.length_error_mean) = AbsMaxMean(figures.length_error);
   std::tie(m.width_error_max, m.width_error_mean) = AbsMaxMean(figures.width_error);
   m.within_tolerance_fraction = m.steps == 0 ? kNaN : static_cast<double>(within) / m.steps;
@@ -65,7 +73,7 @@ RunMetrics ComputeMetrics(const RunData& run) {
   m.ticks = static_cast<int>(run.qp_status.size());
   for (const auto& status : run.qp_status) {
     ++m.qp_status_counts[status];
-    m.qp_failures += status == "ok" ? 0 : 1;
+    m.qp_failures += status == "ok" || status == "none" ? 0 : 1;
   }
   m.qp_solves = static_cast<int>(figures.qp_solve_us.size());
   m.qp_us_median = Percentile(figures.qp_solve_us, 0.5);

@@ -20,9 +20,9 @@ struct RunMetrics {
   int planned_steps = 0;  // stones in stones.json
   int steps = 0;          // touchdowns in steps.csv
   int missed_stones = 0;  // touchdowns with on_stone = 0
-  // run.json's fall count when written; else the missed stones (a miss is a fall
-  // into the gap, BRIEF §5).
+  // run.json's fall count when written; else 1 when the run's status is "fell".
   int falls = 0;
+  std::string failure_reason;  // run.json "failure"."reason", empty if none
   // Placement errors |achieved - target|, m; NaN without touchdowns.
   double length_error_max = 0;
   double length_error_mean = 0;
@@ -37,7 +37,7 @@ struct RunMetrics {
   std::array<double, 4> barrier_min{};  // min over the trace of h1..h4, m
   int ticks = 0;                        // rows of trace.csv
   int qp_solves = 0;                    // ticks with qp_status != none
-  int qp_failures = 0;                  // ticks with qp_status != ok
+  int qp_failures = 0;                  // ticks whose QP did not solve (not ok, not none)
   std::map<std::string, int> qp_status_counts;
   // qp_us over the ticks that solved a QP, microseconds.
   double qp_us_median = 0;
@@ -45,7 +45,9 @@ struct RunMetrics {
   double qp_us_max = 0;
   std::vector<std::pair<std::string, double>> wall_times_s;  // run.json "timings"
 
-  // True when every barrier stayed >= 0 over the whole trace (BRIEF §1).
+  // True when the trace holds barrier values at all (a joint-hold controller writes
+  // none), and when every barrier stayed >= 0 over the whole trace (BRIEF §1).
+  bool barriers_computed() const;
   bool barriers_satisfied() const;
 };
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -17,6 +18,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 constexpr int kActuatorCount = 15;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 void RequireFile(const fs::path& path) {
   std::error_code ec;
@@ -113,13 +115,15 @@ RunInfo ReadRunInfo(const fs::path& path, const std::string& run_dir, FigureData
   } else if (run.contains("falls")) {
     info.falls_reported = static_cast<int>(WholeNumber(run["falls"], file, "falls"));
   }
+  if (run.contains("failure") && !run["failure"].is_null()) {
+    info.failure_reason =
+        Text(Member(run["failure"], "reason", file, "failure"), file, "failure.reason");
+  }
   return info;
 }
 
 struct Stone {
   bool left_foot = true;
-  double target_x = 0;
-  double target_y = 0;
   double tolerance = 0;
 };
 
@@ -132,8 +136,8 @@ std::map<int, Stone> ReadStones(const fs::path& path) {
   for (size_t i = 0; i < stones.size(); ++i) {
     const std::string where = "stones[" + std::to_string(i) + "]";
     const json& entry = stones[i];
-    const int index = static_cast<int>(
-        WholeNumber(Member(entry, "index", file, where), file, where + ".index"));
+    const int index =
+        static_cast<int>(WholeNumber(Member(entry, "index", file, where), file, where + ".index"));
     Stone stone;
     const std::string foot = Text(Member(entry, "foot", file, where), file, where + ".foot");
     if (foot != "left" && foot != "right") {
@@ -144,8 +148,8 @@ std::map<int, Stone> ReadStones(const fs::path& path) {
     if (!target.is_array() || target.size() != 2) {
       throw InputError(file, 0, where + ".target", "expected [x, y]");
     }
-    stone.target_x = Number(target[0], file, where + ".target[0]");
-    stone.target_y = Number(target[1], file, where + ".target[1]");
+    Number(target[0], file, where + ".target[0]");
+    Number(target[1], file, where + ".target[1]");
     stone.tolerance = Number(Member(entry, "tolerance", file, where), file, where + ".tolerance");
     if (!(stone.tolerance > 0)) throw InputError(file, 0, where + ".tolerance", "must be > 0");
     if (!out.emplace(index, stone).second) {
@@ -187,17 +191,19 @@ void ReadSteps(const fs::path& path, const std::map<int, Stone>& stones, RunData
       throw InputError(table.path, CsvTable::line_of(r), "step",
                        "no stone with index " + std::to_string(step.step) + " in stones.json");
     }
-    // Targets are measured from the actual stance foot (BRIEF §5), so the errors are
-    // the touchdown's offset from the stone's target; width grows outward.
+    if ((step.foot == "left") != stone->second.left_foot) {
+      throw InputError(
+          table.path, CsvTable::line_of(r), "foot",
+          "stones.json assigns stone " + std::to_string(step.step) + " to the other foot");
+    }
     Placement placement;
     placement.step = step.step;
     placement.left_foot = step.foot == "left";
-    placement.target_x = stone->second.target_x;
-    placement.target_y = stone->second.target_y;
+    placement.target_length = step.target_length;
+    placement.target_width = step.target_width;
+    placement.length = step.length;
+    placement.width = step.width;
     placement.tolerance = stone->second.tolerance;
-    placement.achieved_x = placement.target_x + step.length_error;
-    placement.achieved_y =
-        placement.target_y + (placement.left_foot ? step.width_error : -step.width_error);
     figures.placements.push_back(placement);
     figures.touchdown_times.push_back(step.time);
     figures.length_error.push_back(step.length_error);
@@ -206,15 +212,34 @@ void ReadSteps(const fs::path& path, const std::map<int, Stone>& stones, RunData
   }
 }
 
+// Controller quantities a controller may not compute (a joint-hold controller has no
+// barriers): an empty field reads as NaN, anything else must be a number.
+bool MayBeEmpty(const std::string& column) {
+  static const std::set<std::string> names = {"h1", "h2", "h3", "h4",    "B1",         "B2",
+                                              "B3", "B4", "V",  "delta", "delta_gamma"};
+  return names.count(column) > 0;
+}
+
+double Value(const CsvTable& table, size_t row, int col) {
+  const std::string& text = table.rows[row][static_cast<size_t>(col)];
+  if (text.empty() && MayBeEmpty(table.header[static_cast<size_t>(col)])) return kNaN;
+  return table.number(row, col);
+}
+
+std::vector<double> Values(const CsvTable& table, const std::string& name) {
+  const int col = table.column(name);
+  std::vector<double> out(table.rows.size());
+  for (size_t r = 0; r < table.rows.size(); ++r) out[r] = Value(table, r, col);
+  return out;
+}
+
 void ReadTrace(const fs::path& path, RunData& run) {
   const CsvTable table = ReadCsv(path.string());
   const std::set<std::string> word_columns = {"domain", "stance", "qp_status"};
-  std::vector<std::string> required = {"t",  "domain", "stance", "tau",         "h1",
-                                       "h2", "h3",     "h4",     "B1",          "B2",
-                                       "B3", "B4",     "V",      "delta",       "delta_gamma",
-                                       "qp_status",    "qp_us",  "qpos12",      "qpos13",
-                                       "qpos14",       "qpos20", "qvel0",       "qvel12",
-                                       "qvel19"};
+  std::vector<std::string> required = {
+      "t",     "domain", "stance", "tau",    "h1",     "h2",    "h3",          "h4",
+      "B1",    "B2",     "B3",     "B4",     "V",      "delta", "delta_gamma", "qp_status",
+      "qp_us", "qpos12", "qpos13", "qpos14", "qpos20", "qvel0", "qvel12",      "qvel19"};
   for (int i = 0; i < kActuatorCount; ++i) required.push_back("ctrl" + std::to_string(i));
   for (const auto& name : required) table.column(name);
 
@@ -227,34 +252,34 @@ void ReadTrace(const fs::path& path, RunData& run) {
   const int stance_col = table.column("stance");
   const int status_col = table.column("qp_status");
   for (size_t r = 0; r < table.rows.size(); ++r) {
-    for (int c : numeric_cols) table.number(r, c);
+    for (int c : numeric_cols) Value(table, r, c);
     Word(table, r, domain_col, {"ds", "ss"});
     Word(table, r, stance_col, {"left", "right"});
-    run.qp_status.push_back(
-        Word(table, r, status_col, {"ok", "infeasible", "max_iter", "fallback", "none"}));
+    run.qp_status.push_back(Word(table, r, status_col,
+                                 {"ok", "infeasible", "max_iter", "invalid", "fallback", "none"}));
   }
 
   FigureData& figures = run.figures;
-  figures.time = table.numbers("t");
-  for (int i = 0; i < 4; ++i) figures.barrier[i] = table.numbers("h" + std::to_string(i + 1));
-  figures.left_hip_pitch = table.numbers("qpos12");
-  figures.left_knee_pitch = table.numbers("qpos13");
-  figures.left_ankle_pitch = table.numbers("qpos14");
-  figures.left_knee_rate = table.numbers("qvel12");
-  figures.right_knee_pitch = table.numbers("qpos20");
-  figures.right_knee_rate = table.numbers("qvel19");
-  figures.hip_velocity = table.numbers("qvel0");
-  figures.clf_value = table.numbers("V");
-  figures.clf_relaxation = table.numbers("delta");
+  figures.time = Values(table, "t");
+  for (int i = 0; i < 4; ++i) figures.barrier[i] = Values(table, "h" + std::to_string(i + 1));
+  figures.left_hip_pitch = Values(table, "qpos12");
+  figures.left_knee_pitch = Values(table, "qpos13");
+  figures.left_ankle_pitch = Values(table, "qpos14");
+  figures.left_knee_rate = Values(table, "qvel12");
+  figures.right_knee_pitch = Values(table, "qpos20");
+  figures.right_knee_rate = Values(table, "qvel19");
+  figures.hip_velocity = Values(table, "qvel0");
+  figures.clf_value = Values(table, "V");
+  figures.clf_relaxation = Values(table, "delta");
 
   figures.torque_norm.assign(table.rows.size(), 0.0);
   for (int i = 0; i < kActuatorCount; ++i) {
-    const std::vector<double> torque = table.numbers("ctrl" + std::to_string(i));
+    const std::vector<double> torque = Values(table, "ctrl" + std::to_string(i));
     for (size_t r = 0; r < torque.size(); ++r) figures.torque_norm[r] += torque[r] * torque[r];
   }
   for (double& norm : figures.torque_norm) norm = std::sqrt(norm);
 
-  const std::vector<double> qp_us = table.numbers("qp_us");
+  const std::vector<double> qp_us = Values(table, "qp_us");
   for (size_t r = 0; r < qp_us.size(); ++r) {
     if (run.qp_status[r] == "none") continue;  // no QP was solved at this tick
     figures.qp_solve_us.push_back(qp_us[r]);

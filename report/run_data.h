@@ -37,6 +37,8 @@ struct RunInfo {
   int planned_steps = 0;  // number of stones in stones.json
   // run.json "counts"."falls" or "falls" when the run wrote it; -1 otherwise.
   int falls_reported = -1;
+  // run.json "failure"."reason" (why the run stopped early); empty when it did not.
+  std::string failure_reason;
   // run.json "timings": wall time per phase, seconds, in file order.
   std::vector<std::pair<std::string, double>> wall_times_s;
 };

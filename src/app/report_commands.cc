@@ -16,8 +16,7 @@ void AddReportCommands(CLI::App& app, CommandAction* selected) {
   auto run_dir = std::make_shared<std::string>();
   CLI::App* report = app.add_subcommand(
       "report", "Rebuild figures/ and report.html of a run directory from its files");
-  report->add_option("RUN_DIR", *run_dir, "a run directory written by `stonewalk run`")
-      ->required();
+  report->add_option("RUN_DIR", *run_dir, "a run directory written by `stonewalk run`")->required();
   report->callback([=] {
     *selected = [run_dir] {
       std::error_code ec;
