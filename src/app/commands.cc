@@ -18,6 +18,7 @@
 #include "core/run_directory.h"
 #include "core/scenario.h"
 #include "model/model.h"
+#include "report/html_report.h"
 #include "sim/joint_hold_controller.h"
 #include "sim/run_loop.h"
 
@@ -80,6 +81,10 @@ int RunCommand(const RunCommandOptions& options) {
     std::fprintf(stderr, "stonewalk: interrupted; %s left as it was\n", out.c_str());
     return 130;
   }
+  if (options.report) {
+    std::fprintf(stderr, "%s: writing figures and report.html\n", scenario.name.c_str());
+    WriteRunReport(staged.path());
+  }
   staged.Commit();
   const auto& counts = outcome.summary["counts"];
   std::printf("%s: %s, %d/%d touchdowns on their stones -> %s\n", scenario.name.c_str(),
@@ -118,6 +123,8 @@ int DemoCommand(const std::string& out_dir) {
                                          errors[i].c_str());
     worst = std::max(worst, status[i]);
   }
+  if (worst > 1) return worst;  // a run is missing: no index that links to nothing
+  WriteDemoIndex(out_dir, names);
   return worst;
 }
 
