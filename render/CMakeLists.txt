@@ -7,6 +7,7 @@ add_library(stonewalk_render STATIC
   overlays.cc
   replay.cc
   run_files.cc
+  run_media.cc
   video_writer.cc)
 target_include_directories(stonewalk_render PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(stonewalk_render

@@ -38,10 +38,13 @@ mjvCamera ChaseCamera::camera() const {
 }
 
 mjvCamera SideCamera(const Vec3& box_min, const Vec3& box_max, double aspect, double fovy_deg,
-                     double margin) {
+                     double elevation_deg, double margin) {
   constexpr double kPi = 3.14159265358979323846;
   const double half_tan = std::tan(0.5 * fovy_deg * kPi / 180.0);
-  const double half_height = 0.5 * (box_max[2] - box_min[2]) * (1.0 + margin);
+  // Seen from above at elevation e, the box's depth (y) adds |sin e| to its height.
+  const double tilt = std::abs(std::sin(elevation_deg * kPi / 180.0));
+  const double half_height =
+      0.5 * ((box_max[2] - box_min[2]) + tilt * (box_max[1] - box_min[1])) * (1.0 + margin);
   const double half_length = 0.5 * (box_max[0] - box_min[0]) * (1.0 + margin);
   // Distance to the box's near face (y = min) at which both extents fit.
   const double fit = std::max(half_height, half_length / aspect) / half_tan;
@@ -50,7 +53,7 @@ mjvCamera SideCamera(const Vec3& box_min, const Vec3& box_max, double aspect, do
   camera.type = mjCAMERA_FREE;
   for (int i = 0; i < 3; ++i) camera.lookat[i] = 0.5 * (box_min[i] + box_max[i]);
   camera.azimuth = 90.0;
-  camera.elevation = 0.0;
+  camera.elevation = elevation_deg;
   camera.distance = fit + 0.5 * (box_max[1] - box_min[1]);
   return camera;
 }

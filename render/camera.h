@@ -16,15 +16,16 @@ using Vec3 = std::array<double, 3>;
 struct ChaseCameraSettings {
   // Natural frequency of the critically damped filter, rad/s (settling ~ 4/omega).
   double omega = 3.0;
-  // MuJoCo azimuth, degrees: the camera looks along (cos az, sin az); 120 puts it in
-  // front of the robot (+x) and to its right (-y).
-  double azimuth_deg = 120.0;
-  // Elevation, degrees (negative looks down).
-  double elevation_deg = -15.0;
-  // Distance from the filtered pelvis, metres.
-  double distance = 3.5;
-  // Offset of the look-at point from the pelvis, metres (world frame).
-  Vec3 target_offset = {0.0, 0.0, -0.1};
+  // MuJoCo azimuth, degrees: the camera looks along (cos az, sin az); 80 puts it on
+  // the robot's right (-y), a little behind, so the stones ahead (+x) stay in view.
+  double azimuth_deg = 80.0;
+  // Elevation, degrees (negative looks down, onto the stone tops and their windows).
+  double elevation_deg = -16.0;
+  // Distance from the look-at point, metres.
+  double distance = 4.2;
+  // Offset of the look-at point from the filtered pelvis, metres (world frame): ahead
+  // and below, so the frame holds the whole robot and the next stones.
+  Vec3 target_offset = {0.5, 0.0, -0.2};
 };
 
 class ChaseCamera {
@@ -48,10 +49,11 @@ class ChaseCamera {
   Vec3 velocity_ = {0.0, 0.0, 0.0};
 };
 
-// A free camera looking along +y at the centre of the box [min, max] from a distance
-// at which the box fits in an image of the given aspect (width / height) under a
-// vertical field of view fovy_deg, with `margin` (fraction) to spare.
+// A free camera looking along +y (tilted down by -elevation_deg) at the centre of the
+// box [min, max] from a distance at which the box fits in an image of the given
+// aspect (width / height) under a vertical field of view fovy_deg, with `margin`
+// (fraction) to spare.
 mjvCamera SideCamera(const Vec3& box_min, const Vec3& box_max, double aspect, double fovy_deg,
-                     double margin = 0.05);
+                     double elevation_deg = 0.0, double margin = 0.05);
 
 }  // namespace stonewalk

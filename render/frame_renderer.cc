@@ -1,5 +1,7 @@
 #include "render/frame_renderer.h"
 
+#include <GL/gl.h>
+
 #include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
@@ -16,7 +18,7 @@ const cv::Vec3f kSkyHorizon(245.0f, 228.0f, 205.0f);
 }  // namespace
 
 FrameRenderer::FrameRenderer(const mjModel* model, int width, int height,
-                             const RenderSettings& settings)
+                             const FrameSettings& settings)
     : width_(width), height_(height), settings_(settings), gl_(width, height) {
   if (model == nullptr) throw std::runtime_error("FrameRenderer: null model");
   model_.reset(mj_copyModel(nullptr, model));
@@ -46,6 +48,9 @@ FrameRenderer::FrameRenderer(const mjModel* model, int width, int height,
     if (m->tex_type[i] == mjTEXTURE_SKYBOX) has_skybox_ = true;
   }
   has_skybox_ = has_skybox_ && settings.skybox;
+  for (int i = 0; i < m->nlight; ++i) {
+    if (m->light_castshadow[i]) settings_.key_light = false;
+  }
 
   mjv_defaultOption(&option_);
   mjv_defaultScene(&scene_);
@@ -113,8 +118,21 @@ void FrameRenderer::DrawAndRead(bool read_depth) {
 }
 
 cv::Mat FrameRenderer::Render() {
-  DrawAndRead(!has_skybox_);
-  if (!has_skybox_) FillSkyWhereEmpty();
+  if (has_skybox_) {
+    // Read BGR straight from the offscreen framebuffer (bound by mjr_setBuffer, single
+    // sampled): no colour conversion on the way to OpenCV.
+    gl_.MakeCurrent();
+    mjr_setBuffer(mjFB_OFFSCREEN, &context_);
+    mjr_render(mjrRect{0, 0, width_, height_}, &scene_, &context_);
+    cv::Mat bottom_up(height_, width_, CV_8UC3, rgb_.data());
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, width_, height_, GL_BGR, GL_UNSIGNED_BYTE, bottom_up.data);
+    cv::Mat bgr;
+    cv::flip(bottom_up, bgr, 0);
+    return bgr;
+  }
+  DrawAndRead(true);
+  FillSkyWhereEmpty();
   // OpenGL rows run bottom-up; images run top-down.
   const cv::Mat bottom_up(height_, width_, CV_8UC3, rgb_.data());
   cv::Mat bgr;
@@ -133,8 +151,8 @@ void FrameRenderer::FillSkyWhereEmpty() {
                                   static_cast<unsigned char>(bgr[1]),
                                   static_cast<unsigned char>(bgr[0])};
     for (int col = 0; col < width_; ++col) {
-      const size_t index = static_cast<size_t>(row) * static_cast<size_t>(width_) +
-                           static_cast<size_t>(col);
+      const size_t index =
+          static_cast<size_t>(row) * static_cast<size_t>(width_) + static_cast<size_t>(col);
       if (depth_[index] < 1.0f) continue;
       for (int c = 0; c < 3; ++c) rgb_[3 * index + static_cast<size_t>(c)] = rgb[c];
     }
@@ -151,8 +169,8 @@ cv::Mat FrameRenderer::RenderGeomIds() {
 
   cv::Mat ids(height_, width_, CV_32SC1);
   for (int row = 0; row < height_; ++row) {
-    const unsigned char* src = rgb_.data() + static_cast<size_t>(height_ - 1 - row) *
-                                                 static_cast<size_t>(width_) * 3;
+    const unsigned char* src =
+        rgb_.data() + static_cast<size_t>(height_ - 1 - row) * static_cast<size_t>(width_) * 3;
     int* dst = ids.ptr<int>(row);
     for (int col = 0; col < width_; ++col, src += 3) {
       const int segment = (src[0] | (src[1] << 8) | (src[2] << 16)) - 1;

@@ -10,21 +10,21 @@
 //
 // A frame is made in two steps so overlays can be added in between:
 //   renderer.UpdateScene(data, camera);   // mjv_updateScene + the key light
-//   AddWindowGeoms(renderer.scene(), ...) // optional extra mjvGeoms (overlays.h)
+//   AddFootholdWindow(renderer.scene(), ...) // optional extra mjvGeoms (overlays.h)
 //   cv::Mat bgr = renderer.Render();      // mjr_render + mjr_readPixels, top-down BGR
 #pragma once
 
 #include <mujoco/mujoco.h>
 
 #include <memory>
-#include <vector>
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "render/gl_context.h"
 
 namespace stonewalk {
 
-struct RenderSettings {
+struct FrameSettings {
   // Shadows from the key light.
   bool shadows = true;
   // Mirror reflections off reflective materials (the pit floor); off for a clean look.
@@ -34,14 +34,16 @@ struct RenderSettings {
   bool skybox = true;
   // Vertical field of view of the free camera, degrees.
   double fovy_deg = 45.0;
-  // Side of the square shadow map, pixels.
-  int shadow_map_size = 4096;
+  // Side of the square shadow map, pixels (4096 costs ~30 % more per frame in
+  // llvmpipe and looks the same at 1280 x 720).
+  int shadow_map_size = 2048;
   // Half-width of the square region, centred on the camera's target, that receives
   // the key light's shadows, metres (sets vis.map.shadowclip of the copy).
   double shadow_half_width = 4.0;
   // Replace the model's headlight by a soft fill light (ambient, diffuse, specular).
   bool soft_headlight = true;
-  // Add a directional key light with shadows from above, slightly front-left.
+  // Add a directional key light with shadows from above, slightly front-left, when
+  // the model has no shadow-casting light of its own.
   bool key_light = true;
   // Direction the key light shines along (world frame, normalised internally).
   double key_light_direction[3] = {0.35, 0.45, -1.0};
@@ -52,7 +54,7 @@ struct RenderSettings {
 class FrameRenderer {
  public:
   // Throws std::runtime_error when the GL context or the offscreen buffer cannot be made.
-  FrameRenderer(const mjModel* model, int width, int height, const RenderSettings& settings = {});
+  FrameRenderer(const mjModel* model, int width, int height, const FrameSettings& settings = {});
   ~FrameRenderer();
   FrameRenderer(const FrameRenderer&) = delete;
   FrameRenderer& operator=(const FrameRenderer&) = delete;
@@ -65,6 +67,7 @@ class FrameRenderer {
   mjvScene& scene() { return scene_; }
 
   // Draws the scene and returns a width x height CV_8UC3 BGR image, row 0 at the top.
+  // Leaves the GL context current on the calling thread.
   cv::Mat Render();
 
   // Draws the scene as segmentation and returns a CV_32SC1 image holding, per pixel,
@@ -90,7 +93,7 @@ class FrameRenderer {
 
   int width_;
   int height_;
-  RenderSettings settings_;
+  FrameSettings settings_;
   GlContext gl_;
   std::unique_ptr<mjModel, ModelDeleter> model_;
   std::unique_ptr<mjData, DataDeleter> scratch_;

@@ -28,8 +28,8 @@ cv::Mat MismatchMask(const cv::Mat& actual, const cv::Mat& golden, int tolerance
 FrameComparison CompareImages(const cv::Mat& actual, const cv::Mat& golden,
                               const CompareThresholds& thresholds) {
   FrameComparison result;
-  result.size_matches = !actual.empty() && actual.size() == golden.size() &&
-                        actual.type() == golden.type();
+  result.size_matches =
+      !actual.empty() && actual.size() == golden.size() && actual.type() == golden.type();
   if (!result.size_matches) return result;
   const cv::Scalar per_channel = cv::quality::QualitySSIM::compute(actual, golden, cv::noArray());
   result.ssim = per_channel[0];
@@ -60,8 +60,8 @@ void WriteMismatchReport(const cv::Mat& actual, const cv::Mat& golden,
     cv::cvtColor(grey / 2 + 64, diff, cv::COLOR_GRAY2BGR);
     diff.setTo(cv::Scalar(0, 0, 255), MismatchMask(actual, golden, thresholds.pixel_tolerance));
   } else {
-    diff = cv::Mat(std::max(1, golden.rows), std::max(1, golden.cols), CV_8UC3,
-                   cv::Scalar(0, 0, 255));
+    diff =
+        cv::Mat(std::max(1, golden.rows), std::max(1, golden.cols), CV_8UC3, cv::Scalar(0, 0, 255));
   }
   if (!cv::imwrite(golden_png, golden) || !cv::imwrite(comparison.diff_png, diff) ||
       (!actual.empty() && !cv::imwrite(actual_png, actual))) {

@@ -75,11 +75,19 @@ void DrawHud(cv::Mat& bgr, const HudText& hud) {
     std::snprintf(barrier, sizeof(barrier), "%s", hud.barriers_ok ? "h >= 0" : "h < 0");
   }
 
-  // A translucent dark band behind the text keeps it legible on any background.
-  const int band_height = margin + 3 * line;
-  cv::Mat band = bgr(cv::Rect(0, 0, bgr.cols, std::min(bgr.rows, band_height)));
+  // A translucent dark box behind the text keeps it legible on any background.
+  int text_width = 0;
+  for (const std::string& text : {hud.title, std::string(step_time), std::string(barrier)}) {
+    int baseline = 0;
+    text_width =
+        std::max(text_width, cv::getTextSize(text, font, title_size, thickness, &baseline).width);
+  }
+  const cv::Rect box =
+      cv::Rect(margin / 2, margin / 2, text_width + margin, 3 * line + margin / 2) &
+      cv::Rect(0, 0, bgr.cols, bgr.rows);
+  cv::Mat band = bgr(box);
   cv::Mat dark(band.size(), band.type(), cv::Scalar(0, 0, 0));
-  cv::addWeighted(band, 0.55, dark, 0.45, 0.0, band);
+  cv::addWeighted(band, 0.5, dark, 0.5, 0.0, band);
 
   const cv::Scalar white(255, 255, 255);
   const cv::Scalar green(60, 220, 60);

@@ -37,8 +37,7 @@ struct SwingPhase {
 // overlays need precomputed.
 class RunScene {
  public:
-  explicit RunScene(const std::string& run_dir)
-      : run_(LoadRun(run_dir)), data_(mj_makeData(run_.model.get())) {
+  explicit RunScene(const RunFiles& run) : run_(run), data_(MakeData(run.model.get())) {
     const mjModel* m = run_.model.get();
     pelvis_body_ = mj_name2id(m, mjOBJ_BODY, "pelvis");
     if (pelvis_body_ < 0) pelvis_body_ = m->nbody > 1 ? 1 : 0;
@@ -51,8 +50,7 @@ class RunScene {
   const RunFiles& run() const { return run_; }
   const mjModel* model() const { return run_.model.get(); }
   const mjData* data() const { return data_.get(); }
-  double start_time() const { return run_.trace.t.front(); }
-  double duration() const { return run_.trace.t.back() - run_.trace.t.front(); }
+  double start_time() const { return run_.start_time(); }
 
   // Sets the pose of a trace row and computes positions (mj_forward).
   void Pose(size_t row) {
@@ -72,8 +70,9 @@ class RunScene {
   }
 
   int TouchdownsBy(double time) const {
-    return static_cast<int>(std::count_if(run_.touchdowns.begin(), run_.touchdowns.end(),
-                                          [&](const Touchdown& td) { return td.t <= time + 1e-9; }));
+    return static_cast<int>(
+        std::count_if(run_.touchdowns.begin(), run_.touchdowns.end(),
+                      [&](const Touchdown& td) { return td.t <= time + 1e-9; }));
   }
 
   // Windows of the stones not stepped on yet, the next one highlighted.
@@ -179,7 +178,7 @@ class RunScene {
     }
   }
 
-  RunFiles run_;
+  const RunFiles& run_;
   DataPtr data_;
   int pelvis_body_ = 0;
   int robot_root_ = 0;
@@ -191,8 +190,8 @@ class RunScene {
 };
 
 // The chase camera after each frame step of 1/fps from the trace's start.
-std::vector<mjvCamera> ChaseTrack(RunScene& scene, const ChaseCameraSettings& settings,
-                                  double fps, int frames) {
+std::vector<mjvCamera> ChaseTrack(RunScene& scene, const ChaseCameraSettings& settings, double fps,
+                                  int frames) {
   ChaseCamera chase(settings);
   std::vector<mjvCamera> cameras;
   for (int i = 0; i < frames; ++i) {
@@ -219,7 +218,8 @@ mjvCamera ChaseCameraAt(RunScene& scene, const ChaseCameraSettings& settings, do
     chase.Update(scene.PelvisAt(trace.RowAt(scene.start_time() + i / fps)), 1.0 / fps);
   }
   const double remainder = t - frame / fps;
-  if (remainder > 1e-9) chase.Update(scene.PelvisAt(trace.RowAt(scene.start_time() + t)), remainder);
+  if (remainder > 1e-9)
+    chase.Update(scene.PelvisAt(trace.RowAt(scene.start_time() + t)), remainder);
   return chase.camera();
 }
 
@@ -236,58 +236,10 @@ cv::Mat RenderRunFrame(RunScene& scene, FrameRenderer& renderer, const mjvCamera
   return frame;
 }
 
-void ResolveFormat(const std::string& run_dir, const RenderOptions& options, int& width,
-                   int& height, double& fps) {
-  width = 1280;
-  height = 720;
-  fps = 30.0;
-  const fs::path run_json = fs::path(run_dir) / "run.json";
-  if (fs::exists(run_json)) {
-    const nlohmann::json run = ReadJson(run_json.string());
-    if (run.contains("render") && run["render"].is_object()) {
-      const nlohmann::json& render = run["render"];
-      width = render.value("width", width);
-      height = render.value("height", height);
-      fps = render.value("fps", fps);
-    }
-  }
-  if (options.width > 0) width = options.width;
-  if (options.height > 0) height = options.height;
-  if (options.fps > 0.0) fps = options.fps;
-  if (width <= 0 || height <= 0 || width % 2 != 0 || height % 2 != 0 || !(fps > 0.0)) {
-    throw InputError(run_json.string(), 0, "render",
-                     "frame size must be positive and even, fps positive");
-  }
-}
-
-std::vector<fs::path> GoldenImages(const std::string& golden_dir) {
-  std::vector<fs::path> images;
-  if (fs::is_directory(golden_dir)) {
-    for (const auto& entry : fs::directory_iterator(golden_dir)) {
-      if (entry.is_regular_file() && entry.path().extension() == ".png") {
-        images.push_back(entry.path());
-      }
-    }
-  }
-  if (images.empty()) throw InputError(golden_dir, 0, "", "no golden PNG images");
-  std::sort(images.begin(), images.end());
-  return images;
-}
-
-// The time a snapshot name encodes, or NaN for a name SnapshotName did not make.
-double SnapshotTime(const std::string& file_name) {
-  int milliseconds = 0;
-  char tail[8] = "";
-  if (std::sscanf(file_name.c_str(), "snapshot_%dms%7s", &milliseconds, tail) == 2 &&
-      std::string(tail) == ".png") {
-    return milliseconds / 1000.0;
-  }
-  return std::numeric_limits<double>::quiet_NaN();
-}
-
 void WriteComparisonIndex(const SnapshotComparison& comparison, const std::string& out_dir) {
-  std::ofstream html(fs::path(out_dir) / "index.html");
-  if (!html) throw std::runtime_error("cannot write " + out_dir + "/index.html");
+  const std::string path = (fs::path(out_dir) / "index.html").string();
+  std::ofstream html(path);
+  if (!html) throw std::runtime_error("cannot write " + path);
   html << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>snapshot comparison"
           "</title></head><body>\n<h1>snapshot comparison: "
        << (comparison.passed ? "pass" : "MISMATCH")
@@ -310,32 +262,36 @@ void WriteComparisonIndex(const SnapshotComparison& comparison, const std::strin
 
 }  // namespace
 
-VideoSummary RenderVideo(const std::string& run_dir, const RenderOptions& options) {
+int VideoFrameCount(double duration_s, double fps) {
+  return std::max(1, static_cast<int>(std::lround(duration_s * fps)));
+}
+
+VideoSummary RenderVideo(const RunFiles& run, const std::string& path,
+                         const VideoOptions& options) {
   VideoSummary summary;
-  ResolveFormat(run_dir, options, summary.width, summary.height, summary.fps);
-  summary.path =
-      options.output.empty() ? (fs::path(run_dir) / "video.mp4").string() : options.output;
-  RunScene scene(run_dir);
-  summary.frames =
-      std::max(1, static_cast<int>(std::lround(scene.duration() * summary.fps)));
+  summary.path = path;
+  summary.width = options.width > 0 ? options.width : run.format.width;
+  summary.height = options.height > 0 ? options.height : run.format.height;
+  summary.fps = options.fps > 0.0 ? options.fps : run.format.fps;
+  summary.frames = VideoFrameCount(run.duration(), summary.fps);
+  RunScene scene(run);
   const std::vector<mjvCamera> cameras =
       ChaseTrack(scene, options.camera, summary.fps, summary.frames);
   FrameRenderer renderer(scene.model(), summary.width, summary.height, options.render);
-  VideoEncoder encoder(summary.path, summary.width, summary.height, summary.fps);
+  VideoEncoder encoder(path, summary.width, summary.height, summary.fps);
   summary.fourcc = encoder.fourcc();
   const auto render_frame = [&](int i) {
     return RenderRunFrame(scene, renderer, cameras[static_cast<size_t>(i)],
                           scene.start_time() + i / summary.fps);
   };
   summary.timing = RenderAndEncode(summary.frames, render_frame, encoder, options.queue_capacity,
-                                   options.progress ? "render" : "");
+                                   options.progress);
   encoder.Close();
   return summary;
 }
 
-StripImage ComposeStrip(const std::string& run_dir, const StripOptions& options) {
-  RunScene scene(run_dir);
-  const RunFiles& run = scene.run();
+StripImage ComposeStrip(const RunFiles& run, const StripOptions& options) {
+  RunScene scene(run);
   const mjModel* m = scene.model();
 
   // The course box: stones, and the pelvis over the whole trace with room for the
@@ -352,8 +308,8 @@ StripImage ComposeStrip(const std::string& run_dir, const StripOptions& options)
   for (const StoneWindow& stone : run.stones) {
     include({stone.center[0] - stone.half_size[0], stone.center[1] - stone.half_size[1],
              stone.top_z - 0.3});
-    include({stone.center[0] + stone.half_size[0], stone.center[1] + stone.half_size[1],
-             stone.top_z});
+    include(
+        {stone.center[0] + stone.half_size[0], stone.center[1] + stone.half_size[1], stone.top_z});
   }
   for (size_t r = 0; r < run.trace.rows(); r += 10) {
     const Vec3 pelvis = scene.PelvisAt(r);
@@ -365,14 +321,12 @@ StripImage ComposeStrip(const std::string& run_dir, const StripOptions& options)
   const double aspect = (high[0] - low[0]) / (high[2] - low[2]);
   int width = std::clamp(static_cast<int>(std::lround(height * aspect)), height, options.max_width);
   width += width % 2;
-  RenderSettings settings;
+  FrameSettings settings;
   settings.fovy_deg = options.fovy_deg;
   settings.shadow_half_width = 0.5 * (high[0] - low[0]) + 1.0;
-  settings.key_light_direction[0] = 0.2;
-  settings.key_light_direction[1] = 0.6;
   FrameRenderer renderer(m, width, height, settings);
-  const mjvCamera camera =
-      SideCamera(low, high, static_cast<double>(width) / height, options.fovy_deg);
+  const mjvCamera camera = SideCamera(low, high, static_cast<double>(width) / height,
+                                      options.fovy_deg, options.elevation_deg);
 
   StripImage strip;
   // Background: the course without the robot, every stone's window shown.
@@ -410,17 +364,15 @@ StripImage ComposeStrip(const std::string& run_dir, const StripOptions& options)
       const std::string label = std::to_string(run.touchdowns[i].step);
       const cv::Point anchor(boxes[i].x + boxes[i].width / 2 - static_cast<int>(10 * scale),
                              std::max(static_cast<int>(24 * scale), boxes[i].y - 6));
-      cv::putText(strip.image, label, anchor, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(30, 30, 30),
-                  std::max(1, static_cast<int>(2 * scale)), cv::LINE_AA);
+      // White with a dark outline reads on the sky and on the stones.
+      const int thickness = std::max(1, static_cast<int>(2 * scale));
+      cv::putText(strip.image, label, anchor, cv::FONT_HERSHEY_SIMPLEX, scale,
+                  cv::Scalar(20, 20, 20), thickness + 2, cv::LINE_AA);
+      cv::putText(strip.image, label, anchor, cv::FONT_HERSHEY_SIMPLEX, scale,
+                  cv::Scalar(255, 255, 255), thickness, cv::LINE_AA);
     }
   }
   return strip;
-}
-
-void RenderStrip(const std::string& run_dir, const std::string& out_png,
-                 const StripOptions& options) {
-  const StripImage strip = ComposeStrip(run_dir, options);
-  if (!cv::imwrite(out_png, strip.image)) throw std::runtime_error("cannot write " + out_png);
 }
 
 std::string SnapshotName(double time) {
@@ -429,61 +381,100 @@ std::string SnapshotName(double time) {
   return name;
 }
 
-std::vector<std::string> WriteSnapshots(const std::string& run_dir, const std::string& out_dir,
-                                        const std::vector<double>& times,
-                                        const SnapshotOptions& options) {
-  RunScene scene(run_dir);
-  fs::create_directories(out_dir);
-  FrameRenderer renderer(scene.model(), options.width, options.height, options.render);
-  std::vector<std::string> written;
-  for (double t : times) {
-    const mjvCamera camera = ChaseCameraAt(scene, options.camera, options.fps, t);
-    const cv::Mat image = RenderRunFrame(scene, renderer, camera, scene.start_time() + t);
-    const std::string path = (fs::path(out_dir) / SnapshotName(t)).string();
-    if (!cv::imwrite(path, image)) throw std::runtime_error("cannot write " + path);
-    written.push_back(path);
+double SnapshotTime(const std::string& file_name) {
+  int milliseconds = 0;
+  char tail[8] = "";
+  if (std::sscanf(file_name.c_str(), "snapshot_%dms%7s", &milliseconds, tail) == 2 &&
+      std::string(tail) == ".png" && file_name == SnapshotName(milliseconds / 1000.0)) {
+    return milliseconds / 1000.0;
   }
-  return written;
+  return std::numeric_limits<double>::quiet_NaN();
 }
 
-SnapshotComparison CompareSnapshots(const std::string& run_dir_or_frames,
-                                    const std::string& golden_dir, const std::string& out_dir,
-                                    const CompareThresholds& thresholds) {
-  const std::vector<fs::path> goldens = GoldenImages(golden_dir);
-  fs::create_directories(out_dir);
-  std::string frames_dir = run_dir_or_frames;
-  if (fs::exists(fs::path(run_dir_or_frames) / "trace.csv")) {
-    // Render the candidate at the golden times and size.
-    const cv::Mat first = cv::imread(goldens.front().string(), cv::IMREAD_COLOR);
-    if (first.empty()) throw InputError(goldens.front().string(), 0, "", "unreadable PNG");
-    std::vector<double> times;
-    for (const fs::path& golden : goldens) {
-      const double t = SnapshotTime(golden.filename().string());
-      if (std::isfinite(t)) times.push_back(t);
+std::vector<double> DefaultSnapshotTimes(double duration_s) {
+  std::vector<double> times;
+  for (int quarter = 0; quarter <= 4; ++quarter) {
+    times.push_back(std::floor(duration_s * quarter * 250.0 + 1e-6) / 1000.0);
+  }
+  times.erase(std::unique(times.begin(), times.end()), times.end());
+  return times;
+}
+
+std::vector<cv::Mat> RenderSnapshots(const RunFiles& run, const std::vector<double>& times,
+                                     const SnapshotOptions& options) {
+  RunScene scene(run);
+  FrameRenderer renderer(scene.model(), options.width, options.height, options.render);
+  std::vector<cv::Mat> frames;
+  for (double t : times) {
+    const mjvCamera camera = ChaseCameraAt(scene, options.camera, options.fps, t);
+    frames.push_back(RenderRunFrame(scene, renderer, camera, scene.start_time() + t));
+  }
+  return frames;
+}
+
+std::vector<GoldenImage> LoadGoldenImages(const std::string& golden_dir) {
+  std::vector<GoldenImage> goldens;
+  if (fs::is_directory(golden_dir)) {
+    for (const auto& entry : fs::directory_iterator(golden_dir)) {
+      if (!entry.is_regular_file() || entry.path().extension() != ".png") continue;
+      GoldenImage golden;
+      golden.path = entry.path().string();
+      golden.time = SnapshotTime(entry.path().filename().string());
+      goldens.push_back(golden);
     }
+  }
+  if (goldens.empty()) throw InputError(golden_dir, 0, "", "no golden PNG images");
+  std::sort(goldens.begin(), goldens.end(),
+            [](const GoldenImage& a, const GoldenImage& b) { return a.path < b.path; });
+  for (GoldenImage& golden : goldens) {
+    golden.image = cv::imread(golden.path, cv::IMREAD_COLOR);
+    if (golden.image.empty()) throw InputError(golden.path, 0, "", "unreadable PNG");
+    if (golden.image.cols % 2 != 0 || golden.image.rows % 2 != 0) {
+      throw InputError(golden.path, 0, "", "image size must be even");
+    }
+  }
+  return goldens;
+}
+
+SnapshotComparison CompareSnapshots(const RunFiles& run, const std::vector<GoldenImage>& goldens,
+                                    const std::string& out_dir,
+                                    const CompareThresholds& thresholds) {
+  if (!out_dir.empty()) fs::create_directories(out_dir);
+  // Render the frames of each golden size with one renderer.
+  std::vector<cv::Mat> actual(goldens.size());
+  std::vector<bool> rendered(goldens.size(), false);
+  for (size_t i = 0; i < goldens.size(); ++i) {
+    if (rendered[i]) continue;
+    const cv::Size size = goldens[i].image.size();
+    std::vector<size_t> group;
+    std::vector<double> times;
+    for (size_t j = i; j < goldens.size(); ++j) {
+      // A golden whose name encodes no time has no frame to compare with.
+      if (goldens[j].image.size() != size || !std::isfinite(goldens[j].time)) continue;
+      group.push_back(j);
+      times.push_back(goldens[j].time);
+      rendered[j] = true;
+    }
+    if (times.empty()) continue;
     SnapshotOptions options;
-    options.width = first.cols;
-    options.height = first.rows;
-    frames_dir = (fs::path(out_dir) / "actual").string();
-    if (!times.empty()) WriteSnapshots(run_dir_or_frames, frames_dir, times, options);
+    options.width = size.width;
+    options.height = size.height;
+    std::vector<cv::Mat> frames = RenderSnapshots(run, times, options);
+    for (size_t k = 0; k < group.size(); ++k) actual[group[k]] = frames[k];
   }
 
   SnapshotComparison comparison;
-  comparison.passed = true;
-  for (const fs::path& golden_path : goldens) {
-    const cv::Mat golden = cv::imread(golden_path.string(), cv::IMREAD_COLOR);
-    if (golden.empty()) throw InputError(golden_path.string(), 0, "", "unreadable PNG");
-    const fs::path actual_path = fs::path(frames_dir) / golden_path.filename();
-    const cv::Mat actual = fs::exists(actual_path)
-                               ? cv::imread(actual_path.string(), cv::IMREAD_COLOR)
-                               : cv::Mat();
-    FrameComparison frame = CompareImages(actual, golden, thresholds);
-    frame.name = golden_path.stem().string();
-    if (!frame.passed) WriteMismatchReport(actual, golden, thresholds, out_dir, frame);
+  comparison.passed = !goldens.empty();
+  for (size_t i = 0; i < goldens.size(); ++i) {
+    FrameComparison frame = CompareImages(actual[i], goldens[i].image, thresholds);
+    frame.name = fs::path(goldens[i].path).stem().string();
+    if (!frame.passed && !out_dir.empty()) {
+      WriteMismatchReport(actual[i], goldens[i].image, thresholds, out_dir, frame);
+    }
     comparison.passed = comparison.passed && frame.passed;
     comparison.frames.push_back(frame);
   }
-  WriteComparisonIndex(comparison, out_dir);
+  if (!out_dir.empty()) WriteComparisonIndex(comparison, out_dir);
   return comparison;
 }
 

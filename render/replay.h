@@ -1,11 +1,14 @@
-// Rendering a finished run from its directory alone (BRIEF §7): the video with its
+// Rendering a finished run from its files alone (BRIEF §7): the video with its
 // overlays (video.mp4), the side-view strip of the robot at every touchdown
 // (strip.png, as the paper's Figs. 14-16), snapshots at chosen times, and the visual
-// regression check of snapshots against golden images. Each function loads
-// scene.xml, trace.csv, stones.json and steps.csv (run_files.h), puts each sampled
-// qpos through mj_forward and renders it; nothing is simulated again.
+// regression check of snapshots against golden images. Each function takes a loaded
+// run (run_files.h: scene.xml, trace.csv, stones.json, steps.csv, run.json), puts
+// each sampled qpos through mj_forward and renders it; nothing is simulated again.
+// Loading is separate from writing so a command can reject bad input before it
+// creates any output.
 #pragma once
 
+#include <functional>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
@@ -13,24 +16,22 @@
 #include "render/camera.h"
 #include "render/frame_renderer.h"
 #include "render/image_compare.h"
+#include "render/run_files.h"
 #include "render/video_writer.h"
 
 namespace stonewalk {
 
-struct RenderOptions {
-  // Frame size and rate; 0 takes run.json's "render" {width, height, fps} when it has
-  // one, else 1280 x 720 at 30 fps.
+struct VideoOptions {
+  // Frame size and rate; 0 takes the run's recorded format (RunFiles::format).
   int width = 0;
   int height = 0;
   double fps = 0.0;
-  // Output file; empty writes <run_dir>/video.mp4.
-  std::string output;
-  // Print "render: i/n frames" on stderr.
-  bool progress = true;
+  // Called after each encoded frame with (done, total); may be empty.
+  std::function<void(int, int)> progress;
   // Frames waiting for the encoder at most.
   size_t queue_capacity = 8;
   ChaseCameraSettings camera;
-  RenderSettings render;
+  FrameSettings render;
 };
 
 struct VideoSummary {
@@ -43,9 +44,14 @@ struct VideoSummary {
   PipelineTiming timing;
 };
 
-// Renders the run as a real-time video: round(T * fps) frames for a trace of T s,
-// frame i showing the trace at t0 + i / fps. Returns what was written.
-VideoSummary RenderVideo(const std::string& run_dir, const RenderOptions& options = {});
+// Number of frames of a real-time video of a run lasting duration_s: round(T * fps),
+// at least one.
+int VideoFrameCount(double duration_s, double fps);
+
+// Renders the run as a real-time video into `path` (an .mp4): VideoFrameCount frames,
+// frame i showing the trace at t0 + i / fps, with the title, HUD and overlays.
+VideoSummary RenderVideo(const RunFiles& run, const std::string& path,
+                         const VideoOptions& options = {});
 
 struct StripOptions {
   // Image height, pixels; the width follows the course's aspect, up to max_width.
@@ -53,6 +59,8 @@ struct StripOptions {
   int max_width = 4096;
   // A narrow field of view from far away keeps the side view nearly orthographic.
   double fovy_deg = 20.0;
+  // Looking slightly down so the stone tops and their windows are visible, degrees.
+  double elevation_deg = -12.0;
   // Print the step number above each pose.
   bool label_steps = true;
 };
@@ -69,10 +77,7 @@ struct StripImage {
 // course (stones, windows) rendered once as background; at each touchdown of
 // steps.csv the robot's pixels (found by a segmentation render, mjRND_IDCOLOR) pasted
 // onto it, later steps in front.
-StripImage ComposeStrip(const std::string& run_dir, const StripOptions& options = {});
-// Writes ComposeStrip's image to out_png.
-void RenderStrip(const std::string& run_dir, const std::string& out_png,
-                 const StripOptions& options = {});
+StripImage ComposeStrip(const RunFiles& run, const StripOptions& options = {});
 
 struct SnapshotOptions {
   int width = 640;
@@ -81,26 +86,40 @@ struct SnapshotOptions {
   // equals frame i of a video at this rate and size.
   double fps = 30.0;
   ChaseCameraSettings camera;
-  RenderSettings render;
+  FrameSettings render;
 };
 
-// File name of the snapshot at time t: "snapshot_<milliseconds, 6 digits>ms.png".
+// File name of the snapshot at time t (from the trace's start):
+// "snapshot_<milliseconds, 6 digits>ms.png".
 std::string SnapshotName(double time);
+// The time a SnapshotName encodes, or NaN for any other name.
+double SnapshotTime(const std::string& file_name);
 
-// Renders video-style frames (chase camera, overlays, HUD) at the given times and
-// writes them to out_dir/SnapshotName(t); returns the paths written.
-std::vector<std::string> WriteSnapshots(const std::string& run_dir, const std::string& out_dir,
-                                        const std::vector<double>& times,
-                                        const SnapshotOptions& options = {});
+// The fixed snapshot times of a run lasting duration_s: 0, T/4, T/2, 3T/4 and T,
+// rounded down to whole milliseconds.
+std::vector<double> DefaultSnapshotTimes(double duration_s);
 
-// Compares every PNG in golden_dir with the same-named image of a candidate:
-// `run_dir_or_frames` is either a run directory (it has trace.csv; the snapshots are
-// rendered at the times and size the golden names and images give, into
-// out_dir/actual/) or a directory of frames. For each failing frame writes the diff
-// image and HTML page into out_dir; always writes out_dir/index.html. Throws
-// InputError when golden_dir holds no PNG.
-SnapshotComparison CompareSnapshots(const std::string& run_dir_or_frames,
-                                    const std::string& golden_dir, const std::string& out_dir,
+// Renders video-style frames (chase camera, overlays, HUD) at the given times,
+// seconds from the trace's start.
+std::vector<cv::Mat> RenderSnapshots(const RunFiles& run, const std::vector<double>& times,
+                                     const SnapshotOptions& options = {});
+
+struct GoldenImage {
+  std::string path;
+  // SnapshotTime of its name (NaN when the name encodes none).
+  double time = 0.0;
+  cv::Mat image;
+};
+
+// Every PNG in golden_dir, sorted by name; throws InputError naming the directory
+// when it holds none and naming the file when one cannot be read.
+std::vector<GoldenImage> LoadGoldenImages(const std::string& golden_dir);
+
+// Renders the run at each golden image's time and size and compares the frames
+// (image_compare.h). When out_dir is not empty, writes into it the diff image and
+// the side-by-side HTML page of each mismatch, and index.html over all frames.
+SnapshotComparison CompareSnapshots(const RunFiles& run, const std::vector<GoldenImage>& goldens,
+                                    const std::string& out_dir,
                                     const CompareThresholds& thresholds = {});
 
 }  // namespace stonewalk

@@ -1,7 +1,9 @@
 #include "render/run_files.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include "core/csv.h"
 #include "core/error.h"
@@ -40,7 +42,12 @@ TraceSamples ReadTrace(const std::string& path, int nq) {
     }
     trace.stance[r] = table.rows[r][static_cast<size_t>(stance)];
     trace.domain[r] = table.rows[r][static_cast<size_t>(domain)];
-    for (int k = 0; k < 4; ++k) trace.barriers[r][k] = table.number(r, barrier_columns[k]);
+    for (int k = 0; k < 4; ++k) {
+      // An inactive barrier may be written as an empty field.
+      const bool empty = table.rows[r][static_cast<size_t>(barrier_columns[k])].empty();
+      trace.barriers[r][k] =
+          empty ? std::numeric_limits<double>::quiet_NaN() : table.number(r, barrier_columns[k]);
+    }
   }
   return trace;
 }
@@ -97,20 +104,37 @@ std::vector<Touchdown> ReadTouchdowns(const std::string& path) {
   return touchdowns;
 }
 
-std::string ReadTitle(const std::string& run_dir) {
+// Title and format from run.json, when the run has one.
+void ReadRunJson(const std::string& run_dir, RunFiles& run) {
   const fs::path run_json = fs::path(run_dir) / "run.json";
   std::string name = fs::path(run_dir).lexically_normal().filename().string();
   if (name.empty()) name = fs::path(run_dir).lexically_normal().parent_path().filename().string();
-  if (!fs::exists(run_json)) return name;
-  const nlohmann::json run = ReadJson(run_json.string());
-  std::string title = name;
-  if (run.contains("scenario") && run["scenario"].is_string()) {
-    title = run["scenario"].get<std::string>();
+  run.title = name;
+  if (!fs::exists(run_json)) return;
+  const std::string path = run_json.string();
+  const nlohmann::json root = ReadJson(path);
+  if (!root.is_object()) throw InputError(path, 0, "", "expected a JSON object");
+  try {
+    if (root.contains("scenario")) run.title = root["scenario"].get<std::string>();
+    if (root.contains("seed"))
+      run.title += "  seed " + std::to_string(root["seed"].get<long long>());
+  } catch (const nlohmann::json::exception& error) {
+    throw InputError(path, 0, "scenario/seed", error.what());
   }
-  if (run.contains("seed") && run["seed"].is_number_integer()) {
-    title += "  seed " + std::to_string(run["seed"].get<long long>());
+  if (!root.contains("render")) return;
+  try {
+    const nlohmann::json& render = root.at("render");
+    run.format.width = render.value("width", run.format.width);
+    run.format.height = render.value("height", run.format.height);
+    run.format.fps = render.value("fps", run.format.fps);
+  } catch (const nlohmann::json::exception& error) {
+    throw InputError(path, 0, "render", error.what());
   }
-  return title;
+  const VideoFormat& f = run.format;
+  if (f.width <= 0 || f.height <= 0 || f.width % 2 != 0 || f.height % 2 != 0 || !(f.fps > 0.0) ||
+      !std::isfinite(f.fps)) {
+    throw InputError(path, 0, "render", "frame size must be positive and even, fps positive");
+  }
 }
 
 }  // namespace
@@ -122,13 +146,14 @@ size_t TraceSamples::RowAt(double time) const {
 
 RunFiles LoadRun(const std::string& run_dir) {
   const fs::path dir(run_dir);
+  if (!fs::is_directory(dir)) throw InputError(run_dir, 0, "", "not a run directory");
   RunFiles run;
   run.dir = run_dir;
   run.model = LoadModel((dir / "scene.xml").string());
   run.trace = ReadTrace((dir / "trace.csv").string(), run.model->nq);
   run.stones = ReadStones((dir / "stones.json").string());
   run.touchdowns = ReadTouchdowns((dir / "steps.csv").string());
-  run.title = ReadTitle(run_dir);
+  ReadRunJson(run_dir, run);
   return run;
 }
 

@@ -1,18 +1,19 @@
 // What the renderer reads from a run directory (BRIEF §7): the simulated MJCF
 // (scene.xml), the joint trajectory (trace.csv qpos and barrier columns), the stones'
 // foothold windows (stones.json) and the touchdowns (steps.csv); run.json is optional
-// and only names the video's title. Nothing here simulates: a run can be rendered
-// again long after it was made. Malformed files throw InputError (core/error.h).
+// and gives the video's title (scenario, seed) and format (its "render" object).
+// Nothing here simulates: a run can be rendered again long after it was made.
+// Missing or malformed files throw InputError (core/error.h) naming the file.
 #pragma once
 
 #include <mujoco/mujoco.h>
-
-#include "model/model.h"
 
 #include <array>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include "model/model.h"
 
 namespace stonewalk {
 
@@ -40,13 +41,20 @@ struct TraceSamples {
   // "left" or "right" per row; "ds" or "ss" per row.
   std::vector<std::string> stance;
   std::vector<std::string> domain;
-  // h1..h4 per row (NaN where a barrier is inactive).
+  // h1..h4 per row (NaN where a barrier is inactive: the file holds nan or nothing).
   std::vector<std::array<double, 4>> barriers;
 
   size_t rows() const { return t.size(); }
   const double* qpos_row(size_t row) const { return qpos.data() + row * static_cast<size_t>(nq); }
   // The last row with t <= time (the first row for earlier times).
   size_t RowAt(double time) const;
+};
+
+// The scenario's [render] settings as run.json records them.
+struct VideoFormat {
+  int width = 1280;
+  int height = 720;
+  double fps = 30.0;
 };
 
 struct RunFiles {
@@ -57,10 +65,15 @@ struct RunFiles {
   std::vector<Touchdown> touchdowns;
   // "<scenario>  seed <seed>" from run.json, or the directory's name.
   std::string title;
+  VideoFormat format;
+
+  double start_time() const { return trace.t.front(); }
+  double duration() const { return trace.t.back() - trace.t.front(); }
 };
 
 // Loads scene.xml with mj_loadXML (so relative includes resolve against the run
-// directory), trace.csv, stones.json, steps.csv and, when present, run.json.
+// directory), trace.csv, stones.json, steps.csv and, when present, run.json. The
+// format must have a positive even size (H.264 needs it) and a positive fps.
 RunFiles LoadRun(const std::string& run_dir);
 
 }  // namespace stonewalk

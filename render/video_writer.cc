@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdio>
 #include <exception>
+#include <memory>
 #include <stdexcept>
 #include <thread>
 
@@ -19,32 +20,6 @@ int Fourcc(const std::string& code) {
 double Seconds(std::chrono::steady_clock::duration d) {
   return std::chrono::duration<double>(d).count();
 }
-
-class Progress {
- public:
-  Progress(std::string label, int total)
-      : label_(std::move(label)), total_(total), terminal_(isatty(STDERR_FILENO) == 1) {}
-
-  void Report(int done) {
-    if (terminal_) {
-      std::fprintf(stderr, "\r%s: %d/%d frames", label_.c_str(), done, total_);
-      if (done == total_) std::fputc('\n', stderr);
-      return;
-    }
-    // Print when `done` crosses the next tenth of the total (and at the end).
-    const int tenth = static_cast<int>((10LL * done) / std::max(total_, 1));
-    if (tenth > last_tenth_ || done == total_) {
-      std::fprintf(stderr, "%s: %d/%d frames\n", label_.c_str(), done, total_);
-      last_tenth_ = tenth;
-    }
-  }
-
- private:
-  std::string label_;
-  int total_;
-  bool terminal_;
-  int last_tenth_ = 0;
-};
 
 }  // namespace
 
@@ -77,20 +52,38 @@ void VideoEncoder::Write(const cv::Mat& bgr) {
 
 void VideoEncoder::Close() { writer_.release(); }
 
+std::function<void(int, int)> StderrFrameProgress(const std::string& label) {
+  const bool terminal = isatty(STDERR_FILENO) == 1;
+  auto last_tenth = std::make_shared<int>(0);
+  return [label, terminal, last_tenth](int done, int total) {
+    if (terminal) {
+      std::fprintf(stderr, "\r%s: %d/%d frames", label.c_str(), done, total);
+      if (done == total) std::fputc('\n', stderr);
+      return;
+    }
+    // Print when `done` crosses the next tenth of the total (and at the end).
+    const int tenth = static_cast<int>((10LL * done) / std::max(total, 1));
+    if (tenth > *last_tenth || done == total) {
+      std::fprintf(stderr, "%s: %d/%d frames\n", label.c_str(), done, total);
+      *last_tenth = tenth;
+    }
+  };
+}
+
 PipelineTiming RenderAndEncode(int frame_count, const std::function<cv::Mat(int)>& render_frame,
                                VideoEncoder& encoder, size_t queue_capacity,
-                               const std::string& label) {
+                               const std::function<void(int, int)>& progress) {
   const auto start = std::chrono::steady_clock::now();
   BoundedQueue<cv::Mat> queue(queue_capacity);
   std::exception_ptr encode_error;
-  Progress progress(label, frame_count);
   std::thread encoding([&] {
     try {
       cv::Mat frame;
       int encoded = 0;
       while (queue.Pop(frame)) {
         encoder.Write(frame);
-        progress.Report(++encoded);
+        ++encoded;
+        if (progress) progress(encoded, frame_count);
       }
     } catch (...) {
       encode_error = std::current_exception();

@@ -13,6 +13,8 @@
 #include <opencv2/videoio.hpp>
 #include <string>
 
+#include "render/run_media.h"
+
 namespace stonewalk {
 
 class VideoEncoder {
@@ -93,11 +95,11 @@ struct PipelineTiming {
 };
 
 // Renders frames 0..frame_count-1 with render_frame (on the calling thread) and
-// encodes them on a second thread through a queue of queue_capacity frames. Prints
-// "<label>: i/n frames" on stderr: every frame (overwriting the line) when stderr is a
-// terminal, otherwise at every ~10 %. Rethrows the first exception of either thread.
+// encodes them on a second thread through a queue of queue_capacity frames; calls
+// progress(done, frame_count), when given, on the encoding thread after each encoded
+// frame. Rethrows the first exception of either thread.
 PipelineTiming RenderAndEncode(int frame_count, const std::function<cv::Mat(int)>& render_frame,
                                VideoEncoder& encoder, size_t queue_capacity = 8,
-                               const std::string& label = "render");
+                               const std::function<void(int, int)>& progress = {});
 
 }  // namespace stonewalk
