@@ -18,6 +18,7 @@
 #include "core/run_directory.h"
 #include "core/scenario.h"
 #include "model/model.h"
+#include "render/run_media.h"
 #include "report/html_report.h"
 #include "sim/joint_hold_controller.h"
 #include "sim/run_loop.h"
@@ -80,6 +81,11 @@ int RunCommand(const RunCommandOptions& options) {
   if (Interrupted()) {
     std::fprintf(stderr, "stonewalk: interrupted; %s left as it was\n", out.c_str());
     return 130;
+  }
+  if (options.video) {
+    const std::string dir = staged.path();
+    WriteRunVideo(dir, dir + "/video.mp4", StderrFrameProgress(scenario.name + " video"));
+    WriteStrip(dir, dir + "/strip.png");
   }
   if (options.report) {
     std::fprintf(stderr, "%s: writing figures and report.html\n", scenario.name.c_str());
