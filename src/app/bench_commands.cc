@@ -10,6 +10,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -22,6 +25,7 @@
 #include "core/json_file.h"
 #include "core/scenario.h"
 #include "model/model.h"
+#include "render/replay.h"
 #include "sim/run_loop.h"
 
 namespace stonewalk {
@@ -82,6 +86,67 @@ nlohmann::json MeasurePhysicsStep(const fs::path& run_dir) {
   return {{"median", Quantile(us, 0.5)}, {"p99", Quantile(us, 0.99)}, {"samples", steps}};
 }
 
+// Our video pipeline on the closed-loop run at 1280×720, 30 fps: frames per second of
+// rendering alone (the rendering thread's time) and of render + H.264 encode (wall).
+nlohmann::json MeasureRender(const fs::path& run_dir, const fs::path& work) {
+  const RunFiles run = LoadRun(run_dir.string());
+  VideoOptions options;
+  options.width = 1280;
+  options.height = 720;
+  options.fps = 30.0;
+  const VideoSummary video = RenderVideo(run, (work / "bench.mp4").string(), options);
+  return {{"render_fps", video.frames / video.timing.render_s},
+          {"render_encode_fps", video.frames / video.timing.wall_s},
+          {"render_frames", video.frames}};
+}
+
+// MuJoCo's own off-screen sample (record.cc from libmujoco-samples), compiled now with
+// -DMJ_OSMESA, rendering the same scene at 1280×720 with the same pinned settings
+// (no multisampling). It steps the physics between frames as the sample does; its raw
+// RGB frames are counted by the size of the file it writes.
+nlohmann::json MeasureRecordSample(const fs::path& run_dir, const fs::path& work) {
+  const std::string samples = "/usr/share/doc/libmujoco-samples/examples";
+  if (!fs::exists(samples + "/record.cc")) {
+    return {{"record_sample_fps", nullptr}, {"record_sample_note", "libmujoco-samples missing"}};
+  }
+  const std::string exe = (work / "record").string();
+  const std::string compile = "g++ -O2 -std=c++17 -DMJ_OSMESA -I" + samples + " " + samples +
+                              "/record.cc -o " + exe + " $(pkg-config --cflags --libs osmesa)"
+                              " -lmujoco 2>" + (work / "record_build.log").string();
+  if (std::system(compile.c_str()) != 0) {
+    return {{"record_sample_fps", nullptr}, {"record_sample_note", "record.cc did not compile"}};
+  }
+  // The scene with the sample's offscreen buffer at 1280×720 and no multisampling.
+  std::string xml;
+  {
+    std::ifstream in(run_dir / "scene.xml");
+    xml.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const auto set_attr = [&xml](const std::string& name, const std::string& value) {
+    const size_t at = xml.find(name + "=\"");
+    if (at == std::string::npos) return;
+    const size_t end = xml.find('"', at + name.size() + 2);
+    xml.replace(at, end - at + 1, name + "=\"" + value + "\"");
+  };
+  set_attr("offwidth", "1280");
+  set_attr("offheight", "720");
+  const size_t quality = xml.find("<quality ");
+  if (quality != std::string::npos) xml.insert(quality + 9, "offsamples=\"0\" ");
+  const fs::path scene = run_dir / "scene_record_sample.xml";
+  std::ofstream(scene) << xml;
+  const double duration = 4.0, fps = 30.0;
+  const fs::path frames_file = work / "record.rgb";
+  const std::string run = exe + " " + scene.string() + " " + std::to_string(duration) + " " +
+                          std::to_string(fps) + " " + frames_file.string() + " >/dev/null 2>&1";
+  const auto start = Clock::now();
+  [[maybe_unused]] const int ignored = std::system(run.c_str());  // the sample exits 1
+  const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+  const double frames =
+      fs::exists(frames_file) ? static_cast<double>(fs::file_size(frames_file)) / (1280 * 720 * 3)
+                              : 0.0;
+  return {{"record_sample_fps", frames / wall}, {"record_sample_frames", frames}};
+}
+
 // The whole `stonewalk demo` in a child process: wall time and peak resident memory.
 nlohmann::json MeasureDemo(const fs::path& out_dir) {
   const auto start = Clock::now();
@@ -104,8 +169,9 @@ nlohmann::json MeasureDemo(const fs::path& out_dir) {
 }
 
 int BenchCommand(const std::string& only, const std::string& json_path, bool with_demo) {
-  if (!only.empty() && only != "physics" && only != "demo") {
-    throw InputError("<command line>", 0, "--only", "expected physics or demo, got '" + only + "'");
+  if (!only.empty() && only != "physics" && only != "render" && only != "demo") {
+    throw InputError("<command line>", 0, "--only",
+                     "expected physics, render or demo, got '" + only + "'");
   }
   ScratchDir scratch;
   nlohmann::json j;
@@ -117,9 +183,15 @@ int BenchCommand(const std::string& only, const std::string& json_path, bool wit
     std::fprintf(stderr, "bench: mj_step on the same scene...\n");
     j["physics_step_us"] = MeasurePhysicsStep(run_dir);
   }
+  if (only.empty() || only == "render") {
+    if (!fs::exists(run_dir / "run.json")) MeasureRealtimeFactor(run_dir);
+    std::fprintf(stderr, "bench: rendering 1280x720 video, then MuJoCo's record.cc sample...\n");
+    j.update(MeasureRender(run_dir, scratch.path));
+    j.update(MeasureRecordSample(run_dir, scratch.path));
+  }
   if ((only.empty() && with_demo) || only == "demo") {
     std::fprintf(stderr, "bench: the whole demo...\n");
-    for (const auto& [key, value] : MeasureDemo(scratch.path / "demo").items()) j[key] = value;
+    j.update(MeasureDemo(scratch.path / "demo"));
   }
   j["versions"] = {{"stonewalk", STONEWALK_VERSION}, {"mujoco", mj_versionString()}};
   const std::string text = j.dump(2);
@@ -136,7 +208,7 @@ void AddBenchCommands(CLI::App& app, CommandAction* selected) {
   auto no_demo = std::make_shared<bool>(false);
   CLI::App* bench = app.add_subcommand(
       "bench", "Measure physics, closed-loop real-time factor and the whole demo");
-  bench->add_option("--only", *only, "measure one part: physics or demo");
+  bench->add_option("--only", *only, "measure one part: physics, render or demo");
   bench->add_option("--json", *json_path, "also write the figures to this JSON file");
   bench->add_flag("--no-demo", *no_demo, "skip the whole-demo measurement (it takes minutes)");
   bench->callback([=] {
