@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <initializer_list>
 #include <limits>
+#include <mutex>
 #include <stdexcept>
 
 #include "report/statistics.h"
@@ -520,6 +521,10 @@ const std::vector<FigureSpec>& FigureSet() {
 }
 
 void WriteFigures(const FigureData& data, const std::string& dir) {
+  // The shared graph (and MathGL's own process-wide settings) serve one figure set at a
+  // time, so runs written side by side (the demo's workers) take turns here.
+  static std::mutex shared_graph_in_use;
+  const std::lock_guard<std::mutex> lock(shared_graph_in_use);
   for (const auto& figure : FigureSet()) figure.plot(data, (fs::path(dir) / figure.name).string());
 }
 
