@@ -215,8 +215,9 @@ void ReadSteps(const fs::path& path, const std::map<int, Stone>& stones, RunData
 // Controller quantities a controller may not compute (a joint-hold controller has no
 // barriers): an empty field reads as NaN, anything else must be a number.
 bool MayBeEmpty(const std::string& column) {
-  static const std::set<std::string> names = {"h1", "h2", "h3", "h4",    "B1",         "B2",
-                                              "B3", "B4", "V",  "delta", "delta_gamma"};
+  static const std::set<std::string> names = {"h1", "h2",    "h3",          "h4",
+                                              "B1", "B2",    "B3",          "B4",
+                                              "V",  "delta", "delta_gamma", "qp_us"};
   return names.count(column) > 0;
 }
 
@@ -281,9 +282,26 @@ void ReadTrace(const fs::path& path, RunData& run) {
 
   const std::vector<double> qp_us = Values(table, "qp_us");
   for (size_t r = 0; r < qp_us.size(); ++r) {
-    if (run.qp_status[r] == "none") continue;  // no QP was solved at this tick
+    if (run.qp_status[r] == "none" || !std::isfinite(qp_us[r])) continue;  // no measured solve
     figures.qp_solve_us.push_back(qp_us[r]);
     figures.qp_solve_time.push_back(figures.time[r]);
+  }
+}
+
+// timing.csv (t, qp_status, qp_us): the measured solve times a run keeps out of
+// trace.csv so that trace.csv is reproducible byte for byte. They replace the trace's.
+void ReadTiming(const fs::path& path, RunData& run) {
+  const CsvTable table = ReadCsv(path.string());
+  const int status_col = table.column("qp_status");
+  const std::vector<double> t = Values(table, "t");
+  const std::vector<double> qp_us = Values(table, "qp_us");
+  FigureData& figures = run.figures;
+  figures.qp_solve_us.clear();
+  figures.qp_solve_time.clear();
+  for (size_t r = 0; r < table.rows.size(); ++r) {
+    if (table.rows[r][static_cast<size_t>(status_col)] == "none") continue;
+    figures.qp_solve_us.push_back(qp_us[r]);
+    figures.qp_solve_time.push_back(t[r]);
   }
 }
 
@@ -304,6 +322,7 @@ RunData ReadRunData(const std::string& run_dir) {
   run.info.planned_steps = static_cast<int>(stone_map.size());
   ReadSteps(steps, stone_map, run);
   ReadTrace(trace, run);
+  if (fs::exists(dir / "timing.csv")) ReadTiming(dir / "timing.csv", run);
   return run;
 }
 

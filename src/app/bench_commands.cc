@@ -64,7 +64,7 @@ double MeasureRealtimeFactor(const fs::path& run_dir) {
   RunSettings settings;
   settings.robot_xml = DefaultModelPath();
   fs::create_directories(run_dir);
-  const RunOutcome outcome = SimulateRun(scenario, settings, DefaultController(), run_dir);
+  const RunOutcome outcome = SimulateRun(scenario, settings, DefaultController(scenario), run_dir);
   return outcome.summary["simulated_time_s"].get<double>() /
          outcome.summary["timings"]["simulate_wall_s"].get<double>();
 }

@@ -20,7 +20,7 @@
 #include "model/model.h"
 #include "render/run_media.h"
 #include "report/html_report.h"
-#include "sim/joint_hold_controller.h"
+#include "sim/walking_controller.h"
 #include "sim/run_loop.h"
 
 namespace stonewalk {
@@ -43,10 +43,8 @@ std::function<void(double, int, int)> ProgressPrinter(const std::string& label) 
 
 }  // namespace
 
-ControllerFactory DefaultController() {
-  return [](const mjModel* m, const terrain::Course&) -> std::unique_ptr<Controller> {
-    return std::make_unique<JointHoldController>(m, "stand", JointHoldSettings{});
-  };
+ControllerFactory DefaultController(const Scenario& scenario) {
+  return WalkingControllerFactory(scenario);
 }
 
 bool Interrupted() { return g_interrupted.load(); }
@@ -76,7 +74,7 @@ int RunCommand(const RunCommandOptions& options) {
   settings.robot_xml = DefaultModelPath();
   settings.progress = ProgressPrinter("run " + scenario.name);
   settings.interrupted = Interrupted;
-  const RunOutcome outcome = SimulateRun(scenario, settings, DefaultController(), staged.path());
+  const RunOutcome outcome = SimulateRun(scenario, settings, DefaultController(scenario), staged.path());
   if (settings.progress) std::fputc('\n', stderr);
   if (Interrupted()) {
     std::fprintf(stderr, "stonewalk: interrupted; %s left as it was\n", out.c_str());

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "core/scenario.h"
 #include "sim/run_loop.h"
 
 namespace stonewalk {
@@ -20,8 +21,9 @@ struct RunCommandOptions {
   bool report = true;
 };
 
-// The controller `run` and `demo` use.
-ControllerFactory DefaultController();
+// The controller `run` and `demo` use: the CLF-ECBF-QP walking controller with its
+// start sequence (sim/walking_controller.h).
+ControllerFactory DefaultController(const Scenario& scenario);
 
 int RunCommand(const RunCommandOptions& options);
 int DemoCommand(const std::string& out_dir);

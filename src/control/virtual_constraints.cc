@@ -190,6 +190,14 @@ OutputTracker::OutputTracker(const GaitReference& reference, int nv, int nu, dou
   curves_.emplace_back(reference_.domains[1].alpha);
 }
 
+void OutputTracker::SetReference(const GaitReference& reference) {
+  ValidateGaitReference(reference);
+  reference_ = reference;
+  curves_.clear();
+  curves_.emplace_back(reference_.domains[0].alpha);
+  curves_.emplace_back(reference_.domains[1].alpha);
+}
+
 const OutputDynamics& OutputTracker::Update(SupportDomain domain, bool entering, double time,
                                             double domain_start, const ActualOutputs& actual,
                                             const Eigen::VectorXd& qvel,
@@ -247,15 +255,21 @@ const OutputDynamics& OutputTracker::Update(SupportDomain domain, bool entering,
 
   // y1 = δṗ_hip − vd, with the hip position term of GaitReference for a time-based τ.
   const double hip_rate = actual.hip_jacobian.dot(qvel);
-  double hip_feedback = 0.0, hip_feedback_rate = 0.0;
+  // Time-based τ: δp_hip^d = hip_start + σ(τ)(hip_end − hip_start), σ = 3τ² − 2τ³ (at
+  // rest at both ends), so δṗ_hip^d = σ′τ̇Δ and its derivative σ″τ̇²Δ enters L_f y1.
+  double hip_feedback = 0.0, hip_feedback_rate = 0.0, hip_desired_rate = 0.0;
+  double hip_desired_acc = 0.0;
   if (reference_.phase == PhaseSource::kTime) {
     const double gain = reference_.hip_position_gain;
-    const double hip_desired = ref.hip_start + tau * (ref.hip_end - ref.hip_start);
-    const double hip_desired_rate = tau_dot * (ref.hip_end - ref.hip_start);
+    const double span = ref.hip_end - ref.hip_start;
+    const double sigma = tau * tau * (3.0 - 2.0 * tau);
+    const double hip_desired = ref.hip_start + sigma * span;
+    hip_desired_rate = 6.0 * tau * (1.0 - tau) * tau_dot * span;
+    hip_desired_acc = 6.0 * (1.0 - 2.0 * tau) * tau_dot * tau_dot * span;
     hip_feedback = gain * (hip_desired - actual.hip_position);
     hip_feedback_rate = gain * (hip_desired_rate - hip_rate);
   }
-  o.eta(0) = hip_rate - reference_.vd - hip_feedback;
+  o.eta(0) = hip_rate - reference_.vd - hip_desired_rate - hip_feedback;
   for (int i = 0; i < n2; ++i) {
     const double linear = offset0_(i) + offset_rate0_(i) * elapsed;
     const double offset = w * linear;
@@ -269,7 +283,7 @@ const OutputDynamics& OutputTracker::Update(SupportDomain domain, bool entering,
 
   // ẏ1 = J_hip q̈ and ÿ2 = J_eff q̈ + curvature with q̈ = a_q + B_q u (eq. (4)).
   o.A.row(0).noalias() = actual.hip_jacobian * dynamics.qacc_gain;
-  o.drift(0) = actual.hip_jacobian.dot(dynamics.qacc_offset) - hip_feedback_rate;
+  o.drift(0) = actual.hip_jacobian.dot(dynamics.qacc_offset) - hip_desired_acc - hip_feedback_rate;
   o.A.bottomRows(n2).noalias() = jacobian_.topRows(n2) * dynamics.qacc_gain;
   o.drift.tail(n2).noalias() = jacobian_.topRows(n2) * dynamics.qacc_offset;
   o.drift.tail(n2) += curvature_.head(n2);

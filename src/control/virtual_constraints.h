@@ -112,9 +112,10 @@ struct GaitReference {
   std::array<DomainReference, 2> domains;
   double vd = 0.6;  // desired forward hip velocity [m/s]
   PhaseSource phase = PhaseSource::kHipPosition;
-  // PhaseSource::kTime only: δp_hip then has a desired value too, hip_start + τ·(hip_end −
-  // hip_start), and the velocity output becomes y1 = δṗ_hip − vd − k·(δp_hip^d − δp_hip)
-  // with k this gain [1/s], so a standing robot does not drift (y1 stays relative degree 1).
+  // PhaseSource::kTime only: δp_hip then has a desired value too, hip_start + σ(τ)·(hip_end −
+  // hip_start) with σ(τ) = 3τ² − 2τ³, and the velocity output becomes y1 = δṗ_hip − vd − δṗ_hip^d −
+  // k·(δp_hip^d − δp_hip) with k this gain [1/s], so a standing robot does not drift and a
+  // moving hip follows its desired path (y1 stays relative degree 1).
   double hip_position_gain = 2.0;
 };
 
@@ -163,6 +164,11 @@ class OutputTracker {
  public:
   // blend_time > 0 [s]. Throws what ValidateGaitReference throws.
   OutputTracker(const GaitReference& reference, int nv, int nu, double blend_time);
+
+  // Replaces the reference (throws what ValidateGaitReference throws, keeping the old
+  // one); takes effect at the next Update, which should be a domain entry. Allocates.
+  void SetReference(const GaitReference& reference);
+  const GaitReference& reference() const { return reference_; }
 
   // entering: the first tick of this domain (records the blend offsets);
   // time: now; domain_start: when the domain began (for PhaseSource::kTime).

@@ -49,6 +49,11 @@ class ClfQpController : public Controller {
 
   std::string name() const override { return "clf_ecbf_qp"; }
 
+  // Replaces the gait reference (throws std::invalid_argument for a bad one, keeping the
+  // old); meant for the first tick of a domain, when the entry blend restarts.
+  void SetReference(const GaitReference& reference) { tracker_.SetReference(reference); }
+  const GaitReference& reference() const { return tracker_.reference(); }
+
   // Fills ctrl (finite, within ±torque_limit), tau, h, B, V, delta, delta_gamma,
   // qp_status ("ok", or the failure word of the full QP when the fallback of
   // clf_ecbf_qp.h was applied) and qp_us (the QP solve time).

@@ -1,3 +1,4 @@
-# The CLF-ECBF-QP controller (src/sim/clf_qp_controller.*); included by
-# src/sim/CMakeLists.txt.
-target_sources(stonewalk_sim PRIVATE ${CMAKE_CURRENT_LIST_DIR}/clf_qp_controller.cc)
+# The CLF-ECBF-QP controller (src/sim/clf_qp_controller.*) and the walking controller of
+# `stonewalk run` (src/sim/walking_controller.*); included by src/sim/CMakeLists.txt.
+target_sources(stonewalk_sim PRIVATE ${CMAKE_CURRENT_LIST_DIR}/clf_qp_controller.cc
+                                     ${CMAKE_CURRENT_LIST_DIR}/walking_controller.cc)

@@ -123,7 +123,8 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
   // Step 0 is made by the foot of stone 0; the other foot stands.
   const Foot first_swing = ToFoot(course.stones.front().foot);
   HybridTracker tracker(Other(first_swing), HybridTrackerSettings{});
-  TraceWriter trace((fs::path(dir) / "trace.csv").string(), m);
+  TraceWriter trace((fs::path(dir) / "trace.csv").string(),
+                    (fs::path(dir) / "timing.csv").string(), m);
 
   StepContext context;
   context.stance = tracker.stance();
@@ -151,6 +152,9 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
 
   while (d->time < std::min(time_limit, end_time)) {
     if (settings.interrupted && settings.interrupted()) break;
+    // mj_step leaves M, the Jacobians and the contact forces one physics step older than
+    // qpos/qvel; recompute them so contact tracking and the controller see one state.
+    mj_forward(m, d);
     const ContactSummary contacts = monitor.Read(m, d);
     const HybridEvent event = tracker.Update(d->time, contacts);
     if (event == HybridEvent::kTouchdown && !context.course_done) {

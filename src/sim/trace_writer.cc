@@ -14,8 +14,11 @@ std::vector<std::string> TraceColumns(int nq, int nv, int nu) {
   return columns;
 }
 
-TraceWriter::TraceWriter(const std::string& path, const mjModel* m)
-    : m_(m), csv_(path, TraceColumns(m->nq, m->nv, m->nu)) {}
+TraceWriter::TraceWriter(const std::string& trace_path, const std::string& timing_path,
+                         const mjModel* m)
+    : m_(m),
+      csv_(trace_path, TraceColumns(m->nq, m->nv, m->nu)),
+      timing_(timing_path, {"t", "qp_status", "qp_us"}) {}
 
 void TraceWriter::Write(const mjData* d, const StepContext& context, const TickRecord& record) {
   csv_.field(d->time);
@@ -31,8 +34,12 @@ void TraceWriter::Write(const mjData* d, const StepContext& context, const TickR
   csv_.field(record.delta);
   csv_.field(record.delta_gamma);
   csv_.field(record.qp_status);
-  csv_.field(record.qp_us);
+  csv_.field(kNotApplicable);  // measured times go to timing.csv (see the header)
   csv_.end_row();
+  timing_.field(d->time);
+  timing_.field(record.qp_status);
+  timing_.field(record.qp_us);
+  timing_.end_row();
 }
 
 const std::vector<std::string>& StepColumns() {

@@ -1,5 +1,8 @@
-// Writes trace.csv (one row per control tick, BRIEF §7 columns) and steps.csv (one
-// row per simulated touchdown).
+// Writes trace.csv (one row per control tick, BRIEF §7 columns), timing.csv (the
+// measured QP solve time of each tick) and steps.csv (one row per simulated touchdown).
+// Measured times differ from run to run, so trace.csv keeps its qp_us column but
+// writes nan there: trace.csv is then byte-identical for the same scenario and seed,
+// and the times live in timing.csv (t, qp_status, qp_us) beside it.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -16,13 +19,17 @@ std::vector<std::string> TraceColumns(int nq, int nv, int nu);
 
 class TraceWriter {
  public:
-  TraceWriter(const std::string& path, const mjModel* m);
+  TraceWriter(const std::string& trace_path, const std::string& timing_path, const mjModel* m);
   void Write(const mjData* d, const StepContext& context, const TickRecord& record);
-  void Close() { csv_.close(); }
+  void Close() {
+    csv_.close();
+    timing_.close();
+  }
 
  private:
   const mjModel* m_;
   CsvWriter csv_;
+  CsvWriter timing_;
 };
 
 // One simulated touchdown as written to steps.csv.
