@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "app/allocation_counter.h"
 #include "app/command_registry.h"
 #include "app/commands.h"
 #include "core/error.h"
@@ -57,16 +58,27 @@ struct ScratchDir {
 };
 
 // Closed loop on the flat course with rendering off, on this thread (one core):
-// simulated seconds per wall second of SimulateRun.
-double MeasureRealtimeFactor(const fs::path& run_dir) {
+// simulated seconds per wall second of SimulateRun, and the controller's tick time and
+// heap allocations per tick over that real run.
+nlohmann::json MeasureClosedLoop(const fs::path& run_dir) {
   Scenario scenario = LoadScenario("flat");
   scenario.walk.steps = 10;
   RunSettings settings;
   settings.robot_xml = DefaultModelPath();
+  settings.allocation_count = AllocationsOnThisThread;
   fs::create_directories(run_dir);
-  const RunOutcome outcome = SimulateRun(scenario, settings, DefaultController(scenario), run_dir);
-  return outcome.summary["simulated_time_s"].get<double>() /
-         outcome.summary["timings"]["simulate_wall_s"].get<double>();
+  const RunOutcome outcome =
+      SimulateRun(scenario, settings, DefaultController(scenario), run_dir);
+  const nlohmann::json& run = outcome.summary;
+  const nlohmann::json& tick = run["control_tick"];
+  return {{"realtime_factor", run["simulated_time_s"].get<double>() /
+                                  run["timings"]["simulate_wall_s"].get<double>()},
+          {"control_tick_us",
+           {{"median", tick["median_us"]}, {"p99", tick["p99_us"]}, {"max", tick["max_us"]}}},
+          {"allocations_per_tick", tick["allocations_per_tick"]},
+          {"closed_loop_simulated_s", run["simulated_time_s"]},
+          {"closed_loop_status", run["status"]},
+          {"controller", run["controller"]}};
 }
 
 // mj_step alone on the run's own scene, from the `stand` keyframe with the motors
@@ -178,13 +190,12 @@ int BenchCommand(const std::string& only, const std::string& json_path, bool wit
   const fs::path run_dir = scratch.path / "flat";
   if (only.empty() || only == "physics") {
     std::fprintf(stderr, "bench: closed loop on flat (rendering off)...\n");
-    j["realtime_factor"] = MeasureRealtimeFactor(run_dir);
-    j["controller"] = ReadJson((run_dir / "run.json").string())["controller"];
+    j.update(MeasureClosedLoop(run_dir));
     std::fprintf(stderr, "bench: mj_step on the same scene...\n");
     j["physics_step_us"] = MeasurePhysicsStep(run_dir);
   }
   if (only.empty() || only == "render") {
-    if (!fs::exists(run_dir / "run.json")) MeasureRealtimeFactor(run_dir);
+    if (!fs::exists(run_dir / "run.json")) MeasureClosedLoop(run_dir);
     std::fprintf(stderr, "bench: rendering 1280x720 video, then MuJoCo's record.cc sample...\n");
     j.update(MeasureRender(run_dir, scratch.path));
     j.update(MeasureRecordSample(run_dir, scratch.path));

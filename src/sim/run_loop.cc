@@ -144,6 +144,8 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
 
   std::vector<TouchdownRow> touchdowns;
   std::vector<double> qp_times;
+  std::vector<double> tick_times;  // the controller's Tick, wall [µs]
+  long tick_allocations = 0;
   int qp_failures = 0, ticks = 0;
   std::array<double, 4> h_min;
   h_min.fill(std::numeric_limits<double>::infinity());
@@ -209,7 +211,15 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
     }
 
     record = TickRecord{};
+    const long allocations_before = settings.allocation_count ? settings.allocation_count() : 0;
+    const auto tick_start = std::chrono::steady_clock::now();
     controller->Tick(d, context, record);
+    record.tick_us = std::chrono::duration<double, std::micro>(
+                         std::chrono::steady_clock::now() - tick_start).count();
+    tick_times.push_back(record.tick_us);
+    if (settings.allocation_count) {
+      tick_allocations += settings.allocation_count() - allocations_before;
+    }
     for (int i = 0; i < m->nu; ++i) {
       const double u = record.ctrl[i];
       d->ctrl[i] = std::isfinite(u) ? u : 0.0;
@@ -280,6 +290,16 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
              {"p99_us", qp_p99},
              {"max_us", qp_times.empty() ? 0.0
                                          : *std::max_element(qp_times.begin(), qp_times.end())}};
+  const auto [tick_median, tick_p99] = MedianP99(tick_times);
+  j["control_tick"] = {
+      {"median_us", tick_median},
+      {"p99_us", tick_p99},
+      {"max_us", tick_times.empty() ? 0.0
+                                    : *std::max_element(tick_times.begin(), tick_times.end())},
+      {"allocations_per_tick",
+       settings.allocation_count && ticks > 0
+           ? nlohmann::json(static_cast<double>(tick_allocations) / ticks)
+           : nlohmann::json(nullptr)}};
   j["simulated_time_s"] = d->time;
   j["timings"] = {{"simulate_wall_s", wall}};
   j["versions"] = {{"stonewalk", STONEWALK_VERSION}, {"mujoco", mj_versionString()}};

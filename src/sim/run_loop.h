@@ -31,6 +31,10 @@ struct RunSettings {
   std::function<void(double, int, int)> progress;
   // Polled every tick; returning true stops the run (SIGINT/SIGTERM).
   std::function<bool()> interrupted;
+  // When set (by `stonewalk bench`), called before and after every controller tick: the
+  // number of heap allocations this thread has made so far. The run then reports the
+  // allocations per tick in run.json "control_tick".
+  std::function<long()> allocation_count;
 };
 
 // Builds the controller for a loaded scene model. The run loop owns the result.

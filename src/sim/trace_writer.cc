@@ -18,7 +18,7 @@ TraceWriter::TraceWriter(const std::string& trace_path, const std::string& timin
                          const mjModel* m)
     : m_(m),
       csv_(trace_path, TraceColumns(m->nq, m->nv, m->nu)),
-      timing_(timing_path, {"t", "qp_status", "qp_us"}) {}
+      timing_(timing_path, {"t", "qp_status", "qp_us", "tick_us"}) {}
 
 void TraceWriter::Write(const mjData* d, const StepContext& context, const TickRecord& record) {
   csv_.field(d->time);
@@ -39,6 +39,7 @@ void TraceWriter::Write(const mjData* d, const StepContext& context, const TickR
   timing_.field(d->time);
   timing_.field(record.qp_status);
   timing_.field(record.qp_us);
+  timing_.field(record.tick_us);
   timing_.end_row();
 }
 

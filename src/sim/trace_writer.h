@@ -2,7 +2,7 @@
 // measured QP solve time of each tick) and steps.csv (one row per simulated touchdown).
 // Measured times differ from run to run, so trace.csv keeps its qp_us column but
 // writes nan there: trace.csv is then byte-identical for the same scenario and seed,
-// and the times live in timing.csv (t, qp_status, qp_us) beside it.
+// and the times live in timing.csv (t, qp_status, qp_us, tick_us) beside it.
 #pragma once
 
 #include <mujoco/mujoco.h>

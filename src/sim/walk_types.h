@@ -44,6 +44,7 @@ struct TickRecord {
   double delta_gamma = kNotApplicable;          // δγ of the time-varying γ, eq. (24)
   const char* qp_status = "none";               // ok, infeasible, max_iter, fallback, none
   double qp_us = 0.0;                           // QP solve time [µs]
+  double tick_us = 0.0;                         // whole controller tick, set by the run loop [µs]
 };
 
 }  // namespace stonewalk
