@@ -11,6 +11,7 @@
 #include <string>
 
 #include "app/command_registry.h"
+#include "app/commands.h"
 #include "core/error.h"
 #include "core/json_file.h"
 #include "gait/gait_optimizer.h"
@@ -33,9 +34,12 @@ int GaitOptimizeCommand(const GaitOptimizeOptions& options) {
   }
   const int every = config.solver.print_every;
   const gait::GaitResult result = gait::OptimizeGait(config, [every](const gait::IterationInfo& info) {
-    if (info.iteration % every != 0) return;
-    std::fprintf(stderr, "gait: iter %5d  objective %.6e  infeasibility %.3e  dual %.3e  %.1f s\n",
-                 info.iteration, info.objective, info.infeasibility, info.dual_infeasibility, info.elapsed);
+    if (info.iteration % every == 0) {
+      std::fprintf(stderr, "gait: iter %5d  objective %.6e  infeasibility %.3e  dual %.3e  %.1f s\n",
+                   info.iteration, info.objective, info.infeasibility, info.dual_infeasibility,
+                   info.elapsed);
+    }
+    return !Interrupted();  // SIGINT/SIGTERM stop IPOPT at this iteration
   });
   std::fprintf(stderr,
                "gait: %s after %d iterations, constraint violation %.3e (worst: %s), objective %.6f, %.1f s\n",

@@ -1,0 +1,16 @@
+# stonewalk_gait: HZD gait optimisation by direct collocation with IPOPT (BRIEF §4).
+add_library(stonewalk_gait STATIC
+  collocation.cc
+  coordinates.cc
+  gait_config.cc
+  gait_optimizer.cc
+  gait_outputs.cc
+  gait_problem.cc
+  impact.cc
+  initial_guess.cc
+  robot_evaluator.cc)
+target_include_directories(stonewalk_gait PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(stonewalk_gait
+  PUBLIC stonewalk_sim stonewalk_model stonewalk_control stonewalk_core PkgConfig::IPOPT
+         Threads::Threads
+  PRIVATE tomlplusplus::tomlplusplus stonewalk_flags)

@@ -1,0 +1,279 @@
+#include "gait/gait_optimizer.h"
+
+#include <IpIpoptApplication.hpp>
+#include <IpTNLP.hpp>
+#include <chrono>
+#include <cmath>
+
+#include "gait/gait_problem.h"
+#include "gait/impact.h"
+#include "model/model.h"
+
+namespace stonewalk::gait {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using Vec = Eigen::VectorXd;
+
+double Seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+// IPOPT sees the scaled variables z = x / scale.
+class GaitTnlp : public Ipopt::TNLP {
+ public:
+  GaitTnlp(GaitProblem* problem, std::function<bool(const IterationInfo&)> progress, Clock::time_point start)
+      : problem_(problem), progress_(std::move(progress)), start_(start) {}
+
+  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
+                    IndexStyleEnum& style) override {
+    n = problem_->num_variables();
+    m = problem_->num_constraints();
+    nnz_jac = problem_->num_nonzeros();
+    nnz_h = 0;
+    style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* xl, Ipopt::Number* xu, Ipopt::Index m,
+                       Ipopt::Number* gl, Ipopt::Number* gu) override {
+    const Vec& s = problem_->scale();
+    for (Ipopt::Index i = 0; i < n; ++i) {
+      xl[i] = Finite(problem_->lower()[i] / s[i]);
+      xu[i] = Finite(problem_->upper()[i] / s[i]);
+    }
+    for (Ipopt::Index i = 0; i < m; ++i) {
+      gl[i] = Finite(problem_->constraint_lower()[i]);
+      gu[i] = Finite(problem_->constraint_upper()[i]);
+    }
+    return true;
+  }
+
+  bool get_starting_point(Ipopt::Index n, bool, Ipopt::Number* x, bool, Ipopt::Number*, Ipopt::Number*,
+                          Ipopt::Index, bool, Ipopt::Number*) override {
+    Eigen::Map<Vec>(x, n) = problem_->initial_guess().cwiseQuotient(problem_->scale());
+    return true;
+  }
+
+  bool eval_f(Ipopt::Index n, const Ipopt::Number* z, bool, Ipopt::Number& f) override {
+    f = problem_->Objective(Physical(n, z));
+    return std::isfinite(f);
+  }
+
+  bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* z, bool, Ipopt::Number* grad) override {
+    Eigen::Map<Vec>(grad, n) = problem_->ObjectiveGradient(Physical(n, z)).cwiseProduct(problem_->scale());
+    return true;
+  }
+
+  bool eval_g(Ipopt::Index n, const Ipopt::Number* z, bool, Ipopt::Index m, Ipopt::Number* g) override {
+    Vec values;
+    problem_->Constraints(Physical(n, z), &values);
+    Eigen::Map<Vec>(g, m) = values;
+    return values.allFinite();
+  }
+
+  bool eval_jac_g(Ipopt::Index n, const Ipopt::Number* z, bool, Ipopt::Index, Ipopt::Index nele,
+                  Ipopt::Index* rows, Ipopt::Index* cols, Ipopt::Number* values) override {
+    if (!values) {
+      for (Ipopt::Index i = 0; i < nele; ++i) {
+        rows[i] = problem_->jacobian_rows()[static_cast<size_t>(i)];
+        cols[i] = problem_->jacobian_cols()[static_cast<size_t>(i)];
+      }
+      return true;
+    }
+    Vec jac;
+    problem_->Jacobian(Physical(n, z), &jac);
+    const Vec& s = problem_->scale();
+    for (Ipopt::Index i = 0; i < nele; ++i) values[i] = jac[i] * s[problem_->jacobian_cols()[static_cast<size_t>(i)]];
+    return jac.allFinite();
+  }
+
+  bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, Ipopt::Number obj, Ipopt::Number inf_pr,
+                             Ipopt::Number inf_du, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
+                             Ipopt::Number, Ipopt::Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
+    iterations_ = iter;
+    return !progress_ || progress_({iter, obj, inf_pr, inf_du, Seconds(start_)});
+  }
+
+  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* z, const Ipopt::Number*,
+                         const Ipopt::Number*, Ipopt::Index, const Ipopt::Number*, const Ipopt::Number*,
+                         Ipopt::Number obj, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    solution_ = Physical(n, z);
+    objective_ = obj;
+  }
+
+  const Vec& solution() const { return solution_; }
+  double objective() const { return objective_; }
+  int iterations() const { return iterations_; }
+
+ private:
+  static double Finite(double v) { return std::isfinite(v) ? v : (v > 0 ? 2e19 : -2e19); }
+  Vec Physical(Ipopt::Index n, const Ipopt::Number* z) const {
+    return Eigen::Map<const Vec>(z, n).cwiseProduct(problem_->scale());
+  }
+
+  GaitProblem* problem_;
+  std::function<bool(const IterationInfo&)> progress_;
+  Clock::time_point start_;
+  Vec solution_;
+  double objective_ = 0.0;
+  int iterations_ = 0;
+};
+
+nlohmann::json ToJson(const Vec& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+
+nlohmann::json SettingsJson(const GaitConfig& c) {
+  return {{"model", c.model},
+          {"target", {{"speed", c.target.speed}, {"step_length", c.target.step_length},
+                      {"step_width", c.target.step_width}}},
+          {"domains", {{"ds_duration", c.domains.ds_duration}, {"ds_intervals", c.domains.ds_intervals},
+                       {"ss_intervals", c.domains.ss_intervals}}},
+          {"bounds", {{"torque", c.bounds.torque}, {"friction", c.bounds.friction},
+                      {"cop_margin", c.bounds.cop_margin}, {"yaw_moment", c.bounds.yaw_moment},
+                      {"min_normal_force", c.bounds.min_normal_force}, {"torso_angle", c.bounds.torso_angle},
+                      {"impact_velocity_down", c.bounds.impact_velocity_down},
+                      {"impact_velocity_tangential", c.bounds.impact_velocity_tangential},
+                      {"swing_clearance", c.bounds.swing_clearance},
+                      {"hip_velocity_band", c.bounds.hip_velocity_band}}},
+          {"cost", {{"power_smoothing", c.cost.power_smoothing},
+                    {"torque_regularisation", c.cost.torque_regularisation}}},
+          {"guess", {{"pelvis_height", c.guess.pelvis_height}, {"pelvis_offset", c.guess.pelvis_offset},
+                     {"lateral_sway", c.guess.lateral_sway}, {"swing_height", c.guess.swing_height}}},
+          {"solver", {{"max_iterations", c.solver.max_iterations}, {"tolerance", c.solver.tolerance},
+                      {"constraint_tolerance", c.solver.constraint_tolerance},
+                      {"max_wall_time", c.solver.max_wall_time}, {"threads", c.solver.threads},
+                      {"fd_step", c.solver.fd_step}, {"central_differences", c.solver.central_differences},
+                      {"lbfgs_history", c.solver.lbfgs_history}, {"hessian", "limited-memory"},
+                      {"collocation", "Hermite-Simpson (separated)"}, {"jacobian", "finite differences per block, probed sparsity"}}}};
+}
+
+nlohmann::json GaitJson(GaitProblem& problem, const Vec& x, const mjModel* model) {
+  const GaitConfig& config = problem.config();
+  const JointMap& map = problem.map();
+  RobotEvaluator robot(model);
+  nlohmann::json domains;
+  double t0 = 0.0;
+  double max_torque = 0.0;
+  for (Domain domain : {Domain::kDoubleSupport, Domain::kSingleSupport}) {
+    const DomainLayout& d = problem.layout(domain);
+    nlohmann::json alpha = nlohmann::json::array();
+    for (int i = 0; i < d.outputs; ++i) alpha.push_back(ToJson(x.segment(d.alpha + i * kBezierCoefficients, kBezierCoefficients)));
+    nlohmann::json names = nlohmann::json::array();
+    for (int i = 0; i < d.outputs; ++i) names.push_back(OutputName(i));
+    nlohmann::json t = nlohmann::json::array(), qpos = t, qvel = t, ctrl = t, wrench = t;
+    for (int k = 0; k < d.nodes; ++k) {
+      const NodeValues v = problem.Node(x, domain, k);
+      t.push_back(t0 + 0.5 * k * d.interval());
+      qpos.push_back(ToJson(ToQpos(map, v.q)));
+      qvel.push_back(ToJson(ToQvel(map, v.q, v.qdot)));
+      ctrl.push_back(ToJson(v.torque));
+      wrench.push_back(ToJson(v.force));
+      max_torque = std::max(max_torque, v.torque.cwiseAbs().maxCoeff());
+    }
+    domains[DomainName(domain)] = {
+        {"duration", d.duration},
+        {"outputs", names},
+        {"alpha", alpha},
+        {"hip_position", {{"start", x[d.phase]}, {"end", x[d.phase + 1]}}},
+        {"nodes", {{"t", t}, {"qpos", qpos}, {"qvel", qvel}, {"ctrl", ctrl}, {"wrench", wrench}}}};
+    t0 += d.duration;
+  }
+  const DomainLayout& ds = problem.layout(Domain::kDoubleSupport);
+  const DomainLayout& ss = problem.layout(Domain::kSingleSupport);
+  const NodeValues start = problem.Node(x, Domain::kDoubleSupport, 0);
+  const NodeValues pre = problem.Node(x, Domain::kSingleSupport, ss.nodes - 1);
+  const Coordinates plus = x.segment<kCoordinates>(problem.impact_velocity());
+  const RobotState& s = robot.Evaluate(pre.q.data(), pre.qdot.data());
+  const Eigen::Vector3d stance = s.left_sole.position, landed = s.right_sole.position;
+  const double step_time = ds.duration + ss.duration;
+  const LegGeometry& leg = problem.leg();
+  return {
+      {"format", "stonewalk-gait-1"},
+      {"stance", "left"},
+      {"description",
+       "One step with the left foot as stance (sole at the origin), ds then ss; mirror for right "
+       "stance. Outputs and phase: src/gait/gait_outputs.h. qpos/qvel are MuJoCo coordinates."},
+      {"vd", config.target.speed},
+      {"bezier_order", kBezierOrder},
+      {"leg_geometry", {{"ankle", leg.ankle}, {"calf", leg.calf}, {"thigh", leg.thigh}}},
+      {"step_time", step_time},
+      {"domains", domains},
+      {"fixed_point", {{"qpos", ToJson(ToQpos(map, start.q))}, {"qvel", ToJson(ToQvel(map, start.q, start.qdot))}}},
+      {"pre_impact", {{"qpos", ToJson(ToQpos(map, pre.q))}, {"qvel", ToJson(ToQvel(map, pre.q, pre.qdot))}}},
+      {"post_impact_qvel", ToJson(ToQvel(map, pre.q, plus))},
+      {"impact_impulse", ToJson(x.segment(problem.impact_impulse(), 12))},
+      {"achieved",
+       {{"step_length", landed.x() - stance.x()},
+        {"step_width", stance.y() - landed.y()},
+        {"speed", (landed.x() - stance.x()) / step_time},
+        {"cost_of_transport", problem.Objective(x)},
+        {"max_abs_torque", max_torque}}},
+      {"optimizer", {{"settings", SettingsJson(config)}}}};
+}
+
+}  // namespace
+
+std::string IpoptStatusName(int status) {
+  switch (status) {
+    case Ipopt::Solve_Succeeded: return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates: return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop: return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found: return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed: return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation: return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition: return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option: return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected: return "Invalid_Number_Detected";
+    default: return "IPOPT_status_" + std::to_string(status);
+  }
+}
+
+GaitResult OptimizeGait(const GaitConfig& config, const std::function<bool(const IterationInfo&)>& progress) {
+  const Clock::time_point start = Clock::now();
+  const ModelPtr model = LoadGaitModel(config.model.empty() ? DefaultModelPath() : config.model);
+  GaitProblem problem(model.get(), config);
+  Ipopt::SmartPtr<GaitTnlp> nlp = new GaitTnlp(&problem, progress, start);
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  auto& options = *app->Options();
+  options.SetIntegerValue("print_level", 0);
+  options.SetStringValue("sb", "yes");
+  options.SetStringValue("hessian_approximation", "limited-memory");
+  options.SetStringValue("mu_strategy", "adaptive");
+  options.SetStringValue("linear_solver", "mumps");
+  options.SetIntegerValue("max_iter", config.solver.max_iterations);
+  options.SetNumericValue("tol", config.solver.tolerance);
+  options.SetNumericValue("constr_viol_tol", config.solver.constraint_tolerance);
+  options.SetNumericValue("max_cpu_time", config.solver.max_wall_time * config.solver.threads);
+  options.SetIntegerValue("limited_memory_max_history", config.solver.lbfgs_history);
+  GaitResult result;
+  Ipopt::ApplicationReturnStatus status = app->Initialize();
+  if (status == Ipopt::Solve_Succeeded) status = app->OptimizeTNLP(nlp);
+  result.status_code = static_cast<int>(status);
+  result.status = IpoptStatusName(result.status_code);
+  result.converged = status == Ipopt::Solve_Succeeded;
+  result.iterations = nlp->iterations();
+  const Vec& x = nlp->solution().size() ? nlp->solution() : problem.initial_guess();
+  result.objective = problem.Objective(x);
+  result.constraint_violation = problem.MaxViolation(x);
+  result.worst_constraint = problem.WorstConstraint(x);
+  result.wall_time = Seconds(start);
+  result.gait = GaitJson(problem, x, model.get());
+  result.gait["optimizer"]["result"] = {{"status", result.status},
+                                        {"iterations", result.iterations},
+                                        {"objective", result.objective},
+                                        {"constraint_violation", result.constraint_violation},
+                                        {"wall_time_s", result.wall_time},
+                                        {"variables", problem.num_variables()},
+                                        {"constraints", problem.num_constraints()},
+                                        {"jacobian_nonzeros", problem.num_nonzeros()}};
+  return result;
+}
+
+}  // namespace stonewalk::gait

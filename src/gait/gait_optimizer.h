@@ -1,0 +1,45 @@
+// `stonewalk gait optimize`: builds the GaitProblem (gait/gait_problem.h) from a config,
+// solves it with IPOPT (sparse Jacobian from the problem, limited-memory Hessian) and
+// turns the solution into the gait file: vd, the Bézier coefficients of every output of
+// both domains, the domain durations, δp_hip at the domain boundaries, the fixed point
+// of the step-to-step map, the nodes, and the optimiser's settings and result.
+#pragma once
+
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "gait/gait_config.h"
+
+namespace stonewalk::gait {
+
+// One IPOPT iteration, for progress reports.
+struct IterationInfo {
+  int iteration = 0;
+  double objective = 0.0;
+  double infeasibility = 0.0;       // IPOPT's inf_pr (scaled problem)
+  double dual_infeasibility = 0.0;  // inf_du
+  double elapsed = 0.0;             // wall time since the solve began [s]
+};
+
+struct GaitResult {
+  bool converged = false;       // IPOPT Solve_Succeeded
+  int status_code = 0;          // IPOPT's ApplicationReturnStatus
+  std::string status;           // its name, e.g. "Solve_Succeeded"
+  int iterations = 0;
+  double objective = 0.0;
+  double constraint_violation = 0.0;  // largest bound or constraint violation, SI units
+  double wall_time = 0.0;             // [s], problem set-up included
+  std::string worst_constraint;       // the most violated constraint row, for diagnosis
+  nlohmann::json gait;                // the gait file
+};
+
+// Solves the gait optimisation. `progress` (may be empty) sees every iteration; returning
+// false stops IPOPT (User_Requested_Stop), e.g. on SIGINT/SIGTERM.
+GaitResult OptimizeGait(const GaitConfig& config,
+                        const std::function<bool(const IterationInfo&)>& progress);
+
+// The IPOPT return status names (Solve_Succeeded, Infeasible_Problem_Detected, ...).
+std::string IpoptStatusName(int status);
+
+}  // namespace stonewalk::gait

@@ -1,0 +1,45 @@
+#include "gait/gait_config.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include "core/error.h"
+
+namespace stonewalk::gait {
+namespace {
+
+std::string WriteTemp(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(GaitConfig, ShippedConfigLoadsAndMatchesTheTargets) {
+  const GaitConfig config = LoadGaitConfig(STONEWALK_SOURCE_DIR "/models/durus/gait_config.toml");
+  EXPECT_DOUBLE_EQ(config.target.speed, 0.6);
+  EXPECT_DOUBLE_EQ(config.target.step_length, 0.366);
+  EXPECT_DOUBLE_EQ(config.target.step_width, 0.233);
+  EXPECT_LE(config.solver.threads, 2);
+}
+
+TEST(GaitConfig, UnknownKeyNamesFileLineAndKey) {
+  const std::string path = WriteTemp("gait_unknown.toml", "[target]\nspeed = 0.6\nsped = 0.7\n");
+  try {
+    LoadGaitConfig(path);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 3);
+    EXPECT_EQ(e.key(), "target.sped");
+  }
+}
+
+TEST(GaitConfig, OutOfRangeValueIsRejected) {
+  const std::string path = WriteTemp("gait_range.toml", "[bounds]\ntorque = 400\n");
+  EXPECT_THROW(LoadGaitConfig(path), InputError);
+}
+
+}  // namespace
+}  // namespace stonewalk::gait

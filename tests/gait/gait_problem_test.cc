@@ -1,0 +1,91 @@
+#include "gait/gait_problem.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "model/model.h"
+
+namespace stonewalk::gait {
+namespace {
+
+GaitConfig CoarseConfig() {
+  GaitConfig config;
+  config.domains.ds_intervals = 4;
+  config.domains.ss_intervals = 4;
+  return config;
+}
+
+class Problem : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    model_ = LoadGaitModel(DefaultModelPath()).release();
+    problem_ = new GaitProblem(model_, CoarseConfig());
+  }
+  static void TearDownTestSuite() {
+    delete problem_;
+    mj_deleteModel(model_);
+  }
+  static mjModel* model_;
+  static GaitProblem* problem_;
+};
+mjModel* Problem::model_ = nullptr;
+GaitProblem* Problem::problem_ = nullptr;
+
+TEST_F(Problem, SparseJacobianMatchesADirectionalCentralDifference) {
+  // J d against (g(x + εd) − g(x − εd)) / 2ε along a random direction: checks the block
+  // differences, the probed sparsity (a missed nonzero would show) and the assembly.
+  GaitProblem& p = *problem_;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  Eigen::VectorXd x = p.initial_guess(), d(x.size());
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    x[i] += 0.01 * p.scale()[i] * unit(rng);
+    d[i] = p.scale()[i] * unit(rng);
+  }
+  Eigen::VectorXd values, plus, minus;
+  p.Jacobian(x, &values);
+  const double eps = 1e-6;
+  p.Constraints(x + eps * d, &plus);
+  p.Constraints(x - eps * d, &minus);
+  const Eigen::VectorXd directional = (plus - minus) / (2 * eps);
+  Eigen::VectorXd product = Eigen::VectorXd::Zero(p.num_constraints());
+  for (int i = 0; i < p.num_nonzeros(); ++i) {
+    product[p.jacobian_rows()[static_cast<size_t>(i)]] += values[i] * d[p.jacobian_cols()[static_cast<size_t>(i)]];
+  }
+  const double error = (product - directional).cwiseAbs().maxCoeff();
+  EXPECT_LT(error, 1e-5 * std::max(1.0, directional.cwiseAbs().maxCoeff())) << "max |Jd − Δg/2ε| = " << error;
+}
+
+TEST_F(Problem, InitialGuessIsWithinBoundsAndCloseToPeriodic) {
+  GaitProblem& p = *problem_;
+  const Eigen::VectorXd& x = p.initial_guess();
+  EXPECT_TRUE(((x - p.lower()).array() >= 0).all());
+  EXPECT_TRUE(((p.upper() - x).array() >= 0).all());
+  // The pattern is built periodic: its first ds node equals its relabelled last ss node.
+  const DomainLayout& ss = p.layout(Domain::kSingleSupport);
+  const NodeValues first = p.Node(x, Domain::kDoubleSupport, 0);
+  const NodeValues last = p.Node(x, Domain::kSingleSupport, ss.nodes - 1);
+  const Coordinates relabelled =
+      RelabelPosition(p.map(), last.q, p.config().target.step_length, p.config().target.step_width);
+  EXPECT_LT((relabelled - first.q).cwiseAbs().maxCoeff(), 1e-6);
+}
+
+TEST_F(Problem, ObjectiveGradientMatchesCentralDifferences) {
+  GaitProblem& p = *problem_;
+  const Eigen::VectorXd x = p.initial_guess();
+  const Eigen::VectorXd grad = p.ObjectiveGradient(x);
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> pick(0, p.num_variables() - 1);
+  for (int trial = 0; trial < 50; ++trial) {
+    const int i = pick(rng);
+    const double h = 1e-6 * p.scale()[i];
+    Eigen::VectorXd a = x, b = x;
+    a[i] += h;
+    b[i] -= h;
+    EXPECT_NEAR(grad[i], (p.Objective(a) - p.Objective(b)) / (2 * h), 1e-6 * std::max(1.0, std::abs(grad[i])));
+  }
+}
+
+}  // namespace
+}  // namespace stonewalk::gait
