@@ -3,7 +3,9 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <system_error>
 
 #include "core/error.h"
 
@@ -46,7 +48,10 @@ double CsvTable::number(size_t row, int col) const {
   char* end = nullptr;
   errno = 0;
   const double value = std::strtod(begin, &end);
-  if (text.empty() || end != begin + text.size() || errno == ERANGE) {
+  // ERANGE on underflow still gives the nearest (subnormal or zero) value, which %.9g
+  // writes for tiny velocities; only an overflow is not a number of the file.
+  const bool overflow = errno == ERANGE && std::isinf(value);
+  if (text.empty() || end != begin + text.size() || overflow) {
     throw InputError(path, line_of(row), header[static_cast<size_t>(col)],
                      "expected a number, found '" + text + "'");
   }
@@ -61,6 +66,10 @@ std::vector<double> CsvTable::numbers(const std::string& name) const {
 }
 
 CsvTable ReadCsv(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw InputError(path, 0, "", "is a directory, expected a CSV file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "", "cannot open file");
   CsvTable table;
@@ -72,6 +81,13 @@ CsvTable ReadCsv(const std::string& path) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line_number == 1) {
       table.header = SplitLine(line);
+      for (size_t i = 0; i < table.header.size(); ++i) {
+        for (size_t j = 0; j < i; ++j) {
+          if (table.header[i] == table.header[j]) {
+            throw InputError(path, 1, table.header[i], "duplicate column");
+          }
+        }
+      }
       continue;
     }
     if (line.empty()) continue;

@@ -5,6 +5,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace stonewalk {
 
@@ -23,11 +24,33 @@ class InputError : public std::runtime_error {
  private:
   static std::string Format(const std::string& file, int line, const std::string& key,
                             const std::string& what) {
-    std::string out = file.empty() ? std::string("<input>") : file;
+    std::string out = file.empty() ? std::string("<input>") : Printable(file);
     if (line > 0) out += ":" + std::to_string(line);
     out += ": ";
-    if (!key.empty()) out += key + ": ";
-    return out + what;
+    if (!key.empty()) out += Printable(key) + ": ";
+    return out + Printable(what);
+  }
+
+  // The message stays one line of bounded length whatever bytes the input held:
+  // control characters are escaped and an over-long part is cut.
+  static std::string Printable(const std::string& text) {
+    constexpr size_t kMaxPart = 400;
+    static const char kHex[] = "0123456789abcdef";
+    std::string out;
+    for (const char c : text) {
+      const auto byte = static_cast<unsigned char>(c);
+      if (out.size() >= kMaxPart && (byte & 0xc0) != 0x80) return out + "...";
+      if (c == '\n') {
+        out += "\\n";
+      } else if (byte < 0x20 || byte == 0x7f) {
+        out += "\\x";
+        out += kHex[byte >> 4];
+        out += kHex[byte & 0xf];
+      } else {
+        out += c;
+      }
+    }
+    return out;
   }
 
   std::string file_;

@@ -1,11 +1,15 @@
 #include "core/scenario.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
 #include <toml++/toml.h>
+#include <utility>
 
 #include "core/builtin_scenarios.h"
 #include "core/error.h"
@@ -124,11 +128,100 @@ std::vector<std::array<double, 2>> ReadTargets(const TableReader& terrain) {
   return targets;
 }
 
+// The scenario's name from its path; it names the default run directory, so it is
+// never empty, "." or "..".
 std::string StemOf(const std::string& path) {
   const size_t slash = path.find_last_of('/');
   std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
   const size_t dot = base.rfind('.');
-  return dot == std::string::npos ? base : base.substr(0, dot);
+  std::string stem = dot == std::string::npos || dot == 0 ? base : base.substr(0, dot);
+  return stem.empty() || stem == "." || stem == ".." ? "scenario" : stem;
+}
+
+std::string Trim(const std::string& text) {
+  const size_t begin = text.find_first_not_of(" \t\r");
+  if (begin == std::string::npos) return "";
+  const size_t end = text.find_last_not_of(" \t\r");
+  return text.substr(begin, end - begin + 1);
+}
+
+bool IsBareKey(const std::string& text) {
+  if (text.empty()) return false;
+  for (const char c : text) {
+    const bool ok = std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' ||
+                    c == '.' || c == ' ';
+    if (!ok) return false;
+  }
+  return true;
+}
+
+std::string JoinKey(const std::string& table, const std::string& key) {
+  std::string joined = table.empty() ? key : key.empty() ? table : table + "." + key;
+  joined.erase(std::remove(joined.begin(), joined.end(), ' '), joined.end());
+  return joined;
+}
+
+// The line of the first byte that is not part of valid UTF-8 (RFC 3629: no overlong
+// forms, no surrogates, nothing above U+10FFFF), or 0 when the text is valid.
+int FirstInvalidUtf8Line(const std::string& text) {
+  int line = 1;
+  for (size_t i = 0; i < text.size();) {
+    const auto b = static_cast<unsigned char>(text[i]);
+    if (b == '\n') ++line;
+    if (b < 0x80) {
+      ++i;
+      continue;
+    }
+    size_t n = 0;
+    unsigned lo = 0x80, hi = 0xbf;  // allowed range of the second byte
+    if (b >= 0xc2 && b <= 0xdf) {
+      n = 1;
+    } else if (b >= 0xe0 && b <= 0xef) {
+      n = 2;
+      if (b == 0xe0) lo = 0xa0;
+      if (b == 0xed) hi = 0x9f;
+    } else if (b >= 0xf0 && b <= 0xf4) {
+      n = 3;
+      if (b == 0xf0) lo = 0x90;
+      if (b == 0xf4) hi = 0x8f;
+    } else {
+      return line;
+    }
+    if (i + n >= text.size()) return line;
+    for (size_t k = 1; k <= n; ++k) {
+      const auto c = static_cast<unsigned char>(text[i + k]);
+      if (c < (k == 1 ? lo : 0x80u) || c > (k == 1 ? hi : 0xbfu)) return line;
+    }
+    i += n + 1;
+  }
+  return 0;
+}
+
+// The key a TOML syntax error sits in, as far as the text shows it: the table of the
+// last [header] before `line`, and the bare key before '=' on that line ("" if none).
+std::string KeyAtLine(const std::string& text, int line) {
+  std::istringstream in(text);
+  std::string row, table;
+  for (int n = 1; n <= line && std::getline(in, row); ++n) {
+    const std::string trimmed = Trim(row);
+    const bool header = !trimmed.empty() && trimmed[0] == '[';
+    std::string name;
+    if (header) {
+      const size_t open = trimmed.find_first_not_of('[');
+      const size_t close = trimmed.find(']', open);
+      name = Trim(trimmed.substr(open == std::string::npos ? trimmed.size() : open,
+                                 close == std::string::npos ? std::string::npos : close - open));
+    }
+    if (n < line) {
+      if (header) table = IsBareKey(name) ? name : "";
+      continue;
+    }
+    if (header) return IsBareKey(name) ? JoinKey("", name) : "";
+    const size_t eq = trimmed.find('=');
+    const std::string key = eq == std::string::npos ? "" : Trim(trimmed.substr(0, eq));
+    return JoinKey(table, IsBareKey(key) ? key : "");
+  }
+  return JoinKey(table, "");
 }
 
 }  // namespace
@@ -139,12 +232,21 @@ const std::vector<std::string>& BuiltinScenarioNames() {
 }
 
 Scenario ParseScenario(const std::string& toml_text, const std::string& file) {
+  if (const int line = FirstInvalidUtf8Line(toml_text)) {
+    throw InputError(file, line, KeyAtLine(toml_text, line),
+                     "malformed TOML: not valid UTF-8 text");
+  }
   toml::table root;
   try {
     root = toml::parse(toml_text, file);
   } catch (const toml::parse_error& e) {
-    throw InputError(file, static_cast<int>(e.source().begin.line), "",
+    const int line = std::max(1, static_cast<int>(e.source().begin.line));
+    throw InputError(file, line, KeyAtLine(toml_text, line),
                      "malformed TOML: " + std::string(e.description()));
+  }
+  // An empty file is a truncated or mistaken one, not a request for the defaults.
+  if (root.empty()) {
+    throw InputError(file, 1, "walk", "empty scenario: expected [walk], [terrain] or [render]");
   }
   Scenario s;
   s.name = StemOf(file);
@@ -180,6 +282,13 @@ Scenario ParseScenario(const std::string& toml_text, const std::string& file) {
     TableReader r(*render->as_table(), "render.", file, {"width", "height", "fps"});
     s.render.width = static_cast<int>(r.integer("width", s.render.width, 16, 3840));
     s.render.height = static_cast<int>(r.integer("height", s.render.height, 16, 2160));
+    // The video encoder (yuv420p) needs even frame sizes.
+    for (const auto& [key, value] : {std::pair<const char*, int>{"width", s.render.width},
+                                     std::pair<const char*, int>{"height", s.render.height}}) {
+      if (value % 2 != 0) {
+        r.fail(*r.find(key), key, "expected an even number of pixels, found " + std::to_string(value));
+      }
+    }
     s.render.fps = r.number("fps", s.render.fps, 1.0, 120.0);
   }
   return s;
@@ -199,11 +308,22 @@ Scenario LoadScenario(const std::string& name_or_path) {
     throw InputError(name_or_path, 0, "", "unknown scenario (built-in: " + known +
                                               "; or a path to a .toml file)");
   }
+  std::error_code ec;
+  if (std::filesystem::is_directory(name_or_path, ec)) {
+    throw InputError(name_or_path, 0, "", "is a directory, expected a scenario .toml file");
+  }
   std::ifstream in(name_or_path, std::ios::binary);
   if (!in) throw InputError(name_or_path, 0, "", "cannot open scenario file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return ParseScenario(buffer.str(), name_or_path);
+  // Reads at most one byte more than the limit, so /dev/zero or a huge file fails fast.
+  constexpr std::streamsize kMaxBytes = 1 << 20;
+  std::string text(static_cast<size_t>(kMaxBytes) + 1, '\0');
+  in.read(text.data(), kMaxBytes + 1);
+  text.resize(static_cast<size_t>(in.gcount()));
+  if (in.bad()) throw InputError(name_or_path, 0, "", "cannot read scenario file");
+  if (static_cast<std::streamsize>(text.size()) > kMaxBytes) {
+    throw InputError(name_or_path, 0, "", "larger than 1 MiB; not a scenario file");
+  }
+  return ParseScenario(text, name_or_path);
 }
 
 }  // namespace stonewalk
