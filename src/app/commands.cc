@@ -5,6 +5,8 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <charconv>
+#include <limits>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -28,7 +30,11 @@ namespace {
 
 std::atomic<bool> g_interrupted{false};
 
-void OnSignal(int) { g_interrupted = true; }
+// The first SIGINT/SIGTERM asks long work to stop cleanly; a second one kills.
+void OnSignal(int signal) {
+  g_interrupted = true;
+  std::signal(signal, SIG_DFL);
+}
 
 int ExitStatusFor(RunStatus status) { return status == RunStatus::kCompleted ? 0 : 1; }
 
@@ -45,6 +51,19 @@ std::function<void(double, int, int)> ProgressPrinter(const std::string& label) 
 
 ControllerFactory DefaultController(const Scenario& scenario) {
   return WalkingControllerFactory(scenario);
+}
+
+// --seed as a whole decimal number in the scenario's range [0, 2^63 - 1].
+std::uint64_t ParseSeed(const std::string& text) {
+  std::uint64_t value = 0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (text.empty() || ec != std::errc() || ptr != end ||
+      value > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())) {
+    throw InputError("<command line>", 0, "--seed",
+                     "expected a whole number from 0 to 9223372036854775807, got '" + text + "'");
+  }
+  return value;
 }
 
 bool Interrupted() { return g_interrupted.load(); }
@@ -134,7 +153,7 @@ int DemoCommand(const std::string& out_dir) {
 
 void AddRunCommands(CLI::App& app, CommandAction* selected) {
   auto run = std::make_shared<RunCommandOptions>();
-  auto seed = std::make_shared<std::uint64_t>(0);
+  auto seed = std::make_shared<std::string>();
   auto steps = std::make_shared<int>(0);
   CLI::App* run_cmd = app.add_subcommand("run", "Simulate one scenario into a run directory");
   run_cmd->add_option("SCENARIO", run->scenario, "flat, case1, case2, case3 or a .toml file")
@@ -149,7 +168,7 @@ void AddRunCommands(CLI::App& app, CommandAction* selected) {
   run_cmd->add_flag("--no-video", *no_video, "do not render video.mp4 and strip.png");
   run_cmd->add_flag("--no-report", *no_report, "do not write figures/ and report.html");
   run_cmd->callback([=] {
-    if (*seed_opt) run->seed = *seed;
+    if (*seed_opt) run->seed = ParseSeed(*seed);
     if (*steps_opt) run->steps = *steps;
     run->video = !*no_video;
     run->report = !*no_report;

@@ -23,15 +23,15 @@ int main(int argc, char** argv) {
   AddGaitCommands(app, &selected);
   AddBenchCommands(app, &selected);
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
-  }
-
   InstallSignalHandlers();
   try {
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      if (e.get_exit_code() == 0) return app.exit(e);  // --help
+      std::fprintf(stderr, "stonewalk: <command line>: %s (see --help)\n", e.what());
+      return 2;
+    }
     return selected ? selected() : 3;
   } catch (const InputError& e) {
     std::fprintf(stderr, "stonewalk: %s\n", e.what());
