@@ -86,6 +86,44 @@ class TableReader {
   const std::string& file_;
 };
 
+constexpr size_t kMaxPushes = 1000;
+constexpr double kMaxPushForce = 5000.0;  // [N], about six body weights
+
+// [[push]] tables: t, force = [fx, fy, fz], duration.
+std::vector<Push> ReadPushes(const toml::node& node, const std::string& file) {
+  const toml::array* list = node.as_array();
+  if (!list || !list->is_array_of_tables() || list->size() > kMaxPushes) {
+    throw InputError(file, LineOf(node), "push",
+                     "expected [[push]] tables (at most " + std::to_string(kMaxPushes) + ")");
+  }
+  std::vector<Push> pushes;
+  for (size_t i = 0; i < list->size(); ++i) {
+    const std::string prefix = "push[" + std::to_string(i) + "].";
+    const toml::node& item = (*list)[i];
+    TableReader r(*item.as_table(), prefix, file, {"t", "force", "duration"});
+    Push p;
+    p.t = r.number("t", p.t, 0.0, 1e5);
+    p.duration = r.number("duration", p.duration, 1e-3, 10.0);
+    const toml::node* force = r.find("force");
+    const toml::array* xyz = force ? force->as_array() : nullptr;
+    if (!force) r.fail(item, "force", "missing: expected [fx, fy, fz] in N");
+    if (!xyz || xyz->size() != 3) r.fail(*force, "force", "expected [fx, fy, fz] in N");
+    for (size_t k = 0; k < 3; ++k) {
+      const toml::node& v = (*xyz)[k];
+      const double value = v.is_integer()  ? static_cast<double>(*v.value<int64_t>())
+                           : v.is_floating_point() ? *v.value<double>()
+                                                   : NAN;
+      if (!std::isfinite(value) || std::abs(value) > kMaxPushForce) {
+        r.fail(v, "force", "expected three finite numbers of at most 5000 N each");
+      }
+      p.force[k] = value;
+    }
+    pushes.push_back(p);
+  }
+  std::sort(pushes.begin(), pushes.end(), [](const Push& a, const Push& b) { return a.t < b.t; });
+  return pushes;
+}
+
 // Length and width limits: beyond them no stone layout or gait makes sense.
 constexpr double kMinLength = 0.05, kMaxLength = 1.2;
 constexpr double kMinWidth = 0.0, kMaxWidth = 0.6;
@@ -251,7 +289,7 @@ Scenario ParseScenario(const std::string& toml_text, const std::string& file) {
   Scenario s;
   s.name = StemOf(file);
   s.source = file;
-  TableReader top(root, "", file, {"walk", "terrain", "render"});
+  TableReader top(root, "", file, {"walk", "terrain", "render", "push"});
   for (const char* section : {"walk", "terrain", "render"}) {
     const toml::node* node = top.find(section);
     if (node && !node->is_table()) top.fail(*node, section, "expected a table");
@@ -291,6 +329,7 @@ Scenario ParseScenario(const std::string& toml_text, const std::string& file) {
     }
     s.render.fps = r.number("fps", s.render.fps, 1.0, 120.0);
   }
+  if (const toml::node* push = top.find("push")) s.pushes = ReadPushes(*push, file);
   return s;
 }
 

@@ -36,12 +36,21 @@ struct RenderSettings {
   double fps = 30.0;  // video frames per simulated second
 };
 
+// A push on the pelvis (a scripted disturbance): a constant world-frame force applied
+// at the pelvis origin from time t for `duration` seconds.
+struct Push {
+  double t = 0.0;                    // start [s]
+  std::array<double, 3> force{};     // [N], world x, y, z
+  double duration = 0.1;             // [s]
+};
+
 struct Scenario {
   std::string name;    // built-in name or file stem
   std::string source;  // "builtin:<name>" or the file path
   WalkSettings walk;
   TerrainSettings terrain;
   RenderSettings render;
+  std::vector<Push> pushes;  // [[push]] tables, in time order
 };
 
 // Names of the built-in scenarios, in demo order.

@@ -26,7 +26,7 @@ struct FaultSettings {
 };
 
 struct FaultEvent {
-  std::string kind;    // qp_failure, joint_limit, spring_bottom_out, foot_slip, foot_tip
+  std::string kind;    // qp_failure, joint_limit, spring_bottom_out, foot_slip, foot_tip, push
   double t = 0.0;      // first time in its step [s]
   int step = 0;
   std::string detail;  // e.g. the joint or foot
@@ -38,6 +38,10 @@ class FaultMonitor {
   // Checks one tick: the state after mj_forward, the contacts, the controller's record.
   void Check(const mjModel* m, const mjData* d, const ContactSummary& contacts,
              const StepContext& context, const TickRecord& record);
+  // Records an event the run loop causes itself (a scripted push), once per step.
+  void Record(const std::string& kind, const std::string& detail, double t, int step) {
+    Report(kind, detail, t, step);
+  }
   // {"events": [...], "ticks": {kind: count}}.
   nlohmann::json ToJson() const;
   const std::vector<FaultEvent>& events() const { return events_; }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -232,6 +233,18 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
     if (qp_status != "ok" && qp_status != "none") ++qp_failures;
     for (size_t i = 0; i < 4; ++i) {
       if (std::isfinite(record.h[i])) h_min[i] = std::min(h_min[i], record.h[i]);
+    }
+    // Scripted pushes ([[push]] in the scenario): a world-frame force at the pelvis.
+    mjtNum* pelvis_force = d->xfrc_applied + 6 * pelvis;
+    std::fill(pelvis_force, pelvis_force + 3, 0.0);
+    for (const Push& push : scenario.pushes) {
+      if (d->time >= push.t && d->time < push.t + push.duration) {
+        for (int k = 0; k < 3; ++k) pelvis_force[k] += push.force[static_cast<size_t>(k)];
+        char detail[96];
+        std::snprintf(detail, sizeof(detail), "%.0f %.0f %.0f N for %.3f s", push.force[0],
+                      push.force[1], push.force[2], push.duration);
+        faults.Record("push", detail, d->time, context.step);
+      }
     }
     for (int s = 0; s < substeps; ++s) mj_step(m, d);
 

@@ -2,6 +2,6 @@
 # The corpus, interrupt and determinism tests run the real binary ($STONEWALK_BIN).
 stonewalk_test(reliability_tests
   SOURCES harness.cc corpus_test.cc interrupt_test.cc determinism_test.cc
-          core_inputs_test.cc
+          core_inputs_test.cc fault_test.cc
   LIBS stonewalk_core)
 add_dependencies(reliability_tests stonewalk)
