@@ -5,8 +5,11 @@ JOBS ?= 2
 
 .PHONY: demo test build deps
 
+# The demo's exit status 1 means its runs finished but the robot fell or missed a stone
+# (every output is written; see output/index.html); only 2 and above fail `make demo`.
 demo: build
-	./$(BUILD)/stonewalk demo --out output
+	./$(BUILD)/stonewalk demo --out output || [ $$? -eq 1 ]
+	@echo "demo: open output/index.html"
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j$(JOBS)

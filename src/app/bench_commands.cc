@@ -19,9 +19,9 @@
 #include <string>
 #include <vector>
 
-#include "app/allocation_counter.h"
 #include "app/command_registry.h"
 #include "app/commands.h"
+#include "core/allocation_counter.h"
 #include "core/error.h"
 #include "core/json_file.h"
 #include "core/scenario.h"
@@ -65,7 +65,7 @@ nlohmann::json MeasureClosedLoop(const fs::path& run_dir) {
   scenario.walk.steps = 10;
   RunSettings settings;
   settings.robot_xml = DefaultModelPath();
-  settings.allocation_count = AllocationsOnThisThread;
+  settings.allocation_count = HeapAllocations;  // the closed loop runs alone here
   fs::create_directories(run_dir);
   const RunOutcome outcome =
       SimulateRun(scenario, settings, DefaultController(scenario), run_dir);

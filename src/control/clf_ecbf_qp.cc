@@ -43,7 +43,12 @@ void ComputeSwingKinematics(const SoleKinematics& stance, const SoleKinematics& 
   const Eigen::Vector3d swing_acc_drift =
       swing.jacobian.topRows<3>() * dynamics.qacc_offset + swing.jdot_qdot.head<3>();
   out->p_ddot_drift.noalias() = to_swing * swing_acc_drift;
-  out->p_ddot_input.noalias() = to_swing * (swing.jacobian.topRows<3>() * dynamics.qacc_gain);
+  // In place, column by column: the nested product would need a heap temporary.
+  out->p_ddot_input.noalias() = swing.jacobian.topRows<3>() * dynamics.qacc_gain;
+  for (Eigen::Index c = 0; c < out->p_ddot_input.cols(); ++c) {
+    const Eigen::Vector3d column = to_swing * out->p_ddot_input.col(c);
+    out->p_ddot_input.col(c) = column;
+  }
 }
 
 ClfEcbfQp::ClfEcbfQp(int nu, const ClfEcbfQpSettings& settings)

@@ -19,3 +19,9 @@ target_include_directories(stonewalk_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(stonewalk_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus stonewalk_flags)
+
+# Counting allocator for allocation checks (linked only by the binaries that count):
+# an OBJECT library, so its malloc and operator new always replace the defaults.
+add_library(stonewalk_allocation_counter OBJECT allocation_counter.cc)
+target_include_directories(stonewalk_allocation_counter PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(stonewalk_allocation_counter PRIVATE stonewalk_flags)

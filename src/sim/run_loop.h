@@ -32,7 +32,7 @@ struct RunSettings {
   // Polled every tick; returning true stops the run (SIGINT/SIGTERM).
   std::function<bool()> interrupted;
   // When set (by `stonewalk bench`), called before and after every controller tick: the
-  // number of heap allocations this thread has made so far. The run then reports the
+  // number of heap allocations made so far (core/allocation_counter.h). The run then reports the
   // allocations per tick in run.json "control_tick".
   std::function<long()> allocation_count;
 };

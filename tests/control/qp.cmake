@@ -4,7 +4,7 @@ find_package(ALGLIB REQUIRED CONFIG)
 find_package(benchmark REQUIRED CONFIG)
 
 stonewalk_test(qp_tests SOURCES ${CMAKE_CURRENT_LIST_DIR}/qp_test.cc
-               LIBS stonewalk_control ${ALGLIB_LIB})
+               LIBS stonewalk_control stonewalk_allocation_counter ${ALGLIB_LIB})
 target_include_directories(qp_tests SYSTEM PRIVATE ${ALGLIB_INCLUDE_DIRS})
 
 add_executable(qp_benchmark ${CMAKE_CURRENT_LIST_DIR}/qp_benchmark.cc)

@@ -11,46 +11,8 @@
 #include <limits>
 #include <new>
 
+#include "core/allocation_counter.h"
 #include "qp_instances.h"
-
-// Heap allocation counting for the whole test binary: operator new and the C
-// allocator (Eigen allocates with malloc, not operator new) are replaced by
-// counting versions that forward to glibc.
-namespace {
-std::atomic<long> heap_allocations{0};
-}  // namespace
-
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* pointer, std::size_t size);
-void __libc_free(void* pointer);
-
-void* malloc(std::size_t size) noexcept {
-  ++heap_allocations;
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) noexcept {
-  ++heap_allocations;
-  return __libc_calloc(count, size);
-}
-void* realloc(void* pointer, std::size_t size) noexcept {
-  ++heap_allocations;
-  return __libc_realloc(pointer, size);
-}
-void free(void* pointer) noexcept { __libc_free(pointer); }
-}
-
-void* operator new(std::size_t size) {
-  ++heap_allocations;
-  if (void* pointer = __libc_malloc(size == 0 ? 1 : size)) return pointer;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* pointer) noexcept { __libc_free(pointer); }
-void operator delete[](void* pointer) noexcept { __libc_free(pointer); }
-void operator delete(void* pointer, std::size_t) noexcept { __libc_free(pointer); }
-void operator delete[](void* pointer, std::size_t) noexcept { __libc_free(pointer); }
 
 namespace stonewalk {
 namespace {
@@ -517,10 +479,10 @@ TEST(QpSolverTest, WarmStartGivesTheColdSolution) {
 }
 
 TEST(QpSolverTest, AllocationCounterSeesEigenAllocations) {
-  const long before = heap_allocations.load();
+  const long before = HeapAllocations();
   Eigen::VectorXd vector(1000);
   vector.setOnes();
-  EXPECT_GT(heap_allocations.load(), before);
+  EXPECT_GT(HeapAllocations(), before);
   EXPECT_EQ(vector.sum(), 1000.0);
 }
 
@@ -536,7 +498,7 @@ TEST(QpSolverTest, SolveDoesNotAllocate) {
   QpProblem invalid = problems.front();
   invalid.g(0) = std::numeric_limits<double>::quiet_NaN();
 
-  const long before = heap_allocations.load();
+  const long before = HeapAllocations();
   int solved = 0;
   for (const QpProblem& problem : problems) {
     QpSolver& solver = problem.b_eq.size() > 0 ? equalities : cold;
@@ -544,7 +506,7 @@ TEST(QpSolverTest, SolveDoesNotAllocate) {
   }
   for (const QpProblem& problem : ticks) solved += warm.Solve(problem).status == QpStatus::kOptimal;
   cold.Solve(invalid);
-  const long allocations = heap_allocations.load() - before;
+  const long allocations = HeapAllocations() - before;
   EXPECT_EQ(allocations, 0);
   EXPECT_EQ(solved, static_cast<int>(problems.size() + ticks.size()));
 }

@@ -3,4 +3,4 @@
 # tests/sim/CMakeLists.txt.
 stonewalk_test(adapter_tests
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/mujoco_adapter_test.cc
-  LIBS stonewalk_sim stonewalk_control)
+  LIBS stonewalk_sim stonewalk_control stonewalk_allocation_counter)

@@ -8,7 +8,8 @@ stonewalk_test(closed_loop_tests
 find_package(benchmark REQUIRED CONFIG)
 add_executable(control_tick_benchmark ${CMAKE_CURRENT_LIST_DIR}/control_tick_benchmark.cc)
 target_link_libraries(control_tick_benchmark
-  PRIVATE stonewalk_sim stonewalk_control stonewalk_model benchmark::benchmark stonewalk_flags)
+  PRIVATE stonewalk_sim stonewalk_control stonewalk_model stonewalk_allocation_counter
+          benchmark::benchmark stonewalk_flags)
 
 # The walking controller's start sequence in the run loop (closed_loop_walk_tests).
 stonewalk_test(closed_loop_walk_tests

@@ -4,7 +4,7 @@
 // domains), simulated once with real contact, then replayed tick by tick (qpos, qvel,
 // ctrl restored and mj_forward run outside the timed region).
 // Reports the median and 99th percentile of the tick time and the heap allocations per
-// tick, counted by replacing the global operator new in this binary.
+// tick, counted by the project's counting allocator (core/allocation_counter.h).
 #include <benchmark/benchmark.h>
 #include <mujoco/mujoco.h>
 
@@ -16,32 +16,9 @@
 #include <new>
 #include <vector>
 
+#include "core/allocation_counter.h"
 #include "sim/clf_qp_controller.h"
 #include "weight_shift_loop.h"
-
-namespace {
-
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-
-}  // namespace
-
-// The replacements forward to malloc/free; GCC's mismatched-new-delete check does not know
-// that they are paired, so it is silenced for this file.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
-void* operator new(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) {
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-  }
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace stonewalk {
 namespace {
@@ -92,16 +69,15 @@ void BM_ControlTick(benchmark::State& bench) {
     d->time = s.time;
     mj_forward(m, d);
     if (tick_us.size() == tick_us.capacity()) tick_us.clear();
-    g_allocations = 0;
-    g_counting = true;
     bench.ResumeTiming();
+    const long allocations_before = HeapAllocations();
     const auto t0 = std::chrono::steady_clock::now();
     controller.Tick(d, s.context, record);
     const auto t1 = std::chrono::steady_clock::now();
+    const long tick_allocations = HeapAllocations() - allocations_before;
     bench.PauseTiming();
-    g_counting = false;
     // The first tick sizes the controller's lazily sized parts; count the steady state.
-    if (counted_ticks++ > 0) allocations += g_allocations.load();
+    if (counted_ticks++ > 0) allocations += tick_allocations;
     tick_us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
     benchmark::DoNotOptimize(record.ctrl.data());
     bench.ResumeTiming();

@@ -14,47 +14,9 @@
 #include <vector>
 
 #include "control/constrained_dynamics.h"
+#include "core/allocation_counter.h"
 #include "core/error.h"
 #include "test_models.h"
-
-// Heap allocation counting for this test binary (as in tests/control/qp_test.cc):
-// operator new and the C allocator, which Eigen and MuJoCo use, count and forward to
-// glibc.
-namespace {
-std::atomic<long> heap_allocations{0};
-}  // namespace
-
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* pointer, std::size_t size);
-void __libc_free(void* pointer);
-
-void* malloc(std::size_t size) noexcept {
-  ++heap_allocations;
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) noexcept {
-  ++heap_allocations;
-  return __libc_calloc(count, size);
-}
-void* realloc(void* pointer, std::size_t size) noexcept {
-  ++heap_allocations;
-  return __libc_realloc(pointer, size);
-}
-void free(void* pointer) noexcept { __libc_free(pointer); }
-}
-
-void* operator new(std::size_t size) {
-  ++heap_allocations;
-  if (void* pointer = __libc_malloc(size == 0 ? 1 : size)) return pointer;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* pointer) noexcept { __libc_free(pointer); }
-void operator delete[](void* pointer) noexcept { __libc_free(pointer); }
-void operator delete(void* pointer, std::size_t) noexcept { __libc_free(pointer); }
-void operator delete[](void* pointer, std::size_t) noexcept { __libc_free(pointer); }
 
 namespace stonewalk {
 namespace {
@@ -423,18 +385,18 @@ TEST_P(AdapterTest, DynamicsUpdateAndConstrainedSolveDoNotAllocate) {
   for (int trial = 0; trial < 20; ++trial) {
     testing::SetRandomState(model_.get(), data_.get(), &rng);
     mj_forward(model_.get(), data_.get());
-    const long before = heap_allocations.load();
+    const long before = HeapAllocations();
     adapter_->Update(data_.get(), &state_);
     ok += single.Solve(state_.dynamics, state_.right_sole).ok;
     ok += both.Solve(state_.dynamics, state_.left_sole, state_.right_sole).ok;
-    allocations += heap_allocations.load() - before;
+    allocations += HeapAllocations() - before;
   }
   EXPECT_EQ(allocations, 0);
   EXPECT_EQ(ok, 40);
   // The counter does see allocations: sizing a new state makes some.
-  const long before = heap_allocations.load();
+  const long before = HeapAllocations();
   const RobotState fresh = adapter_->MakeState();
-  EXPECT_GT(heap_allocations.load() - before, 0);
+  EXPECT_GT(HeapAllocations() - before, 0);
   EXPECT_EQ(fresh.qvel.size(), model_->nv);
 }
 
