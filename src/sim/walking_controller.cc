@@ -55,7 +55,8 @@ WalkingControllerSettings DefaultWalkingControllerSettings() {
 WalkingController::WalkingController(const mjModel* m, const WalkingControllerSettings& settings)
     : model_(m),
       settings_(settings),
-      // A placeholder until the first tick builds the start reference from the state.
+      // The QP controller is sized from a reference; this all-zero one is replaced on the
+      // first tick by the start reference built from the measured state (StartReference).
       controller_(m, [] {
         GaitReference r;
         r.phase = PhaseSource::kTime;
