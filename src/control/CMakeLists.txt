@@ -5,7 +5,8 @@ add_library(stonewalk_control STATIC
   care.cc
   cbf.cc
   clf.cc
-  step_barriers.cc)
+  step_barriers.cc
+  lip_step_planner.cc)
 target_include_directories(stonewalk_control PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(stonewalk_control PUBLIC Eigen3::Eigen stonewalk_flags)
 

@@ -1,5 +1,6 @@
 #include "control/bezier.h"
 
+#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -49,6 +50,20 @@ BezierValue Bezier::Evaluate(double s) const {
                   Eigen::VectorXd(num_outputs())};
   Evaluate(s, out.value, out.first, out.second);
   return out;
+}
+
+Eigen::MatrixXd FitBezier(const Eigen::VectorXd& s, const Eigen::MatrixXd& values, int order) {
+  if (order < 1 || s.size() != values.cols() || s.size() < order + 1 || !s.allFinite() ||
+      !values.allFinite()) {
+    throw std::invalid_argument("FitBezier: need order+1 or more finite samples");
+  }
+  Eigen::MatrixXd basis(s.size(), order + 1);
+  for (int i = 0; i < s.size(); ++i) {
+    for (int k = 0; k <= order; ++k) basis(i, k) = Bernstein(order, k, s(i));
+  }
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(basis);
+  if (qr.rank() < order + 1) throw std::invalid_argument("FitBezier: phases not distinct enough");
+  return qr.solve(values.transpose()).transpose();
 }
 
 }  // namespace stonewalk

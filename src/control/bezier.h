@@ -40,4 +40,9 @@ class Bezier {
   Eigen::MatrixXd coefficients_;
 };
 
+// Least-squares Bézier coefficients (rows × (order+1)) through samples: values column i
+// at phase s(i). Needs at least order+1 distinct phases; throws std::invalid_argument
+// otherwise. Samples of a Bézier of that order give its coefficients back exactly.
+Eigen::MatrixXd FitBezier(const Eigen::VectorXd& s, const Eigen::MatrixXd& values, int order);
+
 }  // namespace stonewalk

@@ -84,6 +84,9 @@ void ClfEcbfQp::AddWrenchCost(int foot, const Eigen::Matrix<double, 6, 1>& direc
   problem_.g.head(nu_).noalias() += (2.0 * weight * offset) * wrench_row_.transpose();
 }
 
+// Normal force [N] a sole must be able to reach above its floor to keep its contact rows.
+constexpr double kUncontrollableForce = 1.0;
+
 void ClfEcbfQp::AddContactRows(int foot, const Eigen::Matrix3d& rotation,
                                double min_normal_force,
                                const ConstrainedDynamicsResult& dynamics, int first_row) {
@@ -107,6 +110,20 @@ void ClfEcbfQp::AddContactRows(int foot, const Eigen::Matrix3d& rotation,
       {{0, 0, c.yaw_moment_arm}, {0, 0, 1}, 0.0},
   };
   const int block = 6 * foot;
+  // A sole held up by its passive spring has a normal force the input cannot change
+  // (the spring sets it). When that force is below the floor, no u satisfies these rows;
+  // they are left out and the sole is left to the simulator (it is about to lift off or
+  // has just touched down).
+  const Eigen::Vector3d normal = rotation.col(2);
+  const double normal_offset = normal.dot(dynamics.force_offset.segment<3>(block));
+  const double normal_reach =
+      (normal.transpose() * dynamics.force_gain.middleRows<3>(block)).lpNorm<1>() *
+      settings_.torque_limit;
+  if (normal_offset + normal_reach < min_normal_force + kUncontrollableForce) {
+    problem_.A_in.middleRows(first_row, kContactRowsPerFoot).setZero();
+    problem_.b_in.segment(first_row, kContactRowsPerFoot).setConstant(-1.0);
+    return;
+  }
   for (int k = 0; k < kContactRowsPerFoot; ++k) {
     Eigen::Matrix<double, 6, 1> world;
     world.head<3>() = rotation * rows[k].cf;

@@ -115,6 +115,11 @@ void ValidateGaitReference(const GaitReference& reference) {
                                   " x 8 finite Bezier coefficients");
     }
     const bool state_phase = reference.phase == PhaseSource::kHipPosition;
+    if (d.hip_path.size() != 0 &&
+        (state_phase || d.hip_path.size() != kBezierColumns || !d.hip_path.allFinite())) {
+      throw std::invalid_argument("GaitReference: " + name +
+                                  " hip_path needs a time-based phase and 8 finite coefficients");
+    }
     if ((state_phase && !(d.hip_end != d.hip_start)) || !(d.duration > 0.0) ||
         !std::isfinite(d.hip_start) || !std::isfinite(d.hip_end)) {
       throw std::invalid_argument("GaitReference: " + name +
@@ -183,19 +188,29 @@ OutputTracker::OutputTracker(const GaitReference& reference, int nv, int nu, dou
       bez1_(Eigen::Matrix<double, kOutputRowCount, 1>::Zero()),
       bez2_(Eigen::Matrix<double, kOutputRowCount, 1>::Zero()),
       jacobian_(Eigen::Matrix<double, kOutputRowCount, Eigen::Dynamic>::Zero(kOutputRowCount, nv)),
-      curvature_(Eigen::Matrix<double, kOutputRowCount, 1>::Zero()) {
+      curvature_(Eigen::Matrix<double, kOutputRowCount, 1>::Zero()),
+      hip_value_(1),
+      hip_first_(1),
+      hip_second_(1) {
   ValidateGaitReference(reference_);
   if (!(blend_time > 0.0)) throw std::invalid_argument("OutputTracker: blend_time must be > 0");
-  curves_.emplace_back(reference_.domains[0].alpha);
-  curves_.emplace_back(reference_.domains[1].alpha);
+  BuildCurves();
 }
 
 void OutputTracker::SetReference(const GaitReference& reference) {
   ValidateGaitReference(reference);
   reference_ = reference;
+  BuildCurves();
+}
+
+void OutputTracker::BuildCurves() {
   curves_.clear();
-  curves_.emplace_back(reference_.domains[0].alpha);
-  curves_.emplace_back(reference_.domains[1].alpha);
+  hip_curves_.clear();
+  for (const DomainReference& d : reference_.domains) curves_.emplace_back(d.alpha);
+  for (const DomainReference& d : reference_.domains) {
+    if (d.hip_path.size() != 0) hip_curves_.emplace_back(Eigen::MatrixXd(d.hip_path));
+  }
+  if (hip_curves_.size() != curves_.size()) hip_curves_.clear();  // all or none
 }
 
 const OutputDynamics& OutputTracker::Update(SupportDomain domain, bool entering, double time,
@@ -262,10 +277,18 @@ const OutputDynamics& OutputTracker::Update(SupportDomain domain, bool entering,
   if (reference_.phase == PhaseSource::kTime) {
     const double gain = reference_.hip_position_gain;
     const double span = ref.hip_end - ref.hip_start;
-    const double sigma = tau * tau * (3.0 - 2.0 * tau);
-    const double hip_desired = ref.hip_start + sigma * span;
-    hip_desired_rate = 6.0 * tau * (1.0 - tau) * tau_dot * span;
-    hip_desired_acc = 6.0 * (1.0 - 2.0 * tau) * tau_dot * tau_dot * span;
+    double hip_desired = 0.0;
+    if (hip_curves_.empty()) {
+      const double sigma = tau * tau * (3.0 - 2.0 * tau);
+      hip_desired = ref.hip_start + sigma * span;
+      hip_desired_rate = 6.0 * tau * (1.0 - tau) * tau_dot * span;
+      hip_desired_acc = 6.0 * (1.0 - 2.0 * tau) * tau_dot * tau_dot * span;
+    } else {  // τ̇ is 0 past the ends, so the hip holds its end value there
+      hip_curves_[static_cast<size_t>(d)].Evaluate(tau, hip_value_, hip_first_, hip_second_);
+      hip_desired = hip_value_(0);
+      hip_desired_rate = hip_first_(0) * tau_dot;
+      hip_desired_acc = hip_second_(0) * tau_dot * tau_dot;
+    }
     hip_feedback = gain * (hip_desired - actual.hip_position);
     hip_feedback_rate = gain * (hip_desired_rate - hip_rate);
   }

@@ -104,6 +104,9 @@ struct DomainReference {
   double hip_start = 0.0;  // δp_hip(q⁺), where τ = 0 [m]
   double hip_end = 0.1;    // δp_hip(q⁻), where τ = 1 [m]
   double duration = 0.3;   // nominal time in the domain [s]; sets τ for PhaseSource::kTime
+  // PhaseSource::kTime only, optional: 8 Bézier coefficients of δp_hip^d(τ). Empty: the
+  // smoothstep from hip_start to hip_end of GaitReference::hip_position_gain's comment.
+  Eigen::RowVectorXd hip_path;
 };
 
 // The gait the controller tracks: per domain (indexed by SupportDomain) the Bézier
@@ -178,8 +181,11 @@ class OutputTracker {
                                const ConstrainedDynamicsResult& dynamics);
 
  private:
+  void BuildCurves();
+
   GaitReference reference_;
   std::vector<Bezier> curves_;  // by SupportDomain
+  std::vector<Bezier> hip_curves_;  // by SupportDomain when every domain has a hip_path
   double blend_time_;
   std::array<OutputDynamics, 2> out_;
   // Entry offset o(t) = w(t − t0)·(o0 + ȯ0 (t − t0)), w a quintic from 1 to 0.
@@ -188,6 +194,7 @@ class OutputTracker {
   Eigen::Matrix<double, kOutputRowCount, 1> bez_, bez1_, bez2_;
   Eigen::Matrix<double, kOutputRowCount, Eigen::Dynamic> jacobian_;  // J_a − b′ J_τ
   Eigen::Matrix<double, kOutputRowCount, 1> curvature_;            // J̇q̇ − b″τ̇² − ö
+  Eigen::VectorXd hip_value_, hip_first_, hip_second_;  // 1 each, for hip_curves_
 };
 
 }  // namespace stonewalk

@@ -7,6 +7,7 @@
 #include <memory>
 #include <vector>
 
+#include "control/bezier.h"
 #include "model/joint_map.h"
 
 namespace stonewalk {
@@ -28,13 +29,6 @@ Eigen::Vector3d RotationError(const Eigen::Matrix3d& current, const Eigen::Matri
   return 0.5 * e;
 }
 
-// Bézier coefficients (8 columns) holding `a` for the first `first` columns, then `b`.
-Eigen::MatrixXd TwoPoint(const Eigen::VectorXd& a, const Eigen::VectorXd& b, int first) {
-  Eigen::MatrixXd alpha(a.size(), 8);
-  for (int k = 0; k < 8; ++k) alpha.col(k) = k < first ? a : b;
-  return alpha;
-}
-
 // The swing-foot orientation and waist outputs of a provisional pose: desired 0 (flat,
 // parallel sole; straight waist).
 void ZeroFreeOutputs(Outputs* y) {
@@ -48,7 +42,11 @@ void ZeroFreeOutputs(Outputs* y) {
 
 WalkingControllerSettings DefaultWalkingControllerSettings() {
   WalkingControllerSettings settings;
-  settings.start.shift_time = 1.5;
+  // Measured on the built-in courses (README, Status): a faster output convergence than the
+  // QP controller's default (ε 0.1), and a lower O2 dome (d2 0.6 m, top ≈ 2.5 cm) that the
+  // planned swing clears by a margin instead of pressing against its barrier.
+  settings.controller.qp.epsilon = 0.07;
+  settings.controller.barrier_params.length_dome_depth = 0.6;
   return settings;
 }
 
@@ -84,32 +82,22 @@ void WalkingController::Tick(const mjData* d, const StepContext& context, TickRe
     phase_start_ = d->time;
     if (!started_) {
       phase_ = Phase::kStart;
-      controller_.SetReference(StartReference(stance));
+      controller_.SetReference(StartReference(stance, context));
     } else if (context.domain == Domain::kSingleSupport) {
       phase_ = Phase::kSwing;
       controller_.SetReference(SwingReference(stance, context));
     } else {
       phase_ = Phase::kLoad;
-      controller_.SetReference(LoadReference(Opposite(stance), context));
+      controller_.SetReference(LoadReference(stance, context));
     }
-  } else if (phase_ == Phase::kLoad && !context.course_done) {
-    // The load part ends when the front sole carries load_fraction of the weight (after a
-    // third of the part, past the touchdown bounce) or at its end.
-    const JointMap& map = constraints_.joint_map();
-    adapter_.ComputeContactWrench(d, map.sole_site[static_cast<size_t>(stance)], &front_wrench_);
-    adapter_.ComputeContactWrench(d, map.sole_site[static_cast<size_t>(Opposite(stance))],
-                                  &rear_wrench_);
-    const double front = std::max(0.0, front_wrench_.force.z());
-    const double rear = std::max(0.0, rear_wrench_.force.z());
-    const double elapsed = d->time - phase_start_;
-    if ((elapsed > settings_.transfer_time / 3 &&
-         front > settings_.load_fraction * (front + rear)) ||
-        elapsed >= settings_.transfer_time) {
-      adapter_.Update(d, &state_);
-      phase_ = Phase::kUnload;
-      phase_start_ = d->time;
-      controller_.SetReference(SwingReference(stance, context));
-    }
+  } else if ((phase_ == Phase::kStart || phase_ == Phase::kLoad) && !context.course_done &&
+             d->time - phase_start_ >=
+                 (phase_ == Phase::kStart ? settings_.initiation_shift + settings_.initiation_settle
+                                          : settings_.gait.double_support)) {
+    adapter_.Update(d, &state_);
+    phase_ = Phase::kUnload;
+    phase_start_ = d->time;
+    controller_.SetReference(SwingReference(stance, context));
   }
   started_ = true;
   last_domain_ = context.domain;
@@ -119,102 +107,249 @@ void WalkingController::Tick(const mjData* d, const StepContext& context, TickRe
   // The controller sees each part as a domain of its own (its τ and entry blend restart).
   StepContext inner = context;
   inner.domain_start_time = phase_start_;
-  if (phase_ == Phase::kLoad) {
-    inner.stance = Other(context.stance);
-    inner.domain = Domain::kSingleSupport;
-    inner.course_done = true;  // no step barriers
-  } else if (phase_ == Phase::kUnload) {
-    inner.domain = Domain::kSingleSupport;
-  }
+  if (phase_ == Phase::kUnload) inner.domain = Domain::kSingleSupport;
   controller_.Tick(d, inner, record);
 }
 
-GaitReference WalkingController::StartReference(Side stance) {
-  constraints_.Evaluate(state_, SupportDomain::kSingle, stance, &actual_);
-  return WeightShiftReference(actual_.value, actual_.hip_position, settings_.start);
+GaitReference WalkingController::StartReference(Side stance, const StepContext& context) {
+  // Gait initiation: the ZMP moves away from the stance foot, then onto it, so that at the
+  // end the divergent component is where step 0 needs it (lip_step_planner.h).
+  const SoleKinematics& stance_sole = stance == Side::kLeft ? state_.left_sole : state_.right_sole;
+  const SoleKinematics& swing_sole = stance == Side::kLeft ? state_.right_sole : state_.left_sole;
+  const Eigen::Vector2d p = stance_sole.position.head<2>();
+  const Eigen::Vector2d q = swing_sole.position.head<2>();
+  const LipGait& gait = settings_.gait;
+  const double first = settings_.initiation_shift, second = settings_.initiation_settle;
+  ComState start = MeasureCom();
+  start.position -= p;
+  const Eigen::Vector2d via =
+      PlanInitiationZmp(gait, start, first, second, LiftoffDcmOffset(gait, context.target - p));
+  const ComState after_first =
+      PropagateLip(gait, start, start.position, (via - start.position) / first, first);
+  const Eigen::Vector3d swing_position = swing_sole.position;
+  const Eigen::Matrix3d swing_rotation = swing_sole.rotation;
+  const double full = full_load_compression_;
+  const double start_height =
+      state_.qpos(constraints_.joint_map().root_qpos + 2) - stance_sole.position.z();
+  return FitReference(SupportDomain::kDouble, stance, first + second, [&](double t) {
+    const ComState com =
+        t < first ? PropagateLip(gait, start, start.position, (via - start.position) / first, t)
+                  : PropagateLip(gait, after_first, via, -via / second, t - first);
+    const Eigen::Vector2d zmp = t < first ? Eigen::Vector2d(start.position + (via - start.position) * (t / first))
+                                          : Eigen::Vector2d(via * (1.0 - (t - first) / second));
+    // Each spring carries the share of the weight the lever rule gives for this ZMP.
+    const Eigen::Vector2d across = (p - q);
+    const double share = std::clamp((zmp + p - q).dot(across) / across.squaredNorm(), 0.0, 1.0);
+    PoseTarget target;
+    target.swing_position = swing_position;
+    target.swing_rotation = swing_rotation;
+    target.com = com.position + p;
+    const double s = t / (first + second);
+    target.pelvis_height =
+        start_height + s * s * s * (10.0 - 15.0 * s + 6.0 * s * s) * (settings_.pelvis_height - start_height);
+    target.spring[static_cast<size_t>(stance)] = share * full;
+    target.spring[static_cast<size_t>(Opposite(stance))] = (1.0 - share) * full;
+    return target;
+  });
 }
 
 GaitReference WalkingController::SwingReference(Side stance, const StepContext& context) {
-  constraints_.Evaluate(state_, SupportDomain::kSingle, stance, &actual_);
-  const Outputs start = actual_.value;
-  const double hip_start = actual_.hip_position;
   const SoleKinematics& stance_sole = stance == Side::kLeft ? state_.left_sole : state_.right_sole;
   const SoleKinematics& swing_sole = stance == Side::kLeft ? state_.right_sole : state_.left_sole;
+  const Eigen::Vector2d p = stance_sole.position.head<2>();
+  const Eigen::Vector3d lift = swing_sole.position;
   const Eigen::Vector2d target =
-      context.course_done ? Eigen::Vector2d(swing_sole.position.head<2>()) : context.target;
-  const Eigen::Vector2d com = stance_sole.position.head<2>();
-  const Eigen::Vector3d end(target.x(), target.y(),
-                            stance_sole.position.z() - settings_.landing_depth);
-  const Eigen::Vector3d mid(0.5 * (swing_sole.position.x() + target.x()),
-                            0.5 * (swing_sole.position.y() + target.y()),
-                            stance_sole.position.z() + settings_.swing_clearance);
+      context.course_done ? Eigen::Vector2d(lift.head<2>()) : context.target;
+  const Eigen::Vector3d land(target.x(), target.y(),
+                             stance_sole.position.z() - settings_.landing_depth);
+  const LipGait& gait = settings_.gait;
+  const int n = settings_.samples;
+  const double dt = gait.single_support / (n - 1);
 
+  // The centre of mass relative to p, at the sample times, for ZMP offset u and the
+  // angular-momentum ZMP shifts (zero in the first pass).
+  ComState start = MeasureCom();
+  start.position -= p;
+  std::vector<Eigen::Vector2d> shift(static_cast<size_t>(n), Eigen::Vector2d::Zero());
+  const auto com_path = [&](const Eigen::Vector2d& u) {
+    std::vector<Eigen::Vector2d> zmp;
+    for (const Eigen::Vector2d& d : shift) zmp.push_back(u - d);
+    return PropagateLipThrough(gait, start, zmp, dt);
+  };
+  std::vector<ComState> path;
+  const Eigen::Matrix3d rotation = stance_sole.rotation;
+  const double compression = full_load_compression_;
+  const double clearance = settings_.swing_clearance;
+  const auto targets = [&](double t) {
+    const double s = t / gait.single_support;
+    // Horizontally minimum jerk; vertically a bump of height `clearance` and the descent
+    // to `land` in the last part, so the sole meets the ground near s = 1.
+    const double sigma = s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
+    PoseTarget pose;
+    pose.swing_position.head<2>() = lift.head<2>() + sigma * (land - lift).head<2>();
+    pose.swing_position.z() = lift.z() + std::pow(s, 6) * (land.z() - lift.z()) +
+                              clearance * 16.0 * s * s * (1.0 - s) * (1.0 - s);
+    pose.swing_rotation = rotation;
+    pose.com = p + path[static_cast<size_t>(std::lround(t / dt))].position;
+    pose.pelvis_height = settings_.pelvis_height;
+    pose.spring[static_cast<size_t>(stance)] = compression;
+    pose.spring[static_cast<size_t>(Opposite(stance))] = 0.0;
+    return pose;
+  };
+  // Pass 1: the LIP alone. Its poses give the swing's angular momentum, whose ZMP shift
+  // pass 2 plans around (the ZMP the ground sees stays at p + u).
+  zmp_offset_ = PlanZmpOffset(gait, start, target - p);
+  path = com_path(zmp_offset_);
+  FitReference(SupportDomain::kSingle, stance, gait.single_support, targets, &shift);
+  const auto dcm_at_end = [&](const std::vector<ComState>& states) {
+    return Eigen::Vector2d(states.back().position + states.back().velocity / gait.omega());
+  };
+  const std::vector<Eigen::Vector2d> no_shift(static_cast<size_t>(n), Eigen::Vector2d::Zero());
+  const Eigen::Vector2d bias =
+      dcm_at_end(com_path(Eigen::Vector2d::Zero())) -
+      dcm_at_end(PropagateLipThrough(gait, start, no_shift, dt));
+  zmp_offset_ = PlanZmpOffset(gait, start, target - p, bias);
+  path = com_path(zmp_offset_);
+  return FitReference(SupportDomain::kSingle, stance, gait.single_support, targets);
+}
+
+GaitReference WalkingController::LoadReference(Side front, const StepContext& context) {
+  const Side rear = Opposite(front);
+  const SoleKinematics& front_sole = front == Side::kLeft ? state_.left_sole : state_.right_sole;
+  const SoleKinematics& rear_sole = front == Side::kLeft ? state_.right_sole : state_.left_sole;
+  const JointMap& map = constraints_.joint_map();
+  const double front_spring = state_.qpos(map.qpos[LegJointOf(front, kSpring)]);
+  const double rear_spring = state_.qpos(map.qpos[LegJointOf(rear, kSpring)]);
+  const double full = full_load_compression_;
+  const ComState start = MeasureCom();
+  const Eigen::Vector3d rear_position = rear_sole.position;
+  const Eigen::Matrix3d rear_rotation = rear_sole.rotation;
+
+  if (context.course_done) {  // come to rest with the centre of mass between the feet
+    const Eigen::Vector2d middle = 0.5 * (front_sole.position + rear_sole.position).head<2>();
+    const double duration = settings_.stop_time;
+    return FitReference(SupportDomain::kDouble, front, duration, [&](double t) {
+      const double s = t / duration;
+      const double sigma = s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
+      PoseTarget target;
+      target.swing_position = rear_position;
+      target.swing_rotation = rear_rotation;
+      target.com = start.position + sigma * (middle - start.position);
+      target.pelvis_height = settings_.pelvis_height;
+      target.spring[static_cast<size_t>(front)] = front_spring + sigma * (0.5 * full - front_spring);
+      target.spring[static_cast<size_t>(rear)] = rear_spring + sigma * (0.5 * full - rear_spring);
+      return target;
+    });
+  }
+  // The centre of pressure runs from the last single support's (rear sole + u) to the
+  // front sole centre.
+  const LipGait& gait = settings_.gait;
+  const Eigen::Vector2d zmp_start = rear_sole.position.head<2>() + zmp_offset_;
+  const Eigen::Vector2d zmp_rate = (front_sole.position.head<2>() - zmp_start) / gait.double_support;
+  return FitReference(SupportDomain::kDouble, front, gait.double_support, [&](double t) {
+    const double s = t / gait.double_support;
+    PoseTarget target;
+    target.swing_position = rear_position;
+    target.swing_rotation = rear_rotation;
+    target.com = PropagateLip(gait, start, zmp_start, zmp_rate, t).position;
+    target.pelvis_height = settings_.pelvis_height;
+    target.spring[static_cast<size_t>(front)] = front_spring + s * (full - front_spring);
+    target.spring[static_cast<size_t>(rear)] = (1.0 - s) * rear_spring;
+    return target;
+  });
+}
+
+GaitReference WalkingController::FitReference(SupportDomain domain, Side stance, double duration,
+                                              const std::function<PoseTarget(double)>& targets,
+                                              std::vector<Eigen::Vector2d>* zmp_shift) {
+  const int n = settings_.samples;
+  const int rows = OutputCount(domain);
+  Eigen::VectorXd phase(n);
+  Eigen::MatrixXd values(rows + 1, n);  // the outputs, then δp_hip
   mju_copy(scratch_->qpos, state_.qpos.data(), model_->nq);
-  Outputs y_mid, y_end;
-  double hip_mid = 0.0, hip_end = 0.0;
-  SolvePose(stance, stance, mid, com, &y_mid, &hip_mid);
-  SolvePose(stance, stance, end, com, &y_end, &hip_end);
-  ZeroFreeOutputs(&y_mid);
-  ZeroFreeOutputs(&y_end);
+  Outputs y;
+  double hip = 0.0;
+  Eigen::MatrixXd poses(model_->nq, zmp_shift != nullptr ? n : 0);
+  for (int i = 0; i < n; ++i) {
+    phase(i) = static_cast<double>(i) / (n - 1);
+    SolvePose(stance, targets(phase(i) * duration), &y, &hip);
+    if (zmp_shift != nullptr) poses.col(i) = Eigen::Map<const Eigen::VectorXd>(scratch_->qpos, model_->nq);
+    ZeroFreeOutputs(&y);
+    values.col(i).head(rows) = y.head(rows);
+    values(rows, i) = hip;
+  }
+  if (zmp_shift != nullptr) *zmp_shift = AngularMomentumShifts(poses, duration / (n - 1));
+  const Eigen::MatrixXd fit = FitBezier(phase, values, 7);
 
   GaitReference r;
   r.vd = 0.0;
   r.phase = PhaseSource::kTime;
-  DomainReference& ss = r.domains[static_cast<int>(SupportDomain::kSingle)];
-  ss.alpha.resize(kOutputRowCount, 8);
-  for (int k = 0; k < 8; ++k) ss.alpha.col(k) = k < 2 ? start : k < 5 ? y_mid : y_end;
-  ss.hip_start = hip_start;
-  ss.hip_end = hip_end;
-  ss.duration = settings_.swing_time;
-  // Not tracked in this domain; valid so the reference validates.
-  DomainReference& ds = r.domains[static_cast<int>(SupportDomain::kDouble)];
-  const int n_ds = OutputCount(SupportDomain::kDouble);
-  ds.alpha = TwoPoint(y_end.head(n_ds), y_end.head(n_ds), 8);
-  ds.hip_start = ds.hip_end = hip_end;
-  ds.duration = settings_.transfer_time;
+  for (SupportDomain each : {SupportDomain::kDouble, SupportDomain::kSingle}) {
+    // The other domain is not tracked before the next SetReference; it holds the end pose.
+    DomainReference& ref = r.domains[static_cast<size_t>(each)];
+    const int m = OutputCount(each);
+    if (each == domain) {
+      ref.alpha = fit.topRows(rows);
+      ref.hip_path = fit.row(rows);
+    } else {
+      ref.alpha = Eigen::MatrixXd::Zero(m, 8);
+      ref.alpha.topRows(std::min(m, rows)).colwise() =
+          Eigen::VectorXd(fit.col(7).head(std::min(m, rows)));
+      ref.hip_path = Eigen::RowVectorXd::Constant(8, fit(rows, 7));
+    }
+    ref.hip_start = fit(rows, 0);
+    ref.hip_end = fit(rows, 7);
+    ref.duration = duration;
+  }
   return r;
 }
 
-GaitReference WalkingController::LoadReference(Side rear, const StepContext& context) {
-  constraints_.Evaluate(state_, SupportDomain::kSingle, rear, &actual_);
-  const Outputs start = actual_.value;
-  const double hip_start = actual_.hip_position;
-  const SoleKinematics& rear_sole = rear == Side::kLeft ? state_.left_sole : state_.right_sole;
-  const SoleKinematics& front_sole = rear == Side::kLeft ? state_.right_sole : state_.left_sole;
-  // After the last stone the weight goes to the middle and stays on both feet.
-  const Eigen::Vector2d com =
-      context.course_done
-          ? Eigen::Vector2d(0.5 * (rear_sole.position + front_sole.position).head<2>())
-          : Eigen::Vector2d(front_sole.position.head<2>());
-  // The pose's front spring carries the weight, but the controller's model holds the
-  // spring where it is now (unloaded): the sole is pressed by that compression more.
-  const Eigen::Vector3d pressed =
-      front_sole.position -
-      Eigen::Vector3d(0.0, 0.0, settings_.landing_depth + full_load_compression_);
-
-  mju_copy(scratch_->qpos, state_.qpos.data(), model_->nq);
-  Outputs y_end;
-  double hip_end = 0.0;
-  SolvePose(rear, context.course_done ? rear : Opposite(rear), pressed, com, &y_end, &hip_end);
-  ZeroFreeOutputs(&y_end);
-  GaitReference r;
-  r.vd = 0.0;
-  r.phase = PhaseSource::kTime;
-  DomainReference& ss = r.domains[static_cast<int>(SupportDomain::kSingle)];
-  ss.alpha = TwoPoint(start, y_end, 3);
-  ss.hip_start = hip_start;
-  ss.hip_end = hip_end;
-  ss.duration = settings_.transfer_time;
-  const int n_ds = OutputCount(SupportDomain::kDouble);
-  DomainReference& ds = r.domains[static_cast<int>(SupportDomain::kDouble)];
-  ds.alpha = TwoPoint(y_end.head(n_ds), y_end.head(n_ds), 8);
-  ds.hip_start = ds.hip_end = hip_end;
-  ds.duration = settings_.transfer_time;
-  return r;
+std::vector<Eigen::Vector2d> WalkingController::AngularMomentumShifts(const Eigen::MatrixXd& poses,
+                                                                     double dt) {
+  const mjModel* m = model_;
+  mjData* s = scratch_.get();
+  const int body = constraints_.joint_map().pelvis_body;
+  const int n = static_cast<int>(poses.cols());
+  // Velocities by central differences of the poses, then the angular momentum about the
+  // centre of mass at each pose, then its rate by central differences again.
+  std::vector<Eigen::Vector3d> momentum(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const int lo = std::max(0, i - 1), hi = std::min(n - 1, i + 1);
+    mj_differentiatePos(m, s->qvel, (hi - lo) * dt, poses.col(lo).data(), poses.col(hi).data());
+    mju_copy(s->qpos, poses.col(i).data(), m->nq);
+    mj_kinematics(m, s);
+    mj_comPos(m, s);
+    mj_comVel(m, s);
+    mj_subtreeVel(m, s);
+    momentum[static_cast<size_t>(i)] = Eigen::Map<const Eigen::Vector3d>(s->subtree_angmom + 3 * body);
+  }
+  const double mass = mj_getTotalmass(m);
+  std::vector<Eigen::Vector2d> shift(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const int lo = std::max(0, i - 1), hi = std::min(n - 1, i + 1);
+    const Eigen::Vector3d rate = (momentum[static_cast<size_t>(hi)] - momentum[static_cast<size_t>(lo)]) / ((hi - lo) * dt);
+    shift[static_cast<size_t>(i)] = AngularMomentumZmpShift(rate, mass, -m->opt.gravity[2]);
+  }
+  return shift;
 }
 
-void WalkingController::SolvePose(Side stance, Side loaded, const Eigen::Vector3d& swing_position,
-                                  const Eigen::Vector2d& com_xy, Outputs* outputs, double* hip) {
+ComState WalkingController::MeasureCom() {
+  const mjModel* m = model_;
+  mjData* s = scratch_.get();
+  const int body = constraints_.joint_map().pelvis_body;
+  mju_copy(s->qpos, state_.qpos.data(), m->nq);
+  mj_kinematics(m, s);
+  mj_comPos(m, s);
+  RowMajor3 jacobian(3, m->nv);
+  mj_jacSubtreeCom(m, s, jacobian.data(), body);
+  ComState com;
+  com.position = Eigen::Map<const Eigen::Vector2d>(s->subtree_com + 3 * body);
+  com.velocity = (jacobian * state_.qvel).head<2>();
+  return com;
+}
+
+void WalkingController::SolvePose(Side stance, const PoseTarget& target, Outputs* outputs,
+                                  double* hip) {
   const mjModel* m = model_;
   mjData* s = scratch_.get();
   const JointMap& map = constraints_.joint_map();
@@ -226,7 +361,7 @@ void WalkingController::SolvePose(Side stance, Side loaded, const Eigen::Vector3
   const double yaw = std::atan2(stance_rotation(1, 0), stance_rotation(0, 0));
   const Eigen::Matrix3d upright = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
 
-  // Variables: the free base and the 12 actuated leg joints; waist straight, springs kept.
+  // Variables: the free base and the 12 actuated leg joints; waist straight, springs set.
   std::vector<int> dofs;
   for (int i = 0; i < 6; ++i) dofs.push_back(map.root_dof + i);
   for (Side side : {Side::kLeft, Side::kRight}) {
@@ -235,9 +370,8 @@ void WalkingController::SolvePose(Side stance, Side loaded, const Eigen::Vector3
     }
   }
   for (Joint j : {kWaistYaw, kWaistRoll, kWaistPitch}) s->qpos[map.qpos[j]] = 0.0;
-  // The loaded sole's spring carries the whole weight, the other is unloaded (at 0).
   for (Side side : {Side::kLeft, Side::kRight}) {
-    s->qpos[map.qpos[LegJointOf(side, kSpring)]] = side == loaded ? full_load_compression_ : 0.0;
+    s->qpos[map.qpos[LegJointOf(side, kSpring)]] = target.spring[static_cast<size_t>(side)];
   }
   const int n = static_cast<int>(dofs.size());
   constexpr int kRows = 18;
@@ -259,8 +393,9 @@ void WalkingController::SolvePose(Side stance, Side loaded, const Eigen::Vector3
     mj_jacSite(m, s, jp.data(), jr.data(), swing_site);
     put(6, jp);
     put(9, jr);
-    err.segment<3>(6) = swing_position - Eigen::Map<const Eigen::Vector3d>(s->site_xpos + 3 * swing_site);
-    err.segment<3>(9) = RotationError(SiteRotation(s, swing_site), stance_rotation);
+    err.segment<3>(6) =
+        target.swing_position - Eigen::Map<const Eigen::Vector3d>(s->site_xpos + 3 * swing_site);
+    err.segment<3>(9) = RotationError(SiteRotation(s, swing_site), target.swing_rotation);
     mj_jacBody(m, s, nullptr, jr.data(), map.pelvis_body);
     put(12, jr);
     err.segment<3>(12) = RotationError(
@@ -270,10 +405,10 @@ void WalkingController::SolvePose(Side stance, Side loaded, const Eigen::Vector3
     for (int c = 0; c < n; ++c) {
       jac.block<2, 1>(15, c) = jp.block<2, 1>(0, dofs[static_cast<size_t>(c)]);
     }
-    err.segment<2>(15) = com_xy - Eigen::Map<const Eigen::Vector2d>(s->subtree_com + 3 * map.pelvis_body);
+    err.segment<2>(15) = target.com - Eigen::Map<const Eigen::Vector2d>(s->subtree_com + 3 * map.pelvis_body);
     mj_jacBody(m, s, jp.data(), nullptr, map.pelvis_body);
     for (int c = 0; c < n; ++c) jac(17, c) = jp(2, dofs[static_cast<size_t>(c)]);
-    err(17) = stance_position.z() + settings_.pelvis_height - s->xpos[3 * map.pelvis_body + 2];
+    err(17) = stance_position.z() + target.pelvis_height - s->xpos[3 * map.pelvis_body + 2];
     if (err.norm() < 1e-7) break;
     // Damped least squares, Δ = Jᵀ (J Jᵀ + λ² I)⁻¹ e, with the step capped at 0.1.
     const Eigen::MatrixXd jjt = jac * jac.transpose() + 1e-4 * Eigen::MatrixXd::Identity(kRows, kRows);

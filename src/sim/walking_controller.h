@@ -1,5 +1,5 @@
 // The controller of `stonewalk run`: the CLF-ECBF-QP (sim/clf_qp_controller.h) with a
-// gait reference chosen per domain, and the start sequence from standing.
+// gait reference planned per domain, and the start sequence from standing.
 //
 // Start sequence. The run begins in double support on the start platform with the right
 // foot as stance (step 0 is made by the left foot). The first double support tracks the
@@ -8,37 +8,34 @@
 // knee bends until the left sole's force crosses the ds→ss guard. Single support then
 // enters step 0 like any other step.
 //
-// Steps (PROVISIONAL, until models/durus/gait_nominal.json exists; it does not walk yet,
-// see below): a quasi-static reference rebuilt from the measured state and the next
-// target, τ time-based, vd = 0. It is not the paper's HZD gait.
-// - Swing (single support): the outputs go from their actual values through a pose with
-//   the swing sole lifted `swing_clearance`, halfway to the target, to a pose with the
-//   sole on the target, `landing_depth` below the stance sole's height so that it touches
-//   down; the centre of mass is held over the stance sole. Step barriers h1..h4 act as
-//   in ClfQpController.
-// - Load (double support after a touchdown): the front sole has only just touched and
-//   carries nothing, and in the rigid double-support model u cannot load it (its normal
-//   force comes from its passive spring), so the QP is infeasible there. Instead the
-//   controller runs the single-support model on the rear (loaded) foot, with the front
-//   sole's outputs aiming `landing_depth` plus one full-weight spring compression below
-//   where it is, and the centre of mass moving over the front sole in `transfer_time`.
-// - When the front sole carries `load_fraction` of the weight (after a third of the load
-//   part) or at its end, the swing reference of the next step starts on the front foot;
-//   the run loop's lift-off of the rear sole continues it without a restart.
-// After the last stone the load part moves the centre of mass between the feet and stays.
-// Poses come from inverse kinematics on the model (damped least squares on a scratch
-// mjData: both soles flat, pelvis upright at `pelvis_height`, centre of mass xy, springs
-// at the loads of the pose); their outputs are the Bézier control points.
-// Measured on `flat`: the start sequence and step 0 work (the left sole lands within the
-// ±2.5 cm window), but in the load part the rear ankle cannot move the centre of mass
-// sideways within its centre-of-pressure bound, the front sole stays unloaded and the
-// robot falls before step 1 lifts off.
+// Steps. Until models/durus/gait_nominal.json exists (the HZD optimiser does not converge
+// yet, README Status), each domain's reference is planned when the domain begins, from
+// the measured state, with the linear inverted pendulum of control/lip_step_planner.h:
+// - Single support (swing): the planner picks the centre-of-pressure offset u that steers
+//   the divergent component toward the nominal gait's for the next foothold, and predicts
+//   the centre of mass over the step. The swing sole goes from where it is to the target,
+//   `landing_depth` below the stance sole, over a bump of `swing_clearance`. Step barriers
+//   h1..h4 act as in ClfQpController.
+// - Double support after a touchdown (load): the centre of pressure moves from the rear
+//   sole to the front one over gait.double_support while the springs hand the weight
+//   over (front from its measured compression to the full weight's, rear to none). When
+//   that time is up the next step's swing reference starts on the front foot; the run
+//   loop's lift-off of the rear sole continues it without a restart.
+// - After the last stone the centre of mass moves to between the feet in `stop_time`.
+// Each reference is `samples` poses by inverse kinematics on the model (damped least
+// squares on a scratch mjData: soles flat, pelvis upright at `pelvis_height` above the
+// stance sole, centre of mass on the planned path, springs at the planned loads),
+// whose outputs and δp_hip are fitted with 7th-order Béziers in a time-based τ.
 #pragma once
 
 #include <mujoco/mujoco.h>
 
+#include <array>
+#include <functional>
 #include <string>
+#include <vector>
 
+#include "control/lip_step_planner.h"
 #include "control/virtual_constraints.h"
 #include "core/robot_state.h"
 #include "core/scenario.h"
@@ -51,14 +48,14 @@ namespace stonewalk {
 
 struct WalkingControllerSettings {
   ClfQpControllerSettings controller;
-  WeightShiftSpec start;           // the first double support (its single-support part
-                                   // is replaced by step 0's swing at lift-off)
-  double swing_time = 0.7;         // single support duration [s]
-  double transfer_time = 1.5;      // load part of double support [s]
-  double load_fraction = 0.6;      // front sole share of the weight that ends the load part
-  double swing_clearance = 0.08;   // sole height of the mid-swing pose [m]
-  double landing_depth = 0.01;     // end-of-swing sole below the stance sole height [m]
-  double pelvis_height = 0.90;     // pelvis origin above the stance sole in the poses [m]
+  double initiation_shift = 0.5;   // gait initiation: ZMP to its via point [s]
+  double initiation_settle = 0.5;  // then onto the stance sole [s]
+  LipGait gait;                    // durations, nominal step, centre-of-mass height
+  double swing_clearance = 0.09;   // sole height at mid-swing [m]
+  double landing_depth = 0.005;    // end-of-swing sole below the stance sole height [m]
+  double pelvis_height = 0.95;     // pelvis origin above the stance sole in the poses [m]
+  double stop_time = 1.0;          // after the last stone: centre of mass to mid-feet [s]
+  int samples = 12;                // inverse-kinematics poses per reference
   int ik_iterations = 200;
 };
 
@@ -76,17 +73,35 @@ class WalkingController : public Controller {
   const ClfQpController& controller() const { return controller_; }
 
  private:
+  // The planned motion at one sample of a reference: where the swing sole and the
+  // centre of mass are, and each spring's compression (by Side).
+  struct PoseTarget {
+    Eigen::Vector3d swing_position;
+    Eigen::Matrix3d swing_rotation;
+    Eigen::Vector2d com;
+    double pelvis_height;  // pelvis origin above the stance sole [m]
+    std::array<double, 2> spring;
+  };
+
   // References for the domain being entered, from the state in state_.
-  GaitReference StartReference(Side stance);
+  GaitReference StartReference(Side stance, const StepContext& context);
   GaitReference SwingReference(Side stance, const StepContext& context);
-  GaitReference LoadReference(Side rear, const StepContext& context);
-  // Solves for a pose with the stance sole where it is now, the swing sole at
-  // `swing_position` (flat, yawed like the stance sole), the pelvis upright at
-  // pelvis_height, the centre of mass over `com_xy`, and the springs compressed as if
-  // `loaded` carried the whole weight; starts from scratch_'s qpos. Returns the ss outputs
-  // and δp_hip of the pose.
-  void SolvePose(Side stance, Side loaded, const Eigen::Vector3d& swing_position,
-                 const Eigen::Vector2d& com_xy,
+  GaitReference LoadReference(Side front, const StepContext& context);
+  // Fits the reference of `domain` (stance `stance`, duration `duration`) through the
+  // poses of targets(t) at `samples` times in [0, duration].
+  // With zmp_shift set, also returns the ZMP shift of the poses' centroidal angular
+  // momentum rate at each sample (AngularMomentumShifts).
+  GaitReference FitReference(SupportDomain domain, Side stance, double duration,
+                             const std::function<PoseTarget(double)>& targets,
+                             std::vector<Eigen::Vector2d>* zmp_shift = nullptr);
+  // AngularMomentumZmpShift at each column of `poses` (qpos), poses dt apart.
+  std::vector<Eigen::Vector2d> AngularMomentumShifts(const Eigen::MatrixXd& poses, double dt);
+  // The centre of mass and its velocity (world xy) in state_.
+  ComState MeasureCom();
+  // Solves for a pose with the stance sole where it is now and the rest as in `target`,
+  // the pelvis upright; starts from scratch_'s qpos. Returns the ss
+  // outputs and δp_hip of the pose.
+  void SolvePose(Side stance, const PoseTarget& target,
                  Eigen::Matrix<double, kOutputRowCount, 1>* outputs, double* hip);
 
   const mjModel* model_;
@@ -103,7 +118,7 @@ class WalkingController : public Controller {
   // rear sole has lifted off and through that single support.
   enum class Phase { kStart, kSwing, kLoad, kUnload };
   Phase phase_ = Phase::kStart;
-  ContactWrench front_wrench_, rear_wrench_;
+  Eigen::Vector2d zmp_offset_ = Eigen::Vector2d::Zero();  // u of the last single support
   double phase_start_ = 0.0;
   bool started_ = false;
   Domain last_domain_ = Domain::kDoubleSupport;
@@ -111,9 +126,9 @@ class WalkingController : public Controller {
   double last_domain_start_ = 0.0;
 };
 
-// The factory DefaultController() returns. The scenario is not read yet: the provisional
-// reference is quasi-static and has no speed; the gait file's vd will be checked against
-// scenario.walk.speed once it exists.
+// The factory DefaultController() returns. The scenario is not read yet: the planned
+// references take their speed from the nominal step and durations (LipGait); the gait
+// file's vd will be checked against scenario.walk.speed once it exists.
 ControllerFactory WalkingControllerFactory(const Scenario& scenario);
 
 }  // namespace stonewalk

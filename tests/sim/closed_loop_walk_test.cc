@@ -1,13 +1,15 @@
 // The walking controller (sim/walking_controller.h) in the run loop on the built-in
-// `flat` course, from the run's own files: the start sequence stands on the platform under
-// the CLF-ECBF-QP, shifts the weight onto the right foot and lifts the left foot, and the
-// provisional swing lands the left sole inside the window of stone 0.
+// `flat` course, from the run's own files: gait initiation from standing on the platform
+// under the CLF-ECBF-QP lifts the left foot and lands it inside the window of stone 0; a
+// two-step walk completes inside its windows with no QP failure; a controller whose
+// torque limit cannot hold the robot up reports infeasible QPs and never exceeds it.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <string>
 
 #include "core/csv.h"
@@ -38,7 +40,8 @@ TEST(WalkingController, StartsFromStandingAndLandsStepZeroInsideItsWindow) {
   const int domain = trace.column("domain"), stance = trace.column("stance");
   const int status = trace.column("qp_status"), v = trace.column("V");
   const int delta = trace.column("delta"), pelvis_z = trace.column("qpos2");
-  const double shift_time = DefaultWalkingControllerSettings().start.shift_time;
+  const WalkingControllerSettings defaults = DefaultWalkingControllerSettings();
+  const double shift_time = defaults.initiation_shift + defaults.initiation_settle;
 
   const CsvTable steps = ReadCsv(dir + "/steps.csv");
   ASSERT_EQ(steps.rows.size(), 1u) << outcome.summary.dump();
@@ -78,6 +81,68 @@ TEST(WalkingController, StartsFromStandingAndLandsStepZeroInsideItsWindow) {
   EXPECT_EQ(steps.number(0, steps.column("within_tolerance")), 1.0);
   EXPECT_LE(std::abs(length_error), scenario.terrain.tolerance);
   EXPECT_LE(std::abs(width_error), scenario.terrain.tolerance);
+}
+
+TEST(WalkingController, WalksTwoStepsInsideTheirWindowsWithoutQpFailure) {
+  Scenario scenario = LoadScenario("flat");
+  scenario.walk.steps = 2;
+  RunSettings settings;
+  settings.robot_xml = DefaultModelPath();
+  const std::string dir = FreshDir("walk_two");
+  const RunOutcome outcome =
+      SimulateRun(scenario, settings, WalkingControllerFactory(scenario), dir);
+  EXPECT_EQ(outcome.status, RunStatus::kCompleted) << outcome.summary.dump();
+  const CsvTable steps = ReadCsv(dir + "/steps.csv");
+  ASSERT_EQ(steps.rows.size(), 2u);
+  for (size_t i = 0; i < steps.rows.size(); ++i) {
+    EXPECT_EQ(steps.number(i, steps.column("within_tolerance")), 1.0) << "step " << i;
+    EXPECT_EQ(steps.number(i, steps.column("on_stone")), 1.0) << "step " << i;
+  }
+  // Single support lasts about the planned 0.51 s (the sole lands on time).
+  const double swing = steps.number(1, steps.column("t")) - steps.number(0, steps.column("t"));
+  EXPECT_GT(swing, 0.45);
+  EXPECT_LT(swing, 0.75);
+  const CsvTable trace = ReadCsv(dir + "/trace.csv");
+  const int status = trace.column("qp_status");
+  for (size_t i = 0; i < trace.rows.size(); ++i) {
+    ASSERT_EQ(trace.rows[i][status], "ok") << "row " << i;
+  }
+}
+
+TEST(WalkingController, AnInadmissibleContactGivesInfeasibleQpsAndBoundedTorques) {
+  // A centre-of-pressure region of negative width admits no wrench with a positive normal
+  // force, so every QP with a loaded sole is infeasible; the fallback must still give
+  // finite torques within their limit, and the run must report the fault.
+  Scenario scenario = LoadScenario("flat");
+  scenario.walk.steps = 1;
+  RunSettings settings;
+  settings.robot_xml = DefaultModelPath();
+  const WalkingControllerSettings defaults = DefaultWalkingControllerSettings();
+  const double limit = defaults.controller.qp.torque_limit;
+  const ControllerFactory broken = [defaults](const mjModel* m, const terrain::Course&) {
+    WalkingControllerSettings s = defaults;
+    s.controller.qp.contact.cop_half_width = -0.01;
+    return std::unique_ptr<Controller>(std::make_unique<WalkingController>(m, s));
+  };
+  const std::string dir = FreshDir("walk_inadmissible");
+  const RunOutcome outcome = SimulateRun(scenario, settings, broken, dir);
+  EXPECT_GT(outcome.summary["qp"]["failures"].get<int>(), 0);
+  bool reported = false;
+  for (const auto& e : outcome.summary["faults"]["events"]) {
+    if (e["kind"] == "qp_failure") {
+      reported = true;
+      EXPECT_EQ(e["detail"], "infeasible");
+    }
+  }
+  EXPECT_TRUE(reported) << outcome.summary["faults"].dump();
+  const CsvTable trace = ReadCsv(dir + "/trace.csv");
+  for (int j = 0; j < 15; ++j) {
+    const int col = trace.column("ctrl" + std::to_string(j));
+    for (size_t i = 0; i < trace.rows.size(); ++i) {
+      const double u = trace.number(i, col);
+      ASSERT_TRUE(std::isfinite(u) && std::abs(u) <= limit + 1e-9) << "ctrl" << j << " row " << i;
+    }
+  }
 }
 
 }  // namespace
