@@ -25,6 +25,8 @@
 #include "core/error.h"
 #include "core/json_file.h"
 #include "core/scenario.h"
+#include "gait/gait_config.h"
+#include "gait/gait_optimizer.h"
 #include "model/model.h"
 #include "render/replay.h"
 #include "sim/run_loop.h"
@@ -58,8 +60,8 @@ struct ScratchDir {
 };
 
 // Closed loop on the flat course with rendering off, on this thread (one core):
-// simulated seconds per wall second of SimulateRun, and the controller's tick time and
-// heap allocations per tick over that real run.
+// simulated seconds per wall second of the run loop (and of all of SimulateRun), and
+// the controller's tick time and heap allocations per tick over that real run.
 nlohmann::json MeasureClosedLoop(const fs::path& run_dir) {
   Scenario scenario = LoadScenario("flat");
   scenario.walk.steps = 10;
@@ -71,8 +73,11 @@ nlohmann::json MeasureClosedLoop(const fs::path& run_dir) {
       SimulateRun(scenario, settings, DefaultController(scenario), run_dir);
   const nlohmann::json& run = outcome.summary;
   const nlohmann::json& tick = run["control_tick"];
-  return {{"realtime_factor", run["simulated_time_s"].get<double>() /
-                                  run["timings"]["simulate_wall_s"].get<double>()},
+  const double simulated = run["simulated_time_s"].get<double>();
+  // The loop alone (physics, controller, trace); setup (course, scene, model compile) apart.
+  return {{"realtime_factor", simulated / run["timings"]["loop_wall_s"].get<double>()},
+          {"realtime_factor_with_setup",
+           simulated / run["timings"]["simulate_wall_s"].get<double>()},
           {"control_tick_us",
            {{"median", tick["median_us"]}, {"p99", tick["p99_us"]}, {"max", tick["max_us"]}}},
           {"allocations_per_tick", tick["allocations_per_tick"]},
@@ -159,6 +164,39 @@ nlohmann::json MeasureRecordSample(const fs::path& run_dir, const fs::path& work
   return {{"record_sample_fps", frames / wall}, {"record_sample_frames", frames}};
 }
 
+// The HZD gait optimisation's wall time. `stonewalk gait optimize` records it in the
+// gait file it writes (optimizer.result.wall_time_s), so by default it is read from the
+// shipped gait; with --gait it is measured now, with the shipped config and its limits
+// (up to its max_wall_time), and reported with IPOPT's status whether it converged or not.
+nlohmann::json MeasureGait(bool run_now) {
+  const fs::path models = fs::path(DefaultModelPath()).parent_path();
+  const fs::path gait_file = models / "gait_nominal.json";
+  if (!run_now) {
+    if (!fs::exists(gait_file)) {
+      return {{"gait_optimize_wall_s", nullptr},
+              {"gait_optimize_source", "no " + gait_file.string() + " (the optimisation has "
+                                       "not converged yet); measure with --gait"}};
+    }
+    const nlohmann::json gait = ReadJson(gait_file.string());
+    const nlohmann::json result = gait.value("optimizer", nlohmann::json::object())
+                                      .value("result", nlohmann::json::object());
+    return {{"gait_optimize_wall_s", result.value("wall_time_s", nlohmann::json(nullptr))},
+            {"gait_optimize_status", result.value("status", nlohmann::json(nullptr))},
+            {"gait_optimize_iterations", result.value("iterations", nlohmann::json(nullptr))},
+            {"gait_optimize_source", gait_file.string()}};
+  }
+  const fs::path config_path = models / "gait_config.toml";
+  const gait::GaitConfig config = gait::LoadGaitConfig(config_path.string());
+  const gait::GaitResult result =
+      gait::OptimizeGait(config, [](const gait::IterationInfo&) { return !Interrupted(); });
+  return {{"gait_optimize_wall_s", result.wall_time},
+          {"gait_optimize_status", result.status},
+          {"gait_optimize_converged", result.converged},
+          {"gait_optimize_iterations", result.iterations},
+          {"gait_optimize_max_wall_s", config.solver.max_wall_time},
+          {"gait_optimize_source", "measured now with " + config_path.string()}};
+}
+
 // The whole `stonewalk demo` in a child process: wall time and peak resident memory.
 nlohmann::json MeasureDemo(const fs::path& out_dir) {
   const auto start = Clock::now();
@@ -180,10 +218,12 @@ nlohmann::json MeasureDemo(const fs::path& out_dir) {
           {"demo_exit_status", code}};
 }
 
-int BenchCommand(const std::string& only, const std::string& json_path, bool with_demo) {
-  if (!only.empty() && only != "physics" && only != "render" && only != "demo") {
+int BenchCommand(const std::string& only, const std::string& json_path, bool with_demo,
+                 bool run_gait) {
+  if (!only.empty() && only != "physics" && only != "render" && only != "demo" &&
+      only != "gait") {
     throw InputError("<command line>", 0, "--only",
-                     "expected physics, render or demo, got '" + only + "'");
+                     "expected physics, render, demo or gait, got '" + only + "'");
   }
   ScratchDir scratch;
   nlohmann::json j;
@@ -204,6 +244,10 @@ int BenchCommand(const std::string& only, const std::string& json_path, bool wit
     std::fprintf(stderr, "bench: the whole demo...\n");
     j.update(MeasureDemo(scratch.path / "demo"));
   }
+  if (only.empty() || only == "gait") {
+    if (run_gait) std::fprintf(stderr, "bench: the gait optimisation (minutes)...\n");
+    j.update(MeasureGait(run_gait));
+  }
   j["versions"] = {{"stonewalk", STONEWALK_VERSION}, {"mujoco", mj_versionString()}};
   const std::string text = j.dump(2);
   std::printf("%s\n", text.c_str());
@@ -217,13 +261,16 @@ void AddBenchCommands(CLI::App& app, CommandAction* selected) {
   auto only = std::make_shared<std::string>();
   auto json_path = std::make_shared<std::string>();
   auto no_demo = std::make_shared<bool>(false);
+  auto run_gait = std::make_shared<bool>(false);
   CLI::App* bench = app.add_subcommand(
       "bench", "Measure physics, closed-loop real-time factor and the whole demo");
-  bench->add_option("--only", *only, "measure one part: physics, render or demo");
+  bench->add_option("--only", *only, "measure one part: physics, render, demo or gait");
   bench->add_option("--json", *json_path, "also write the figures to this JSON file");
   bench->add_flag("--no-demo", *no_demo, "skip the whole-demo measurement (it takes minutes)");
+  bench->add_flag("--gait", *run_gait,
+                  "run the gait optimisation now for its wall time (else: the gait file's)");
   bench->callback([=] {
-    *selected = [=] { return BenchCommand(*only, *json_path, !*no_demo); };
+    *selected = [=] { return BenchCommand(*only, *json_path, !*no_demo, *run_gait); };
   });
 }
 

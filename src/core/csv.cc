@@ -1,6 +1,7 @@
 #include "core/csv.h"
 
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -24,6 +25,14 @@ std::vector<std::string> SplitLine(const std::string& line) {
     fields.push_back(line.substr(start, comma - start));
     start = comma + 1;
   }
+}
+
+// %.9g of a finite value (std::to_chars gives printf's digits without its cost).
+void AppendNumber(std::string& out, double value) {
+  char text[32];
+  const auto result = std::to_chars(text, text + sizeof(text), value,
+                                    std::chars_format::general, 9);
+  out.append(text, result.ptr);
 }
 
 }  // namespace
@@ -105,6 +114,13 @@ CsvTable ReadCsv(const std::string& path) {
   return table;
 }
 
+double AsWritten(double value) {
+  if (!std::isfinite(value)) return value;
+  std::string text;
+  AppendNumber(text, value);
+  return std::strtod(text.c_str(), nullptr);  // as CsvTable::number reads it
+}
+
 CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& header)
     : file_(std::fopen(path.c_str(), "wb")), path_(path) {
   if (!file_) throw std::runtime_error("cannot write " + path);
@@ -113,25 +129,27 @@ CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& he
 }
 
 void CsvWriter::field(double value) {
-  if (row_started_) std::fputc(',', file_.get());
+  if (row_started_) line_ += ',';
   if (std::isnan(value)) {
-    std::fputs("nan", file_.get());
+    line_ += "nan";
   } else if (std::isinf(value)) {
-    std::fputs(value > 0 ? "inf" : "-inf", file_.get());
+    line_ += value > 0 ? "inf" : "-inf";
   } else {
-    std::fprintf(file_.get(), "%.9g", value);
+    AppendNumber(line_, value);
   }
   row_started_ = true;
 }
 
 void CsvWriter::field(const char* text) {
-  if (row_started_) std::fputc(',', file_.get());
-  std::fputs(text, file_.get());
+  if (row_started_) line_ += ',';
+  line_ += text;
   row_started_ = true;
 }
 
 void CsvWriter::end_row() {
-  std::fputc('\n', file_.get());
+  line_ += '\n';
+  std::fwrite(line_.data(), 1, line_.size(), file_.get());
+  line_.clear();  // keeps its capacity: no allocation per row
   row_started_ = false;
 }
 

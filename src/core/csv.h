@@ -32,8 +32,14 @@ struct CsvTable {
 // file, an empty file, or a row whose column count differs from the header's.
 CsvTable ReadCsv(const std::string& path);
 
+// The number a reader of a CsvWriter file gets back for `value` (its %.9g digits
+// parsed again; NaN and infinities unchanged). Lets a consumer of live values see
+// exactly what a later reader of the file will.
+double AsWritten(double value);
+
 // Appends rows to a CSV file with a fixed number format (%.9g), so equal inputs give
-// byte-identical files. Not thread-safe; one writer per file.
+// byte-identical files; each row is formatted in memory and written at once. Not
+// thread-safe; one writer per file.
 class CsvWriter {
  public:
   CsvWriter(const std::string& path, const std::vector<std::string>& header);
@@ -49,6 +55,7 @@ class CsvWriter {
   };
   std::unique_ptr<std::FILE, FileCloser> file_;
   std::string path_;
+  std::string line_;  // the row being formatted
   bool row_started_ = false;
 };
 

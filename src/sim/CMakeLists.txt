@@ -11,6 +11,7 @@ target_sources(stonewalk_sim PRIVATE
   fault_monitor.cc
   hybrid_tracker.cc
   joint_hold_controller.cc
+  physics_tick.cc
   run_loop.cc
   trace_writer.cc)
 target_link_libraries(stonewalk_sim PUBLIC stonewalk_model stonewalk_terrain)

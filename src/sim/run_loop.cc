@@ -15,6 +15,7 @@
 #include "sim/contact_monitor.h"
 #include "sim/fault_monitor.h"
 #include "sim/hybrid_tracker.h"
+#include "sim/physics_tick.h"
 #include "sim/trace_writer.h"
 #include "terrain/course_mesh_export.h"
 #include "terrain/polygon.h"
@@ -119,6 +120,7 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
   };
 
   std::unique_ptr<Controller> controller = make_controller(m, course);
+  PhysicsTick physics(m);
   ContactMonitor monitor(m);
   FaultMonitor faults(m);
   // Step 0 is made by the foot of stone 0; the other foot stands.
@@ -126,6 +128,8 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
   HybridTracker tracker(Other(first_swing), HybridTrackerSettings{});
   TraceWriter trace((fs::path(dir) / "trace.csv").string(),
                     (fs::path(dir) / "timing.csv").string(), m);
+
+  if (settings.observer) settings.observer->OnStart(m);
 
   StepContext context;
   context.stance = tracker.stance();
@@ -152,12 +156,14 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
   h_min.fill(std::numeric_limits<double>::infinity());
   double next_progress = 0.0;
   TickRecord record;
+  const auto loop_start = std::chrono::steady_clock::now();
 
   while (d->time < std::min(time_limit, end_time)) {
     if (settings.interrupted && settings.interrupted()) break;
     // mj_step leaves M, the Jacobians and the contact forces one physics step older than
-    // qpos/qvel; recompute them so contact tracking and the controller see one state.
-    mj_forward(m, d);
+    // qpos/qvel; recompute them so contact tracking and the controller see one state
+    // (physics.Step reuses what does not depend on the new ctrl).
+    physics.Forward(d);
     const ContactSummary contacts = monitor.Read(m, d);
     const HybridEvent event = tracker.Update(d->time, contacts);
     if (event == HybridEvent::kTouchdown && !context.course_done) {
@@ -181,6 +187,7 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
                      SoleOnPolygon(d, sole_site[static_cast<size_t>(foot)], course.spec,
                                    stone.support_polygon);
       touchdowns.push_back(row);
+      if (settings.observer) settings.observer->OnTouchdown(row);
       if (!row.on_stone) {
         status = RunStatus::kMissedStone;
         failure_reason = "touchdown of step " + std::to_string(row.step) + " not on its stone";
@@ -226,6 +233,7 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
       d->ctrl[i] = std::isfinite(u) ? u : 0.0;
     }
     trace.Write(d, context, record);
+    if (settings.observer) settings.observer->OnTick(d, context, record);
     faults.Check(m, d, contacts, context, record);
     ++ticks;
     const std::string qp_status = record.qp_status;
@@ -246,7 +254,7 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
         faults.Record("push", detail, d->time, context.step);
       }
     }
-    for (int s = 0; s < substeps; ++s) mj_step(m, d);
+    physics.Step(d, substeps);
 
     bool finite = true;
     for (int i = 0; i < m->nq; ++i) finite = finite && std::isfinite(d->qpos[i]);
@@ -265,8 +273,9 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
   trace.Close();
   WriteSteps((fs::path(dir) / "steps.csv").string(), touchdowns);
 
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start)
-                          .count();
+  const auto loop_end = std::chrono::steady_clock::now();
+  const double wall = std::chrono::duration<double>(loop_end - wall_start).count();
+  const double loop_wall = std::chrono::duration<double>(loop_end - loop_start).count();
   int within = 0, on_stone = 0;
   for (const auto& r : touchdowns) {
     within += r.within_tolerance;
@@ -314,7 +323,7 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
            ? nlohmann::json(static_cast<double>(tick_allocations) / ticks)
            : nlohmann::json(nullptr)}};
   j["simulated_time_s"] = d->time;
-  j["timings"] = {{"simulate_wall_s", wall}};
+  j["timings"] = {{"simulate_wall_s", wall}, {"loop_wall_s", loop_wall}};
   j["versions"] = {{"stonewalk", STONEWALK_VERSION}, {"mujoco", mj_versionString()}};
   j["failure"] = failure_reason.empty()
                      ? nlohmann::json(nullptr)

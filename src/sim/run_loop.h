@@ -2,7 +2,8 @@
 // simulates the robot under a controller at 1 kHz (physics at the model's timestep),
 // tracks domains and touchdowns from the simulated contact, detects falls and missed
 // stones, and writes scene.xml, stones.json, course.glb, trace.csv, steps.csv and
-// run.json into a directory. Video and report are made afterwards from these files.
+// run.json into a directory. Video and report are made from these files (or, for the
+// video, beside the simulation by a RunObserver that sees the same values).
 #pragma once
 
 #include <functional>
@@ -12,6 +13,7 @@
 
 #include "core/scenario.h"
 #include "sim/controller.h"
+#include "sim/trace_writer.h"
 #include "terrain/course.h"
 
 namespace stonewalk {
@@ -19,6 +21,19 @@ namespace stonewalk {
 // How a run ended (run.json "status"; the CLI's exit status follows from it).
 enum class RunStatus { kCompleted, kFell, kMissedStone, kTimeout };
 const char* ToString(RunStatus status);
+
+// Sees a run while it is simulated (the run command renders its video meanwhile). Every
+// call comes from the simulating thread, in simulated-time order.
+class RunObserver {
+ public:
+  virtual ~RunObserver() = default;
+  // scene.xml and stones.json are in the run directory; `m` is the simulated model.
+  virtual void OnStart(const mjModel* m) = 0;
+  // A touchdown, as steps.csv will hold it; before the trace row of its tick.
+  virtual void OnTouchdown(const TouchdownRow& row) = 0;
+  // A tick, right after its trace.csv row was written.
+  virtual void OnTick(const mjData* d, const StepContext& context, const TickRecord& record) = 0;
+};
 
 struct RunSettings {
   std::string robot_xml;           // the robot's MJCF (models/durus/durus.xml)
@@ -35,6 +50,8 @@ struct RunSettings {
   // number of heap allocations made so far (core/allocation_counter.h). The run then reports the
   // allocations per tick in run.json "control_tick".
   std::function<long()> allocation_count;
+  // When set, sees the run as it is simulated; it must outlive SimulateRun.
+  RunObserver* observer = nullptr;
 };
 
 // Builds the controller for a loaded scene model. The run loop owns the result.

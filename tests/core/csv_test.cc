@@ -3,8 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <random>
+#include <vector>
 
 #include "core/error.h"
 #include "core/json_file.h"
@@ -40,6 +46,50 @@ TEST(Csv, WriterRoundTripsNumbersExactlyEnough) {
   // %.9g keeps 9 significant digits.
   EXPECT_NEAR(t.number(3, t.column("x")), 3 * std::sqrt(2.0), 1e-8);
   EXPECT_TRUE(std::isnan(t.number(5, 2)));
+}
+
+// The writer's digits are printf's %.9g (files stay byte-identical to those written
+// with fprintf) and AsWritten is what a reader parses back, over random bit patterns
+// (normal, subnormal, huge, tiny) and the values a trace holds.
+TEST(Csv, WriterDigitsArePrintfsAndAsWrittenIsWhatTheReaderGets) {
+  std::vector<double> values = {0.0, -0.0, 1.0, -1.0, 0.001, 0.1, 0.5, 1e-5, 123456789.5,
+                                987654321.5, 1e21, 5e-324, 2.2250738585072014e-308,
+                                1.7976931348623157e308, 0.9999999995, 9.9999999950000004};
+  std::mt19937_64 bits(12345);
+  while (values.size() < 20000) {
+    const std::uint64_t b = bits();
+    double v;
+    std::memcpy(&v, &b, sizeof(v));
+    if (std::isfinite(v)) values.push_back(v);
+    std::uniform_real_distribution<double> trace_like(-3.0, 3.0);
+    values.push_back(trace_like(bits));
+  }
+  const std::string path = TempFile("digits.csv", "");
+  {
+    CsvWriter w(path, {"x"});
+    for (double v : values) {
+      w.field(v);
+      w.end_row();
+    }
+    w.close();
+  }
+  std::string expected = "x\n";
+  for (double v : values) {
+    char text[40];
+    std::snprintf(text, sizeof(text), "%.9g\n", v);
+    expected += text;
+  }
+  std::ifstream in(path, std::ios::binary);
+  const std::string written((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_EQ(written, expected);
+  const CsvTable t = ReadCsv(path);
+  for (size_t r = 0; r < values.size(); ++r) {
+    const double read = t.number(r, 0);
+    const double as_written = AsWritten(values[r]);
+    ASSERT_EQ(std::memcmp(&read, &as_written, sizeof(double)), 0) << values[r];
+  }
+  EXPECT_TRUE(std::isnan(AsWritten(std::nan(""))));
+  EXPECT_EQ(AsWritten(-HUGE_VAL), -HUGE_VAL);
 }
 
 TEST(Csv, MalformedValueNamesFileLineAndColumn) {
