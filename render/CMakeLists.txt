@@ -4,10 +4,13 @@ add_library(stonewalk_render STATIC
   frame_renderer.cc
   gl_context.cc
   image_compare.cc
+  live_media.cc
   overlays.cc
   replay.cc
   run_files.cc
   run_media.cc
+  run_scene.cc
+  video_stream.cc
   video_writer.cc)
 target_include_directories(stonewalk_render PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(stonewalk_render

@@ -13,198 +13,13 @@
 #include "core/json_file.h"
 #include "render/overlays.h"
 #include "render/run_files.h"
+#include "render/run_scene.h"
+#include "render/video_stream.h"
 
 namespace stonewalk {
 namespace {
 
 namespace fs = std::filesystem;
-
-const Rgba kNextWindow = {0.15f, 0.95f, 0.25f, 0.6f};
-const Rgba kLaterWindow = {0.2f, 0.6f, 1.0f, 0.45f};
-const Rgba kSwingPath = {1.0f, 0.45f, 0.05f, 0.9f};
-constexpr double kSwingPathRadius = 0.006;
-// Spacing of the swing path's samples, s.
-constexpr double kPathSampleInterval = 0.01;
-
-// One swing phase: consecutive "ss" rows [begin, end] with the same stance foot.
-struct SwingPhase {
-  size_t begin = 0;
-  size_t end = 0;
-  int sole_site = -1;
-};
-
-// A loaded run ready to be posed at any trace row, with the per-row quantities the
-// overlays need precomputed.
-class RunScene {
- public:
-  explicit RunScene(const RunFiles& run) : run_(run), data_(MakeData(run.model.get())) {
-    const mjModel* m = run_.model.get();
-    pelvis_body_ = mj_name2id(m, mjOBJ_BODY, "pelvis");
-    if (pelvis_body_ < 0) pelvis_body_ = m->nbody > 1 ? 1 : 0;
-    robot_root_ = m->body_rootid[pelvis_body_];
-    FindSwingPhases();
-    SampleSwingPaths();
-    AccumulateBarrierMinima();
-  }
-
-  const RunFiles& run() const { return run_; }
-  const mjModel* model() const { return run_.model.get(); }
-  const mjData* data() const { return data_.get(); }
-  double start_time() const { return run_.start_time(); }
-
-  // Sets the pose of a trace row and computes positions (mj_forward).
-  void Pose(size_t row) {
-    SetQpos(row);
-    mj_forward(run_.model.get(), data_.get());
-  }
-
-  Vec3 PelvisAt(size_t row) {
-    SetQpos(row);
-    mj_kinematics(run_.model.get(), data_.get());
-    const mjtNum* p = data_->xpos + 3 * pelvis_body_;
-    return {p[0], p[1], p[2]};
-  }
-
-  bool IsRobotGeom(int geom_id) const {
-    return geom_id >= 0 && run_.model->body_rootid[run_.model->geom_bodyid[geom_id]] == robot_root_;
-  }
-
-  int TouchdownsBy(double time) const {
-    return static_cast<int>(
-        std::count_if(run_.touchdowns.begin(), run_.touchdowns.end(),
-                      [&](const Touchdown& td) { return td.t <= time + 1e-9; }));
-  }
-
-  // Windows of the stones not stepped on yet, the next one highlighted.
-  void AddUpcomingWindows(mjvScene& scene, int touchdowns) const {
-    for (const StoneWindow& stone : run_.stones) {
-      if (stone.index < touchdowns) continue;
-      AddFootholdWindow(scene, stone.target, stone.tolerance, stone.top_z,
-                        stone.index == touchdowns ? kNextWindow : kLaterWindow);
-    }
-  }
-
-  void AddAllWindows(mjvScene& scene) const {
-    for (const StoneWindow& stone : run_.stones) {
-      AddFootholdWindow(scene, stone.target, stone.tolerance, stone.top_z, kLaterWindow);
-    }
-  }
-
-  // The path of the latest swing phase that began at or before `row`, up to `row`.
-  void AddSwingPath(mjvScene& scene, size_t row) const {
-    const SwingPhase* phase = nullptr;
-    for (const SwingPhase& candidate : phases_) {
-      if (candidate.begin <= row) phase = &candidate;
-    }
-    if (phase == nullptr || phase->sole_site < 0) return;
-    std::vector<std::array<double, 3>> points;
-    const size_t last = std::min(row, phase->end);
-    for (const auto& [sample_row, position] : path_samples_) {
-      if (sample_row < phase->begin || sample_row > last) continue;
-      points.push_back(position[phase->sole_site == left_sole_ ? 0 : 1]);
-    }
-    AddPolyline(scene, points, kSwingPathRadius, kSwingPath);
-  }
-
-  HudText Hud(double time, size_t row) const {
-    HudText hud;
-    hud.title = run_.title;
-    hud.step = TouchdownsBy(time);
-    hud.steps = static_cast<int>(run_.stones.size());
-    hud.time = time;
-    hud.barriers_ok = true;
-    for (double h : run_.trace.barriers[row]) {
-      if (std::isfinite(h) && h < 0.0) hud.barriers_ok = false;
-    }
-    hud.barrier_min = barrier_min_so_far_[row];
-    hud.barrier_min_known = std::isfinite(hud.barrier_min);
-    return hud;
-  }
-
- private:
-  void SetQpos(size_t row) {
-    const mjModel* m = run_.model.get();
-    std::copy_n(run_.trace.qpos_row(row), m->nq, data_->qpos);
-    mju_zero(data_->qvel, m->nv);
-  }
-
-  void FindSwingPhases() {
-    const mjModel* m = run_.model.get();
-    left_sole_ = mj_name2id(m, mjOBJ_SITE, "left_sole");
-    right_sole_ = mj_name2id(m, mjOBJ_SITE, "right_sole");
-    const TraceSamples& trace = run_.trace;
-    for (size_t r = 0; r < trace.rows(); ++r) {
-      if (trace.domain[r] != "ss") continue;
-      const bool continues = !phases_.empty() && phases_.back().end + 1 == r &&
-                             trace.stance[phases_.back().end] == trace.stance[r];
-      if (continues) {
-        phases_.back().end = r;
-        continue;
-      }
-      SwingPhase phase;
-      phase.begin = phase.end = r;
-      phase.sole_site = trace.stance[r] == "left" ? right_sole_ : left_sole_;
-      phases_.push_back(phase);
-    }
-  }
-
-  void SampleSwingPaths() {
-    if (left_sole_ < 0 || right_sole_ < 0) return;
-    const TraceSamples& trace = run_.trace;
-    double next_time = -std::numeric_limits<double>::infinity();
-    for (size_t r = 0; r < trace.rows(); ++r) {
-      const bool phase_edge = std::any_of(phases_.begin(), phases_.end(), [&](const SwingPhase& p) {
-        return p.begin == r || p.end == r;
-      });
-      if (trace.t[r] < next_time && !phase_edge) continue;
-      next_time = trace.t[r] + kPathSampleInterval;
-      PelvisAt(r);
-      std::array<std::array<double, 3>, 2> soles{};
-      for (int i = 0; i < 3; ++i) {
-        soles[0][i] = data_->site_xpos[3 * left_sole_ + i];
-        soles[1][i] = data_->site_xpos[3 * right_sole_ + i];
-      }
-      path_samples_.emplace_back(r, soles);
-    }
-  }
-
-  void AccumulateBarrierMinima() {
-    double lowest = std::numeric_limits<double>::infinity();
-    for (const auto& row : run_.trace.barriers) {
-      for (double h : row) {
-        if (std::isfinite(h)) lowest = std::min(lowest, h);
-      }
-      barrier_min_so_far_.push_back(lowest);
-    }
-  }
-
-  const RunFiles& run_;
-  DataPtr data_;
-  int pelvis_body_ = 0;
-  int robot_root_ = 0;
-  int left_sole_ = -1;
-  int right_sole_ = -1;
-  std::vector<SwingPhase> phases_;
-  std::vector<std::pair<size_t, std::array<std::array<double, 3>, 2>>> path_samples_;
-  std::vector<double> barrier_min_so_far_;
-};
-
-// The chase camera after each frame step of 1/fps from the trace's start.
-std::vector<mjvCamera> ChaseTrack(RunScene& scene, const ChaseCameraSettings& settings, double fps,
-                                  int frames) {
-  ChaseCamera chase(settings);
-  std::vector<mjvCamera> cameras;
-  for (int i = 0; i < frames; ++i) {
-    const Vec3 pelvis = scene.PelvisAt(scene.run().trace.RowAt(scene.start_time() + i / fps));
-    if (i == 0) {
-      chase.Reset(pelvis);
-    } else {
-      chase.Update(pelvis, 1.0 / fps);
-    }
-    cameras.push_back(chase.camera());
-  }
-  return cameras;
-}
 
 // The chase camera at time t (from the trace's start): the video's frame steps of
 // 1/fps up to the last frame at or before t, then the remainder.
@@ -221,19 +36,6 @@ mjvCamera ChaseCameraAt(RunScene& scene, const ChaseCameraSettings& settings, do
   if (remainder > 1e-9)
     chase.Update(scene.PelvisAt(trace.RowAt(scene.start_time() + t)), remainder);
   return chase.camera();
-}
-
-// A video-style frame: chase camera, windows, swing path, HUD.
-cv::Mat RenderRunFrame(RunScene& scene, FrameRenderer& renderer, const mjvCamera& camera,
-                       double time) {
-  const size_t row = scene.run().trace.RowAt(time);
-  scene.Pose(row);
-  renderer.UpdateScene(scene.data(), camera);
-  scene.AddUpcomingWindows(renderer.scene(), scene.TouchdownsBy(time));
-  scene.AddSwingPath(renderer.scene(), row);
-  cv::Mat frame = renderer.Render();
-  DrawHud(frame, scene.Hud(time, row));
-  return frame;
 }
 
 void WriteComparisonIndex(const SnapshotComparison& comparison, const std::string& out_dir) {
@@ -268,30 +70,13 @@ int VideoFrameCount(double duration_s, double fps) {
 
 VideoSummary RenderVideo(const RunFiles& run, const std::string& path,
                          const VideoOptions& options) {
-  VideoSummary summary;
-  summary.path = path;
-  summary.width = options.width > 0 ? options.width : run.format.width;
-  summary.height = options.height > 0 ? options.height : run.format.height;
-  summary.fps = options.fps > 0.0 ? options.fps : run.format.fps;
-  summary.frames = VideoFrameCount(run.duration(), summary.fps);
-  RunScene scene(run);
-  const std::vector<mjvCamera> cameras =
-      ChaseTrack(scene, options.camera, summary.fps, summary.frames);
-  FrameRenderer renderer(scene.model(), summary.width, summary.height, options.render);
-  VideoEncoder encoder(path, summary.width, summary.height, summary.fps);
-  summary.fourcc = encoder.fourcc();
-  const auto render_frame = [&](int i) {
-    return RenderRunFrame(scene, renderer, cameras[static_cast<size_t>(i)],
-                          scene.start_time() + i / summary.fps);
-  };
-  summary.timing = RenderAndEncode(summary.frames, render_frame, encoder, options.queue_capacity,
-                                   options.progress);
-  encoder.Close();
-  return summary;
+  VideoStream stream(run, path, options);
+  return stream.Finish();
 }
 
 StripImage ComposeStrip(const RunFiles& run, const StripOptions& options) {
   RunScene scene(run);
+  scene.Extend(true);
   const mjModel* m = scene.model();
 
   // The course box: stones, and the pelvis over the whole trace with room for the
@@ -403,6 +188,7 @@ std::vector<double> DefaultSnapshotTimes(double duration_s) {
 std::vector<cv::Mat> RenderSnapshots(const RunFiles& run, const std::vector<double>& times,
                                      const SnapshotOptions& options) {
   RunScene scene(run);
+  scene.Extend(true);
   FrameRenderer renderer(scene.model(), options.width, options.height, options.render);
   std::vector<cv::Mat> frames;
   for (double t : times) {

@@ -116,8 +116,7 @@ void ReadRunJson(const std::string& run_dir, RunFiles& run) {
   if (!root.is_object()) throw InputError(path, 0, "", "expected a JSON object");
   try {
     if (root.contains("scenario")) run.title = root["scenario"].get<std::string>();
-    if (root.contains("seed"))
-      run.title += "  seed " + std::to_string(root["seed"].get<long long>());
+    if (root.contains("seed")) run.title = RunTitle(run.title, root["seed"].get<long long>());
   } catch (const nlohmann::json::exception& error) {
     throw InputError(path, 0, "scenario/seed", error.what());
   }
@@ -144,14 +143,25 @@ size_t TraceSamples::RowAt(double time) const {
   return after == t.begin() ? 0 : static_cast<size_t>(after - t.begin()) - 1;
 }
 
-RunFiles LoadRun(const std::string& run_dir) {
+std::string RunTitle(const std::string& scenario, long long seed) {
+  return scenario + "  seed " + std::to_string(seed);
+}
+
+RunFiles LoadRunSetup(const std::string& run_dir) {
   const fs::path dir(run_dir);
   if (!fs::is_directory(dir)) throw InputError(run_dir, 0, "", "not a run directory");
   RunFiles run;
   run.dir = run_dir;
   run.model = LoadModel((dir / "scene.xml").string());
-  run.trace = ReadTrace((dir / "trace.csv").string(), run.model->nq);
+  run.trace.nq = run.model->nq;
   run.stones = ReadStones((dir / "stones.json").string());
+  return run;
+}
+
+RunFiles LoadRun(const std::string& run_dir) {
+  const fs::path dir(run_dir);
+  RunFiles run = LoadRunSetup(run_dir);
+  run.trace = ReadTrace((dir / "trace.csv").string(), run.model->nq);
   run.touchdowns = ReadTouchdowns((dir / "steps.csv").string());
   ReadRunJson(run_dir, run);
   return run;

@@ -76,4 +76,11 @@ struct RunFiles {
 // format must have a positive even size (H.264 needs it) and a positive fps.
 RunFiles LoadRun(const std::string& run_dir);
 
+// What a run directory holds before the simulation starts: scene.xml and stones.json
+// (no trace, touchdowns, title or format yet).
+RunFiles LoadRunSetup(const std::string& run_dir);
+
+// The video title LoadRun makes from run.json: "<scenario>  seed <seed>".
+std::string RunTitle(const std::string& scenario, long long seed);
+
 }  // namespace stonewalk

@@ -3,22 +3,17 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <exception>
 #include <memory>
 #include <stdexcept>
-#include <thread>
+#include <utility>
 
 namespace stonewalk {
 namespace {
 
 int Fourcc(const std::string& code) {
   return cv::VideoWriter::fourcc(code[0], code[1], code[2], code[3]);
-}
-
-double Seconds(std::chrono::steady_clock::duration d) {
-  return std::chrono::duration<double>(d).count();
 }
 
 }  // namespace
@@ -70,46 +65,40 @@ std::function<void(int, int)> StderrFrameProgress(const std::string& label) {
   };
 }
 
-PipelineTiming RenderAndEncode(int frame_count, const std::function<cv::Mat(int)>& render_frame,
-                               VideoEncoder& encoder, size_t queue_capacity,
-                               const std::function<void(int, int)>& progress) {
-  const auto start = std::chrono::steady_clock::now();
-  BoundedQueue<cv::Mat> queue(queue_capacity);
-  std::exception_ptr encode_error;
-  std::thread encoding([&] {
-    try {
-      cv::Mat frame;
-      int encoded = 0;
-      while (queue.Pop(frame)) {
-        encoder.Write(frame);
-        ++encoded;
-        if (progress) progress(encoded, frame_count);
-      }
-    } catch (...) {
-      encode_error = std::current_exception();
-      queue.Close();
-    }
-  });
+EncodingThread::EncodingThread(VideoEncoder& encoder, size_t capacity,
+                               std::function<void(int)> encoded)
+    : encoder_(encoder), encoded_(std::move(encoded)), queue_(capacity) {
+  thread_ = std::thread([this] { Encode(); });
+}
 
-  PipelineTiming timing;
-  std::exception_ptr render_error;
+EncodingThread::~EncodingThread() {
+  queue_.Close();
+  if (thread_.joinable()) thread_.join();
+}
+
+void EncodingThread::Encode() {
   try {
-    for (int i = 0; i < frame_count; ++i) {
-      const auto render_start = std::chrono::steady_clock::now();
-      cv::Mat frame = render_frame(i);
-      timing.render_s += Seconds(std::chrono::steady_clock::now() - render_start);
-      if (!queue.Push(std::move(frame))) break;
-      ++timing.frames;
+    cv::Mat frame;
+    int count = 0;
+    while (queue_.Pop(frame)) {
+      encoder_.Write(frame);
+      if (encoded_) encoded_(++count);
     }
   } catch (...) {
-    render_error = std::current_exception();
+    error_ = std::current_exception();
+    queue_.Close();
   }
-  queue.Close();
-  encoding.join();
-  if (render_error) std::rethrow_exception(render_error);
-  if (encode_error) std::rethrow_exception(encode_error);
-  timing.wall_s = Seconds(std::chrono::steady_clock::now() - start);
-  return timing;
+}
+
+void EncodingThread::Push(cv::Mat frame) {
+  // A closed queue refuses the frame: the encoder failed, and Finish says why.
+  if (!queue_.Push(std::move(frame))) Finish();
+}
+
+void EncodingThread::Finish() {
+  queue_.Close();
+  if (thread_.joinable()) thread_.join();
+  if (error_) std::rethrow_exception(error_);
 }
 
 }  // namespace stonewalk

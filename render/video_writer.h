@@ -1,17 +1,18 @@
 // MP4 video encoding with OpenCV's VideoWriter (FFMPEG backend) and a two-thread
-// pipeline: the calling thread renders frames (it owns the GL context) while an
-// encoding thread writes them, joined by a bounded queue so memory stays flat and
-// encoding overlaps rendering. H.264 ('avc1') is tried first; if the backend refuses
+// pipeline: the rendering thread (it owns the GL context) hands frames to an encoding
+// thread through a bounded queue, so memory stays flat and encoding overlaps rendering. H.264 ('avc1') is tried first; if the backend refuses
 // it the writer falls back to MPEG-4 Part 2 ('mp4v') and warns on stderr.
 #pragma once
 
 #include <condition_variable>
 #include <deque>
+#include <exception>
 #include <functional>
 #include <mutex>
 #include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>
 #include <string>
+#include <thread>
 
 #include "render/run_media.h"
 
@@ -88,18 +89,37 @@ class BoundedQueue {
 
 struct PipelineTiming {
   int frames = 0;
-  // Wall-clock seconds of the whole pipeline, and the seconds the calling thread
-  // spent inside render_frame.
+  // Wall-clock seconds from the first frame's rendering to the last frame's encoding,
+  // and the seconds of those spent rendering.
   double wall_s = 0.0;
   double render_s = 0.0;
 };
 
-// Renders frames 0..frame_count-1 with render_frame (on the calling thread) and
-// encodes them on a second thread through a queue of queue_capacity frames; calls
-// progress(done, frame_count), when given, on the encoding thread after each encoded
-// frame. Rethrows the first exception of either thread.
-PipelineTiming RenderAndEncode(int frame_count, const std::function<cv::Mat(int)>& render_frame,
-                               VideoEncoder& encoder, size_t queue_capacity = 8,
-                               const std::function<void(int, int)>& progress = {});
+// Encodes frames on a thread of its own, fed through a queue of at most `capacity`
+// frames, so encoding overlaps the caller's rendering and memory stays flat. Calls
+// encoded(count), when given, on the encoding thread after each frame.
+class EncodingThread {
+ public:
+  EncodingThread(VideoEncoder& encoder, size_t capacity,
+                 std::function<void(int)> encoded = {});
+  // Stops the thread, dropping frames not encoded yet (after Finish there are none).
+  ~EncodingThread();
+  EncodingThread(const EncodingThread&) = delete;
+  EncodingThread& operator=(const EncodingThread&) = delete;
+
+  // Queues a frame (blocks while the queue is full); rethrows an encoding error.
+  void Push(cv::Mat frame);
+  // Waits until every queued frame is encoded; rethrows an encoding error.
+  void Finish();
+
+ private:
+  void Encode();
+
+  VideoEncoder& encoder_;
+  std::function<void(int)> encoded_;
+  BoundedQueue<cv::Mat> queue_;
+  std::exception_ptr error_;
+  std::thread thread_;
+};
 
 }  // namespace stonewalk

@@ -8,7 +8,9 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <initializer_list>
+#include <iterator>
 #include <limits>
 #include <mutex>
 #include <stdexcept>
@@ -116,6 +118,24 @@ class SingleThreadedOpenMp {
   int previous_;
 };
 
+// MathGL stamps every SVG with the time it was written; without the stamp the same run
+// gives byte-identical figures.
+void RemoveCreationDate(const std::string& svg_path) {
+  std::string text;
+  {
+    std::ifstream in(svg_path, std::ios::binary);
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const size_t begin = text.find("<!--CreationDate:");
+  if (begin == std::string::npos) return;
+  size_t end = text.find("-->", begin);
+  if (end == std::string::npos) return;
+  end += 3;
+  if (end < text.size() && text[end] == '\n') ++end;
+  text.erase(begin, end - begin);
+  std::ofstream(svg_path, std::ios::binary | std::ios::trunc) << text;
+}
+
 // One figure on the shared MathGL graph; Save() writes <stem>.svg and <stem>.png
 // (opaque white).
 class Canvas {
@@ -138,6 +158,7 @@ class Canvas {
     const std::string svg = stem + ".svg";
     const std::string png = stem + ".png";
     graph_.WriteSVG(svg.c_str());
+    RemoveCreationDate(svg);
     graph_.WritePNG(png.c_str(), "", false);
     for (const auto& path : {svg, png}) {
       std::error_code ec;

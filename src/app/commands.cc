@@ -20,6 +20,7 @@
 #include "core/run_directory.h"
 #include "core/scenario.h"
 #include "model/model.h"
+#include "render/live_media.h"
 #include "render/run_media.h"
 #include "report/html_report.h"
 #include "sim/walking_controller.h"
@@ -46,6 +47,22 @@ std::function<void(double, int, int)> ProgressPrinter(const std::string& label) 
     std::fflush(stderr);
   };
 }
+
+// Hands the simulated trace rows and touchdowns to the live video and strip.
+class MediaObserver : public RunObserver {
+ public:
+  explicit MediaObserver(LiveRunMedia& media) : media_(media) {}
+  void OnStart(const mjModel* m) override { media_.Start(m->nq); }
+  void OnTouchdown(const TouchdownRow& row) override {
+    media_.AddTouchdown(row.step, ToString(row.foot), row.t);
+  }
+  void OnTick(const mjData* d, const StepContext& context, const TickRecord& record) override {
+    media_.AddRow(d->time, d->qpos, ToString(context.domain), ToString(context.stance), record.h);
+  }
+
+ private:
+  LiveRunMedia& media_;
+};
 
 }  // namespace
 
@@ -93,14 +110,26 @@ int RunCommand(const RunCommandOptions& options) {
   settings.robot_xml = DefaultModelPath();
   settings.progress = ProgressPrinter("run " + scenario.name);
   settings.interrupted = Interrupted;
-  const RunOutcome outcome = SimulateRun(scenario, settings, DefaultController(scenario), staged.path());
+  const std::string dir = staged.path();
+  std::unique_ptr<LiveRunMedia> media;
+  std::unique_ptr<MediaObserver> observer;
+  if (options.video && options.render_beside) {
+    media = std::make_unique<LiveRunMedia>(
+        dir, RunTitle(scenario.name, static_cast<long long>(scenario.terrain.seed)),
+        VideoFormat{scenario.render.width, scenario.render.height, scenario.render.fps});
+    observer = std::make_unique<MediaObserver>(*media);
+    settings.observer = observer.get();
+  }
+  const RunOutcome outcome = SimulateRun(scenario, settings, DefaultController(scenario), dir);
   if (settings.progress) std::fputc('\n', stderr);
   if (Interrupted()) {
     std::fprintf(stderr, "stonewalk: interrupted; %s left as it was\n", out.c_str());
     return 130;
   }
-  if (options.video) {
-    const std::string dir = staged.path();
+  if (media) {
+    std::fprintf(stderr, "%s: finishing video.mp4 and strip.png\n", scenario.name.c_str());
+    media->Finish();
+  } else if (options.video) {
     WriteRunVideo(dir, dir + "/video.mp4", StderrFrameProgress(scenario.name + " video"));
     WriteStrip(dir, dir + "/strip.png");
   }
@@ -167,11 +196,15 @@ void AddRunCommands(CLI::App& app, CommandAction* selected) {
   auto no_report = std::make_shared<bool>(false);
   run_cmd->add_flag("--no-video", *no_video, "do not render video.mp4 and strip.png");
   run_cmd->add_flag("--no-report", *no_report, "do not write figures/ and report.html");
+  auto render_after = std::make_shared<bool>(false);
+  run_cmd->add_flag("--render-after", *render_after,
+                    "render the video after the simulation instead of beside it (same bytes)");
   run_cmd->callback([=] {
     if (*seed_opt) run->seed = ParseSeed(*seed);
     if (*steps_opt) run->steps = *steps;
     run->video = !*no_video;
     run->report = !*no_report;
+    run->render_beside = !*render_after;
     *selected = [run] { return RunCommand(*run); };
   });
 

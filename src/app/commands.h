@@ -19,6 +19,9 @@ struct RunCommandOptions {
   std::string out;                     // run directory (default output/<scenario>)
   bool video = true;
   bool report = true;
+  // Render video.mp4 and strip.png on a second thread while the simulation runs
+  // (false: from the files afterwards; the bytes are the same).
+  bool render_beside = true;
 };
 
 // The controller `run` and `demo` use: the CLF-ECBF-QP walking controller with its
