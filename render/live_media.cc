@@ -20,10 +20,7 @@ constexpr size_t kQueuedChunks = 256;  // the simulation may run ~25 s ahead (a 
 }  // namespace
 
 LiveRunMedia::LiveRunMedia(std::string run_dir, std::string title, VideoFormat format)
-    : dir_(std::move(run_dir)),
-      title_(std::move(title)),
-      format_(format),
-      queue_(kQueuedChunks) {}
+    : dir_(std::move(run_dir)), title_(std::move(title)), format_(format), queue_(kQueuedChunks) {}
 
 LiveRunMedia::~LiveRunMedia() {
   abandoned_ = true;
@@ -75,8 +72,8 @@ void LiveRunMedia::Render() {
     RunFiles run = LoadRunSetup(dir_);
     run.title = title_;
     run.format = format_;
-    auto video = std::make_unique<VideoStream>(run, (fs::path(dir_) / "video.mp4").string(),
-                                               VideoOptions{});
+    auto video =
+        std::make_unique<VideoStream>(run, (fs::path(dir_) / "video.mp4").string(), VideoOptions{});
     TraceSamples& trace = run.trace;
     Chunk chunk;
     while (!abandoned_ && queue_.Pop(chunk)) {
@@ -100,12 +97,14 @@ void LiveRunMedia::Render() {
     }
     if (abandoned_ || !finishing_) return;
     // As LoadRun would refuse the run's trace.csv.
-    if (trace.rows() == 0) throw InputError((fs::path(dir_) / "trace.csv").string(), 0, "", "no rows");
+    if (trace.rows() == 0)
+      throw InputError((fs::path(dir_) / "trace.csv").string(), 0, "", "no rows");
     video->Finish();
     video.reset();  // its GL context goes before the strip's comes
     const StripImage strip = ComposeStrip(run);
     const std::string strip_path = (fs::path(dir_) / "strip.png").string();
-    if (!cv::imwrite(strip_path, strip.image)) throw std::runtime_error("cannot write " + strip_path);
+    if (!cv::imwrite(strip_path, strip.image))
+      throw std::runtime_error("cannot write " + strip_path);
   } catch (...) {
     error_ = std::current_exception();
     queue_.Close();

@@ -32,9 +32,8 @@ void RunScene::Extend(bool complete) {
   const size_t rows = run_.trace.rows();
   for (; rows_seen_ < rows; ++rows_seen_) {
     AddToPhases(rows_seen_);
-    const double previous =
-        barrier_min_so_far_.empty() ? std::numeric_limits<double>::infinity()
-                                    : barrier_min_so_far_.back();
+    const double previous = barrier_min_so_far_.empty() ? std::numeric_limits<double>::infinity()
+                                                        : barrier_min_so_far_.back();
     double lowest = previous;
     for (double h : run_.trace.barriers[rows_seen_]) {
       if (std::isfinite(h)) lowest = std::min(lowest, h);

@@ -7,8 +7,7 @@ namespace stonewalk {
 namespace {
 
 double Now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 int Pick(int option, int recorded) { return option > 0 ? option : recorded; }
@@ -29,8 +28,8 @@ VideoStream::VideoStream(const RunFiles& run, const std::string& path, const Vid
   summary_.height = renderer_.height();
   summary_.fps = options.fps > 0.0 ? options.fps : run.format.fps;
   summary_.fourcc = encoder_.fourcc();
-  encoding_ = std::make_unique<EncodingThread>(
-      encoder_, options.queue_capacity, [this](int encoded) {
+  encoding_ =
+      std::make_unique<EncodingThread>(encoder_, options.queue_capacity, [this](int encoded) {
         // Progress needs the total, which only the complete trace gives.
         const int total = total_frames_.load();
         if (options_.progress && total > 0) options_.progress(encoded, total);

@@ -40,7 +40,7 @@ class VideoStream {
   ChaseCamera chase_;
   int next_frame_ = 0;
   std::atomic<int> total_frames_{0};  // known once the trace is complete (for progress)
-  double started_ = 0.0;  // steady clock at the first frame [s]
+  double started_ = 0.0;              // steady clock at the first frame [s]
 };
 
 }  // namespace stonewalk
