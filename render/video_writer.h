@@ -102,7 +102,7 @@ class EncodingThread {
  public:
   EncodingThread(VideoEncoder& encoder, size_t capacity,
                  std::function<void(int)> encoded = {});
-  // Stops the thread, dropping frames not encoded yet (after Finish there are none).
+  // Stops the thread once the frames already queued are encoded.
   ~EncodingThread();
   EncodingThread(const EncodingThread&) = delete;
   EncodingThread& operator=(const EncodingThread&) = delete;
