@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "core/json_file.h"
 #include "render/overlays.h"
 #include "render/run_files.h"
@@ -341,6 +342,7 @@ StripImage ComposeStrip(const RunFiles& run, const StripOptions& options) {
 
   std::vector<cv::Rect> boxes;
   for (size_t i = 0; i < run.touchdowns.size(); ++i) {
+    ThrowIfInterrupted();
     scene.Pose(run.trace.RowAt(run.touchdowns[i].t));
     renderer.UpdateScene(scene.data(), camera);
     scene.AddAllWindows(renderer.scene());
@@ -406,8 +408,12 @@ std::vector<cv::Mat> RenderSnapshots(const RunFiles& run, const std::vector<doub
   FrameRenderer renderer(scene.model(), options.width, options.height, options.render);
   std::vector<cv::Mat> frames;
   for (double t : times) {
+    ThrowIfInterrupted();
     const mjvCamera camera = ChaseCameraAt(scene, options.camera, options.fps, t);
     frames.push_back(RenderRunFrame(scene, renderer, camera, scene.start_time() + t));
+    if (options.progress) {
+      options.progress(static_cast<int>(frames.size()), static_cast<int>(times.size()));
+    }
   }
   return frames;
 }

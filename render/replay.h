@@ -85,6 +85,8 @@ struct SnapshotOptions {
   // The chase camera's filter advances at this rate, so a snapshot at t = i / fps
   // equals frame i of a video at this rate and size.
   double fps = 30.0;
+  // Called after each rendered frame with (done, total); may be empty.
+  std::function<void(int, int)> progress;
   ChaseCameraSettings camera;
   FrameSettings render;
 };

@@ -10,6 +10,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "core/interrupt.h"
+
 namespace stonewalk {
 namespace {
 
@@ -95,6 +97,7 @@ PipelineTiming RenderAndEncode(int frame_count, const std::function<cv::Mat(int)
   std::exception_ptr render_error;
   try {
     for (int i = 0; i < frame_count; ++i) {
+      ThrowIfInterrupted();  // the frames so far are in a staged file that is discarded
       const auto render_start = std::chrono::steady_clock::now();
       cv::Mat frame = render_frame(i);
       timing.render_s += Seconds(std::chrono::steady_clock::now() - render_start);
@@ -103,6 +106,7 @@ PipelineTiming RenderAndEncode(int frame_count, const std::function<cv::Mat(int)
     }
   } catch (...) {
     render_error = std::current_exception();
+    queue.Abort();  // the video is abandoned: no need to encode the queued frames
   }
   queue.Close();
   encoding.join();

@@ -77,6 +77,15 @@ class BoundedQueue {
     not_full_.notify_all();
   }
 
+  // Closes the queue and drops what it holds, so the consumer stops at once.
+  void Abort() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    items_.clear();
+    closed_ = true;
+    not_empty_.notify_all();
+    not_full_.notify_all();
+  }
+
  private:
   size_t capacity_;
   std::deque<T> items_;

@@ -13,6 +13,7 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "core/interrupt.h"
 #include "report/statistics.h"
 
 namespace stonewalk {
@@ -525,7 +526,10 @@ void WriteFigures(const FigureData& data, const std::string& dir) {
   // time, so runs written side by side (the demo's workers) take turns here.
   static std::mutex shared_graph_in_use;
   const std::lock_guard<std::mutex> lock(shared_graph_in_use);
-  for (const auto& figure : FigureSet()) figure.plot(data, (fs::path(dir) / figure.name).string());
+  for (const auto& figure : FigureSet()) {
+    ThrowIfInterrupted();
+    figure.plot(data, (fs::path(dir) / figure.name).string());
+  }
 }
 
 }  // namespace stonewalk

@@ -2,11 +2,13 @@
 // Each figure comes from real work: a real closed-loop run, real mj_step calls on the
 // run's own scene, and the whole demo in a child process (wall time, peak memory).
 // Timings are medians of many samples because the machine is shared and noisy.
+#include <signal.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -17,12 +19,14 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "app/command_registry.h"
 #include "app/commands.h"
 #include "core/allocation_counter.h"
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "core/json_file.h"
 #include "core/scenario.h"
 #include "model/model.h"
@@ -57,6 +61,50 @@ struct ScratchDir {
   }
 };
 
+struct ChildExit {
+  int status = -1;  // exit status, -1 when it did not exit normally
+  rusage usage{};   // its resource usage (peak RSS)
+};
+
+// Runs `path args...` in its own process group and waits for it, polling so that
+// SIGINT/SIGTERM reach it: the group gets SIGTERM (SIGKILL after half a second), is
+// reaped, and Interrupted is thrown.
+ChildExit RunChild(const std::string& path, const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    setpgid(0, 0);
+    execv(path.c_str(), argv.data());
+    _exit(127);
+  }
+  setpgid(pid, pid);  // also here, so the group exists before any kill below
+  ChildExit child;
+  int status = 0;
+  auto kill_deadline = Clock::time_point::max();
+  for (;;) {
+    const pid_t done = wait4(pid, &status, WNOHANG, &child.usage);
+    if (done == pid) break;
+    if (done < 0 && errno != EINTR) throw std::runtime_error("wait4 failed");
+    if (InterruptRequested() && kill_deadline == Clock::time_point::max()) {
+      kill(-pid, SIGTERM);
+      kill_deadline = Clock::now() + std::chrono::milliseconds(500);
+    }
+    if (Clock::now() > kill_deadline) kill(-pid, SIGKILL);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ThrowIfInterrupted();
+  child.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return child;
+}
+
+// `command` through /bin/sh (RunChild): for the compile and the sample's redirections.
+int RunShell(const std::string& command) {
+  return RunChild("/bin/sh", {"sh", "-c", command}).status;
+}
+
 // Closed loop on the flat course with rendering off, on this thread (one core):
 // simulated seconds per wall second of SimulateRun, and the controller's tick time and
 // heap allocations per tick over that real run.
@@ -66,9 +114,11 @@ nlohmann::json MeasureClosedLoop(const fs::path& run_dir) {
   RunSettings settings;
   settings.robot_xml = DefaultModelPath();
   settings.allocation_count = HeapAllocations;  // the closed loop runs alone here
+  settings.interrupted = InterruptRequested;
   fs::create_directories(run_dir);
   const RunOutcome outcome =
       SimulateRun(scenario, settings, DefaultController(scenario), run_dir);
+  ThrowIfInterrupted();
   const nlohmann::json& run = outcome.summary;
   const nlohmann::json& tick = run["control_tick"];
   return {{"realtime_factor", run["simulated_time_s"].get<double>() /
@@ -91,6 +141,7 @@ nlohmann::json MeasurePhysicsStep(const fs::path& run_dir) {
   const int steps = 4000;
   us.reserve(steps);
   for (int i = 0; i < steps; ++i) {
+    if (i % 100 == 0) ThrowIfInterrupted();
     const auto start = Clock::now();
     mj_step(model.get(), data.get());
     us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - start).count());
@@ -125,7 +176,7 @@ nlohmann::json MeasureRecordSample(const fs::path& run_dir, const fs::path& work
   const std::string compile = "g++ -O2 -std=c++17 -DMJ_OSMESA -I" + samples + " " + samples +
                               "/record.cc -o " + exe + " $(pkg-config --cflags --libs osmesa)"
                               " -lmujoco 2>" + (work / "record_build.log").string();
-  if (std::system(compile.c_str()) != 0) {
+  if (RunShell(compile) != 0) {
     return {{"record_sample_fps", nullptr}, {"record_sample_note", "record.cc did not compile"}};
   }
   // The scene with the sample's offscreen buffer at 1280×720 and no multisampling.
@@ -151,7 +202,7 @@ nlohmann::json MeasureRecordSample(const fs::path& run_dir, const fs::path& work
   const std::string run = exe + " " + scene.string() + " " + std::to_string(duration) + " " +
                           std::to_string(fps) + " " + frames_file.string() + " >/dev/null 2>&1";
   const auto start = Clock::now();
-  [[maybe_unused]] const int ignored = std::system(run.c_str());  // the sample exits 1
+  RunShell(run);  // the sample exits 1
   const double wall = std::chrono::duration<double>(Clock::now() - start).count();
   const double frames =
       fs::exists(frames_file) ? static_cast<double>(fs::file_size(frames_file)) / (1280 * 720 * 3)
@@ -162,22 +213,12 @@ nlohmann::json MeasureRecordSample(const fs::path& run_dir, const fs::path& work
 // The whole `stonewalk demo` in a child process: wall time and peak resident memory.
 nlohmann::json MeasureDemo(const fs::path& out_dir) {
   const auto start = Clock::now();
-  const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error("fork failed");
-  if (pid == 0) {
-    const std::string out = out_dir.string();
-    execl("/proc/self/exe", "stonewalk", "demo", "--out", out.c_str(),
-          static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  int status = 0;
-  rusage usage{};
-  wait4(pid, &status, 0, &usage);
+  const ChildExit demo =
+      RunChild("/proc/self/exe", {"stonewalk", "demo", "--out", out_dir.string()});
   const double wall = std::chrono::duration<double>(Clock::now() - start).count();
-  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return {{"demo_wall_s", wall},
-          {"demo_peak_rss_mb", static_cast<double>(usage.ru_maxrss) / 1024.0},
-          {"demo_exit_status", code}};
+          {"demo_peak_rss_mb", static_cast<double>(demo.usage.ru_maxrss) / 1024.0},
+          {"demo_exit_status", demo.status}};
 }
 
 int BenchCommand(const std::string& only, const std::string& json_path, bool with_demo) {

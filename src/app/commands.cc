@@ -7,7 +7,6 @@
 #include <atomic>
 #include <charconv>
 #include <limits>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -16,6 +15,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "core/json_file.h"
 #include "core/run_directory.h"
 #include "core/scenario.h"
@@ -27,14 +27,6 @@
 
 namespace stonewalk {
 namespace {
-
-std::atomic<bool> g_interrupted{false};
-
-// The first SIGINT/SIGTERM asks long work to stop cleanly; a second one kills.
-void OnSignal(int signal) {
-  g_interrupted = true;
-  std::signal(signal, SIG_DFL);
-}
 
 int ExitStatusFor(RunStatus status) { return status == RunStatus::kCompleted ? 0 : 1; }
 
@@ -66,13 +58,6 @@ std::uint64_t ParseSeed(const std::string& text) {
   return value;
 }
 
-bool Interrupted() { return g_interrupted.load(); }
-
-void InstallSignalHandlers() {
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
-}
-
 int RunCommand(const RunCommandOptions& options) {
   Scenario scenario = LoadScenario(options.scenario);
   if (options.seed) scenario.terrain.seed = *options.seed;
@@ -92,13 +77,10 @@ int RunCommand(const RunCommandOptions& options) {
   RunSettings settings;
   settings.robot_xml = DefaultModelPath();
   settings.progress = ProgressPrinter("run " + scenario.name);
-  settings.interrupted = Interrupted;
+  settings.interrupted = InterruptRequested;
   const RunOutcome outcome = SimulateRun(scenario, settings, DefaultController(scenario), staged.path());
   if (settings.progress) std::fputc('\n', stderr);
-  if (Interrupted()) {
-    std::fprintf(stderr, "stonewalk: interrupted; %s left as it was\n", out.c_str());
-    return 130;
-  }
+  ThrowIfInterrupted();
   if (options.video) {
     const std::string dir = staged.path();
     WriteRunVideo(dir, dir + "/video.mp4", StderrFrameProgress(scenario.name + " video"));
@@ -131,6 +113,8 @@ int DemoCommand(const std::string& out_dir) {
       options.out = (std::filesystem::path(out_dir) / names[i]).string();
       try {
         status[i] = RunCommand(options);
+      } catch (const Interrupted&) {
+        status[i] = 130;
       } catch (const std::exception& e) {
         status[i] = 3;
         errors[i] = e.what();
@@ -140,6 +124,7 @@ int DemoCommand(const std::string& out_dir) {
   std::vector<std::thread> workers;
   for (unsigned w = 0; w < std::min<size_t>(2, names.size()); ++w) workers.emplace_back(worker);
   for (auto& t : workers) t.join();
+  ThrowIfInterrupted();
   int worst = 0;
   for (size_t i = 0; i < names.size(); ++i) {
     if (!errors[i].empty()) std::fprintf(stderr, "stonewalk: %s: %s\n", names[i].c_str(),

@@ -28,8 +28,4 @@ ControllerFactory DefaultController(const Scenario& scenario);
 int RunCommand(const RunCommandOptions& options);
 int DemoCommand(const std::string& out_dir);
 
-// Set by the SIGINT/SIGTERM handler; long work polls it and stops.
-bool Interrupted();
-void InstallSignalHandlers();
-
 }  // namespace stonewalk

@@ -13,6 +13,7 @@
 #include "app/command_registry.h"
 #include "app/commands.h"
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "core/json_file.h"
 #include "gait/gait_optimizer.h"
 
@@ -39,8 +40,9 @@ int GaitOptimizeCommand(const GaitOptimizeOptions& options) {
                    info.iteration, info.objective, info.infeasibility, info.dual_infeasibility,
                    info.elapsed);
     }
-    return !Interrupted();  // SIGINT/SIGTERM stop IPOPT at this iteration
+    return !InterruptRequested();  // SIGINT/SIGTERM stop IPOPT at this iteration
   });
+  ThrowIfInterrupted();
   std::fprintf(stderr,
                "gait: %s after %d iterations, constraint violation %.3e (worst: %s), objective %.6f, %.1f s\n",
                result.status.c_str(), result.iterations, result.constraint_violation,

@@ -6,6 +6,7 @@
 #include "app/command_registry.h"
 #include "app/commands.h"
 #include "core/error.h"
+#include "core/interrupt.h"
 
 int main(int argc, char** argv) {
   using namespace stonewalk;
@@ -23,7 +24,7 @@ int main(int argc, char** argv) {
   AddGaitCommands(app, &selected);
   AddBenchCommands(app, &selected);
 
-  InstallSignalHandlers();
+  InstallInterruptHandlers();
   try {
     try {
       app.parse(argc, argv);
@@ -33,6 +34,10 @@ int main(int argc, char** argv) {
       return 2;
     }
     return selected ? selected() : 3;
+  } catch (const Interrupted&) {
+    std::fprintf(stderr,
+                 "stonewalk: interrupted; nothing written, earlier outputs left as they were\n");
+    return 130;
   } catch (const InputError& e) {
     std::fprintf(stderr, "stonewalk: %s\n", e.what());
     return 2;

@@ -66,14 +66,15 @@ int WriteSnapshotsCommand(const SnapshotCommandOptions& options, const RunFiles&
     }
   }
   SnapshotOptions snapshot;
+  snapshot.progress = StderrFrameProgress("snapshot");
   if (options.width > 0) snapshot.width = options.width;
   if (options.height > 0) snapshot.height = options.height;
   if (options.width < 0 || options.height < 0 || snapshot.width % 2 != 0 ||
       snapshot.height % 2 != 0) {
     throw InputError("<command line>", 0, "--width/--height", "expected positive even sizes");
   }
-  const std::vector<cv::Mat> frames = RenderSnapshots(run, times, snapshot);
   StagedDirectory staged(options.out);
+  const std::vector<cv::Mat> frames = RenderSnapshots(run, times, snapshot);
   for (size_t i = 0; i < frames.size(); ++i) {
     const std::string path = (fs::path(staged.path()) / SnapshotName(times[i])).string();
     if (!cv::imwrite(path, frames[i])) throw std::runtime_error("cannot write " + path);

@@ -11,6 +11,7 @@ configure_file(builtin_scenarios.cc.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_scena
 
 add_library(stonewalk_core STATIC
   csv.cc
+  interrupt.cc
   json_file.cc
   run_directory.cc
   scenario.cc

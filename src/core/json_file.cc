@@ -1,5 +1,7 @@
 #include "core/json_file.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -81,10 +83,21 @@ nlohmann::json ReadJson(const std::string& path) {
 }
 
 void WriteJson(const std::string& path, const nlohmann::json& value) {
-  std::ofstream out(path, std::ios::binary);
-  // Invalid UTF-8 (a scenario file named in another encoding) is replaced, not fatal.
-  out << value.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
-  if (!out) throw std::runtime_error("cannot write " + path);
+  // Written beside the destination and renamed over it, so a failed write (a full
+  // disk) leaves an earlier file as it was.
+  const std::string staging = path + ".partial-" + std::to_string(getpid());
+  {
+    std::ofstream out(staging, std::ios::binary);
+    // Invalid UTF-8 (a scenario file named in another encoding) is replaced, not fatal.
+    out << value.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
+    out.close();
+    if (!out) {
+      std::error_code ec;
+      std::filesystem::remove(staging, ec);
+      throw std::runtime_error("cannot write " + path);
+    }
+  }
+  std::filesystem::rename(staging, path);
 }
 
 }  // namespace stonewalk

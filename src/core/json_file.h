@@ -10,7 +10,8 @@ namespace stonewalk {
 // the line of the error.
 nlohmann::json ReadJson(const std::string& path);
 
-// Writes pretty-printed JSON (2-space indent, trailing newline).
+// Writes pretty-printed JSON (2-space indent, trailing newline); the file is replaced
+// only once it is complete.
 void WriteJson(const std::string& path, const nlohmann::json& value);
 
 }  // namespace stonewalk

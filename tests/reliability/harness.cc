@@ -133,6 +133,15 @@ std::vector<std::string> Entries(const std::string& dir) {
   return names;
 }
 
+double TimeScale() {
+  const char* scale = std::getenv("STONEWALK_TEST_TIME_SCALE");
+  double value = scale ? std::atof(scale) : 1.0;
+  double load = 0.0;
+  const unsigned cores = std::thread::hardware_concurrency();
+  if (getloadavg(&load, 1) == 1 && cores > 0) value = std::max(value, load / cores);
+  return std::max(value, 1.0);
+}
+
 int CountLines(const std::string& text) {
   int n = static_cast<int>(std::count(text.begin(), text.end(), '\n'));
   if (!text.empty() && text.back() != '\n') ++n;

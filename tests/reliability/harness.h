@@ -50,4 +50,10 @@ std::vector<std::string> Entries(const std::string& dir);
 // Lines of `text` (a last line without '\n' counts).
 int CountLines(const std::string& text);
 
+// The factor wall-clock bounds are multiplied by: $STONEWALK_TEST_TIME_SCALE (1 when
+// unset; .ci/sanitize.sh sets it, as sanitized code runs several times slower), or the
+// machine's one-minute load average per core when that is larger (a shared machine
+// gives each process only that share of a core).
+double TimeScale();
+
 }  // namespace stonewalk::reliability

@@ -49,7 +49,7 @@ void InterruptAndCheck(int signal_number, const std::string& name) {
 
   EXPECT_EQ(r.signal, 0);
   EXPECT_EQ(r.status, 130) << r.err;
-  EXPECT_LT(r.seconds, 1.0) << "took " << r.seconds << " s to stop";
+  EXPECT_LT(r.seconds, 1.0 * TimeScale()) << "took " << r.seconds << " s to stop";
   EXPECT_NE(r.err.find("interrupted"), std::string::npos) << r.err;
   EXPECT_EQ(Fingerprint(out), before) << "the earlier run changed";
   EXPECT_EQ(Entries(root), std::vector<std::string>{"run"}) << "a staging directory was left";
