@@ -7,6 +7,7 @@
 #include "app/commands.h"
 #include "core/error.h"
 #include "core/interrupt.h"
+#include "sim/mujoco_messages.h"
 
 int main(int argc, char** argv) {
   using namespace stonewalk;
@@ -25,6 +26,7 @@ int main(int argc, char** argv) {
   AddBenchCommands(app, &selected);
 
   InstallInterruptHandlers();
+  InstallMujocoMessageHandlers();
   try {
     try {
       app.parse(argc, argv);

@@ -124,6 +124,43 @@ std::vector<Push> ReadPushes(const toml::node& node, const std::string& file) {
   return pushes;
 }
 
+constexpr size_t kMaxInjections = 100;
+
+// [[inject]] tables: t, state = "qpos" | "qvel", index, value (any float).
+std::vector<Injection> ReadInjections(const toml::node& node, const std::string& file) {
+  const toml::array* list = node.as_array();
+  if (!list || !list->is_array_of_tables() || list->size() > kMaxInjections) {
+    throw InputError(file, LineOf(node), "inject",
+                     "expected [[inject]] tables (at most " + std::to_string(kMaxInjections) +
+                         ")");
+  }
+  std::vector<Injection> injections;
+  for (size_t i = 0; i < list->size(); ++i) {
+    const toml::node& item = (*list)[i];
+    TableReader r(*item.as_table(), "inject[" + std::to_string(i) + "].", file,
+                  {"t", "state", "index", "value"});
+    Injection injection;
+    injection.t = r.number("t", injection.t, 0.0, 1e5);
+    const toml::node* state = r.find("state");
+    if (!state) r.fail(item, "state", "missing: expected \"qpos\" or \"qvel\"");
+    injection.state = state->value_or(std::string());
+    if (injection.state != "qpos" && injection.state != "qvel") {
+      r.fail(*state, "state", "expected \"qpos\" or \"qvel\"");
+    }
+    if (!r.find("index")) r.fail(item, "index", "missing: expected an integer");
+    injection.index = static_cast<int>(r.integer("index", 0, 0, 1000));
+    const toml::node* value = r.find("value");
+    if (!value) r.fail(item, "value", "missing: expected a number, nan or inf");
+    if (!value->is_number()) r.fail(*value, "value", "expected a number, nan or inf");
+    injection.value = value->is_integer() ? static_cast<double>(*value->value<int64_t>())
+                                          : *value->value<double>();
+    injections.push_back(injection);
+  }
+  std::stable_sort(injections.begin(), injections.end(),
+                   [](const Injection& a, const Injection& b) { return a.t < b.t; });
+  return injections;
+}
+
 // Length and width limits: beyond them no stone layout or gait makes sense.
 constexpr double kMinLength = 0.05, kMaxLength = 1.2;
 constexpr double kMinWidth = 0.0, kMaxWidth = 0.6;
@@ -289,7 +326,7 @@ Scenario ParseScenario(const std::string& toml_text, const std::string& file) {
   Scenario s;
   s.name = StemOf(file);
   s.source = file;
-  TableReader top(root, "", file, {"walk", "terrain", "render", "push"});
+  TableReader top(root, "", file, {"walk", "terrain", "render", "push", "inject"});
   for (const char* section : {"walk", "terrain", "render"}) {
     const toml::node* node = top.find(section);
     if (node && !node->is_table()) top.fail(*node, section, "expected a table");
@@ -330,6 +367,7 @@ Scenario ParseScenario(const std::string& toml_text, const std::string& file) {
     s.render.fps = r.number("fps", s.render.fps, 1.0, 120.0);
   }
   if (const toml::node* push = top.find("push")) s.pushes = ReadPushes(*push, file);
+  if (const toml::node* inject = top.find("inject")) s.injections = ReadInjections(*inject, file);
   return s;
 }
 

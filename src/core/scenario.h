@@ -44,6 +44,16 @@ struct Push {
   double duration = 0.1;             // [s]
 };
 
+// A scripted corruption of the simulated state ([[inject]], a testing aid for the
+// fault handling): at the first control tick at or after t, entry `index` of qpos or
+// qvel is overwritten with `value` (NaN and infinities allowed), once.
+struct Injection {
+  double t = 0.0;      // [s]
+  std::string state;   // "qpos" or "qvel"
+  int index = 0;       // checked against the model when the run starts
+  double value = 0.0;
+};
+
 struct Scenario {
   std::string name;    // built-in name or file stem
   std::string source;  // "builtin:<name>" or the file path
@@ -51,6 +61,7 @@ struct Scenario {
   TerrainSettings terrain;
   RenderSettings render;
   std::vector<Push> pushes;  // [[push]] tables, in time order
+  std::vector<Injection> injections;  // [[inject]] tables, in time order
 };
 
 // Names of the built-in scenarios, in demo order.

@@ -8,9 +8,11 @@ target_link_libraries(stonewalk_sim
 # The run loop (lead): contacts, domains, controllers, trace and run files.
 target_sources(stonewalk_sim PRIVATE
   contact_monitor.cc
+  fault_injector.cc
   fault_monitor.cc
   hybrid_tracker.cc
   joint_hold_controller.cc
+  mujoco_messages.cc
   run_loop.cc
   trace_writer.cc)
 target_link_libraries(stonewalk_sim PUBLIC stonewalk_model stonewalk_terrain)

@@ -1,9 +1,37 @@
 #include "sim/fault_monitor.h"
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 namespace stonewalk {
+namespace {
+
+constexpr std::array<int, 3> kBadStateWarnings = {mjWARN_BADQPOS, mjWARN_BADQVEL, mjWARN_BADQACC};
+constexpr std::array<const char*, 3> kBadStateNames = {"qpos", "qvel", "qacc"};
+
+// "qvel[6] = nan" for the first non-finite entry of `values`, or empty.
+std::string FirstNonFinite(const char* name, const mjtNum* values, int size) {
+  for (int i = 0; i < size; ++i) {
+    if (!std::isfinite(values[i])) {
+      char text[64];
+      std::snprintf(text, sizeof(text), "%s[%d] = %g", name, i, values[i]);
+      return text;
+    }
+  }
+  return {};
+}
+
+std::string NonFiniteState(const mjModel* m, const mjData* d) {
+  for (const auto& found :
+       {FirstNonFinite("qpos", d->qpos, m->nq), FirstNonFinite("qvel", d->qvel, m->nv),
+        FirstNonFinite("qacc", d->qacc, m->nv), FirstNonFinite("efc_force", d->efc_force, d->nefc)}) {
+    if (!found.empty()) return found;
+  }
+  return {};
+}
+
+}  // namespace
 
 FaultMonitor::FaultMonitor(const mjModel* m, FaultSettings settings) : settings_(settings) {
   sole_site_ = {mj_name2id(m, mjOBJ_SITE, "left_sole"), mj_name2id(m, mjOBJ_SITE, "right_sole")};
@@ -61,6 +89,41 @@ void FaultMonitor::Check(const mjModel* m, const mjData* d, const ContactSummary
     if (std::hypot(vx, vy) > settings_.slip_speed) Report("foot_slip", foot, t, step);
     const double tilt = std::acos(std::min(1.0, std::max(-1.0, rot[8])));  // z_site · z_world
     if (tilt > settings_.tip_angle) Report("foot_tip", foot, t, step);
+  }
+}
+
+const FaultEvent* FaultMonitor::CheckState(const mjModel* m, const mjData* d, int step) {
+  const std::string found = NonFiniteState(m, d);
+  if (found.empty()) return nullptr;
+  Report("non_finite_state", found, d->time, step);
+  return &events_.back();
+}
+
+const FaultEvent* FaultMonitor::CheckStep(const mjModel* m, const mjData* d, double t,
+                                          int step) {
+  // mj_resetData clears the warnings before MuJoCo counts the one that caused it, so a
+  // reset shows as a changed count, or as time going back.
+  std::string found;
+  for (size_t k = 0; k < kBadStateWarnings.size(); ++k) {
+    const mjWarningStat& warning = d->warning[kBadStateWarnings[k]];
+    if (warning.number != bad_state_warnings_[k] && found.empty()) {
+      found = std::string("MuJoCo reset the simulation: bad ") + kBadStateNames[k] + " at " +
+              std::to_string(warning.lastinfo);
+    }
+    bad_state_warnings_[k] = warning.number;
+  }
+  if (found.empty() && d->time < t) found = "MuJoCo reset the simulation";
+  if (found.empty()) found = NonFiniteState(m, d);
+  if (found.empty()) return nullptr;
+  Report("non_finite_state", found, t, step);
+  return &events_.back();
+}
+
+void FaultMonitor::SendTorque(const mjModel* m, const TickRecord& record, mjData* d, int step) {
+  for (int i = 0; i < m->nu; ++i) {
+    const double u = record.ctrl[i];
+    d->ctrl[i] = std::isfinite(u) ? u : 0.0;
+    if (!std::isfinite(u)) Report("non_finite_torque", mj_id2name(m, mjOBJ_ACTUATOR, i), d->time, step);
   }
 }
 

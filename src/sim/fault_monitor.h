@@ -1,8 +1,10 @@
 // Detects the controller faults a run reports in run.json (issue: reliability): an
 // infeasible or failed QP, a joint at its limit, a spring bottoming out, a slipping or
-// tipping stance foot. The run continues through a fault; a non-finite state or a fall
-// ends it and is reported by the run loop itself. Each kind is reported once per step
-// (its first occurrence) and counted on every tick it holds.
+// tipping stance foot, a non-finite torque from the controller (replaced by zero before
+// it reaches MuJoCo), and a non-finite state. The run continues through a fault except
+// a non-finite state, which ends it (the run loop asks CheckState and CheckStep). Each
+// kind is reported once per step (its first occurrence) and counted on every tick it
+// holds.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -26,7 +28,9 @@ struct FaultSettings {
 };
 
 struct FaultEvent {
-  std::string kind;    // qp_failure, joint_limit, spring_bottom_out, foot_slip, foot_tip, push
+  // qp_failure, joint_limit, spring_bottom_out, foot_slip, foot_tip, non_finite_torque,
+  // non_finite_state, push, injection
+  std::string kind;
   double t = 0.0;      // first time in its step [s]
   int step = 0;
   std::string detail;  // e.g. the joint or foot
@@ -38,6 +42,17 @@ class FaultMonitor {
   // Checks one tick: the state after mj_forward, the contacts, the controller's record.
   void Check(const mjModel* m, const mjData* d, const ContactSummary& contacts,
              const StepContext& context, const TickRecord& record);
+  // After mj_forward, before anything reads the state: a non_finite_state event (and
+  // the event returned) when qpos, qvel, qacc or a constraint force is NaN or infinite;
+  // nullptr when all are finite.
+  const FaultEvent* CheckState(const mjModel* m, const mjData* d, int step);
+  // After the physics steps of a tick that started at `t`: as CheckState, and also when
+  // MuJoCo found a bad qpos, qvel or qacc itself (mjWARN_BADQPOS/BADQVEL/BADQACC) and
+  // reset the data to the model's defaults and time 0, which would otherwise hide it.
+  const FaultEvent* CheckStep(const mjModel* m, const mjData* d, double t, int step);
+  // Sends the controller's torque to MuJoCo (d->ctrl); a non-finite entry is sent as 0
+  // and reported as non_finite_torque, so d->ctrl is always finite.
+  void SendTorque(const mjModel* m, const TickRecord& record, mjData* d, int step);
   // Records an event the run loop causes itself (a scripted push), once per step.
   void Record(const std::string& kind, const std::string& detail, double t, int step) {
     Report(kind, detail, t, step);
@@ -53,6 +68,7 @@ class FaultMonitor {
   std::array<int, 2> sole_site_{-1, -1};
   std::vector<int> hinge_joints_;  // limited hinges (the motors' joints)
   std::vector<int> spring_joints_;
+  std::array<int, 3> bad_state_warnings_{};  // MuJoCo's counts seen so far
   std::vector<FaultEvent> events_;
   std::map<std::string, int> last_step_reported_;
   std::map<std::string, long> tick_counts_;

@@ -13,6 +13,7 @@
 #include "model/model.h"
 #include "model/scene.h"
 #include "sim/contact_monitor.h"
+#include "sim/fault_injector.h"
 #include "sim/fault_monitor.h"
 #include "sim/hybrid_tracker.h"
 #include "sim/trace_writer.h"
@@ -121,6 +122,7 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
   std::unique_ptr<Controller> controller = make_controller(m, course);
   ContactMonitor monitor(m);
   FaultMonitor faults(m);
+  FaultInjector injector(m, scenario.injections, scenario.source);
   // Step 0 is made by the foot of stone 0; the other foot stands.
   const Foot first_swing = ToFoot(course.stones.front().foot);
   HybridTracker tracker(Other(first_swing), HybridTrackerSettings{});
@@ -152,12 +154,27 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
   h_min.fill(std::numeric_limits<double>::infinity());
   double next_progress = 0.0;
   TickRecord record;
+  // A non-finite state ends the run (status fell) with the fault as its failure; the
+  // run's time is the fault's (a MuJoCo reset would have put it back to 0).
+  const auto end_on_fault = [&](const FaultEvent& fault) {
+    status = RunStatus::kFell;
+    failure_reason = fault.kind + ": " + fault.detail;
+    failure_time = fault.t;
+    d->time = fault.t;
+  };
 
   while (d->time < std::min(time_limit, end_time)) {
     if (settings.interrupted && settings.interrupted()) break;
     // mj_step leaves M, the Jacobians and the contact forces one physics step older than
     // qpos/qvel; recompute them so contact tracking and the controller see one state.
+    for (const std::string& what : injector.Apply(d)) {
+      faults.Record("injection", what, d->time, context.step);
+    }
     mj_forward(m, d);
+    if (const FaultEvent* fault = faults.CheckState(m, d, context.step)) {
+      end_on_fault(*fault);
+      break;
+    }
     const ContactSummary contacts = monitor.Read(m, d);
     const HybridEvent event = tracker.Update(d->time, contacts);
     if (event == HybridEvent::kTouchdown && !context.course_done) {
@@ -221,10 +238,7 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
     if (settings.allocation_count) {
       tick_allocations += settings.allocation_count() - allocations_before;
     }
-    for (int i = 0; i < m->nu; ++i) {
-      const double u = record.ctrl[i];
-      d->ctrl[i] = std::isfinite(u) ? u : 0.0;
-    }
+    faults.SendTorque(m, record, d, context.step);
     trace.Write(d, context, record);
     faults.Check(m, d, contacts, context, record);
     ++ticks;
@@ -246,14 +260,10 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
         faults.Record("push", detail, d->time, context.step);
       }
     }
+    const double tick_time = d->time;
     for (int s = 0; s < substeps; ++s) mj_step(m, d);
-
-    bool finite = true;
-    for (int i = 0; i < m->nq; ++i) finite = finite && std::isfinite(d->qpos[i]);
-    if (!finite) {
-      status = RunStatus::kFell;
-      failure_reason = "the simulation diverged (non-finite state)";
-      failure_time = d->time;
+    if (const FaultEvent* fault = faults.CheckStep(m, d, tick_time, context.step)) {
+      end_on_fault(*fault);
       break;
     }
     if (settings.progress && d->time >= next_progress) {

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "core/error.h"
@@ -89,6 +91,25 @@ TEST(Scenario, BadValuesAreNamed) {
   for (const Case& c : cases) {
     EXPECT_EQ(ErrorOf(c.text).key(), c.key) << c.text;
   }
+}
+
+// [[inject]] keeps NaN and infinities as values (that is its purpose) and comes out in
+// time order.
+TEST(Scenario, InjectionsKeepNonFiniteValuesInTimeOrder) {
+  const Scenario s = ParseScenario(
+      "[[inject]]\nt = 0.5\nstate = \"qpos\"\nindex = 2\nvalue = -inf\n"
+      "[[inject]]\nt = 0.3\nstate = \"qvel\"\nindex = 6\nvalue = nan\n"
+      "[[inject]]\nt = 0.4\nstate = \"qvel\"\nindex = 0\nvalue = 1e12\n",
+      "inject.toml");
+  ASSERT_EQ(s.injections.size(), 3u);
+  EXPECT_DOUBLE_EQ(s.injections[0].t, 0.3);
+  EXPECT_EQ(s.injections[0].state, "qvel");
+  EXPECT_EQ(s.injections[0].index, 6);
+  EXPECT_TRUE(std::isnan(s.injections[0].value));
+  EXPECT_DOUBLE_EQ(s.injections[1].value, 1e12);
+  EXPECT_EQ(s.injections[2].state, "qpos");
+  EXPECT_EQ(s.injections[2].value, -std::numeric_limits<double>::infinity());
+  EXPECT_TRUE(ParseScenario("[walk]\nsteps = 2\n", "plain.toml").injections.empty());
 }
 
 TEST(Scenario, MalformedTomlNamesTheLine) {

@@ -32,6 +32,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     fuzz::Require(s.render.width % 2 == 0 && s.render.height % 2 == 0, "even frame size");
     fuzz::Require(finite_in(s.render.fps, 1.0, 120.0), "fps in range");
     fuzz::Require(!s.name.empty() && s.name != "." && s.name != "..", "usable name");
+    for (const Push& p : s.pushes) {
+      fuzz::Require(finite_in(p.t, 0.0, 1e5) && finite_in(p.duration, 1e-3, 10.0), "push timing");
+      for (double f : p.force) fuzz::Require(finite_in(f, -5000.0, 5000.0), "push force");
+    }
+    for (const Injection& i : s.injections) {
+      fuzz::Require(finite_in(i.t, 0.0, 1e5), "injection time");
+      fuzz::Require(i.state == "qpos" || i.state == "qvel", "injection state");
+      fuzz::Require(i.index >= 0 && i.index <= 1000, "injection index");
+    }
   } catch (const InputError& e) {
     fuzz::CheckInputError(e, text, file);
   }

@@ -1,8 +1,8 @@
-# Reliability: malformed-input corpus, interrupts, determinism, core edge cases and
-# faults. The corpus, interrupt, determinism and fault tests run the real binary
-# ($STONEWALK_BIN).
+# Reliability: malformed-input corpus, interrupts, determinism, core edge cases, faults
+# and non-finite states. The corpus, interrupt, determinism and fault tests run the
+# real binary ($STONEWALK_BIN).
 stonewalk_test(reliability_tests
   SOURCES harness.cc corpus_test.cc interrupt_test.cc interrupt_commands_test.cc
-          determinism_test.cc core_inputs_test.cc fault_test.cc
+          determinism_test.cc core_inputs_test.cc fault_test.cc non_finite_test.cc
   LIBS stonewalk_core)
 add_dependencies(reliability_tests stonewalk)

@@ -36,6 +36,7 @@ class Faults : public ::testing::Test {
         {"run", "flat", "--steps", "2", "--out", root_ + "/calm", "--no-video", "--no-report"});
     calm_status_ = calm.status;
   }
+  static void TearDownTestSuite() { fs::remove_all(root_); }
   static std::string root_;
   static int pushed_status_, calm_status_;
 };
