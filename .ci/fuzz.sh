@@ -5,7 +5,8 @@
 #   .ci/fuzz.sh                 # 60 s per target, build in build-fuzz/
 #   FUZZ_SECONDS=600 .ci/fuzz.sh
 #
-# Needs clang and libFuzzer (Debian: clang, libclang-rt-14-dev). Seeds are
+# Needs clang and libFuzzer: the Debian packages clang-14 and libclang-rt-14-dev are
+# installed with apt-get when missing (as root, or with sudo). Seeds are
 # tests/corpus/; inputs that reach new code go to build-fuzz/fuzz-corpus/<target>/.
 # A crash is written to build-fuzz/fuzz-artifacts/<target>/ and the script exits 1:
 # fix it, then copy the file into tests/corpus/fuzz/<target>/ so ctest's
@@ -17,15 +18,22 @@ seconds=${FUZZ_SECONDS:-60}
 build=${FUZZ_BUILD_DIR:-$root/build-fuzz}
 targets=(scenario csv json)
 
-if ! command -v clang++ >/dev/null; then
-  echo "fuzz: clang++ not found (apt-get install clang libclang-rt-14-dev)" >&2
-  exit 2
+missing=()
+for p in clang-14 libclang-rt-14-dev; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "fuzz: installing ${missing[*]}"
+  sudo=()
+  if [[ $(id -u) -ne 0 ]]; then sudo=(sudo); fi
+  "${sudo[@]}" apt-get update -qq
+  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}"
 fi
 launcher=()
 if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 
 mkdir -p "$build"
-cmake -S "$root" -B "$build" -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+cmake -S "$root" -B "$build" -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSTONEWALK_SANITIZE=ON -DSTONEWALK_FUZZ=ON \
   "${launcher[@]}" >"$build/configure.log" 2>&1 || { cat "$build/configure.log" >&2; exit 3; }
 cmake --build "$build" -j2 --target "${targets[@]/%/_fuzzer}"
