@@ -2,7 +2,8 @@
 // 1 kHz control loop allocates nothing (BRIEF §7, allocations_per_tick). Linking the
 // object library stonewalk_allocation_counter replaces malloc, calloc, realloc and the
 // global operator new with counting versions that forward to glibc; the C allocator is
-// counted too because Eigen allocates with malloc, not operator new.
+// counted too because Eigen allocates with malloc, not operator new. Under
+// AddressSanitizer the sanitizer's allocation hook counts instead.
 #pragma once
 
 namespace stonewalk {
