@@ -19,7 +19,8 @@ namespace {
 namespace fs = std::filesystem;
 
 // Sends `signal_number` once the child is simulating (its staging directory holds a
-// trace.csv, so the signal lands mid-run), or after `latest_s` if it never gets there.
+// trace.csv, so the signal lands mid-run), or after 10 s (times TimeScale()) if it
+// never gets there.
 void InterruptAndCheck(int signal_number, const std::string& name) {
   const std::string root = ScratchDir(name);
   const std::string out = (fs::path(root) / "run").string();
@@ -36,7 +37,7 @@ void InterruptAndCheck(int signal_number, const std::string& name) {
   const auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
-  while (!fs::exists(trace) && elapsed() < 10.0) {
+  while (!fs::exists(trace) && elapsed() < 10.0 * TimeScale()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   EXPECT_TRUE(fs::exists(trace)) << "the run never started simulating";
@@ -73,7 +74,7 @@ TEST(Interrupt, SigkillLeavesTheEarlierRunAndTheNextRunCleansUp) {
   const Child child =
       Spawn({"run", "flat", "--steps", "200", "--no-video", "--no-report", "--out", out});
   const fs::path staging = out + ".partial-" + std::to_string(child.pid);
-  for (int i = 0; i < 2000 && !fs::exists(staging / "trace.csv"); ++i) {
+  for (int i = 0; i < 2000 * TimeScale() && !fs::exists(staging / "trace.csv"); ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   ASSERT_EQ(kill(child.pid, SIGKILL), 0);
