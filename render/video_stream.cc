@@ -3,6 +3,8 @@
 #include <chrono>
 #include <utility>
 
+#include "core/interrupt.h"
+
 namespace stonewalk {
 namespace {
 
@@ -63,6 +65,7 @@ void VideoStream::RenderCovered(bool complete) {
     // A later row may still be the one RowAt picks (it allows 1e-9 s), and touchdowns
     // arrive before their row: wait for a row past the frame's time.
     if (!complete && !(trace.t.back() > time + 1e-9)) break;
+    ThrowIfInterrupted();  // the frames so far are in a staged file that is discarded
     if (next_frame_ == 0) started_ = Now();
     const Vec3 pelvis = scene_.PelvisAt(trace.RowAt(time));
     if (next_frame_ == 0) {
