@@ -135,11 +135,11 @@ std::vector<std::string> Entries(const std::string& dir) {
 
 double TimeScale() {
   const char* scale = std::getenv("STONEWALK_TEST_TIME_SCALE");
-  double value = scale ? std::atof(scale) : 1.0;
+  const double factor = std::max(1.0, scale ? std::atof(scale) : 1.0);
   double load = 0.0;
   const unsigned cores = std::thread::hardware_concurrency();
-  if (getloadavg(&load, 1) == 1 && cores > 0) value = std::max(value, load / cores);
-  return std::max(value, 1.0);
+  const double share = getloadavg(&load, 1) == 1 && cores > 0 ? load / cores : 1.0;
+  return factor * std::max(1.0, share);
 }
 
 int CountLines(const std::string& text) {

@@ -51,9 +51,9 @@ std::vector<std::string> Entries(const std::string& dir);
 int CountLines(const std::string& text);
 
 // The factor wall-clock bounds are multiplied by: $STONEWALK_TEST_TIME_SCALE (1 when
-// unset; .ci/sanitize.sh sets it, as sanitized code runs several times slower), or the
-// machine's one-minute load average per core when that is larger (a shared machine
-// gives each process only that share of a core).
+// unset; .ci/sanitize.sh sets it, as sanitized code runs several times slower and
+// LeakSanitizer scans the heap at exit) times the machine's one-minute load average per
+// core when that exceeds 1 (a shared machine gives each process only that share).
 double TimeScale();
 
 }  // namespace stonewalk::reliability
