@@ -73,7 +73,7 @@ EncodingThread::EncodingThread(VideoEncoder& encoder, size_t capacity,
 }
 
 EncodingThread::~EncodingThread() {
-  queue_.Close();
+  queue_.Abort();
   if (thread_.joinable()) thread_.join();
 }
 

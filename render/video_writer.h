@@ -111,7 +111,7 @@ class EncodingThread {
  public:
   EncodingThread(VideoEncoder& encoder, size_t capacity,
                  std::function<void(int)> encoded = {});
-  // Stops the thread once the frames already queued are encoded.
+  // Without Finish (an abandoned video): drops the queued frames and stops the thread.
   ~EncodingThread();
   EncodingThread(const EncodingThread&) = delete;
   EncodingThread& operator=(const EncodingThread&) = delete;
