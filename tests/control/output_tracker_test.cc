@@ -1,0 +1,83 @@
+// The time-based hip path of the output tracker (control/virtual_constraints.h,
+// DomainReference::hip_path): the velocity output y1 = δṗ_hip − ḃ(τ) − k(b(τ) − δp_hip)
+// follows the hip Bézier b, its drift carries −b̈ − k(ḃ − δṗ_hip), past τ = 1 the hip holds
+// b(1), and the reference is refused with a state-based phase or a wrong size.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "control/bezier.h"
+#include "control/virtual_constraints.h"
+
+namespace stonewalk {
+namespace {
+
+constexpr int kNv = 4, kNu = 3;
+
+GaitReference HipPathReference(double duration) {
+  GaitReference r;
+  r.vd = 0.0;
+  r.phase = PhaseSource::kTime;
+  r.hip_position_gain = 2.0;
+  for (SupportDomain d : {SupportDomain::kDouble, SupportDomain::kSingle}) {
+    DomainReference& ref = r.domains[static_cast<size_t>(d)];
+    ref.alpha = Eigen::MatrixXd::Zero(OutputCount(d), 8);
+    ref.hip_path.resize(8);
+    ref.hip_path << -0.20, -0.18, -0.12, -0.05, 0.02, 0.09, 0.14, 0.16;
+    ref.duration = duration;
+  }
+  return r;
+}
+
+TEST(OutputTracker, VelocityOutputFollowsTheHipPath) {
+  const double duration = 0.5, t = 0.2, hip = -0.03, hip_rate = 0.55, hip_acc = 1.5;
+  const GaitReference reference = HipPathReference(duration);
+  OutputTracker tracker(reference, kNv, kNu, 0.1);
+  ActualOutputs actual(kNv);
+  actual.count = OutputCount(SupportDomain::kSingle);
+  actual.hip_position = hip;
+  actual.hip_jacobian(0) = 1.0;  // δp_hip is the first coordinate
+  Eigen::VectorXd qvel = Eigen::VectorXd::Zero(kNv);
+  qvel(0) = hip_rate;
+  ConstrainedDynamicsResult dynamics;
+  dynamics.qacc_offset = Eigen::VectorXd::Zero(kNv);
+  dynamics.qacc_offset(0) = hip_acc;
+  dynamics.qacc_gain = Eigen::MatrixXd::Zero(kNv, kNu);
+  dynamics.qacc_gain(0, 1) = 0.7;
+  const OutputDynamics& out =
+      tracker.Update(SupportDomain::kSingle, true, t, 0.0, actual, qvel, dynamics);
+
+  const Bezier path(Eigen::MatrixXd(reference.domains[1].hip_path));
+  const BezierValue b = path.Evaluate(t / duration);
+  const double k = reference.hip_position_gain, tau_dot = 1.0 / duration;
+  const double desired = b.value(0), desired_rate = b.first(0) * tau_dot;
+  const double desired_acc = b.second(0) * tau_dot * tau_dot;
+  EXPECT_NEAR(out.eta(0), hip_rate - desired_rate - k * (desired - hip), 1e-12);
+  EXPECT_NEAR(out.drift(0), hip_acc - desired_acc - k * (desired_rate - hip_rate), 1e-12);
+  EXPECT_NEAR(out.A(0, 1), 0.7, 1e-15);
+
+  // Past the end of the domain the hip is asked to stay at b(1).
+  const OutputDynamics& late =
+      tracker.Update(SupportDomain::kSingle, false, 2 * duration, 0.0, actual, qvel, dynamics);
+  const double end = reference.domains[1].hip_path(7);
+  EXPECT_NEAR(late.eta(0), hip_rate - k * (end - hip), 1e-12);
+}
+
+TEST(OutputTracker, HipPathNeedsATimePhaseAndEightCoefficients) {
+  GaitReference reference = HipPathReference(0.5);
+  EXPECT_NO_THROW(ValidateGaitReference(reference));
+  GaitReference state_phase = reference;
+  state_phase.phase = PhaseSource::kHipPosition;
+  for (DomainReference& d : state_phase.domains) d.hip_end = d.hip_start + 0.1;
+  EXPECT_THROW(ValidateGaitReference(state_phase), std::invalid_argument);
+  GaitReference short_path = reference;
+  short_path.domains[1].hip_path.resize(5);
+  EXPECT_THROW(ValidateGaitReference(short_path), std::invalid_argument);
+  GaitReference nan_path = reference;
+  nan_path.domains[0].hip_path(3) = std::nan("");
+  EXPECT_THROW(ValidateGaitReference(nan_path), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace stonewalk
