@@ -2,6 +2,7 @@
 // writes nothing (BRIEF §7).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -22,11 +23,18 @@ struct Result {
   std::string err;
 };
 
+// A scratch path of this test process: ctest runs the Cli tests in parallel, each in
+// its own process, and they must not share files.
+fs::path Scratch(const std::string& name) {
+  return fs::temp_directory_path() /
+         ("stonewalk_cli_" + std::to_string(static_cast<long>(getpid())) + "_" + name);
+}
+
 // Runs the stonewalk binary with `args`; captures stderr.
 Result Stonewalk(const std::string& args) {
   const char* bin = std::getenv("STONEWALK_BIN");
   EXPECT_NE(bin, nullptr);
-  const fs::path err_file = fs::temp_directory_path() / "stonewalk_cli_stderr.txt";
+  const fs::path err_file = Scratch("stderr.txt");
   const std::string command = std::string(bin) + " " + args + " 2>" + err_file.string() +
                               " >/dev/null";
   const int raw = std::system(command.c_str());
@@ -38,13 +46,13 @@ Result Stonewalk(const std::string& args) {
 }
 
 fs::path Fresh(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("stonewalk_cli_" + name);
+  const fs::path p = Scratch(name);
   fs::remove_all(p);
   return p;
 }
 
 fs::path WriteFile(const std::string& name, const std::string& text) {
-  const fs::path p = fs::temp_directory_path() / ("stonewalk_cli_" + name);
+  const fs::path p = Scratch(name);
   std::ofstream(p) << text;
   return p;
 }
@@ -52,7 +60,7 @@ fs::path WriteFile(const std::string& name, const std::string& text) {
 TEST(Cli, HelpTellsTheCommands) {
   const char* bin = std::getenv("STONEWALK_BIN");
   ASSERT_NE(bin, nullptr);
-  const fs::path out = fs::temp_directory_path() / "stonewalk_cli_help.txt";
+  const fs::path out = Scratch("help.txt");
   ASSERT_EQ(std::system((std::string(bin) + " --help >" + out.string()).c_str()), 0);
   std::ifstream in(out);
   const std::string help(std::istreambuf_iterator<char>(in), {});
