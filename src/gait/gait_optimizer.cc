@@ -1,6 +1,7 @@
 #include "gait/gait_optimizer.h"
 
 #include <IpIpoptApplication.hpp>
+#include <IpIpoptCalculatedQuantities.hpp>
 #include <IpTNLP.hpp>
 #include <chrono>
 #include <cmath>
@@ -88,12 +89,17 @@ class GaitTnlp : public Ipopt::TNLP {
     return jac.allFinite();
   }
 
-  bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, Ipopt::Number obj, Ipopt::Number inf_pr,
-                             Ipopt::Number inf_du, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
-                             Ipopt::Number, Ipopt::Index, const Ipopt::IpoptData*,
-                             Ipopt::IpoptCalculatedQuantities*) override {
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Ipopt::Index iter, Ipopt::Number obj,
+                             Ipopt::Number inf_pr, Ipopt::Number inf_du, Ipopt::Number, Ipopt::Number,
+                             Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Index,
+                             const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities* cq) override {
     iterations_ = iter;
-    return !progress_ || progress_({iter, obj, inf_pr, inf_du, Seconds(start_)});
+    // inf_pr is measured on IPOPT's internally scaled constraints; report the largest
+    // violation of our own constraints instead (the restoration phase has no such value).
+    const double infeasibility = mode == Ipopt::RegularMode && cq != nullptr
+                                     ? cq->unscaled_curr_nlp_constraint_violation(Ipopt::NORM_MAX)
+                                     : inf_pr;
+    return !progress_ || progress_({iter, obj, infeasibility, inf_du, Seconds(start_)});
   }
 
   void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* z, const Ipopt::Number*,

@@ -17,7 +17,7 @@ namespace stonewalk::gait {
 struct IterationInfo {
   int iteration = 0;
   double objective = 0.0;
-  double infeasibility = 0.0;       // IPOPT's inf_pr (scaled problem)
+  double infeasibility = 0.0;       // largest violation of the gait constraints (unscaled)
   double dual_infeasibility = 0.0;  // inf_du
   double elapsed = 0.0;             // wall time since the solve began [s]
 };
