@@ -253,6 +253,10 @@ GaitResult OptimizeGait(const GaitConfig& config, const std::function<bool(const
   options.SetStringValue("hessian_approximation", "limited-memory");
   options.SetStringValue("mu_strategy", "adaptive");
   options.SetStringValue("linear_solver", "mumps");
+  // IPOPT 3.11 moves its final point back inside the original bounds by default, up to
+  // bound_relax_factor (1e-8) away from where it checked the constraints; for the stiff
+  // foot spring that alone leaves a 4.5e-4 N dynamics residual. Keep the checked point.
+  options.SetStringValue("honor_original_bounds", "no");
   options.SetIntegerValue("max_iter", config.solver.max_iterations);
   options.SetNumericValue("tol", config.solver.tolerance);
   options.SetNumericValue("constr_viol_tol", config.solver.constraint_tolerance);
