@@ -28,14 +28,30 @@ std::string FreshDir(const std::string& name) {
   return dir.string();
 }
 
-TEST(WalkingController, StartsFromStandingAndLandsStepZeroInsideItsWindow) {
+// Simulates the built-in `flat` course for `steps` steps into the fresh directory `name`
+// under `make` (the walking controller when empty).
+struct FlatRun {
+  RunOutcome outcome;
+  std::string dir;
+};
+FlatRun RunFlat(int steps, const std::string& name, ControllerFactory make = {}) {
   Scenario scenario = LoadScenario("flat");
-  scenario.walk.steps = 1;
+  scenario.walk.steps = steps;
   RunSettings settings;
   settings.robot_xml = DefaultModelPath();
-  const std::string dir = FreshDir("walk_start");
-  const RunOutcome outcome =
-      SimulateRun(scenario, settings, WalkingControllerFactory(scenario), dir);
+  if (!make) make = WalkingControllerFactory(scenario);
+  FlatRun run;
+  run.dir = FreshDir(name);
+  run.outcome = SimulateRun(scenario, settings, make, run.dir);
+  return run;
+}
+
+TEST(WalkingController, StartsFromStandingAndLandsStepZeroInsideItsWindow) {
+  const FlatRun run = RunFlat(1, "walk_start");
+  const RunOutcome& outcome = run.outcome;
+  const std::string& dir = run.dir;
+  const RunSettings settings;
+  const Scenario scenario = LoadScenario("flat");
   const CsvTable trace = ReadCsv(dir + "/trace.csv");
   const int domain = trace.column("domain"), stance = trace.column("stance");
   const int status = trace.column("qp_status"), v = trace.column("V");
@@ -84,13 +100,9 @@ TEST(WalkingController, StartsFromStandingAndLandsStepZeroInsideItsWindow) {
 }
 
 TEST(WalkingController, WalksTwoStepsInsideTheirWindowsWithoutQpFailure) {
-  Scenario scenario = LoadScenario("flat");
-  scenario.walk.steps = 2;
-  RunSettings settings;
-  settings.robot_xml = DefaultModelPath();
-  const std::string dir = FreshDir("walk_two");
-  const RunOutcome outcome =
-      SimulateRun(scenario, settings, WalkingControllerFactory(scenario), dir);
+  const FlatRun run = RunFlat(2, "walk_two");
+  const RunOutcome& outcome = run.outcome;
+  const std::string& dir = run.dir;
   EXPECT_EQ(outcome.status, RunStatus::kCompleted) << outcome.summary.dump();
   const CsvTable steps = ReadCsv(dir + "/steps.csv");
   ASSERT_EQ(steps.rows.size(), 2u);
@@ -113,10 +125,6 @@ TEST(WalkingController, AnInadmissibleContactGivesInfeasibleQpsAndBoundedTorques
   // A centre-of-pressure region of negative width admits no wrench with a positive normal
   // force, so every QP with a loaded sole is infeasible; the fallback must still give
   // finite torques within their limit, and the run must report the fault.
-  Scenario scenario = LoadScenario("flat");
-  scenario.walk.steps = 1;
-  RunSettings settings;
-  settings.robot_xml = DefaultModelPath();
   const WalkingControllerSettings defaults = DefaultWalkingControllerSettings();
   const double limit = defaults.controller.qp.torque_limit;
   const ControllerFactory broken = [defaults](const mjModel* m, const terrain::Course&) {
@@ -124,8 +132,9 @@ TEST(WalkingController, AnInadmissibleContactGivesInfeasibleQpsAndBoundedTorques
     s.controller.qp.contact.cop_half_width = -0.01;
     return std::unique_ptr<Controller>(std::make_unique<WalkingController>(m, s));
   };
-  const std::string dir = FreshDir("walk_inadmissible");
-  const RunOutcome outcome = SimulateRun(scenario, settings, broken, dir);
+  const FlatRun run = RunFlat(1, "walk_inadmissible", broken);
+  const RunOutcome& outcome = run.outcome;
+  const std::string& dir = run.dir;
   EXPECT_GT(outcome.summary["qp"]["failures"].get<int>(), 0);
   bool reported = false;
   for (const auto& e : outcome.summary["faults"]["events"]) {
