@@ -49,6 +49,14 @@ Eigen::Vector2d PlanZmpOffset(const LipGait& gait, const ComState& start,
   return u.cwiseMax(-gait.zmp_limit).cwiseMin(gait.zmp_limit);
 }
 
+Eigen::Vector2d PredictStepEndDcm(const LipGait& gait, const ComState& start,
+                                  const Eigen::Vector2d& foothold, const Eigen::Vector2d& u,
+                                  const Eigen::Vector2d& dcm_bias) {
+  const StepFactors f = Factors(gait);
+  const Eigen::Vector2d a = start.position + start.velocity / gait.omega();
+  return (foothold - u) * f.k * (1.0 - f.Ed) + (a - u) * f.E * f.Ed + dcm_bias * f.Ed;
+}
+
 Eigen::Vector2d LiftoffDcmOffset(const LipGait& gait, const Eigen::Vector2d& foothold) {
   const StepFactors f = Factors(gait);
   const Eigen::Vector2d target = NominalDcmOffset(gait, Eigen::Vector2d(1.0, -foothold.y()));

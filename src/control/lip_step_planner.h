@@ -53,6 +53,13 @@ Eigen::Vector2d PlanZmpOffset(const LipGait& gait, const ComState& start,
                               const Eigen::Vector2d& foothold,
                               const Eigen::Vector2d& dcm_bias = Eigen::Vector2d::Zero());
 
+// ξ − f at the end of the step's double support (f = foothold, both relative to the
+// stance sole centre, like `start`) for single-support ZMP offset u and an extra shift
+// `dcm_bias` of ξ at the end of single support: the prediction PlanZmpOffset inverts.
+Eigen::Vector2d PredictStepEndDcm(const LipGait& gait, const ComState& start,
+                                  const Eigen::Vector2d& foothold, const Eigen::Vector2d& u,
+                                  const Eigen::Vector2d& dcm_bias = Eigen::Vector2d::Zero());
+
 // The ξ − p at lift-off for which PlanZmpOffset gives u = 0: where gait initiation
 // should bring the divergent component before the first step toward `foothold`.
 Eigen::Vector2d LiftoffDcmOffset(const LipGait& gait, const Eigen::Vector2d& foothold);

@@ -29,11 +29,12 @@ Eigen::Vector3d RotationError(const Eigen::Matrix3d& current, const Eigen::Matri
   return 0.5 * e;
 }
 
-// The swing-foot orientation and waist outputs of a provisional pose: desired 0 (flat,
-// parallel sole; straight waist).
-void ZeroFreeOutputs(Outputs* y) {
-  for (int row : {kWaistRollOutput, kWaistPitchOutput, kWaistYawOutput, kSwingFootRoll,
-                  kSwingFootPitch, kSwingFootYaw}) {
+// The waist outputs of a pose: desired 0 (the IK holds the waist straight; this removes
+// its residual). The swing sole's orientation outputs keep the pose's values: with the
+// knee bent mid-swing the swing ankle reaches its pitch limit, and a flat-sole demand
+// there could not be tracked (measured: output errors of 0.06 rad and V ≈ 2 each step).
+void ZeroWaistOutputs(Outputs* y) {
+  for (int row : {kWaistRollOutput, kWaistPitchOutput, kWaistYawOutput}) {
     (*y)(row) = 0.0;
   }
 }
@@ -118,9 +119,10 @@ GaitReference WalkingController::StartReference(Side stance, const StepContext& 
   const SoleKinematics& swing_sole = stance == Side::kLeft ? state_.right_sole : state_.left_sole;
   const Eigen::Vector2d p = stance_sole.position.head<2>();
   const Eigen::Vector2d q = swing_sole.position.head<2>();
-  const LipGait& gait = settings_.gait;
   const double first = settings_.initiation_shift, second = settings_.initiation_settle;
-  ComState start = MeasureCom();
+  double height = 0.0;
+  ComState start = MeasureCom(stance, &height);
+  const LipGait gait = PlanningGait(height);
   start.position -= p;
   const Eigen::Vector2d via =
       PlanInitiationZmp(gait, start, first, second, LiftoffDcmOffset(gait, context.target - p));
@@ -162,13 +164,16 @@ GaitReference WalkingController::SwingReference(Side stance, const StepContext& 
       context.course_done ? Eigen::Vector2d(lift.head<2>()) : context.target;
   const Eigen::Vector3d land(target.x(), target.y(),
                              stance_sole.position.z() - settings_.landing_depth);
-  const LipGait& gait = settings_.gait;
+  double height = 0.0;
+  ComState start = MeasureCom(stance, &height);
+  const LipGait gait = PlanningGait(height);
   const int n = settings_.samples;
   const double dt = gait.single_support / (n - 1);
+  const Eigen::Vector2d correction =
+      UpdateDcmCorrection(stance, start.position + start.velocity / gait.omega(), gait);
 
   // The centre of mass relative to p, at the sample times, for ZMP offset u and the
   // angular-momentum ZMP shifts (zero in the first pass).
-  ComState start = MeasureCom();
   start.position -= p;
   std::vector<Eigen::Vector2d> shift(static_cast<size_t>(n), Eigen::Vector2d::Zero());
   const auto com_path = [&](const Eigen::Vector2d& u) {
@@ -208,7 +213,10 @@ GaitReference WalkingController::SwingReference(Side stance, const StepContext& 
   const Eigen::Vector2d bias =
       dcm_at_end(com_path(Eigen::Vector2d::Zero())) -
       dcm_at_end(PropagateLipThrough(gait, start, no_shift, dt));
-  zmp_offset_ = PlanZmpOffset(gait, start, target - p, bias);
+  zmp_offset_ = PlanZmpOffset(gait, start, target - p, bias + correction);
+  if (!context.course_done) {
+    predicted_dcm_ = target + PredictStepEndDcm(gait, start, target - p, zmp_offset_, bias + correction);
+  }
   path = com_path(zmp_offset_);
   return FitReference(SupportDomain::kSingle, stance, gait.single_support, targets);
 }
@@ -221,7 +229,8 @@ GaitReference WalkingController::LoadReference(Side front, const StepContext& co
   const double front_spring = state_.qpos(map.qpos[LegJointOf(front, kSpring)]);
   const double rear_spring = state_.qpos(map.qpos[LegJointOf(rear, kSpring)]);
   const double full = full_load_compression_;
-  const ComState start = MeasureCom();
+  double height = 0.0;
+  const ComState start = MeasureCom(front, &height);
   const Eigen::Vector3d rear_position = rear_sole.position;
   const Eigen::Matrix3d rear_rotation = rear_sole.rotation;
 
@@ -243,7 +252,7 @@ GaitReference WalkingController::LoadReference(Side front, const StepContext& co
   }
   // The centre of pressure runs from the last single support's (rear sole + u) to the
   // front sole centre.
-  const LipGait& gait = settings_.gait;
+  const LipGait gait = PlanningGait(height);
   const Eigen::Vector2d zmp_start = rear_sole.position.head<2>() + zmp_offset_;
   const Eigen::Vector2d zmp_rate = (front_sole.position.head<2>() - zmp_start) / gait.double_support;
   return FitReference(SupportDomain::kDouble, front, gait.double_support, [&](double t) {
@@ -274,7 +283,7 @@ GaitReference WalkingController::FitReference(SupportDomain domain, Side stance,
     phase(i) = static_cast<double>(i) / (n - 1);
     SolvePose(stance, targets(phase(i) * duration), &y, &hip);
     if (zmp_shift != nullptr) poses.col(i) = Eigen::Map<const Eigen::VectorXd>(scratch_->qpos, model_->nq);
-    ZeroFreeOutputs(&y);
+    ZeroWaistOutputs(&y);
     values.col(i).head(rows) = y.head(rows);
     values(rows, i) = hip;
   }
@@ -333,10 +342,31 @@ std::vector<Eigen::Vector2d> WalkingController::AngularMomentumShifts(const Eige
   return shift;
 }
 
-ComState WalkingController::MeasureCom() {
+LipGait WalkingController::PlanningGait(double com_height) const {
+  LipGait gait = settings_.gait;
+  gait.com_height = com_height;
+  return gait;
+}
+
+Eigen::Vector2d WalkingController::UpdateDcmCorrection(Side stance, const Eigen::Vector2d& dcm,
+                                                       const LipGait& gait) {
+  // The error of the last prediction is in the frame of the step that made it, whose
+  // stance was the other foot; a shift b at the end of single support arrives as E_d·b.
+  const double mirror = stance == Side::kLeft ? 1.0 : -1.0;
+  if (predicted_dcm_) {
+    const Eigen::Vector2d error = dcm - *predicted_dcm_;
+    dcm_correction_ += settings_.dcm_correction_gain / std::exp(gait.omega() * gait.double_support) *
+                       Eigen::Vector2d(error.x(), -mirror * error.y());
+    predicted_dcm_.reset();
+  }
+  return {dcm_correction_.x(), mirror * dcm_correction_.y()};
+}
+
+ComState WalkingController::MeasureCom(Side stance, double* height) {
   const mjModel* m = model_;
   mjData* s = scratch_.get();
   const int body = constraints_.joint_map().pelvis_body;
+  const SoleKinematics& sole = stance == Side::kLeft ? state_.left_sole : state_.right_sole;
   mju_copy(s->qpos, state_.qpos.data(), m->nq);
   mj_kinematics(m, s);
   mj_comPos(m, s);
@@ -345,6 +375,7 @@ ComState WalkingController::MeasureCom() {
   ComState com;
   com.position = Eigen::Map<const Eigen::Vector2d>(s->subtree_com + 3 * body);
   com.velocity = (jacobian * state_.qvel).head<2>();
+  *height = s->subtree_com[3 * body + 2] - sole.position.z();
   return com;
 }
 

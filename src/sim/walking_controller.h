@@ -15,7 +15,12 @@
 //   the divergent component toward the nominal gait's for the next foothold, and predicts
 //   the centre of mass over the step. The swing sole goes from where it is to the target,
 //   `landing_depth` below the stance sole, over a bump of `swing_clearance`. Step barriers
-//   h1..h4 act as in ClfQpController.
+//   h1..h4 act as in ClfQpController. The pendulum's height z0 is the centre of mass's
+//   measured height above the stance sole (about 0.91 m while walking, not the pelvis's
+//   0.95). Each plan's predicted ξ at the end of its step is compared with the ξ measured
+//   at the next plan; a share of that error (`dcm_correction_gain`) accumulates into a
+//   bias the later steps plan with, step-to-step integral action against what the
+//   pendulum does not model (measured: x errors of +1 to +4 cm every step).
 // - Double support after a touchdown (load): the centre of pressure moves from the rear
 //   sole to the front one over gait.double_support while the springs hand the weight
 //   over (front from its measured compression to the full weight's, rear to none). When
@@ -32,6 +37,7 @@
 
 #include <array>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -50,11 +56,14 @@ struct WalkingControllerSettings {
   ClfQpControllerSettings controller;
   double initiation_shift = 0.5;   // gait initiation: ZMP to its via point [s]
   double initiation_settle = 0.5;  // then onto the stance sole [s]
-  LipGait gait;                    // durations, nominal step, centre-of-mass height
+  LipGait gait;                    // durations, nominal step (its com_height is measured, see below)
   double swing_clearance = 0.09;   // sole height at mid-swing [m]
   double landing_depth = 0.005;    // end-of-swing sole below the stance sole height [m]
   double pelvis_height = 0.95;     // pelvis origin above the stance sole in the poses [m]
   double stop_time = 1.0;          // after the last stone: centre of mass to mid-feet [s]
+  // Step-to-step correction: the share of each step's divergent-component prediction
+  // error (measured at the next plan) added to the bias every later step plans with.
+  double dcm_correction_gain = 0.6;
   int samples = 12;                // inverse-kinematics poses per reference
   int ik_iterations = 200;
 };
@@ -96,8 +105,14 @@ class WalkingController : public Controller {
                              std::vector<Eigen::Vector2d>* zmp_shift = nullptr);
   // AngularMomentumZmpShift at each column of `poses` (qpos), poses dt apart.
   std::vector<Eigen::Vector2d> AngularMomentumShifts(const Eigen::MatrixXd& poses, double dt);
-  // The centre of mass and its velocity (world xy) in state_.
-  ComState MeasureCom();
+  // The centre of mass and its velocity (world xy) in state_, and its height above the
+  // stance sole (the LIP's z0 for the plan made from this state).
+  ComState MeasureCom(Side stance, double* height);
+  // settings_.gait with the measured centre-of-mass height.
+  LipGait PlanningGait(double com_height) const;
+  // Folds the last prediction's error into dcm_correction_ (see the settings) and returns
+  // the correction for a step on `stance` from the divergent component ξ (world).
+  Eigen::Vector2d UpdateDcmCorrection(Side stance, const Eigen::Vector2d& dcm, const LipGait& gait);
   // Solves for a pose with the stance sole where it is now and the rest as in `target`,
   // the pelvis upright; starts from scratch_'s qpos. Returns the ss
   // outputs and δp_hip of the pose.
@@ -119,6 +134,10 @@ class WalkingController : public Controller {
   enum class Phase { kStart, kSwing, kLoad, kUnload };
   Phase phase_ = Phase::kStart;
   Eigen::Vector2d zmp_offset_ = Eigen::Vector2d::Zero();  // u of the last single support
+  // The step-to-step correction, y mirrored to a left stance (x forward, y toward the
+  // stance side), and the last plan's predicted ξ at the end of its step (world).
+  Eigen::Vector2d dcm_correction_ = Eigen::Vector2d::Zero();
+  std::optional<Eigen::Vector2d> predicted_dcm_;
   double phase_start_ = 0.0;
   bool started_ = false;
   Domain last_domain_ = Domain::kDoubleSupport;

@@ -89,6 +89,29 @@ TEST(LipStepPlanner, PlannedOffsetReachesTheNominalOffsetOfTheNextStep) {
   EXPECT_LT(PlanZmpOffset(gait, ready, f).norm(), 1e-12);
 }
 
+TEST(LipStepPlanner, PredictionMatchesThePropagatedStep) {
+  const LipGait gait;
+  const Eigen::Vector2d f(0.35, -0.25);
+  ComState start;
+  start.position = {-0.05, 0.06};
+  start.velocity = {0.45, -0.12};
+  const double Ed = std::exp(gait.omega() * gait.double_support);
+  for (const Eigen::Vector2d& u : {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(0.04, -0.02)}) {
+    const Eigen::Vector2d b(0.01, 0.03);
+    EXPECT_LT((PredictStepEndDcm(gait, start, f, u, b) - (DcmAfterStep(gait, start, u, f) + Ed * b)).norm(),
+              1e-12);
+  }
+  // The planner's offset is the one whose prediction is the next step's nominal offset.
+  ComState near;
+  near.position = LiftoffDcmOffset(gait, f) + Eigen::Vector2d(0.01, -0.004);
+  const Eigen::Vector2d b(0.005, -0.01);
+  const Eigen::Vector2d u = PlanZmpOffset(gait, near, f, b);
+  ASSERT_LT(std::abs(u.x()), gait.zmp_limit.x());
+  ASSERT_LT(std::abs(u.y()), gait.zmp_limit.y());
+  EXPECT_LT((PredictStepEndDcm(gait, near, f, u, b) - NominalDcmOffset(gait, Eigen::Vector2d(1.0, -f.y()))).norm(),
+            1e-12);
+}
+
 TEST(LipStepPlanner, InitiationViaPointBringsTheDcmToItsGoal) {
   const LipGait gait;
   ComState rest;  // standing between the feet, 0.1165 m beside the stance sole
