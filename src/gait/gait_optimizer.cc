@@ -151,6 +151,7 @@ nlohmann::json SettingsJson(const GaitConfig& c) {
                       {"max_wall_time", c.solver.max_wall_time}, {"threads", c.solver.threads},
                       {"fd_step", c.solver.fd_step}, {"central_differences", c.solver.central_differences},
                       {"lbfgs_history", c.solver.lbfgs_history}, {"hessian", "limited-memory"},
+                      {"bound_relax_factor", 0.0},
                       {"collocation", "Hermite-Simpson (separated)"}, {"jacobian", "finite differences per block, probed sparsity"}}}};
 }
 
@@ -253,10 +254,12 @@ GaitResult OptimizeGait(const GaitConfig& config, const std::function<bool(const
   options.SetStringValue("hessian_approximation", "limited-memory");
   options.SetStringValue("mu_strategy", "adaptive");
   options.SetStringValue("linear_solver", "mumps");
-  // IPOPT 3.11 moves its final point back inside the original bounds by default, up to
-  // bound_relax_factor (1e-8) away from where it checked the constraints; for the stiff
-  // foot spring that alone leaves a 4.5e-4 N dynamics residual. Keep the checked point.
-  options.SetStringValue("honor_original_bounds", "no");
+  // IPOPT 3.11 relaxes every bound by bound_relax_factor (1e-8, relative) before solving,
+  // so a variable at its bound, such as the foot spring at its travel limit, converges
+  // just outside it: moving the final point back inside (honor_original_bounds) left a
+  // 4.5e-4 N dynamics residual, keeping it a 2.4e-6 touchdown residual in our own check.
+  // Solve with the bounds as given; the final point is then the one IPOPT checked.
+  options.SetNumericValue("bound_relax_factor", 0.0);
   options.SetIntegerValue("max_iter", config.solver.max_iterations);
   options.SetNumericValue("tol", config.solver.tolerance);
   options.SetNumericValue("constr_viol_tol", config.solver.constraint_tolerance);

@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 #include <thread>
@@ -43,6 +44,12 @@ void ContactKinematics(const RobotState& s, int contacts, Eigen::MatrixXd* jacob
     jacobian->bottomRows<6>() = s.right_sole.jacobian;
     jdot_qdot->tail<6>() = s.right_sole.jdot_qdot;
   }
+}
+
+std::string Scientific(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3e", value);
+  return text;
 }
 
 }  // namespace
@@ -601,18 +608,51 @@ double GaitProblem::MaxViolation(const Eigen::VectorXd& x) {
   return worst;
 }
 
+std::string GaitProblem::VariableName(int index) const {
+  for (const DomainLayout& d : domains_) {
+    const int offset = index - d.first_variable;
+    if (offset < 0 || offset >= d.nodes * d.node_size) continue;
+    const int k = offset / d.node_size, i = offset % d.node_size;
+    std::string name = std::string(DomainName(d.domain)) + " node " + std::to_string(k) + " ";
+    if (i < DomainLayout::kQdot) return name + "q[" + std::to_string(i) + "]";
+    if (i < DomainLayout::kQddot) return name + "qdot[" + std::to_string(i - DomainLayout::kQdot) + "]";
+    if (i < DomainLayout::kTorque) return name + "qddot[" + std::to_string(i - DomainLayout::kQddot) + "]";
+    if (i < DomainLayout::kForce) return name + "torque[" + std::to_string(i - DomainLayout::kTorque) + "]";
+    return name + "wrench[" + std::to_string(i - DomainLayout::kForce) + "]";
+  }
+  for (const DomainLayout& d : domains_) {
+    if (index >= d.alpha && index < d.alpha + d.outputs * kBezierCoefficients) {
+      return std::string(DomainName(d.domain)) + " alpha[" + std::to_string(index - d.alpha) + "]";
+    }
+    if (index >= d.phase && index < d.phase + 2) {
+      return std::string(DomainName(d.domain)) + (index == d.phase ? " phase start" : " phase end");
+    }
+  }
+  if (index >= impact_velocity_ && index < impact_velocity_ + kCoordinates) {
+    return "impact qdot+[" + std::to_string(index - impact_velocity_) + "]";
+  }
+  return "impact impulse[" + std::to_string(index - impact_impulse_) + "]";
+}
+
 std::string GaitProblem::WorstConstraint(const Eigen::VectorXd& x) {
   Vec g;
   Constraints(x, &g);
   double worst = -1.0;
   std::string where;
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    const double violation = std::max(lower_[i] - x[i], x[i] - upper_[i]);
+    if (violation > worst) {
+      worst = violation;
+      where = "bound of " + VariableName(static_cast<int>(i)) + " (" + Scientific(violation) + ")";
+    }
+  }
   for (const auto& block : blocks_) {
     for (int r = 0; r < block->rows; ++r) {
       const int i = block->row + r;
       const double violation = std::max(g_lower_[i] - g[i], g[i] - g_upper_[i]);
       if (violation > worst) {
         worst = violation;
-        where = block->name + " row " + std::to_string(r) + " (" + std::to_string(violation) + ")";
+        where = block->name + " row " + std::to_string(r) + " (" + Scientific(violation) + ")";
       }
     }
   }

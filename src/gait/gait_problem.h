@@ -93,8 +93,11 @@ class GaitProblem {
 
   // Largest violation of the constraint and variable bounds at x (physical units).
   double MaxViolation(const Eigen::VectorXd& x);
-  // The constraint block with the largest violation at x, e.g. "ss node 3 dynamics row 5".
+  // The constraint row or variable bound with the largest violation at x, e.g.
+  // "ss node 3 dynamics row 5 (...)" or "bound of ss node 4 torque[2] (...)".
   std::string WorstConstraint(const Eigen::VectorXd& x);
+  // What variable `index` of x is, e.g. "ds node 2 qdot[7]" or "ss alpha[17]".
+  std::string VariableName(int index) const;
 
   const DomainLayout& layout(Domain domain) const { return domains_[static_cast<int>(domain)]; }
   int impact_velocity() const { return impact_velocity_; }  // q̇⁺ (coordinate rates)

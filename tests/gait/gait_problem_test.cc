@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <string>
 
 #include "model/model.h"
 
@@ -69,6 +70,20 @@ TEST_F(Problem, InitialGuessIsWithinBoundsAndCloseToPeriodic) {
   const Coordinates relabelled =
       RelabelPosition(p.map(), last.q, p.config().target.step_length, p.config().target.step_width);
   EXPECT_LT((relabelled - first.q).cwiseAbs().maxCoeff(), 1e-6);
+}
+
+TEST_F(Problem, VariableNamesFollowTheLayout) {
+  const GaitProblem& p = *problem_;
+  const DomainLayout& ss = p.layout(Domain::kSingleSupport);
+  const DomainLayout& ds = p.layout(Domain::kDoubleSupport);
+  EXPECT_EQ(p.VariableName(ss.Node(4) + DomainLayout::kTorque + 2), "ss node 4 torque[2]");
+  EXPECT_EQ(p.VariableName(ds.Node(0) + DomainLayout::kQdot + 7), "ds node 0 qdot[7]");
+  EXPECT_EQ(p.VariableName(ds.Node(ds.nodes - 1) + ds.node_size - 1),
+            "ds node " + std::to_string(ds.nodes - 1) + " wrench[11]");
+  EXPECT_EQ(p.VariableName(ss.alpha + 17), "ss alpha[17]");
+  EXPECT_EQ(p.VariableName(ds.phase + 1), "ds phase end");
+  EXPECT_EQ(p.VariableName(p.impact_velocity() + 3), "impact qdot+[3]");
+  EXPECT_EQ(p.VariableName(p.num_variables() - 1), "impact impulse[11]");
 }
 
 TEST_F(Problem, ObjectiveGradientMatchesCentralDifferences) {
