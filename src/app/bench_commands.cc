@@ -243,6 +243,7 @@ nlohmann::json MeasureGait(bool run_now) {
   return {{"gait_optimize_wall_s", result.wall_time},
           {"gait_optimize_status", result.status},
           {"gait_optimize_converged", result.converged},
+          {"gait_optimize_wall_time_exceeded", result.wall_time_exceeded},
           {"gait_optimize_iterations", result.iterations},
           {"gait_optimize_max_wall_s", config.solver.max_wall_time},
           {"gait_optimize_source", "measured now with " + config_path.string()}};

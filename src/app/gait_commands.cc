@@ -1,8 +1,8 @@
 // `stonewalk gait optimize [--config FILE] --out FILE.json`: the HZD gait optimisation
 // (BRIEF §4, src/gait/). Progress goes to stderr. Exit 0 and the gait file written
 // (through a temporary file renamed into place) when IPOPT reports Solve_Succeeded;
-// exit 1 with IPOPT's status on stderr, and nothing written, when it does not converge;
-// exit 2 for a bad config or --out.
+// exit 1 with IPOPT's status (or the wall-time limit it hit) on stderr, and nothing
+// written, when it does not converge; exit 2 for a bad config or --out.
 #include <unistd.h>
 
 #include <cstdio>
@@ -47,6 +47,13 @@ int GaitOptimizeCommand(const GaitOptimizeOptions& options) {
                "gait: %s after %d iterations, constraint violation %.3e (worst: %s), objective %.6f, %.1f s\n",
                result.status.c_str(), result.iterations, result.constraint_violation,
                result.worst_constraint.c_str(), result.objective, result.wall_time);
+  if (result.wall_time_exceeded) {
+    std::fprintf(stderr,
+                 "stonewalk: gait optimisation stopped at the wall-time limit solver.max_wall_time = %g s "
+                 "after %d iterations (%.1f s); %s not written\n",
+                 config.solver.max_wall_time, result.iterations, result.wall_time, options.out.c_str());
+    return 1;
+  }
   if (!result.converged) {
     std::fprintf(stderr, "stonewalk: gait optimisation did not converge (IPOPT status %s, code %d); %s not written\n",
                  result.status.c_str(), result.status_code, options.out.c_str());

@@ -23,8 +23,9 @@ double Seconds(Clock::time_point since) {
 // IPOPT sees the scaled variables z = x / scale.
 class GaitTnlp : public Ipopt::TNLP {
  public:
-  GaitTnlp(GaitProblem* problem, std::function<bool(const IterationInfo&)> progress, Clock::time_point start)
-      : problem_(problem), progress_(std::move(progress)), start_(start) {}
+  GaitTnlp(GaitProblem* problem, std::function<bool(const IterationInfo&)> progress, Clock::time_point start,
+           double max_wall_time)
+      : problem_(problem), progress_(std::move(progress)), start_(start), max_wall_time_(max_wall_time) {}
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
                     IndexStyleEnum& style) override {
@@ -99,7 +100,13 @@ class GaitTnlp : public Ipopt::TNLP {
     const double infeasibility = mode == Ipopt::RegularMode && cq != nullptr
                                      ? cq->unscaled_curr_nlp_constraint_violation(Ipopt::NORM_MAX)
                                      : inf_pr;
-    return !progress_ || progress_({iter, obj, infeasibility, inf_du, Seconds(start_)});
+    const double elapsed = Seconds(start_);
+    // IPOPT 3.11 has only a CPU-time limit; the config's limit is on wall time.
+    if (elapsed > max_wall_time_) {
+      wall_time_exceeded_ = true;
+      return false;
+    }
+    return !progress_ || progress_({iter, obj, infeasibility, inf_du, elapsed});
   }
 
   void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* z, const Ipopt::Number*,
@@ -112,6 +119,7 @@ class GaitTnlp : public Ipopt::TNLP {
   const Vec& solution() const { return solution_; }
   double objective() const { return objective_; }
   int iterations() const { return iterations_; }
+  bool wall_time_exceeded() const { return wall_time_exceeded_; }
 
  private:
   static double Finite(double v) { return std::isfinite(v) ? v : (v > 0 ? 2e19 : -2e19); }
@@ -122,6 +130,8 @@ class GaitTnlp : public Ipopt::TNLP {
   GaitProblem* problem_;
   std::function<bool(const IterationInfo&)> progress_;
   Clock::time_point start_;
+  double max_wall_time_;
+  bool wall_time_exceeded_ = false;
   Vec solution_;
   double objective_ = 0.0;
   int iterations_ = 0;
@@ -246,7 +256,7 @@ GaitResult OptimizeGait(const GaitConfig& config, const std::function<bool(const
   const Clock::time_point start = Clock::now();
   const ModelPtr model = LoadGaitModel(config.model.empty() ? DefaultModelPath() : config.model);
   GaitProblem problem(model.get(), config);
-  Ipopt::SmartPtr<GaitTnlp> nlp = new GaitTnlp(&problem, progress, start);
+  Ipopt::SmartPtr<GaitTnlp> nlp = new GaitTnlp(&problem, progress, start, config.solver.max_wall_time);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   auto& options = *app->Options();
   options.SetIntegerValue("print_level", 0);
@@ -263,7 +273,6 @@ GaitResult OptimizeGait(const GaitConfig& config, const std::function<bool(const
   options.SetIntegerValue("max_iter", config.solver.max_iterations);
   options.SetNumericValue("tol", config.solver.tolerance);
   options.SetNumericValue("constr_viol_tol", config.solver.constraint_tolerance);
-  options.SetNumericValue("max_cpu_time", config.solver.max_wall_time * config.solver.threads);
   options.SetIntegerValue("limited_memory_max_history", config.solver.lbfgs_history);
   GaitResult result;
   Ipopt::ApplicationReturnStatus status = app->Initialize();
@@ -271,6 +280,7 @@ GaitResult OptimizeGait(const GaitConfig& config, const std::function<bool(const
   result.status_code = static_cast<int>(status);
   result.status = IpoptStatusName(result.status_code);
   result.converged = status == Ipopt::Solve_Succeeded;
+  result.wall_time_exceeded = nlp->wall_time_exceeded();
   result.iterations = nlp->iterations();
   const Vec& x = nlp->solution().size() ? nlp->solution() : problem.initial_guess();
   result.objective = problem.Objective(x);

@@ -31,11 +31,14 @@ struct GaitResult {
   double constraint_violation = 0.0;  // largest bound or constraint violation, SI units
   double wall_time = 0.0;             // [s], problem set-up included
   std::string worst_constraint;       // the most violated constraint row, for diagnosis
+  bool wall_time_exceeded = false;    // stopped by solver.max_wall_time (IPOPT: User_Requested_Stop)
   nlohmann::json gait;                // the gait file
 };
 
 // Solves the gait optimisation. `progress` (may be empty) sees every iteration; returning
-// false stops IPOPT (User_Requested_Stop), e.g. on SIGINT/SIGTERM.
+// false stops IPOPT (User_Requested_Stop), e.g. on SIGINT/SIGTERM. The solve also stops,
+// with wall_time_exceeded, at the first iteration that ends after solver.max_wall_time
+// seconds of wall time since the call (problem set-up included).
 GaitResult OptimizeGait(const GaitConfig& config,
                         const std::function<bool(const IterationInfo&)>& progress);
 
