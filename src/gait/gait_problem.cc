@@ -52,6 +52,17 @@ std::string Scientific(double value) {
   return text;
 }
 
+// Pose error of a sole that must rest flat and unyawed with its centre at `place`:
+// position error, then the small-angle rotation vector vee(R − Rᵀ)/2 (world axes).
+void SolePoseError(const SoleKinematics& sole, const Eigen::Vector3d& place, double* out) {
+  const Eigen::Matrix3d& r = sole.rotation;
+  const Eigen::Vector3d position = sole.position - place;
+  for (int i = 0; i < 3; ++i) out[i] = position[i];
+  out[3] = 0.5 * (r(2, 1) - r(1, 2));
+  out[4] = 0.5 * (r(0, 2) - r(2, 0));
+  out[5] = 0.5 * (r(1, 0) - r(0, 1));
+}
+
 }  // namespace
 
 struct GaitProblem::Block {
@@ -189,7 +200,15 @@ void GaitProblem::BuildBlocks() {
     for (int k = 0; k < d.nodes; ++k) {
       const int node = d.Node(k);
       const std::string where = std::string(DomainName(d.domain)) + " node " + std::to_string(k) + " ";
-      // Dynamics and holonomic accelerations (§II-B).
+      // Dynamics and the holonomic constraints (§II-B). The soles in contact are held at
+      // their places at the position level at every node but the domain's first, whose
+      // position and velocity are fixed by the previous domain (continuity, or the impact
+      // and relabelling); there the acceleration level J q̈ + J̇q̇ = 0 fixes q̈ instead.
+      // Acceleration rows alone at every node let the soles drift within the collocation
+      // error, and the optimiser used it (the stance sole slid up to 5 cm and turned
+      // 0.04 rad in a step); both levels at every node would be redundant rows.
+      const bool hold_position = k > 0;
+      const Eigen::Vector3d trailing_place(-step_length, -step_width, 0.0);
       AddBlock(where + "dynamics", Range(node, d.node_size), nv + nc, Vec::Zero(nv + nc), Vec::Zero(nv + nc),
                [=](const double* x, double* out, RobotEvaluator& robot) {
                  const RobotState& s = robot.Evaluate(x + DomainLayout::kQ, x + DomainLayout::kQdot);
@@ -201,7 +220,12 @@ void GaitProblem::BuildBlocks() {
                  const Eigen::Map<const Vec> u(x + DomainLayout::kTorque, nu), f(x + DomainLayout::kForce, nc);
                  Eigen::Map<Vec>(out, nv) = s.dynamics.M * qacc + s.dynamics.bias - s.dynamics.B * u -
                                             jc.transpose() * f;
-                 Eigen::Map<Vec>(out + nv, nc) = jc * qacc + jdq;
+                 if (!hold_position) {
+                   Eigen::Map<Vec>(out + nv, nc) = jc * qacc + jdq;
+                   return;
+                 }
+                 SolePoseError(s.left_sole, Eigen::Vector3d::Zero(), out + nv);
+                 if (nc == 2 * kWrench) SolePoseError(s.right_sole, trailing_place, out + nv + kWrench);
                });
 
       // Virtual constraints, hip velocity band, swing clearance.
@@ -335,14 +359,17 @@ void GaitProblem::BuildBlocks() {
            });
 
   const int last = ss.Node(ss.nodes - 1);
-  // ss guard and step targets: the swing sole lands at (L, −W, 0), gently.
+  // ss guard and step targets: the swing sole lands (L, −W, 0) from the stance sole,
+  // measured sole to sole, gently. The stance sole is held at the origin, so this is
+  // also the world position that the relabelling's fixed shift by (L, W) assumes.
   {
     Vec lo(6), hi(6);
     lo << 0, 0, 0, -b.impact_velocity_tangential, -b.impact_velocity_tangential, -b.impact_velocity_down;
     hi << 0, 0, 0, b.impact_velocity_tangential, b.impact_velocity_tangential, 0.0;
     AddBlock("touchdown", Range(last, state), 6, lo, hi, [=](const double* x, double* out, RobotEvaluator& robot) {
       const RobotState& s = robot.Evaluate(x, x + kCoordinates);
-      const Eigen::Vector3d position = s.right_sole.position - Eigen::Vector3d(step_length, -step_width, 0.0);
+      const Eigen::Vector3d position =
+          s.right_sole.position - s.left_sole.position - Eigen::Vector3d(step_length, -step_width, 0.0);
       const Eigen::Vector3d velocity = s.right_sole.jacobian.topRows<3>() * s.qvel;
       for (int i = 0; i < 3; ++i) out[i] = position[i], out[3 + i] = velocity[i];
     });

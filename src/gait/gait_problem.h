@@ -4,23 +4,26 @@
 // δp_hip values at its boundaries, and the post-impact velocity and impulses.
 //
 // Constraints, as blocks of rows over a few variables each:
-//  - per node: dynamics M q̈ + H = B u + Jᵀλ and the holonomic constraints at the
-//    acceleration level J q̈ + J̇q̇ = 0 (the position and velocity levels hold at the
-//    start of the orbit through the impact map and are carried by the collocation);
+//  - per node: dynamics M q̈ + H = B u + Jᵀλ and the holonomic constraints: the soles in
+//    contact rest flat at their places (stance sole at the origin, the trailing sole of
+//    double support at (−L, −W, 0)) at every node but each domain's first, where the
+//    previous domain fixes position and velocity and the acceleration level
+//    J q̈ + J̇q̇ = 0 holds instead (one level per node: no sole drift, no redundant rows);
 //    virtual constraints y2^a(q) = b(τ(q), α); |δṗ_hip − vd| ≤ band; swing clearance;
 //    contact wrench admissibility (normal force, friction pyramid, CoP, yaw moment);
 //  - per interval: Hermite–Simpson defects;
 //  - at the first node of each domain: ẏ2 = 0 (so the orbit lies on the zero dynamics);
 //  - ds → ss: continuity of q, q̇ and the trailing foot's wrench at zero (the guard);
-//  - at the last ss node: swing sole at (L, −W, 0) (the guard and the step targets) with
-//    bounded touchdown velocity; plastic impact with both feet; relabelling to the first
-//    ds node, which closes the periodic orbit.
+//  - at the last ss node: swing sole (L, −W, 0) from the stance sole (the guard and the
+//    step targets, measured sole to sole) with bounded touchdown velocity; plastic impact
+//    with both feet; relabelling to the first ds node, which closes the periodic orbit.
 // Bounds: torques, joint ranges, pelvis orientation. Cost: mechanical cost of transport
 // ∫ Σ|u_j q̇_j| dt / (m g L) (smoothed), plus an optional small ∫|u|² regulariser.
 //
-// Every block is evaluated in physical units; its Jacobian is a central difference over
-// the block's own variables only, with the sparsity found by probing, and blocks are
-// spread over the worker threads (each with its own mjData).
+// Every block is evaluated in physical units; its Jacobian is a forward (or, with
+// solver.central_differences, central) difference over the block's own variables only,
+// with the sparsity found by probing, and blocks are spread over the worker threads (each
+// with its own mjData).
 #pragma once
 
 #include <functional>

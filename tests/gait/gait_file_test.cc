@@ -1,10 +1,13 @@
 // The shipped gait file (models/durus/gait_nominal.json) is a periodic orbit: the plastic
 // impact of its pre-impact state, computed here directly from MuJoCo (mj_fullM,
-// mj_jacSite), relabelled left <-> right and shifted by one step, is its fixed point.
+// mj_jacSite), relabelled left <-> right and shifted by one step, is its fixed point. Its
+// soles in contact do not slide, and the step it lands, sole to sole (MuJoCo's sole
+// sites), is the target step.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "core/json_file.h"
@@ -46,6 +49,19 @@ class GaitFile : public ::testing::Test {
     return j;
   }
 
+  // Position and rotation of sole site `foot` (0 left, 1 right) at qpos.
+  Eigen::Vector3d SolePosition(const Eigen::VectorXd& qpos, int foot, Eigen::Matrix3d* rotation = nullptr) {
+    Eigen::Map<Eigen::VectorXd>(data_->qpos, model_->nq) = qpos;
+    mj_kinematics(model_.get(), data_.get());
+    const int site = map_.sole_site[static_cast<size_t>(foot)];
+    if (rotation) {
+      *rotation = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(data_->site_xmat + 9 * site);
+    }
+    return Eigen::Map<const Eigen::Vector3d>(data_->site_xpos + 3 * site);
+  }
+
+  double Target(const char* key) { return gait_["optimizer"]["settings"]["target"][key].get<double>(); }
+
   nlohmann::json gait_;
   ModelPtr model_;
   DataPtr data_;
@@ -84,6 +100,39 @@ TEST_F(GaitFile, ImpactOfTheFinalStateRelabelledIsTheInitialState) {
   EXPECT_LT((v_next - v0).cwiseAbs().maxCoeff(), 1e-5);
   // After the impact both soles are at rest.
   EXPECT_LT((SoleJacobian(q0) * v0).cwiseAbs().maxCoeff(), 1e-5);
+}
+
+TEST_F(GaitFile, SolesInContactRestFlatAtTheirPlacesAtEveryNode) {
+  // Left stance: its sole at the origin in both domains, the trailing right sole of double
+  // support one step behind. A sole that slid would lengthen or narrow the step for free.
+  const Eigen::Vector3d trailing(-Target("step_length"), -Target("step_width"), 0.0);
+  for (const char* domain : {"ds", "ss"}) {
+    const auto& nodes = gait_["domains"][domain]["nodes"]["qpos"];
+    ASSERT_GT(nodes.size(), 2u);
+    for (size_t k = 0; k < nodes.size(); ++k) {
+      const Eigen::VectorXd qpos = Vector(nodes[k]);
+      Eigen::Matrix3d rotation;
+      EXPECT_LT(SolePosition(qpos, 0, &rotation).norm(), 1e-6) << domain << " node " << k;
+      EXPECT_LT((rotation - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-6) << domain << " node " << k;
+      if (std::string(domain) == "ds") {
+        EXPECT_LT((SolePosition(qpos, 1, &rotation) - trailing).norm(), 1e-6) << "ds node " << k;
+        EXPECT_LT((rotation - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-6) << "ds node " << k;
+      }
+    }
+  }
+}
+
+TEST_F(GaitFile, LandedSoleIsTheTargetStepFromTheStanceSole) {
+  // The paper's nominal step (BRIEF §1), measured sole to sole at touchdown; the speed is
+  // one step length per step time.
+  const Eigen::VectorXd q_minus = Vector(gait_["pre_impact"]["qpos"]);
+  const Eigen::Vector3d step = SolePosition(q_minus, 1) - SolePosition(q_minus, 0);
+  EXPECT_NEAR(step.x(), 0.366, 1e-6);
+  EXPECT_NEAR(-step.y(), 0.233, 1e-6);
+  EXPECT_NEAR(step.z(), 0.0, 1e-6);
+  EXPECT_NEAR(step.x() / gait_["step_time"].get<double>(), 0.6, 1e-3);
+  EXPECT_NEAR(Target("step_length"), 0.366, 1e-12);
+  EXPECT_NEAR(Target("step_width"), 0.233, 1e-12);
 }
 
 TEST_F(GaitFile, StepMatchesTheTargets) {
