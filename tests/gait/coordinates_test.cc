@@ -14,7 +14,7 @@
 namespace stonewalk::gait {
 namespace {
 
-class Robot : public ::testing::Test {
+class GaitRobot : public ::testing::Test {
  protected:
   void SetUp() override {
     model_ = LoadGaitModel(DefaultModelPath());
@@ -34,14 +34,14 @@ class Robot : public ::testing::Test {
   Coordinates q_, rate_, acc_;
 };
 
-TEST_F(Robot, CoordinatesRoundTripThroughMujoco) {
+TEST_F(GaitRobot, CoordinatesRoundTripThroughMujoco) {
   const Eigen::VectorXd qpos = ToQpos(map_, q_);
   EXPECT_NEAR(qpos.segment<4>(map_.root_qpos + 3).norm(), 1.0, 1e-14);
   EXPECT_LT((FromQpos(map_, qpos) - q_).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_LT((FromQvel(map_, qpos, ToQvel(map_, q_, rate_)) - rate_).cwiseAbs().maxCoeff(), 1e-12);
 }
 
-TEST_F(Robot, QvelIsTheQuaternionRateAndQaccItsDerivative) {
+TEST_F(GaitRobot, QvelIsTheQuaternionRateAndQaccItsDerivative) {
   // Along c(t) = q + t·rate + t²/2·acc, MuJoCo's integration of qvel must reproduce qpos(t),
   // and qacc must be the derivative of qvel.
   const double dt = 1e-6;
@@ -57,7 +57,7 @@ TEST_F(Robot, QvelIsTheQuaternionRateAndQaccItsDerivative) {
   EXPECT_LT((derivative - ToQacc(map_, at(0.0), rate_at(0.0), acc_)).cwiseAbs().maxCoeff(), 1e-6);
 }
 
-TEST_F(Robot, RelabellingTwiceIsTheIdentityShiftedByTwoSteps) {
+TEST_F(GaitRobot, RelabellingTwiceIsTheIdentityShiftedByTwoSteps) {
   const double length = 0.366, width = 0.233;
   const Coordinates once = RelabelPosition(map_, q_, length, width);
   const Coordinates twice = RelabelPosition(map_, once, length, width);
@@ -68,7 +68,7 @@ TEST_F(Robot, RelabellingTwiceIsTheIdentityShiftedByTwoSteps) {
   EXPECT_LT((rate_twice - rate_).cwiseAbs().maxCoeff(), 1e-12);
 }
 
-TEST_F(Robot, RelabellingMapsTheRightSoleOntoTheLeftOne) {
+TEST_F(GaitRobot, RelabellingMapsTheRightSoleOntoTheLeftOne) {
   RobotEvaluator robot(model_.get());
   const Coordinates zero = Coordinates::Zero();
   const Eigen::Vector3d right = robot.Evaluate(q_.data(), zero.data()).right_sole.position;
@@ -77,7 +77,7 @@ TEST_F(Robot, RelabellingMapsTheRightSoleOntoTheLeftOne) {
   EXPECT_LT((left - Eigen::Vector3d(0.0, 0.0, right.z())).norm(), 1e-12);
 }
 
-TEST_F(Robot, PlasticImpactStopsBothSolesAndLosesEnergy) {
+TEST_F(GaitRobot, PlasticImpactStopsBothSolesAndLosesEnergy) {
   RobotEvaluator robot(model_.get());
   const RobotState& s = robot.Evaluate(q_.data(), rate_.data());
   Eigen::MatrixXd j(12, model_->nv);
@@ -91,7 +91,7 @@ TEST_F(Robot, PlasticImpactStopsBothSolesAndLosesEnergy) {
   EXPECT_LT(after, before);
 }
 
-TEST_F(Robot, OutputRatesAreTheTimeDerivativesOfTheOutputs) {
+TEST_F(GaitRobot, OutputRatesAreTheTimeDerivativesOfTheOutputs) {
   RobotEvaluator robot(model_.get());
   const LegGeometry leg = ReadLegGeometry(model_.get());
   EXPECT_NEAR(leg.thigh, 0.44, 1e-12);

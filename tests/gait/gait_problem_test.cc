@@ -17,7 +17,7 @@ GaitConfig CoarseConfig() {
   return config;
 }
 
-class Problem : public ::testing::Test {
+class GaitProblemTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     model_ = LoadGaitModel(DefaultModelPath()).release();
@@ -30,10 +30,10 @@ class Problem : public ::testing::Test {
   static mjModel* model_;
   static GaitProblem* problem_;
 };
-mjModel* Problem::model_ = nullptr;
-GaitProblem* Problem::problem_ = nullptr;
+mjModel* GaitProblemTest::model_ = nullptr;
+GaitProblem* GaitProblemTest::problem_ = nullptr;
 
-TEST_F(Problem, SparseJacobianMatchesADirectionalCentralDifference) {
+TEST_F(GaitProblemTest, SparseJacobianMatchesADirectionalCentralDifference) {
   // J d against (g(x + εd) − g(x − εd)) / 2ε along a random direction: checks the block
   // differences, the probed sparsity (a missed nonzero would show) and the assembly.
   GaitProblem& p = *problem_;
@@ -58,7 +58,7 @@ TEST_F(Problem, SparseJacobianMatchesADirectionalCentralDifference) {
   EXPECT_LT(error, 1e-5 * std::max(1.0, directional.cwiseAbs().maxCoeff())) << "max |Jd − Δg/2ε| = " << error;
 }
 
-TEST_F(Problem, InitialGuessIsWithinBoundsAndCloseToPeriodic) {
+TEST_F(GaitProblemTest, InitialGuessIsWithinBoundsAndCloseToPeriodic) {
   GaitProblem& p = *problem_;
   const Eigen::VectorXd& x = p.initial_guess();
   EXPECT_TRUE(((x - p.lower()).array() >= 0).all());
@@ -72,7 +72,7 @@ TEST_F(Problem, InitialGuessIsWithinBoundsAndCloseToPeriodic) {
   EXPECT_LT((relabelled - first.q).cwiseAbs().maxCoeff(), 1e-6);
 }
 
-TEST_F(Problem, VariableNamesFollowTheLayout) {
+TEST_F(GaitProblemTest, VariableNamesFollowTheLayout) {
   const GaitProblem& p = *problem_;
   const DomainLayout& ss = p.layout(Domain::kSingleSupport);
   const DomainLayout& ds = p.layout(Domain::kDoubleSupport);
@@ -86,7 +86,7 @@ TEST_F(Problem, VariableNamesFollowTheLayout) {
   EXPECT_EQ(p.VariableName(p.num_variables() - 1), "impact impulse[11]");
 }
 
-TEST_F(Problem, ObjectiveGradientMatchesCentralDifferences) {
+TEST_F(GaitProblemTest, ObjectiveGradientMatchesCentralDifferences) {
   GaitProblem& p = *problem_;
   const Eigen::VectorXd x = p.initial_guess();
   const Eigen::VectorXd grad = p.ObjectiveGradient(x);
