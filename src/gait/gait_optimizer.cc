@@ -23,9 +23,12 @@ double Seconds(Clock::time_point since) {
 // IPOPT sees the scaled variables z = x / scale.
 class GaitTnlp : public Ipopt::TNLP {
  public:
-  GaitTnlp(GaitProblem* problem, std::function<bool(const IterationInfo&)> progress, Clock::time_point start,
-           double max_wall_time)
-      : problem_(problem), progress_(std::move(progress)), start_(start), max_wall_time_(max_wall_time) {}
+  GaitTnlp(GaitProblem* problem, std::function<bool(const IterationInfo&)> progress,
+           Clock::time_point start, double max_wall_time)
+      : problem_(problem),
+        progress_(std::move(progress)),
+        start_(start),
+        max_wall_time_(max_wall_time) {}
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
                     IndexStyleEnum& style) override {
@@ -161,7 +164,8 @@ nlohmann::json SettingsJson(const GaitConfig& c) {
                       {"max_wall_time", c.solver.max_wall_time}, {"threads", c.solver.threads},
                       {"fd_step", c.solver.fd_step}, {"central_differences", c.solver.central_differences},
                       {"lbfgs_history", c.solver.lbfgs_history}, {"hessian", "limited-memory"},
-                      {"bound_relax_factor", 0.0},
+                      {"bound_relax_factor", 0.0}, {"linear_solver", "mumps"},
+                      {"mumps_mem_percent", 100},
                       {"collocation", "Hermite-Simpson (separated)"}, {"jacobian", "finite differences per block, probed sparsity"}}}};
 }
 
@@ -256,7 +260,8 @@ GaitResult OptimizeGait(const GaitConfig& config, const std::function<bool(const
   const Clock::time_point start = Clock::now();
   const ModelPtr model = LoadGaitModel(config.model.empty() ? DefaultModelPath() : config.model);
   GaitProblem problem(model.get(), config);
-  Ipopt::SmartPtr<GaitTnlp> nlp = new GaitTnlp(&problem, progress, start, config.solver.max_wall_time);
+  Ipopt::SmartPtr<GaitTnlp> nlp =
+      new GaitTnlp(&problem, progress, start, config.solver.max_wall_time);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   auto& options = *app->Options();
   options.SetIntegerValue("print_level", 0);
@@ -264,6 +269,12 @@ GaitResult OptimizeGait(const GaitConfig& config, const std::function<bool(const
   options.SetStringValue("hessian_approximation", "limited-memory");
   options.SetStringValue("mu_strategy", "adaptive");
   options.SetStringValue("linear_solver", "mumps");
+  // IPOPT gives MUMPS 1000 % more workspace than MUMPS estimates, and that workspace is
+  // allocated, and faulted in by the kernel, at every factorisation. 100 % suffices here
+  // (IPOPT doubles it when MUMPS reports too little): the first 80 iterations of the
+  // shipped config took 16.6 s instead of 22.7 s (system time 0.4 s instead of 2.8 s),
+  // through the same iterates.
+  options.SetIntegerValue("mumps_mem_percent", 100);
   // IPOPT 3.11 relaxes every bound by bound_relax_factor (1e-8, relative) before solving,
   // so a variable at its bound, such as the foot spring at its travel limit, converges
   // just outside it: moving the final point back inside (honor_original_bounds) left a
