@@ -48,10 +48,11 @@ int GaitOptimizeCommand(const GaitOptimizeOptions& options) {
                result.status.c_str(), result.iterations, result.constraint_violation,
                result.worst_constraint.c_str(), result.objective, result.wall_time);
   if (result.wall_time_exceeded) {
-    std::fprintf(stderr,
-                 "stonewalk: gait optimisation stopped at the wall-time limit solver.max_wall_time = %g s "
-                 "after %d iterations (%.1f s); %s not written\n",
-                 config.solver.max_wall_time, result.iterations, result.wall_time, options.out.c_str());
+    std::fprintf(
+        stderr,
+        "stonewalk: gait optimisation stopped at the wall-time limit solver.max_wall_time = %g s "
+        "after %d iterations (%.1f s); %s not written\n",
+        config.solver.max_wall_time, result.iterations, result.wall_time, options.out.c_str());
     return 1;
   }
   if (!result.converged) {

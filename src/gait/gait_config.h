@@ -49,7 +49,7 @@ struct SolverSettings {
   int max_iterations = 3000;
   double tolerance = 1e-4;             // IPOPT tol (scaled NLP error)
   double constraint_tolerance = 1e-8;  // IPOPT constr_viol_tol (unscaled) [SI]
-  double max_wall_time = 600.0;        // wall-clock limit, set-up included, checked per iteration [s]
+  double max_wall_time = 600.0;        // wall-clock limit, set-up included (per iteration) [s]
   int threads = 2;                     // Jacobian and constraint evaluation threads
   double fd_step = 1e-7;               // difference step in scaled variables
   bool central_differences = false;    // central (2 evaluations per variable) or forward

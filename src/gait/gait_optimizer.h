@@ -31,7 +31,7 @@ struct GaitResult {
   double constraint_violation = 0.0;  // largest bound or constraint violation, SI units
   double wall_time = 0.0;             // [s], problem set-up included
   std::string worst_constraint;       // the most violated constraint row, for diagnosis
-  bool wall_time_exceeded = false;    // stopped by solver.max_wall_time (IPOPT: User_Requested_Stop)
+  bool wall_time_exceeded = false;    // stopped at solver.max_wall_time (User_Requested_Stop)
   nlohmann::json gait;                // the gait file
 };
 

@@ -225,7 +225,8 @@ void GaitProblem::BuildBlocks() {
                    return;
                  }
                  SolePoseError(s.left_sole, Eigen::Vector3d::Zero(), out + nv);
-                 if (nc == 2 * kWrench) SolePoseError(s.right_sole, trailing_place, out + nv + kWrench);
+                 if (nc == 2 * kWrench)
+                   SolePoseError(s.right_sole, trailing_place, out + nv + kWrench);
                });
 
       // Virtual constraints, hip velocity band, swing clearance.
@@ -368,8 +369,8 @@ void GaitProblem::BuildBlocks() {
     hi << 0, 0, 0, b.impact_velocity_tangential, b.impact_velocity_tangential, 0.0;
     AddBlock("touchdown", Range(last, state), 6, lo, hi, [=](const double* x, double* out, RobotEvaluator& robot) {
       const RobotState& s = robot.Evaluate(x, x + kCoordinates);
-      const Eigen::Vector3d position =
-          s.right_sole.position - s.left_sole.position - Eigen::Vector3d(step_length, -step_width, 0.0);
+      const Eigen::Vector3d position = s.right_sole.position - s.left_sole.position -
+                                       Eigen::Vector3d(step_length, -step_width, 0.0);
       const Eigen::Vector3d velocity = s.right_sole.jacobian.topRows<3>() * s.qvel;
       for (int i = 0; i < 3; ++i) out[i] = position[i], out[3 + i] = velocity[i];
     });
@@ -642,9 +643,12 @@ std::string GaitProblem::VariableName(int index) const {
     const int k = offset / d.node_size, i = offset % d.node_size;
     std::string name = std::string(DomainName(d.domain)) + " node " + std::to_string(k) + " ";
     if (i < DomainLayout::kQdot) return name + "q[" + std::to_string(i) + "]";
-    if (i < DomainLayout::kQddot) return name + "qdot[" + std::to_string(i - DomainLayout::kQdot) + "]";
-    if (i < DomainLayout::kTorque) return name + "qddot[" + std::to_string(i - DomainLayout::kQddot) + "]";
-    if (i < DomainLayout::kForce) return name + "torque[" + std::to_string(i - DomainLayout::kTorque) + "]";
+    if (i < DomainLayout::kQddot)
+      return name + "qdot[" + std::to_string(i - DomainLayout::kQdot) + "]";
+    if (i < DomainLayout::kTorque)
+      return name + "qddot[" + std::to_string(i - DomainLayout::kQddot) + "]";
+    if (i < DomainLayout::kForce)
+      return name + "torque[" + std::to_string(i - DomainLayout::kTorque) + "]";
     return name + "wrench[" + std::to_string(i - DomainLayout::kForce) + "]";
   }
   for (const DomainLayout& d : domains_) {

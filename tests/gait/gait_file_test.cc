@@ -50,17 +50,21 @@ class GaitFile : public ::testing::Test {
   }
 
   // Position and rotation of sole site `foot` (0 left, 1 right) at qpos.
-  Eigen::Vector3d SolePosition(const Eigen::VectorXd& qpos, int foot, Eigen::Matrix3d* rotation = nullptr) {
+  Eigen::Vector3d SolePosition(const Eigen::VectorXd& qpos, int foot,
+                               Eigen::Matrix3d* rotation = nullptr) {
     Eigen::Map<Eigen::VectorXd>(data_->qpos, model_->nq) = qpos;
     mj_kinematics(model_.get(), data_.get());
     const int site = map_.sole_site[static_cast<size_t>(foot)];
     if (rotation) {
-      *rotation = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(data_->site_xmat + 9 * site);
+      *rotation = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(data_->site_xmat +
+                                                                                 9 * site);
     }
     return Eigen::Map<const Eigen::Vector3d>(data_->site_xpos + 3 * site);
   }
 
-  double Target(const char* key) { return gait_["optimizer"]["settings"]["target"][key].get<double>(); }
+  double Target(const char* key) {
+    return gait_["optimizer"]["settings"]["target"][key].get<double>();
+  }
 
   nlohmann::json gait_;
   ModelPtr model_;
@@ -113,10 +117,12 @@ TEST_F(GaitFile, SolesInContactRestFlatAtTheirPlacesAtEveryNode) {
       const Eigen::VectorXd qpos = Vector(nodes[k]);
       Eigen::Matrix3d rotation;
       EXPECT_LT(SolePosition(qpos, 0, &rotation).norm(), 1e-6) << domain << " node " << k;
-      EXPECT_LT((rotation - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-6) << domain << " node " << k;
+      EXPECT_LT((rotation - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-6)
+          << domain << " node " << k;
       if (std::string(domain) == "ds") {
         EXPECT_LT((SolePosition(qpos, 1, &rotation) - trailing).norm(), 1e-6) << "ds node " << k;
-        EXPECT_LT((rotation - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-6) << "ds node " << k;
+        EXPECT_LT((rotation - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-6)
+            << "ds node " << k;
       }
     }
   }
