@@ -271,9 +271,9 @@ GaitResult OptimizeGait(const GaitConfig& config, const std::function<bool(const
   options.SetStringValue("linear_solver", "mumps");
   // IPOPT gives MUMPS 1000 % more workspace than MUMPS estimates, and that workspace is
   // allocated, and faulted in by the kernel, at every factorisation. 100 % suffices here
-  // (IPOPT doubles it when MUMPS reports too little): the first 80 iterations of the
-  // shipped config took 16.6 s instead of 22.7 s (system time 0.4 s instead of 2.8 s),
-  // through the same iterates.
+  // (IPOPT doubles it when MUMPS reports too little): over the first 80 iterations the
+  // kernel time falls from 2.3-2.9 s to 0.3-0.5 s, through the same iterates; the user
+  // time varies more than that from run to run on the shared machine (15.7-21.4 s).
   options.SetIntegerValue("mumps_mem_percent", 100);
   // IPOPT 3.11 relaxes every bound by bound_relax_factor (1e-8, relative) before solving,
   // so a variable at its bound, such as the foot spring at its travel limit, converges
