@@ -276,10 +276,11 @@ GaitResult OptimizeGait(const GaitConfig& config, const std::function<bool(const
   // time varies more than that from run to run on the shared machine (15.7-21.4 s).
   options.SetIntegerValue("mumps_mem_percent", 100);
   // IPOPT 3.11 relaxes every bound by bound_relax_factor (1e-8, relative) before solving,
-  // so a variable at its bound, such as the foot spring at its travel limit, converges
-  // just outside it: moving the final point back inside (honor_original_bounds) left a
-  // 4.5e-4 N dynamics residual, keeping it a 2.4e-6 touchdown residual in our own check.
-  // Solve with the bounds as given; the final point is then the one IPOPT checked.
+  // so a variable at its bound converges just outside it: moving the final point back
+  // inside (honor_original_bounds) left a 4.5e-4 N residual in the stiff foot spring's
+  // dynamics row, keeping it left a motor torque 2.3e-6 N·m above its 250 N·m limit
+  // (1e-8 of its scaled bound, 5, times its scale, 50). Solve with the bounds as given;
+  // the final point is then the one IPOPT checked.
   options.SetNumericValue("bound_relax_factor", 0.0);
   options.SetIntegerValue("max_iter", config.solver.max_iterations);
   options.SetNumericValue("tol", config.solver.tolerance);
