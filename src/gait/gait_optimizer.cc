@@ -23,8 +23,12 @@ double Seconds(Clock::time_point since) {
 // IPOPT sees the scaled variables z = x / scale.
 class GaitTnlp : public Ipopt::TNLP {
  public:
-  GaitTnlp(GaitProblem* problem, std::function<bool(const IterationInfo&)> progress, Clock::time_point start)
-      : problem_(problem), progress_(std::move(progress)), start_(start) {}
+  GaitTnlp(GaitProblem* problem, std::function<bool(const IterationInfo&)> progress,
+           Clock::time_point start, double max_wall_time)
+      : problem_(problem),
+        progress_(std::move(progress)),
+        start_(start),
+        max_wall_time_(max_wall_time) {}
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
                     IndexStyleEnum& style) override {
@@ -99,7 +103,13 @@ class GaitTnlp : public Ipopt::TNLP {
     const double infeasibility = mode == Ipopt::RegularMode && cq != nullptr
                                      ? cq->unscaled_curr_nlp_constraint_violation(Ipopt::NORM_MAX)
                                      : inf_pr;
-    return !progress_ || progress_({iter, obj, infeasibility, inf_du, Seconds(start_)});
+    const double elapsed = Seconds(start_);
+    // IPOPT 3.11 has only a CPU-time limit; the config's limit is on wall time.
+    if (elapsed > max_wall_time_) {
+      wall_time_exceeded_ = true;
+      return false;
+    }
+    return !progress_ || progress_({iter, obj, infeasibility, inf_du, elapsed});
   }
 
   void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* z, const Ipopt::Number*,
@@ -112,6 +122,7 @@ class GaitTnlp : public Ipopt::TNLP {
   const Vec& solution() const { return solution_; }
   double objective() const { return objective_; }
   int iterations() const { return iterations_; }
+  bool wall_time_exceeded() const { return wall_time_exceeded_; }
 
  private:
   static double Finite(double v) { return std::isfinite(v) ? v : (v > 0 ? 2e19 : -2e19); }
@@ -122,6 +133,8 @@ class GaitTnlp : public Ipopt::TNLP {
   GaitProblem* problem_;
   std::function<bool(const IterationInfo&)> progress_;
   Clock::time_point start_;
+  double max_wall_time_;
+  bool wall_time_exceeded_ = false;
   Vec solution_;
   double objective_ = 0.0;
   int iterations_ = 0;
@@ -151,6 +164,8 @@ nlohmann::json SettingsJson(const GaitConfig& c) {
                       {"max_wall_time", c.solver.max_wall_time}, {"threads", c.solver.threads},
                       {"fd_step", c.solver.fd_step}, {"central_differences", c.solver.central_differences},
                       {"lbfgs_history", c.solver.lbfgs_history}, {"hessian", "limited-memory"},
+                      {"bound_relax_factor", 0.0}, {"linear_solver", "mumps"},
+                      {"mumps_mem_percent", 100},
                       {"collocation", "Hermite-Simpson (separated)"}, {"jacobian", "finite differences per block, probed sparsity"}}}};
 }
 
@@ -245,7 +260,8 @@ GaitResult OptimizeGait(const GaitConfig& config, const std::function<bool(const
   const Clock::time_point start = Clock::now();
   const ModelPtr model = LoadGaitModel(config.model.empty() ? DefaultModelPath() : config.model);
   GaitProblem problem(model.get(), config);
-  Ipopt::SmartPtr<GaitTnlp> nlp = new GaitTnlp(&problem, progress, start);
+  Ipopt::SmartPtr<GaitTnlp> nlp =
+      new GaitTnlp(&problem, progress, start, config.solver.max_wall_time);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   auto& options = *app->Options();
   options.SetIntegerValue("print_level", 0);
@@ -253,14 +269,22 @@ GaitResult OptimizeGait(const GaitConfig& config, const std::function<bool(const
   options.SetStringValue("hessian_approximation", "limited-memory");
   options.SetStringValue("mu_strategy", "adaptive");
   options.SetStringValue("linear_solver", "mumps");
-  // IPOPT 3.11 moves its final point back inside the original bounds by default, up to
-  // bound_relax_factor (1e-8) away from where it checked the constraints; for the stiff
-  // foot spring that alone leaves a 4.5e-4 N dynamics residual. Keep the checked point.
-  options.SetStringValue("honor_original_bounds", "no");
+  // IPOPT gives MUMPS 1000 % more workspace than MUMPS estimates, and that workspace is
+  // allocated, and faulted in by the kernel, at every factorisation. 100 % suffices here
+  // (IPOPT doubles it when MUMPS reports too little): over the first 80 iterations the
+  // kernel time falls from 2.3-2.9 s to 0.3-0.5 s, through the same iterates; the user
+  // time varies more than that from run to run on the shared machine (15.7-21.4 s).
+  options.SetIntegerValue("mumps_mem_percent", 100);
+  // IPOPT 3.11 relaxes every bound by bound_relax_factor (1e-8, relative) before solving,
+  // so a variable at its bound converges just outside it: moving the final point back
+  // inside (honor_original_bounds) left a 4.5e-4 N residual in the stiff foot spring's
+  // dynamics row, keeping it left a motor torque 2.3e-6 N·m above its 250 N·m limit
+  // (1e-8 of its scaled bound, 5, times its scale, 50). Solve with the bounds as given;
+  // the final point is then the one IPOPT checked.
+  options.SetNumericValue("bound_relax_factor", 0.0);
   options.SetIntegerValue("max_iter", config.solver.max_iterations);
   options.SetNumericValue("tol", config.solver.tolerance);
   options.SetNumericValue("constr_viol_tol", config.solver.constraint_tolerance);
-  options.SetNumericValue("max_cpu_time", config.solver.max_wall_time * config.solver.threads);
   options.SetIntegerValue("limited_memory_max_history", config.solver.lbfgs_history);
   GaitResult result;
   Ipopt::ApplicationReturnStatus status = app->Initialize();
@@ -268,6 +292,7 @@ GaitResult OptimizeGait(const GaitConfig& config, const std::function<bool(const
   result.status_code = static_cast<int>(status);
   result.status = IpoptStatusName(result.status_code);
   result.converged = status == Ipopt::Solve_Succeeded;
+  result.wall_time_exceeded = nlp->wall_time_exceeded();
   result.iterations = nlp->iterations();
   const Vec& x = nlp->solution().size() ? nlp->solution() : problem.initial_guess();
   result.objective = problem.Objective(x);

@@ -4,23 +4,26 @@
 // δp_hip values at its boundaries, and the post-impact velocity and impulses.
 //
 // Constraints, as blocks of rows over a few variables each:
-//  - per node: dynamics M q̈ + H = B u + Jᵀλ and the holonomic constraints at the
-//    acceleration level J q̈ + J̇q̇ = 0 (the position and velocity levels hold at the
-//    start of the orbit through the impact map and are carried by the collocation);
+//  - per node: dynamics M q̈ + H = B u + Jᵀλ and the holonomic constraints: the soles in
+//    contact rest flat at their places (stance sole at the origin, the trailing sole of
+//    double support at (−L, −W, 0)) at every node but each domain's first, where the
+//    previous domain fixes position and velocity and the acceleration level
+//    J q̈ + J̇q̇ = 0 holds instead (one level per node: no sole drift, no redundant rows);
 //    virtual constraints y2^a(q) = b(τ(q), α); |δṗ_hip − vd| ≤ band; swing clearance;
 //    contact wrench admissibility (normal force, friction pyramid, CoP, yaw moment);
 //  - per interval: Hermite–Simpson defects;
 //  - at the first node of each domain: ẏ2 = 0 (so the orbit lies on the zero dynamics);
 //  - ds → ss: continuity of q, q̇ and the trailing foot's wrench at zero (the guard);
-//  - at the last ss node: swing sole at (L, −W, 0) (the guard and the step targets) with
-//    bounded touchdown velocity; plastic impact with both feet; relabelling to the first
-//    ds node, which closes the periodic orbit.
+//  - at the last ss node: swing sole (L, −W, 0) from the stance sole (the guard and the
+//    step targets, measured sole to sole) with bounded touchdown velocity; plastic impact
+//    with both feet; relabelling to the first ds node, which closes the periodic orbit.
 // Bounds: torques, joint ranges, pelvis orientation. Cost: mechanical cost of transport
 // ∫ Σ|u_j q̇_j| dt / (m g L) (smoothed), plus an optional small ∫|u|² regulariser.
 //
-// Every block is evaluated in physical units; its Jacobian is a central difference over
-// the block's own variables only, with the sparsity found by probing, and blocks are
-// spread over the worker threads (each with its own mjData).
+// Every block is evaluated in physical units; its Jacobian is a forward (or, with
+// solver.central_differences, central) difference over the block's own variables only,
+// with the sparsity found by probing, and blocks are spread over the worker threads (each
+// with its own mjData).
 #pragma once
 
 #include <functional>
@@ -93,8 +96,11 @@ class GaitProblem {
 
   // Largest violation of the constraint and variable bounds at x (physical units).
   double MaxViolation(const Eigen::VectorXd& x);
-  // The constraint block with the largest violation at x, e.g. "ss node 3 dynamics row 5".
+  // The constraint row or variable bound with the largest violation at x, e.g.
+  // "ss node 3 dynamics row 5 (...)" or "bound of ss node 4 torque[2] (...)".
   std::string WorstConstraint(const Eigen::VectorXd& x);
+  // What variable `index` of x is, e.g. "ds node 2 qdot[7]" or "ss alpha[17]".
+  std::string VariableName(int index) const;
 
   const DomainLayout& layout(Domain domain) const { return domains_[static_cast<int>(domain)]; }
   int impact_velocity() const { return impact_velocity_; }  // q̇⁺ (coordinate rates)
