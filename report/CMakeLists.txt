@@ -5,8 +5,7 @@ add_library(stonewalk_report STATIC
   figures.cc
   html_report.cc
   metrics.cc
-  run_data.cc
-  statistics.cc)
+  run_data.cc)
 target_include_directories(stonewalk_report PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(stonewalk_report
   PUBLIC stonewalk_core nlohmann_json::nlohmann_json

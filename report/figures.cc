@@ -16,7 +16,7 @@
 #include <stdexcept>
 
 #include "core/interrupt.h"
-#include "report/statistics.h"
+#include "core/statistics.h"
 
 namespace stonewalk {
 namespace {

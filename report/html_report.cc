@@ -13,7 +13,7 @@
 #include "report/figures.h"
 #include "report/metrics.h"
 #include "report/run_data.h"
-#include "report/statistics.h"
+#include "core/statistics.h"
 
 namespace stonewalk {
 namespace {

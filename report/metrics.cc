@@ -3,7 +3,7 @@
 #include <cmath>
 #include <limits>
 
-#include "report/statistics.h"
+#include "core/statistics.h"
 
 namespace stonewalk {
 namespace {

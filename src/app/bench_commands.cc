@@ -29,6 +29,7 @@
 #include "core/interrupt.h"
 #include "core/json_file.h"
 #include "core/scenario.h"
+#include "core/statistics.h"
 #include "gait/gait_config.h"
 #include "gait/gait_optimizer.h"
 #include "model/model.h"
@@ -40,14 +41,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
-
-// Nearest-rank quantile of an unsorted sample.
-double Quantile(std::vector<double> v, double q) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const size_t rank = static_cast<size_t>(std::ceil(q * static_cast<double>(v.size())));
-  return v[std::min(v.size() - 1, rank > 0 ? rank - 1 : 0)];
-}
 
 // A scratch directory removed when the benchmark ends.
 struct ScratchDir {
@@ -151,7 +144,7 @@ nlohmann::json MeasurePhysicsStep(const fs::path& run_dir) {
     mj_step(model.get(), data.get());
     us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - start).count());
   }
-  return {{"median", Quantile(us, 0.5)}, {"p99", Quantile(us, 0.99)}, {"samples", steps}};
+  return {{"median", Percentile(us, 0.5)}, {"p99", Percentile(us, 0.99)}, {"samples", steps}};
 }
 
 // Our video pipeline on the closed-loop run at 1280×720, 30 fps: frames per second of

@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "core/json_file.h"
+#include "core/statistics.h"
 #include "model/model.h"
 #include "model/scene.h"
 #include "sim/contact_monitor.h"
@@ -30,14 +31,10 @@ constexpr const char* kStandKeyframe = "stand";
 
 Foot ToFoot(terrain::Foot f) { return f == terrain::Foot::kLeft ? Foot::kLeft : Foot::kRight; }
 
-// Median and 99th percentile of a sample (nearest rank); zeros when empty.
-std::pair<double, double> MedianP99(std::vector<double> v) {
+// Median and 99th percentile of a sample; zeros when empty.
+std::pair<double, double> MedianP99(const std::vector<double>& v) {
   if (v.empty()) return {0.0, 0.0};
-  std::sort(v.begin(), v.end());
-  const auto at = [&](double q) {
-    return v[std::min(v.size() - 1, static_cast<size_t>(std::ceil(q * v.size())) - 1)];
-  };
-  return {at(0.5), at(0.99)};
+  return {Percentile(v, 0.5), Percentile(v, 0.99)};
 }
 
 // True when every corner of the sole (site frame, half sizes from the course spec)

@@ -12,7 +12,7 @@
 #include <numeric>
 
 #include "report/run_data.h"
-#include "report/statistics.h"
+#include "core/statistics.h"
 #include "synthetic_run.h"
 
 namespace stonewalk {

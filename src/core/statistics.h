@@ -1,5 +1,7 @@
 // Small order statistics over series that may hold NaN (a value the run could not
-// compute at a tick); NaN entries are skipped, an all-NaN series gives NaN.
+// compute at a tick); NaN entries are skipped, an all-NaN series gives NaN. One
+// definition for run.json, the report's figures and `stonewalk bench`, so their
+// medians and 99th percentiles agree.
 #pragma once
 
 #include <vector>
