@@ -12,7 +12,7 @@
 // turns the planned centre-of-mass path into joint references by inverse kinematics.
 //
 // This is not the paper's HZD gait (which comes from `stonewalk gait optimize`); it
-// is the project's reference while that optimiser does not converge (README, Status).
+// is the reference the controller tracks until it tracks that gait (README, Status).
 // Pure Eigen: no MuJoCo.
 #pragma once
 

@@ -8,8 +8,8 @@
 // knee bends until the left sole's force crosses the ds→ss guard. Single support then
 // enters step 0 like any other step.
 //
-// Steps. Until models/durus/gait_nominal.json exists (the HZD optimiser does not converge
-// yet, README Status), each domain's reference is planned when the domain begins, from
+// Steps. The controller does not track the optimised gait (models/durus/gait_nominal.json)
+// yet (README Status); each domain's reference is planned when the domain begins, from
 // the measured state, with the linear inverted pendulum of control/lip_step_planner.h:
 // - Single support (swing): the planner picks the centre-of-pressure offset u that steers
 //   the divergent component toward the nominal gait's for the next foothold, and predicts
