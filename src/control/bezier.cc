@@ -1,6 +1,5 @@
 #include "control/bezier.h"
 
-#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -15,15 +14,24 @@ double Bernstein(int n, int k, double s) {
   return binomial * std::pow(s, k) * std::pow(1.0 - s, n - k);
 }
 
+void CheckCoefficients(const Eigen::Ref<const Eigen::MatrixXd>& coefficients) {
+  if (coefficients.rows() < 1 || coefficients.cols() < 2) {
+    throw std::invalid_argument("Bezier: need at least one output and order >= 1");
+  }
+  if (!coefficients.allFinite()) throw std::invalid_argument("Bezier: non-finite coefficient");
+}
+
 }  // namespace
 
 double SaturatePhase(double phase) { return std::clamp(phase, 0.0, 1.0); }
 
 Bezier::Bezier(Eigen::MatrixXd coefficients) : coefficients_(std::move(coefficients)) {
-  if (coefficients_.rows() < 1 || coefficients_.cols() < 2) {
-    throw std::invalid_argument("Bezier: need at least one output and order >= 1");
-  }
-  if (!coefficients_.allFinite()) throw std::invalid_argument("Bezier: non-finite coefficient");
+  CheckCoefficients(coefficients_);
+}
+
+void Bezier::SetCoefficients(const Eigen::Ref<const Eigen::MatrixXd>& coefficients) {
+  CheckCoefficients(coefficients);
+  coefficients_ = coefficients;
 }
 
 void Bezier::Evaluate(double s, Eigen::Ref<Eigen::VectorXd> value,
@@ -57,13 +65,46 @@ Eigen::MatrixXd FitBezier(const Eigen::VectorXd& s, const Eigen::MatrixXd& value
       !values.allFinite()) {
     throw std::invalid_argument("FitBezier: need order+1 or more finite samples");
   }
+  BezierFitter fitter(s, order, static_cast<int>(values.rows()));
+  Eigen::MatrixXd coefficients;
+  fitter.Fit(values, &coefficients);
+  return coefficients;
+}
+
+BezierFitter::BezierFitter(const Eigen::VectorXd& s, int order, int rows) {
+  if (order < 1 || s.size() < order + 1 || !s.allFinite() || rows < 0) {
+    throw std::invalid_argument("FitBezier: need order+1 or more finite samples");
+  }
   Eigen::MatrixXd basis(s.size(), order + 1);
   for (int i = 0; i < s.size(); ++i) {
     for (int k = 0; k <= order; ++k) basis(i, k) = Bernstein(order, k, s(i));
   }
-  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(basis);
-  if (qr.rank() < order + 1) throw std::invalid_argument("FitBezier: phases not distinct enough");
-  return qr.solve(values.transpose()).transpose();
+  qr_.compute(basis);
+  if (qr_.rank() < order + 1) throw std::invalid_argument("FitBezier: phases not distinct enough");
+  rhs_.resize(s.size(), rows);
+  solution_.resize(order + 1, rows);
+  householder_workspace_.resize(rows);
+}
+
+void BezierFitter::Fit(const Eigen::MatrixXd& values, Eigen::MatrixXd* coefficients) {
+  if (values.rows() != num_outputs() || values.cols() != num_samples() || !values.allFinite()) {
+    throw std::invalid_argument("BezierFitter: values must be finite, outputs x samples");
+  }
+  // The least-squares solution basis·x = valuesᵀ as ColPivHouseholderQR::solve computes it
+  // (Eigen 3.4): x = P R⁻¹ Qᵀ valuesᵀ, with its temporaries replaced by the members.
+  const Eigen::Index pivots = qr_.nonzeroPivots();
+  rhs_ = values.transpose();
+  qr_.householderQ().setLength(pivots).adjoint().applyThisOnTheLeft(rhs_, householder_workspace_);
+  qr_.matrixQR()
+      .topLeftCorner(pivots, pivots)
+      .triangularView<Eigen::Upper>()
+      .solveInPlace(rhs_.topRows(pivots));
+  const auto& permutation = qr_.colsPermutation().indices();
+  for (Eigen::Index i = 0; i < pivots; ++i) solution_.row(permutation(i)) = rhs_.row(i);
+  for (Eigen::Index i = pivots; i < solution_.rows(); ++i) {
+    solution_.row(permutation(i)).setZero();
+  }
+  *coefficients = solution_.transpose();
 }
 
 }  // namespace stonewalk

@@ -3,10 +3,13 @@
 // Bernstein basis, b(s) = Σ_k α_k C(M,k) s^k (1−s)^(M−k). A Bezier holds one row of
 // M+1 coefficients per output and evaluates all outputs with their first and second
 // derivatives with respect to s; the chain rule to time (ẏd = b′ṡ, ÿd = b″ṡ² + b′s̈)
-// is the caller's. Evaluation into caller-provided vectors does not allocate.
+// is the caller's. Evaluation into caller-provided vectors does not allocate, nor does
+// replacing the coefficients by ones of the same size (SetCoefficients), nor a fit with a
+// BezierFitter once it is built.
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/QR>
 
 namespace stonewalk {
 
@@ -26,6 +29,10 @@ class Bezier {
   // std::invalid_argument on an empty or non-finite matrix.
   explicit Bezier(Eigen::MatrixXd coefficients);
 
+  // Replaces the coefficients, with the constructor's checks (on a throw the old ones
+  // stay); no heap allocation when the size is the current one.
+  void SetCoefficients(const Eigen::Ref<const Eigen::MatrixXd>& coefficients);
+
   int order() const { return static_cast<int>(coefficients_.cols()) - 1; }
   int num_outputs() const { return static_cast<int>(coefficients_.rows()); }
   const Eigen::MatrixXd& coefficients() const { return coefficients_; }
@@ -44,5 +51,34 @@ class Bezier {
 // at phase s(i). Needs at least order+1 distinct phases; throws std::invalid_argument
 // otherwise. Samples of a Bézier of that order give its coefficients back exactly.
 Eigen::MatrixXd FitBezier(const Eigen::VectorXd& s, const Eigen::MatrixXd& values, int order);
+
+// FitBezier for repeated fits at the same phases: the basis is factored once, at
+// construction, and Fit writes the coefficients into a caller-provided matrix without
+// allocating. Gives FitBezier's result bit for bit (it performs the steps of Eigen's
+// ColPivHouseholderQR::solve on buffers of the same types).
+class BezierFitter {
+ public:
+  // Fits of `rows` outputs sampled at the phases s. Throws std::invalid_argument where
+  // FitBezier would (fewer than order+1 distinct finite phases), or for rows < 0.
+  BezierFitter(const Eigen::VectorXd& s, int order, int rows);
+
+  int order() const { return static_cast<int>(qr_.cols()) - 1; }
+  int num_samples() const { return static_cast<int>(qr_.rows()); }
+  int num_outputs() const { return static_cast<int>(solution_.cols()); }
+
+  // values: num_outputs() × num_samples(), column i at phase s(i). Writes the
+  // num_outputs() × (order+1) coefficients into *coefficients (resized only when its
+  // size differs). Throws std::invalid_argument for a wrong size or a non-finite value.
+  void Fit(const Eigen::MatrixXd& values, Eigen::MatrixXd* coefficients);
+
+ private:
+  // FitBezier solves for values.transpose(), whose plain type is row-major.
+  using Samples = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr_;  // of the Bernstein basis at s
+  Samples rhs_;                                     // samples × outputs, then Qᵀ·values
+  Samples solution_;                                // (order+1) × outputs
+  Eigen::Matrix<double, 1, Eigen::Dynamic> householder_workspace_;  // outputs
+};
 
 }  // namespace stonewalk

@@ -2,10 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/QR>
 #include <cmath>
 #include <limits>
 #include <random>
 #include <stdexcept>
+
+#include "core/allocation_counter.h"
 
 namespace stonewalk {
 namespace {
@@ -102,6 +105,64 @@ TEST(BezierTest, RejectsBadCoefficients) {
   Eigen::MatrixXd a = Eigen::MatrixXd::Zero(1, 4);
   a(0, 2) = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(Bezier{a}, std::invalid_argument);
+}
+
+TEST(BezierTest, SetCoefficientsReplacesInPlaceAndKeepsTheOldOnBadInput) {
+  Eigen::MatrixXd a(3, 8), b(3, 8);
+  for (int i = 0; i < a.size(); ++i) {
+    a(i) = std::sin(1.0 + i);
+    b(i) = std::cos(2.0 + i);
+  }
+  Bezier curve(a);
+  const long before = HeapAllocations();
+  curve.SetCoefficients(b);
+  EXPECT_EQ(HeapAllocations() - before, 0);
+  EXPECT_EQ(curve.coefficients(), b);
+  Eigen::MatrixXd bad = a;
+  bad(1, 4) = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(curve.SetCoefficients(bad), std::invalid_argument);
+  EXPECT_THROW(curve.SetCoefficients(Eigen::MatrixXd(3, 1)), std::invalid_argument);
+  EXPECT_EQ(curve.coefficients(), b);
+  curve.SetCoefficients(Eigen::MatrixXd::Ones(2, 4));  // another size is allowed
+  EXPECT_EQ(curve.order(), 3);
+}
+
+TEST(BezierFitterTest, EqualsEigensLeastSquaresSolveBitForBitWithoutAllocating) {
+  // The walking controller's fits: 12 samples at i/11, 10 and 15 rows.
+  const int samples = 12, order = 7;
+  Eigen::VectorXd s(samples);
+  for (int i = 0; i < samples; ++i) s(i) = static_cast<double>(i) / (samples - 1);
+  Eigen::MatrixXd basis(samples, order + 1);
+  for (int i = 0; i < samples; ++i) {
+    for (int k = 0; k <= order; ++k) {
+      basis(i, k) = Bezier(Eigen::RowVectorXd::Unit(order + 1, k)).Evaluate(s(i)).value(0);
+    }
+  }
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  for (int rows : {10, 15}) {
+    Eigen::MatrixXd values(rows, samples);
+    for (int i = 0; i < values.size(); ++i) values(i) = uniform(rng);
+    BezierFitter fitter(s, order, rows);
+    Eigen::MatrixXd fit(rows, order + 1);
+    const long before = HeapAllocations();
+    fitter.Fit(values, &fit);
+    EXPECT_EQ(HeapAllocations() - before, 0) << rows << " rows";
+    EXPECT_EQ(fit, FitBezier(s, values, order));
+    // FitBezier's earlier form: Eigen's solve on the factored basis (a unit Bézier's
+    // value is its basis function exactly).
+    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(basis);
+    const Eigen::MatrixXd direct = qr.solve(values.transpose()).transpose();
+    EXPECT_EQ(fit, direct) << rows << " rows";
+  }
+  EXPECT_THROW(BezierFitter(s.head(5), order, 3), std::invalid_argument);
+  EXPECT_THROW(BezierFitter(Eigen::VectorXd::Zero(samples), order, 3), std::invalid_argument);
+  BezierFitter fitter(s, order, 3);
+  Eigen::MatrixXd fit;
+  EXPECT_THROW(fitter.Fit(Eigen::MatrixXd::Zero(4, samples), &fit), std::invalid_argument);
+  Eigen::MatrixXd nan_values = Eigen::MatrixXd::Zero(3, samples);
+  nan_values(2, 5) = std::nan("");
+  EXPECT_THROW(fitter.Fit(nan_values, &fit), std::invalid_argument);
 }
 
 }  // namespace
