@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace stonewalk {
 namespace {
@@ -107,22 +108,22 @@ void VirtualConstraints::Evaluate(const RobotState& state, SupportDomain domain,
 void ValidateGaitReference(const GaitReference& reference) {
   for (SupportDomain domain : {SupportDomain::kDouble, SupportDomain::kSingle}) {
     const DomainReference& d = reference.domains[Index(domain)];
-    const std::string name = domain == SupportDomain::kDouble ? "ds" : "ss";
+    const std::string_view name = domain == SupportDomain::kDouble ? "ds" : "ss";
     if (d.alpha.rows() != OutputCount(domain) || d.alpha.cols() != kBezierColumns ||
         !d.alpha.allFinite()) {
-      throw std::invalid_argument("GaitReference: " + name + " needs " +
+      throw std::invalid_argument("GaitReference: " + std::string(name) + " needs " +
                                   std::to_string(OutputCount(domain)) +
                                   " x 8 finite Bezier coefficients");
     }
     const bool state_phase = reference.phase == PhaseSource::kHipPosition;
     if (d.hip_path.size() != 0 &&
         (state_phase || d.hip_path.size() != kBezierColumns || !d.hip_path.allFinite())) {
-      throw std::invalid_argument("GaitReference: " + name +
+      throw std::invalid_argument("GaitReference: " + std::string(name) +
                                   " hip_path needs a time-based phase and 8 finite coefficients");
     }
     if ((state_phase && !(d.hip_end != d.hip_start)) || !(d.duration > 0.0) ||
         !std::isfinite(d.hip_start) || !std::isfinite(d.hip_end)) {
-      throw std::invalid_argument("GaitReference: " + name +
+      throw std::invalid_argument("GaitReference: " + std::string(name) +
                                   " needs finite hip_start != hip_end and duration > 0");
     }
   }
@@ -194,23 +195,43 @@ OutputTracker::OutputTracker(const GaitReference& reference, int nv, int nu, dou
       hip_second_(1) {
   ValidateGaitReference(reference_);
   if (!(blend_time > 0.0)) throw std::invalid_argument("OutputTracker: blend_time must be > 0");
-  BuildCurves();
+  UpdateCurves();
 }
 
 void OutputTracker::SetReference(const GaitReference& reference) {
   ValidateGaitReference(reference);
-  reference_ = reference;
-  BuildCurves();
+  reference_ = reference;  // Eigen keeps the storage of same-sized matrices
+  UpdateCurves();
 }
 
-void OutputTracker::BuildCurves() {
-  curves_.clear();
-  hip_curves_.clear();
-  for (const DomainReference& d : reference_.domains) curves_.emplace_back(d.alpha);
-  for (const DomainReference& d : reference_.domains) {
-    if (d.hip_path.size() != 0) hip_curves_.emplace_back(Eigen::MatrixXd(d.hip_path));
+void OutputTracker::UpdateCurves() {
+  // Validated, so SetCoefficients does not throw; each domain's alpha has a fixed size.
+  if (curves_.empty()) {
+    for (const DomainReference& d : reference_.domains) curves_.emplace_back(d.alpha);
+  } else {
+    for (size_t i = 0; i < curves_.size(); ++i) {
+      curves_[i].SetCoefficients(reference_.domains[i].alpha);
+    }
   }
-  if (hip_curves_.size() != curves_.size()) hip_curves_.clear();  // all or none
+  // The hip curves: all domains or none.
+  bool every_hip_path = true;
+  for (const DomainReference& d : reference_.domains) every_hip_path &= d.hip_path.size() != 0;
+  if (!every_hip_path) {
+    hip_curves_.clear();
+    return;
+  }
+  const auto hip_path = [&](size_t i) {
+    const Eigen::RowVectorXd& path = reference_.domains[i].hip_path;
+    return Eigen::Map<const Eigen::MatrixXd>(path.data(), 1, path.size());
+  };
+  if (hip_curves_.size() == reference_.domains.size()) {
+    for (size_t i = 0; i < hip_curves_.size(); ++i) hip_curves_[i].SetCoefficients(hip_path(i));
+  } else {
+    hip_curves_.clear();
+    for (size_t i = 0; i < reference_.domains.size(); ++i) {
+      hip_curves_.emplace_back(Eigen::MatrixXd(hip_path(i)));
+    }
+  }
 }
 
 const OutputDynamics& OutputTracker::Update(SupportDomain domain, bool entering, double time,

@@ -124,6 +124,7 @@ struct GaitReference {
 
 // Throws std::invalid_argument when a domain has the wrong number of rows, not 8
 // columns, non-finite entries, duration ≤ 0, or (state-based phase) hip_start == hip_end.
+// Allocates only to throw.
 void ValidateGaitReference(const GaitReference& reference);
 
 // A hand-made reference for standing and shifting the weight onto the left foot
@@ -169,7 +170,9 @@ class OutputTracker {
   OutputTracker(const GaitReference& reference, int nv, int nu, double blend_time);
 
   // Replaces the reference (throws what ValidateGaitReference throws, keeping the old
-  // one); takes effect at the next Update, which should be a domain entry. Allocates.
+  // one); takes effect at the next Update, which should be a domain entry. Updates the
+  // curves in place: no heap allocation when every domain's hip_path has the size it had
+  // (a hip path appearing allocates once).
   void SetReference(const GaitReference& reference);
   const GaitReference& reference() const { return reference_; }
 
@@ -181,7 +184,8 @@ class OutputTracker {
                                const ConstrainedDynamicsResult& dynamics);
 
  private:
-  void BuildCurves();
+  // Sets curves_ and hip_curves_ from reference_, in place when they exist.
+  void UpdateCurves();
 
   GaitReference reference_;
   std::vector<Bezier> curves_;  // by SupportDomain

@@ -1,7 +1,8 @@
 // The time-based hip path of the output tracker (control/virtual_constraints.h,
 // DomainReference::hip_path): the velocity output y1 = δṗ_hip − ḃ(τ) − k(b(τ) − δp_hip)
 // follows the hip Bézier b, its drift carries −b̈ − k(ḃ − δṗ_hip), past τ = 1 the hip holds
-// b(1), and the reference is refused with a state-based phase or a wrong size.
+// b(1), and the reference is refused with a state-based phase or a wrong size; a
+// same-sized reference replaces the old in place.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +10,7 @@
 
 #include "control/bezier.h"
 #include "control/virtual_constraints.h"
+#include "core/allocation_counter.h"
 
 namespace stonewalk {
 namespace {
@@ -77,6 +79,36 @@ TEST(OutputTracker, HipPathNeedsATimePhaseAndEightCoefficients) {
   GaitReference nan_path = reference;
   nan_path.domains[0].hip_path(3) = std::nan("");
   EXPECT_THROW(ValidateGaitReference(nan_path), std::invalid_argument);
+}
+
+TEST(OutputTracker, SetReferenceOfTheSameSizesDoesNotAllocate) {
+  OutputTracker tracker(HipPathReference(0.5), kNv, kNu, 0.1);
+  GaitReference next = HipPathReference(0.7);
+  next.domains[1].alpha.setConstant(0.25);
+  next.domains[0].hip_path.reverseInPlace();
+  const long before = HeapAllocations();
+  tracker.SetReference(next);
+  EXPECT_EQ(HeapAllocations() - before, 0);
+  EXPECT_EQ(tracker.reference().domains[1].alpha, next.domains[1].alpha);
+  EXPECT_EQ(tracker.reference().domains[0].hip_path, next.domains[0].hip_path);
+  EXPECT_EQ(tracker.reference().domains[0].duration, 0.7);
+
+  // The new curves are the ones evaluated: hip held at the reversed path's end past τ = 1.
+  ActualOutputs actual(kNv);
+  actual.count = OutputCount(SupportDomain::kDouble);
+  const Eigen::VectorXd qvel = Eigen::VectorXd::Zero(kNv);
+  ConstrainedDynamicsResult dynamics;
+  dynamics.qacc_offset = Eigen::VectorXd::Zero(kNv);
+  dynamics.qacc_gain = Eigen::MatrixXd::Zero(kNv, kNu);
+  const OutputDynamics& out =
+      tracker.Update(SupportDomain::kDouble, true, 2.0, 0.0, actual, qvel, dynamics);
+  EXPECT_NEAR(out.eta(0), -next.hip_position_gain * next.domains[0].hip_path(7), 1e-12);
+
+  // A bad one is refused and the current one kept.
+  GaitReference bad = next;
+  bad.domains[0].alpha(2, 3) = std::nan("");
+  EXPECT_THROW(tracker.SetReference(bad), std::invalid_argument);
+  EXPECT_EQ(tracker.reference().domains[0].alpha, next.domains[0].alpha);
 }
 
 }  // namespace
