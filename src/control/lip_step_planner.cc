@@ -1,5 +1,6 @@
 #include "control/lip_step_planner.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace stonewalk {
@@ -92,11 +93,20 @@ ComState PropagateLip(const LipGait& gait, const ComState& start, const Eigen::V
 
 std::vector<ComState> PropagateLipThrough(const LipGait& gait, const ComState& start,
                                           const std::vector<Eigen::Vector2d>& zmp, double dt) {
-  std::vector<ComState> states{start};
-  for (size_t i = 0; i + 1 < zmp.size(); ++i) {
-    states.push_back(PropagateLip(gait, states.back(), zmp[i], (zmp[i + 1] - zmp[i]) / dt, dt));
-  }
+  std::vector<ComState> states;
+  PropagateLipThrough(gait, start, zmp, dt, &states);
   return states;
+}
+
+void PropagateLipThrough(const LipGait& gait, const ComState& start,
+                         const std::vector<Eigen::Vector2d>& zmp, double dt,
+                         std::vector<ComState>* states) {
+  std::vector<ComState>& out = *states;
+  out.resize(std::max<size_t>(zmp.size(), 1));
+  out[0] = start;
+  for (size_t i = 0; i + 1 < zmp.size(); ++i) {
+    out[i + 1] = PropagateLip(gait, out[i], zmp[i], (zmp[i + 1] - zmp[i]) / dt, dt);
+  }
 }
 
 Eigen::Vector2d AngularMomentumZmpShift(const Eigen::Vector3d& angular_momentum_rate,

@@ -80,6 +80,11 @@ ComState PropagateLip(const LipGait& gait, const ComState& start, const Eigen::V
 // linear between zmp[i] and zmp[i+1]. Exact. zmp.size() ≥ 1.
 std::vector<ComState> PropagateLipThrough(const LipGait& gait, const ComState& start,
                                           const std::vector<Eigen::Vector2d>& zmp, double dt);
+// The same states into *states (resized to zmp.size(); no heap allocation when it has
+// that size already).
+void PropagateLipThrough(const LipGait& gait, const ComState& start,
+                         const std::vector<Eigen::Vector2d>& zmp, double dt,
+                         std::vector<ComState>* states);
 
 // The ZMP shift a centroidal angular-momentum rate L̇ [N·m] causes: the ground must supply
 // that moment about the centre of mass, so the ZMP moves by (−L̇_y, L̇_x)/(m g).

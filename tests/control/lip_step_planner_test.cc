@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 
 #include "control/bezier.h"
+#include "core/allocation_counter.h"
 
 namespace stonewalk {
 namespace {
@@ -138,6 +139,16 @@ TEST(LipStepPlanner, PiecewiseLinearZmpMatchesTheClosedForm) {
   const ComState direct = PropagateLip(gait, start, zmp[0], Eigen::Vector2d(0.1, 0.0), 0.3);
   EXPECT_LT((states[3].position - direct.position).norm(), 1e-12);
   EXPECT_LT((states[3].velocity - direct.velocity).norm(), 1e-12);
+
+  // Into a caller's vector: the same states, and no allocation once it has the size.
+  std::vector<ComState> into(zmp.size());
+  const long before = HeapAllocations();
+  PropagateLipThrough(gait, start, zmp, 0.1, &into);
+  EXPECT_EQ(HeapAllocations() - before, 0);
+  for (size_t i = 0; i < states.size(); ++i) {
+    EXPECT_EQ(into[i].position, states[i].position) << i;
+    EXPECT_EQ(into[i].velocity, states[i].velocity) << i;
+  }
 }
 
 TEST(LipStepPlanner, AngularMomentumShiftBalancesTheMomentAboutTheCentreOfMass) {
