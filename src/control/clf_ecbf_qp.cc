@@ -58,7 +58,8 @@ ClfEcbfQp::ClfEcbfQp(int nu, const ClfEcbfQpSettings& settings)
       solver_(nu + 2, 0, kInequalities, settings.solver),
       fallback_solver_(nu + 2, 0, 1, settings.solver),
       empty_input_(3, 0),
-      wrench_row_(Eigen::RowVectorXd::Zero(nu)) {
+      wrench_row_(Eigen::RowVectorXd::Zero(nu)),
+      normal_row_(Eigen::RowVectorXd::Zero(nu)) {
   if (!(settings.clf_penalty > 0.0 && settings.gamma_penalty > 0.0 &&
         settings.torque_limit > 0.0 && settings.torque_regularisation > 0.0)) {
     throw std::invalid_argument("ClfEcbfQp: penalties, limit and regularisation must be > 0");
@@ -116,9 +117,8 @@ void ClfEcbfQp::AddContactRows(int foot, const Eigen::Matrix3d& rotation,
   // has just touched down).
   const Eigen::Vector3d normal = rotation.col(2);
   const double normal_offset = normal.dot(dynamics.force_offset.segment<3>(block));
-  const double normal_reach =
-      (normal.transpose() * dynamics.force_gain.middleRows<3>(block)).lpNorm<1>() *
-      settings_.torque_limit;
+  normal_row_.noalias() = normal.transpose() * dynamics.force_gain.middleRows<3>(block);
+  const double normal_reach = normal_row_.lpNorm<1>() * settings_.torque_limit;
   if (normal_offset + normal_reach < min_normal_force + kUncontrollableForce) {
     problem_.A_in.middleRows(first_row, kContactRowsPerFoot).setZero();
     problem_.b_in.segment(first_row, kContactRowsPerFoot).setConstant(-1.0);

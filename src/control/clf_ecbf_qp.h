@@ -133,6 +133,7 @@ class ClfEcbfQp {
   std::array<Eigen::RowVectorXd, 2> lie_g_;  // L_G V per domain
   Eigen::MatrixXd empty_input_;              // 3 × 0, see Solve
   Eigen::RowVectorXd wrench_row_;            // cᵀB_λ of AddWrenchCost, nu
+  Eigen::RowVectorXd normal_row_;            // nᵀ B_λ of AddContactRows, nu
 };
 
 }  // namespace stonewalk
