@@ -16,7 +16,27 @@ namespace {
 Side ToSide(Foot foot) { return foot == Foot::kLeft ? Side::kLeft : Side::kRight; }
 
 using Outputs = Eigen::Matrix<double, kOutputRowCount, 1>;
-using RowMajor3 = Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor>;
+constexpr int kBezierOrder = 7;
+
+// A reference of the QP controller's sizes, all zero, with hip paths: the reference the
+// controllers start from (the first tick replaces it) and the planning buffer.
+GaitReference ZeroReference() {
+  GaitReference r;
+  r.phase = PhaseSource::kTime;
+  for (SupportDomain domain : {SupportDomain::kDouble, SupportDomain::kSingle}) {
+    DomainReference& ref = r.domains[static_cast<size_t>(domain)];
+    ref.alpha = Eigen::MatrixXd::Zero(OutputCount(domain), kBezierOrder + 1);
+    ref.hip_path = Eigen::RowVectorXd::Zero(kBezierOrder + 1);
+  }
+  return r;
+}
+
+// The phases of the reference samples, i/(n−1).
+Eigen::VectorXd SamplePhases(int n) {
+  Eigen::VectorXd phase(n);
+  for (int i = 0; i < n; ++i) phase(i) = static_cast<double>(i) / (n - 1);
+  return phase;
+}
 
 Eigen::Matrix3d SiteRotation(const mjData* d, int site) {
   return Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat + 9 * site);
@@ -51,24 +71,56 @@ WalkingControllerSettings DefaultWalkingControllerSettings() {
   return settings;
 }
 
+WalkingController::PlanBuffers::PlanBuffers(const mjModel* m, const JointMap& map, int samples)
+    : fitters{BezierFitter(SamplePhases(samples), kBezierOrder,
+                           OutputCount(SupportDomain::kDouble) + 1),
+              BezierFitter(SamplePhases(samples), kBezierOrder,
+                           OutputCount(SupportDomain::kSingle) + 1)},
+      values{Eigen::MatrixXd::Zero(OutputCount(SupportDomain::kDouble) + 1, samples),
+             Eigen::MatrixXd::Zero(OutputCount(SupportDomain::kSingle) + 1, samples)},
+      fits{Eigen::MatrixXd::Zero(OutputCount(SupportDomain::kDouble) + 1, kBezierOrder + 1),
+           Eigen::MatrixXd::Zero(OutputCount(SupportDomain::kSingle) + 1, kBezierOrder + 1)},
+      poses(Eigen::MatrixXd::Zero(m->nq, samples)),
+      momentum(static_cast<size_t>(samples), Eigen::Vector3d::Zero()),
+      zmp_shift(static_cast<size_t>(samples), Eigen::Vector2d::Zero()),
+      zmp(static_cast<size_t>(samples), Eigen::Vector2d::Zero()),
+      no_shift(static_cast<size_t>(samples), Eigen::Vector2d::Zero()),
+      com_path(static_cast<size_t>(samples)),
+      other_path(static_cast<size_t>(samples)),
+      position_jacobian(RowMajor3::Zero(3, m->nv)),
+      rotation_jacobian(RowMajor3::Zero(3, m->nv)),
+      task_jacobian(Eigen::MatrixXd::Zero(kPoseTaskRows, kPoseVariables)),
+      jjt(Eigen::MatrixXd::Zero(kPoseTaskRows, kPoseTaskRows)),
+      task_error(Eigen::VectorXd::Zero(kPoseTaskRows)),
+      dls_solution(Eigen::VectorXd::Zero(kPoseTaskRows)),
+      step(Eigen::VectorXd::Zero(kPoseVariables)),
+      dq(Eigen::VectorXd::Zero(m->nv)),
+      ldlt(kPoseTaskRows),
+      pose_outputs(m->nv),
+      com_jacobian(RowMajor3::Zero(3, m->nv)) {
+  size_t i = 0;
+  for (int k = 0; k < 6; ++k) dofs[i++] = map.root_dof + k;
+  for (Side side : {Side::kLeft, Side::kRight}) {
+    for (LegJoint j : {kHipYaw, kHipRoll, kHipPitch, kKneePitch, kAnklePitch, kAnkleRoll}) {
+      dofs[i++] = map.dof[LegJointOf(side, j)];
+    }
+  }
+}
+
 WalkingController::WalkingController(const mjModel* m, const WalkingControllerSettings& settings)
     : model_(m),
       settings_(settings),
       // The QP controller is sized from a reference; this all-zero one is replaced on the
       // first tick by the start reference built from the measured state (StartReference).
-      controller_(m, [] {
-        GaitReference r;
-        r.phase = PhaseSource::kTime;
-        r.domains[0].alpha = Eigen::MatrixXd::Zero(OutputCount(SupportDomain::kDouble), 8);
-        r.domains[1].alpha = Eigen::MatrixXd::Zero(OutputCount(SupportDomain::kSingle), 8);
-        return r;
-      }(), settings.controller),
+      controller_(m, ZeroReference(), settings.controller),
       adapter_(m),
       state_(adapter_.MakeState()),
       constraints_(MakeJointMap(m), settings.controller.legs),
       actual_(constraints_.MakeOutputs()),
       scratch_(MakeData(m)),
-      scratch_state_(adapter_.MakeState()) {
+      scratch_state_(adapter_.MakeState()),
+      plan_(m, constraints_.joint_map(), settings.samples),
+      reference_(ZeroReference()) {
   const int spring = mj_name2id(m, mjOBJ_JOINT, kJointNames[kLeftSpring]);
   full_load_compression_ = mj_getTotalmass(m) * -m->opt.gravity[2] / m->jnt_stiffness[spring];
 }
@@ -112,7 +164,7 @@ void WalkingController::Tick(const mjData* d, const StepContext& context, TickRe
   controller_.Tick(d, inner, record);
 }
 
-GaitReference WalkingController::StartReference(Side stance, const StepContext& context) {
+const GaitReference& WalkingController::StartReference(Side stance, const StepContext& context) {
   // Gait initiation: the ZMP moves away from the stance foot, then onto it, so that at the
   // end the divergent component is where step 0 needs it (lip_step_planner.h).
   const SoleKinematics& stance_sole = stance == Side::kLeft ? state_.left_sole : state_.right_sole;
@@ -133,7 +185,7 @@ GaitReference WalkingController::StartReference(Side stance, const StepContext& 
   const double full = full_load_compression_;
   const double start_height =
       state_.qpos(constraints_.joint_map().root_qpos + 2) - stance_sole.position.z();
-  return FitReference(SupportDomain::kDouble, stance, first + second, [&](double t) {
+  FitReference(SupportDomain::kDouble, stance, first + second, [&](double t) {
     const ComState com =
         t < first ? PropagateLip(gait, start, start.position, (via - start.position) / first, t)
                   : PropagateLip(gait, after_first, via, -via / second, t - first);
@@ -153,9 +205,10 @@ GaitReference WalkingController::StartReference(Side stance, const StepContext& 
     target.spring[static_cast<size_t>(Opposite(stance))] = (1.0 - share) * full;
     return target;
   });
+  return reference_;
 }
 
-GaitReference WalkingController::SwingReference(Side stance, const StepContext& context) {
+const GaitReference& WalkingController::SwingReference(Side stance, const StepContext& context) {
   const SoleKinematics& stance_sole = stance == Side::kLeft ? state_.left_sole : state_.right_sole;
   const SoleKinematics& swing_sole = stance == Side::kLeft ? state_.right_sole : state_.left_sole;
   const Eigen::Vector2d p = stance_sole.position.head<2>();
@@ -175,13 +228,14 @@ GaitReference WalkingController::SwingReference(Side stance, const StepContext& 
   // The centre of mass relative to p, at the sample times, for ZMP offset u and the
   // angular-momentum ZMP shifts (zero in the first pass).
   start.position -= p;
-  std::vector<Eigen::Vector2d> shift(static_cast<size_t>(n), Eigen::Vector2d::Zero());
-  const auto com_path = [&](const Eigen::Vector2d& u) {
-    std::vector<Eigen::Vector2d> zmp;
-    for (const Eigen::Vector2d& d : shift) zmp.push_back(u - d);
-    return PropagateLipThrough(gait, start, zmp, dt);
+  std::vector<Eigen::Vector2d>& shift = plan_.zmp_shift;
+  std::fill(shift.begin(), shift.end(), Eigen::Vector2d::Zero());
+  const auto com_path = [&](const Eigen::Vector2d& u, std::vector<ComState>* path) {
+    for (size_t i = 0; i < shift.size(); ++i) plan_.zmp[i] = u - shift[i];
+    PropagateLipThrough(gait, start, plan_.zmp, dt, path);
+    return path;
   };
-  std::vector<ComState> path;
+  const std::vector<ComState>& path = plan_.com_path;
   const Eigen::Matrix3d rotation = stance_sole.rotation;
   const double compression = full_load_compression_;
   const double clearance = settings_.swing_clearance;
@@ -204,24 +258,25 @@ GaitReference WalkingController::SwingReference(Side stance, const StepContext& 
   // Pass 1: the LIP alone. Its poses give the swing's angular momentum, whose ZMP shift
   // pass 2 plans around (the ZMP the ground sees stays at p + u).
   zmp_offset_ = PlanZmpOffset(gait, start, target - p);
-  path = com_path(zmp_offset_);
+  com_path(zmp_offset_, &plan_.com_path);
   FitReference(SupportDomain::kSingle, stance, gait.single_support, targets, &shift);
-  const auto dcm_at_end = [&](const std::vector<ComState>& states) {
-    return Eigen::Vector2d(states.back().position + states.back().velocity / gait.omega());
+  const auto dcm_at_end = [&](const std::vector<ComState>* states) {
+    return Eigen::Vector2d(states->back().position + states->back().velocity / gait.omega());
   };
-  const std::vector<Eigen::Vector2d> no_shift(static_cast<size_t>(n), Eigen::Vector2d::Zero());
-  const Eigen::Vector2d bias =
-      dcm_at_end(com_path(Eigen::Vector2d::Zero())) -
-      dcm_at_end(PropagateLipThrough(gait, start, no_shift, dt));
+  const Eigen::Vector2d dcm_with_shift =
+      dcm_at_end(com_path(Eigen::Vector2d::Zero(), &plan_.other_path));
+  PropagateLipThrough(gait, start, plan_.no_shift, dt, &plan_.other_path);
+  const Eigen::Vector2d bias = dcm_with_shift - dcm_at_end(&plan_.other_path);
   zmp_offset_ = PlanZmpOffset(gait, start, target - p, bias + correction);
   if (!context.course_done) {
     predicted_dcm_ = target + PredictStepEndDcm(gait, start, target - p, zmp_offset_, bias + correction);
   }
-  path = com_path(zmp_offset_);
-  return FitReference(SupportDomain::kSingle, stance, gait.single_support, targets);
+  com_path(zmp_offset_, &plan_.com_path);
+  FitReference(SupportDomain::kSingle, stance, gait.single_support, targets);
+  return reference_;
 }
 
-GaitReference WalkingController::LoadReference(Side front, const StepContext& context) {
+const GaitReference& WalkingController::LoadReference(Side front, const StepContext& context) {
   const Side rear = Opposite(front);
   const SoleKinematics& front_sole = front == Side::kLeft ? state_.left_sole : state_.right_sole;
   const SoleKinematics& rear_sole = front == Side::kLeft ? state_.right_sole : state_.left_sole;
@@ -237,7 +292,7 @@ GaitReference WalkingController::LoadReference(Side front, const StepContext& co
   if (context.course_done) {  // come to rest with the centre of mass between the feet
     const Eigen::Vector2d middle = 0.5 * (front_sole.position + rear_sole.position).head<2>();
     const double duration = settings_.stop_time;
-    return FitReference(SupportDomain::kDouble, front, duration, [&](double t) {
+    FitReference(SupportDomain::kDouble, front, duration, [&](double t) {
       const double s = t / duration;
       const double sigma = s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
       PoseTarget target;
@@ -249,13 +304,14 @@ GaitReference WalkingController::LoadReference(Side front, const StepContext& co
       target.spring[static_cast<size_t>(rear)] = rear_spring + sigma * (0.5 * full - rear_spring);
       return target;
     });
+    return reference_;
   }
   // The centre of pressure runs from the last single support's (rear sole + u) to the
   // front sole centre.
   const LipGait gait = PlanningGait(height);
   const Eigen::Vector2d zmp_start = rear_sole.position.head<2>() + zmp_offset_;
   const Eigen::Vector2d zmp_rate = (front_sole.position.head<2>() - zmp_start) / gait.double_support;
-  return FitReference(SupportDomain::kDouble, front, gait.double_support, [&](double t) {
+  FitReference(SupportDomain::kDouble, front, gait.double_support, [&](double t) {
     const double s = t / gait.double_support;
     PoseTarget target;
     target.swing_position = rear_position;
@@ -266,31 +322,35 @@ GaitReference WalkingController::LoadReference(Side front, const StepContext& co
     target.spring[static_cast<size_t>(rear)] = (1.0 - s) * rear_spring;
     return target;
   });
+  return reference_;
 }
 
-GaitReference WalkingController::FitReference(SupportDomain domain, Side stance, double duration,
-                                              const std::function<PoseTarget(double)>& targets,
-                                              std::vector<Eigen::Vector2d>* zmp_shift) {
+template <typename Targets>
+void WalkingController::FitReference(SupportDomain domain, Side stance, double duration,
+                                     const Targets& targets,
+                                     std::vector<Eigen::Vector2d>* zmp_shift) {
   const int n = settings_.samples;
   const int rows = OutputCount(domain);
-  Eigen::VectorXd phase(n);
-  Eigen::MatrixXd values(rows + 1, n);  // the outputs, then δp_hip
+  const size_t index = static_cast<size_t>(domain);
+  Eigen::MatrixXd& values = plan_.values[index];  // the outputs, then δp_hip
   mju_copy(scratch_->qpos, state_.qpos.data(), model_->nq);
   Outputs y;
   double hip = 0.0;
-  Eigen::MatrixXd poses(model_->nq, zmp_shift != nullptr ? n : 0);
   for (int i = 0; i < n; ++i) {
-    phase(i) = static_cast<double>(i) / (n - 1);
-    SolvePose(stance, targets(phase(i) * duration), &y, &hip);
-    if (zmp_shift != nullptr) poses.col(i) = Eigen::Map<const Eigen::VectorXd>(scratch_->qpos, model_->nq);
+    const double phase = static_cast<double>(i) / (n - 1);
+    SolvePose(stance, targets(phase * duration), &y, &hip);
+    if (zmp_shift != nullptr) {
+      plan_.poses.col(i) = Eigen::Map<const Eigen::VectorXd>(scratch_->qpos, model_->nq);
+    }
     ZeroWaistOutputs(&y);
     values.col(i).head(rows) = y.head(rows);
     values(rows, i) = hip;
   }
-  if (zmp_shift != nullptr) *zmp_shift = AngularMomentumShifts(poses, duration / (n - 1));
-  const Eigen::MatrixXd fit = FitBezier(phase, values, 7);
+  if (zmp_shift != nullptr) AngularMomentumShifts(duration / (n - 1), zmp_shift);
+  Eigen::MatrixXd& fit = plan_.fits[index];
+  plan_.fitters[index].Fit(values, &fit);
 
-  GaitReference r;
+  GaitReference& r = reference_;
   r.vd = 0.0;
   r.phase = PhaseSource::kTime;
   for (SupportDomain each : {SupportDomain::kDouble, SupportDomain::kSingle}) {
@@ -301,27 +361,26 @@ GaitReference WalkingController::FitReference(SupportDomain domain, Side stance,
       ref.alpha = fit.topRows(rows);
       ref.hip_path = fit.row(rows);
     } else {
-      ref.alpha = Eigen::MatrixXd::Zero(m, 8);
-      ref.alpha.topRows(std::min(m, rows)).colwise() =
-          Eigen::VectorXd(fit.col(7).head(std::min(m, rows)));
-      ref.hip_path = Eigen::RowVectorXd::Constant(8, fit(rows, 7));
+      const int shared = std::min(m, rows);
+      ref.alpha.setZero();
+      ref.alpha.topRows(shared).colwise() = fit.col(kBezierOrder).head(shared);
+      ref.hip_path.setConstant(fit(rows, kBezierOrder));
     }
     ref.hip_start = fit(rows, 0);
-    ref.hip_end = fit(rows, 7);
+    ref.hip_end = fit(rows, kBezierOrder);
     ref.duration = duration;
   }
-  return r;
 }
 
-std::vector<Eigen::Vector2d> WalkingController::AngularMomentumShifts(const Eigen::MatrixXd& poses,
-                                                                     double dt) {
+void WalkingController::AngularMomentumShifts(double dt, std::vector<Eigen::Vector2d>* shift) {
   const mjModel* m = model_;
   mjData* s = scratch_.get();
   const int body = constraints_.joint_map().pelvis_body;
+  const Eigen::MatrixXd& poses = plan_.poses;
+  std::vector<Eigen::Vector3d>& momentum = plan_.momentum;
   const int n = static_cast<int>(poses.cols());
   // Velocities by central differences of the poses, then the angular momentum about the
   // centre of mass at each pose, then its rate by central differences again.
-  std::vector<Eigen::Vector3d> momentum(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) {
     const int lo = std::max(0, i - 1), hi = std::min(n - 1, i + 1);
     mj_differentiatePos(m, s->qvel, (hi - lo) * dt, poses.col(lo).data(), poses.col(hi).data());
@@ -333,13 +392,12 @@ std::vector<Eigen::Vector2d> WalkingController::AngularMomentumShifts(const Eige
     momentum[static_cast<size_t>(i)] = Eigen::Map<const Eigen::Vector3d>(s->subtree_angmom + 3 * body);
   }
   const double mass = mj_getTotalmass(m);
-  std::vector<Eigen::Vector2d> shift(static_cast<size_t>(n));
+  shift->resize(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) {
     const int lo = std::max(0, i - 1), hi = std::min(n - 1, i + 1);
     const Eigen::Vector3d rate = (momentum[static_cast<size_t>(hi)] - momentum[static_cast<size_t>(lo)]) / ((hi - lo) * dt);
-    shift[static_cast<size_t>(i)] = AngularMomentumZmpShift(rate, mass, -m->opt.gravity[2]);
+    (*shift)[static_cast<size_t>(i)] = AngularMomentumZmpShift(rate, mass, -m->opt.gravity[2]);
   }
-  return shift;
 }
 
 LipGait WalkingController::PlanningGait(double com_height) const {
@@ -370,7 +428,7 @@ ComState WalkingController::MeasureCom(Side stance, double* height) {
   mju_copy(s->qpos, state_.qpos.data(), m->nq);
   mj_kinematics(m, s);
   mj_comPos(m, s);
-  RowMajor3 jacobian(3, m->nv);
+  RowMajor3& jacobian = plan_.com_jacobian;
   mj_jacSubtreeCom(m, s, jacobian.data(), body);
   ComState com;
   com.position = Eigen::Map<const Eigen::Vector2d>(s->subtree_com + 3 * body);
@@ -393,22 +451,19 @@ void WalkingController::SolvePose(Side stance, const PoseTarget& target, Outputs
   const Eigen::Matrix3d upright = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
 
   // Variables: the free base and the 12 actuated leg joints; waist straight, springs set.
-  std::vector<int> dofs;
-  for (int i = 0; i < 6; ++i) dofs.push_back(map.root_dof + i);
-  for (Side side : {Side::kLeft, Side::kRight}) {
-    for (LegJoint j : {kHipYaw, kHipRoll, kHipPitch, kKneePitch, kAnklePitch, kAnkleRoll}) {
-      dofs.push_back(map.dof[LegJointOf(side, j)]);
-    }
-  }
+  const std::array<int, kPoseVariables>& dofs = plan_.dofs;
   for (Joint j : {kWaistYaw, kWaistRoll, kWaistPitch}) s->qpos[map.qpos[j]] = 0.0;
   for (Side side : {Side::kLeft, Side::kRight}) {
     s->qpos[map.qpos[LegJointOf(side, kSpring)]] = target.spring[static_cast<size_t>(side)];
   }
-  const int n = static_cast<int>(dofs.size());
-  constexpr int kRows = 18;
-  RowMajor3 jp(3, m->nv), jr(3, m->nv);
-  Eigen::MatrixXd jac(kRows, n);
-  Eigen::VectorXd err(kRows), dq = Eigen::VectorXd::Zero(m->nv);
+  const int n = kPoseVariables;
+  constexpr int kRows = kPoseTaskRows;
+  RowMajor3& jp = plan_.position_jacobian;
+  RowMajor3& jr = plan_.rotation_jacobian;
+  Eigen::MatrixXd& jac = plan_.task_jacobian;
+  Eigen::VectorXd& err = plan_.task_error;
+  Eigen::VectorXd& dq = plan_.dq;
+  Eigen::VectorXd& step = plan_.step;
   const auto put = [&](int row, const RowMajor3& block) {
     for (int c = 0; c < n; ++c) jac.block<3, 1>(row, c) = block.col(dofs[static_cast<size_t>(c)]);
   };
@@ -442,8 +497,11 @@ void WalkingController::SolvePose(Side stance, const PoseTarget& target, Outputs
     err(17) = stance_position.z() + target.pelvis_height - s->xpos[3 * map.pelvis_body + 2];
     if (err.norm() < 1e-7) break;
     // Damped least squares, Δ = Jᵀ (J Jᵀ + λ² I)⁻¹ e, with the step capped at 0.1.
-    const Eigen::MatrixXd jjt = jac * jac.transpose() + 1e-4 * Eigen::MatrixXd::Identity(kRows, kRows);
-    Eigen::VectorXd step = jac.transpose() * jjt.ldlt().solve(err);
+    plan_.jjt.noalias() = jac * jac.transpose();
+    plan_.jjt += 1e-4 * Eigen::MatrixXd::Identity(kRows, kRows);
+    plan_.ldlt.compute(plan_.jjt);
+    plan_.dls_solution = plan_.ldlt.solve(err);
+    step.noalias() = jac.transpose() * plan_.dls_solution;
     if (step.norm() > 0.1) step *= 0.1 / step.norm();
     dq.setZero();
     for (int c = 0; c < n; ++c) dq(dofs[static_cast<size_t>(c)]) = step(c);
@@ -457,7 +515,7 @@ void WalkingController::SolvePose(Side stance, const PoseTarget& target, Outputs
   mju_zero(s->qvel, m->nv);
   mj_forward(m, s);
   adapter_.Update(s, &scratch_state_);
-  ActualOutputs pose = constraints_.MakeOutputs();
+  ActualOutputs& pose = plan_.pose_outputs;
   constraints_.Evaluate(scratch_state_, SupportDomain::kSingle, stance, &pose);
   *outputs = pose.value;
   *hip = pose.hip_position;

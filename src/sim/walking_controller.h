@@ -31,16 +31,20 @@
 // squares on a scratch mjData: soles flat, pelvis upright at `pelvis_height` above the
 // stance sole, centre of mass on the planned path, springs at the planned loads),
 // whose outputs and δp_hip are fitted with 7th-order Béziers in a time-based τ.
+//
+// Planning a reference happens inside a control tick, at a domain switch; it works in
+// buffers sized by the constructor, so that no tick allocates (issue 8 budget).
 #pragma once
 
 #include <mujoco/mujoco.h>
 
+#include <Eigen/Cholesky>
 #include <array>
-#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "control/bezier.h"
 #include "control/lip_step_planner.h"
 #include "control/virtual_constraints.h"
 #include "core/robot_state.h"
@@ -72,7 +76,8 @@ WalkingControllerSettings DefaultWalkingControllerSettings();
 
 class WalkingController : public Controller {
  public:
-  // Throws InputError for a model without the DURUS names.
+  // Throws InputError for a model without the DURUS names, std::invalid_argument for
+  // fewer than 8 samples.
   WalkingController(const mjModel* m,
                     const WalkingControllerSettings& settings = DefaultWalkingControllerSettings());
 
@@ -92,19 +97,21 @@ class WalkingController : public Controller {
     std::array<double, 2> spring;
   };
 
-  // References for the domain being entered, from the state in state_.
-  GaitReference StartReference(Side stance, const StepContext& context);
-  GaitReference SwingReference(Side stance, const StepContext& context);
-  GaitReference LoadReference(Side front, const StepContext& context);
-  // Fits the reference of `domain` (stance `stance`, duration `duration`) through the
-  // poses of targets(t) at `samples` times in [0, duration].
-  // With zmp_shift set, also returns the ZMP shift of the poses' centroidal angular
-  // momentum rate at each sample (AngularMomentumShifts).
-  GaitReference FitReference(SupportDomain domain, Side stance, double duration,
-                             const std::function<PoseTarget(double)>& targets,
-                             std::vector<Eigen::Vector2d>* zmp_shift = nullptr);
-  // AngularMomentumZmpShift at each column of `poses` (qpos), poses dt apart.
-  std::vector<Eigen::Vector2d> AngularMomentumShifts(const Eigen::MatrixXd& poses, double dt);
+  // References for the domain being entered, from the state in state_, planned into
+  // reference_.
+  const GaitReference& StartReference(Side stance, const StepContext& context);
+  const GaitReference& SwingReference(Side stance, const StepContext& context);
+  const GaitReference& LoadReference(Side front, const StepContext& context);
+  // Fits reference_ for `domain` (stance `stance`, duration `duration`) through the
+  // poses of targets(t) (a callable double → PoseTarget) at `samples` times in
+  // [0, duration]. With zmp_shift set, also writes the ZMP shift of the poses'
+  // centroidal angular momentum rate at each sample (AngularMomentumShifts).
+  template <typename Targets>
+  void FitReference(SupportDomain domain, Side stance, double duration, const Targets& targets,
+                    std::vector<Eigen::Vector2d>* zmp_shift = nullptr);
+  // AngularMomentumZmpShift at each column of plan_.poses (qpos), poses dt apart, into
+  // *shift (one per column).
+  void AngularMomentumShifts(double dt, std::vector<Eigen::Vector2d>* shift);
   // The centre of mass and its velocity (world xy) in state_, and its height above the
   // stance sole (the LIP's z0 for the plan made from this state).
   ComState MeasureCom(Side stance, double* height);
@@ -119,6 +126,42 @@ class WalkingController : public Controller {
   void SolvePose(Side stance, const PoseTarget& target,
                  Eigen::Matrix<double, kOutputRowCount, 1>* outputs, double* hip);
 
+  // The inverse kinematics' variables: the free base and the 12 actuated leg joints.
+  static constexpr int kPoseVariables = 18;
+  // Rows of its task: stance sole pose, swing sole pose, pelvis orientation, centre of
+  // mass xy, pelvis height.
+  static constexpr int kPoseTaskRows = 18;
+  using RowMajor3 = Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor>;
+
+  // The buffers of the planning, sized once (the constructor) for the model and
+  // settings.samples.
+  struct PlanBuffers {
+    // Throws std::invalid_argument for fewer than 8 samples (a 7th-order fit needs 8).
+    PlanBuffers(const mjModel* m, const JointMap& map, int samples);
+
+    // FitReference, per SupportDomain: the fit at the sample phases i/(samples−1), the
+    // sampled outputs then δp_hip ((outputs + 1) × samples), and their coefficients
+    // ((outputs + 1) × 8).
+    std::array<BezierFitter, 2> fitters;
+    std::array<Eigen::MatrixXd, 2> values;
+    std::array<Eigen::MatrixXd, 2> fits;
+    Eigen::MatrixXd poses;                  // nq × samples, for AngularMomentumShifts
+    std::vector<Eigen::Vector3d> momentum;  // AngularMomentumShifts, per sample
+    // SwingReference: the ZMP shifts and ZMPs per sample, zero shifts, the planned
+    // centre-of-mass path and a scratch path.
+    std::vector<Eigen::Vector2d> zmp_shift, zmp, no_shift;
+    std::vector<ComState> com_path, other_path;
+    // SolvePose: the variables' dofs, site/body Jacobians (3 × nv), the task Jacobian
+    // and error, J Jᵀ + λ²I and its factorisation, the step and its qvel-sized form.
+    std::array<int, kPoseVariables> dofs;
+    RowMajor3 position_jacobian, rotation_jacobian;
+    Eigen::MatrixXd task_jacobian, jjt;
+    Eigen::VectorXd task_error, dls_solution, step, dq;
+    Eigen::LDLT<Eigen::MatrixXd> ldlt;
+    ActualOutputs pose_outputs;
+    RowMajor3 com_jacobian;  // MeasureCom
+  };
+
   const mjModel* model_;
   WalkingControllerSettings settings_;
   ClfQpController controller_;
@@ -129,6 +172,8 @@ class WalkingController : public Controller {
   DataPtr scratch_;
   double full_load_compression_ = 0.0;  // spring compression under the whole weight [m]
   RobotState scratch_state_;
+  PlanBuffers plan_;
+  GaitReference reference_;  // the last planned reference (sized like the QP controller's)
   // kUnload: the next step's swing reference, from the end of the load part until the
   // rear sole has lifted off and through that single support.
   enum class Phase { kStart, kSwing, kLoad, kUnload };

@@ -11,7 +11,9 @@ target_link_libraries(control_tick_benchmark
   PRIVATE stonewalk_sim stonewalk_control stonewalk_model stonewalk_allocation_counter
           benchmark::benchmark stonewalk_flags)
 
-# The walking controller's start sequence in the run loop (closed_loop_walk_tests).
+# The walking controller in the run loop (closed_loop_walk_tests): its start sequence,
+# steps, and ticks free of heap allocations (counted by stonewalk_allocation_counter).
 stonewalk_test(closed_loop_walk_tests
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/closed_loop_walk_test.cc
-  LIBS stonewalk_sim stonewalk_control stonewalk_model stonewalk_core)
+  LIBS stonewalk_sim stonewalk_control stonewalk_model stonewalk_core
+       stonewalk_allocation_counter)

@@ -2,7 +2,8 @@
 // `flat` course, from the run's own files: gait initiation from standing on the platform
 // under the CLF-ECBF-QP lifts the left foot and lands it inside the window of stone 0; a
 // two-step walk completes inside its windows with no QP failure; a controller whose
-// torque limit cannot hold the robot up reports infeasible QPs and never exceeds it.
+// torque limit cannot hold the robot up reports infeasible QPs and never exceeds it; a
+// three-step walk makes no heap allocation in any tick after the first (issue 8 budget).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,7 +12,9 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <utility>
 
+#include "core/allocation_counter.h"
 #include "core/csv.h"
 #include "core/scenario.h"
 #include "model/model.h"
@@ -152,6 +155,59 @@ TEST(WalkingController, AnInadmissibleContactGivesInfeasibleQpsAndBoundedTorques
       ASSERT_TRUE(std::isfinite(u) && std::abs(u) <= limit + 1e-9) << "ctrl" << j << " row " << i;
     }
   }
+}
+
+// Heap allocations of a controller's ticks, counted around each Tick as the run loop
+// counts them for `stonewalk bench` (allocations_per_tick).
+struct TickAllocations {
+  long ticks = 0;
+  long first_tick = 0;   // construction-time sizing may happen here
+  long later_ticks = 0;  // every tick after the first
+  long allocating_ticks = 0;
+  double first_allocating_time = -1.0;  // of the earliest later tick that allocated [s]
+};
+
+class AllocationCountingController : public Controller {
+ public:
+  AllocationCountingController(std::unique_ptr<Controller> inner, TickAllocations* counts)
+      : inner_(std::move(inner)), counts_(counts) {}
+  std::string name() const override { return inner_->name(); }
+  void Tick(const mjData* d, const StepContext& context, TickRecord& record) override {
+    const long before = HeapAllocations();
+    inner_->Tick(d, context, record);
+    const long made = HeapAllocations() - before;
+    if (counts_->ticks++ == 0) {
+      counts_->first_tick = made;
+      return;
+    }
+    counts_->later_ticks += made;
+    if (made > 0 && counts_->allocating_ticks++ == 0) counts_->first_allocating_time = d->time;
+  }
+
+ private:
+  std::unique_ptr<Controller> inner_;
+  TickAllocations* counts_;
+};
+
+TEST(WalkingController, TicksAfterTheFirstDoNotAllocate) {
+  // Three steps plan every kind of reference at its domain switch: the start, swings
+  // after the start and after a load, loads, and the stop after the last stone.
+  // Construction allocates (it sizes every buffer) and is not counted; the first tick
+  // may allocate too (lazily sized state; today it makes none). Every later tick, those
+  // switches included, must not.
+  TickAllocations counts;
+  const ControllerFactory counted = [&counts](const mjModel* m, const terrain::Course&) {
+    return std::unique_ptr<Controller>(std::make_unique<AllocationCountingController>(
+        std::make_unique<WalkingController>(m), &counts));
+  };
+  const FlatRun run = RunFlat(3, "walk_allocations", counted);
+  ASSERT_EQ(run.outcome.status, RunStatus::kCompleted) << run.outcome.summary.dump();
+  std::printf("%ld ticks: %ld allocations in the first, %ld in %ld later ticks\n", counts.ticks,
+              counts.first_tick, counts.later_ticks, counts.allocating_ticks);
+  EXPECT_GT(counts.ticks, 2000);
+  EXPECT_EQ(counts.later_ticks, 0)
+      << counts.allocating_ticks
+      << " ticks allocated, the first at t = " << counts.first_allocating_time << " s";
 }
 
 }  // namespace
