@@ -246,12 +246,13 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
     const long allocations_before = settings.allocation_count ? settings.allocation_count() : 0;
     const auto tick_start = std::chrono::steady_clock::now();
     controller->Tick(d, context, record);
-    record.tick_us = std::chrono::duration<double, std::micro>(
-                         std::chrono::steady_clock::now() - tick_start).count();
-    tick_times.push_back(record.tick_us);
+    const auto tick_end = std::chrono::steady_clock::now();
+    // Read before tick_times grows: its reallocations are the loop's, not the tick's.
     if (settings.allocation_count) {
       tick_allocations += settings.allocation_count() - allocations_before;
     }
+    record.tick_us = std::chrono::duration<double, std::micro>(tick_end - tick_start).count();
+    tick_times.push_back(record.tick_us);
     faults.SendTorque(m, record, d, context.step);
     trace.Write(d, context, record);
     if (settings.observer) settings.observer->OnTick(d, context, record);
