@@ -66,17 +66,26 @@ void ExpectFiniteTorques(const CsvTable& trace) {
   }
 }
 
+// The run's non_finite_state fault: its detail, at step 0, within a tick and a half of
+// the injection.
+nlohmann::json ExpectInjectedFault(const nlohmann::json& run, const std::string& detail) {
+  EXPECT_EQ(run["status"], "fell");
+  const nlohmann::json fault = FirstEvent(run, "non_finite_state");
+  EXPECT_FALSE(fault.is_null()) << run["faults"].dump();
+  if (fault.is_null()) return fault;
+  EXPECT_EQ(fault["detail"], detail);
+  EXPECT_EQ(fault["step"], 0);
+  EXPECT_GE(fault["t"].get<double>(), kInjectAt - 1e-9);
+  EXPECT_LT(fault["t"].get<double>(), kInjectAt + 1.5 * kControlPeriod);
+  return fault;
+}
+
 TEST_F(NonFiniteState, NanVelocityEndsTheRunWithItsTimeAndStep) {
   EXPECT_EQ(nan_.status, 1) << nan_.err;
   const std::string dir = root_ + "/nan";
   const nlohmann::json run = ReadJson(dir + "/run.json");
-  EXPECT_EQ(run["status"], "fell");
-  const nlohmann::json fault = FirstEvent(run, "non_finite_state");
-  ASSERT_FALSE(fault.is_null()) << run["faults"].dump();
-  EXPECT_EQ(fault["detail"], "qvel[6] = nan");
-  EXPECT_EQ(fault["step"], 0);
-  EXPECT_GE(fault["t"].get<double>(), kInjectAt - 1e-9);
-  EXPECT_LT(fault["t"].get<double>(), kInjectAt + 1.5 * kControlPeriod);
+  const nlohmann::json fault = ExpectInjectedFault(run, "qvel[6] = nan");
+  ASSERT_FALSE(fault.is_null());
   const nlohmann::json injection = FirstEvent(run, "injection");
   ASSERT_FALSE(injection.is_null());
   EXPECT_EQ(injection["t"], fault["t"]);
@@ -107,13 +116,8 @@ TEST_F(NonFiniteState, NanVelocityEndsTheRunWithItsTimeAndStep) {
 TEST_F(NonFiniteState, MujocoResetOfAHugeVelocityIsCaughtNotContinued) {
   EXPECT_EQ(huge_.status, 1) << huge_.err;
   const nlohmann::json run = ReadJson(root_ + "/huge/run.json");
-  EXPECT_EQ(run["status"], "fell");
-  const nlohmann::json fault = FirstEvent(run, "non_finite_state");
-  ASSERT_FALSE(fault.is_null()) << run["faults"].dump();
-  EXPECT_EQ(fault["detail"], "MuJoCo reset the simulation: bad qvel at 6");
-  EXPECT_EQ(fault["step"], 0);
-  EXPECT_GE(fault["t"].get<double>(), kInjectAt - 1e-9);
-  EXPECT_LT(fault["t"].get<double>(), kInjectAt + 1.5 * kControlPeriod);
+  const nlohmann::json fault = ExpectInjectedFault(run, "MuJoCo reset the simulation: bad qvel at 6");
+  ASSERT_FALSE(fault.is_null());
   // Not restarted from MuJoCo's reset state at time 0: the run's time is the fault's
   // and the trace's time only grows.
   EXPECT_NEAR(run["simulated_time_s"].get<double>(), fault["t"].get<double>(), 1e-12);
