@@ -37,25 +37,24 @@ Eigen::Vector2d NominalDcmOffset(const LipGait& gait, const Eigen::Vector2d& ste
           sy * f.k * (f.Ed - 1.0) / (f.E * f.Ed + 1.0)};
 }
 
-Eigen::Vector2d PlanZmpOffset(const LipGait& gait, const ComState& start,
-                              const Eigen::Vector2d& foothold, const Eigen::Vector2d& dcm_bias) {
-  const StepFactors f = Factors(gait);
-  const Eigen::Vector2d a = start.position + start.velocity / gait.omega();
-  // The next step goes to the other side: its lateral direction is −foothold.y().
-  const Eigen::Vector2d target = NominalDcmOffset(gait, Eigen::Vector2d(1.0, -foothold.y()));
-  const double gain = f.k * (1.0 - f.Ed) + f.E * f.Ed;  // −∂(ξ_end − f)/∂u
-  // A shift b of ξ at the end of single support reaches the end of double support as E_d·b.
-  Eigen::Vector2d u =
-      (foothold * f.k * (1.0 - f.Ed) + a * f.E * f.Ed + dcm_bias * f.Ed - target) / gain;
-  return u.cwiseMax(-gait.zmp_limit).cwiseMin(gait.zmp_limit);
-}
-
 Eigen::Vector2d PredictStepEndDcm(const LipGait& gait, const ComState& start,
                                   const Eigen::Vector2d& foothold, const Eigen::Vector2d& u,
                                   const Eigen::Vector2d& dcm_bias) {
   const StepFactors f = Factors(gait);
   const Eigen::Vector2d a = start.position + start.velocity / gait.omega();
   return (foothold - u) * f.k * (1.0 - f.Ed) + (a - u) * f.E * f.Ed + dcm_bias * f.Ed;
+}
+
+Eigen::Vector2d PlanZmpOffset(const LipGait& gait, const ComState& start,
+                              const Eigen::Vector2d& foothold, const Eigen::Vector2d& dcm_bias) {
+  const StepFactors f = Factors(gait);
+  // The next step goes to the other side: its lateral direction is −foothold.y().
+  const Eigen::Vector2d target = NominalDcmOffset(gait, Eigen::Vector2d(1.0, -foothold.y()));
+  const double gain = f.k * (1.0 - f.Ed) + f.E * f.Ed;  // −∂(ξ_end − f)/∂u
+  // The prediction is affine in u: solve prediction(0) − gain·u = target.
+  Eigen::Vector2d u =
+      (PredictStepEndDcm(gait, start, foothold, Eigen::Vector2d::Zero(), dcm_bias) - target) / gain;
+  return u.cwiseMax(-gait.zmp_limit).cwiseMin(gait.zmp_limit);
 }
 
 Eigen::Vector2d LiftoffDcmOffset(const LipGait& gait, const Eigen::Vector2d& foothold) {
