@@ -173,6 +173,16 @@ const ClfEcbfQpResult& ClfEcbfQp::Solve(SupportDomain domain, const OutputDynami
     }
   }
 
+  if (contacts.track_cop) {
+    // A centre of pressure (px, py) means sole-frame moments m = (py f_z, −px f_z).
+    const Eigen::Matrix3d& rotation = contacts.rotation[0];
+    Eigen::Matrix<double, 6, 1> direction;
+    direction << -contacts.cop.y() * rotation.col(2), rotation.col(0);
+    AddWrenchCost(0, direction, contacts.cop_weight, dynamics);
+    direction << contacts.cop.x() * rotation.col(2), rotation.col(1);
+    AddWrenchCost(0, direction, contacts.cop_weight, dynamics);
+  }
+
   // CLF row (10): −L_G V A u + δ ≥ (λ/ε)V + L_F V + L_G V L²f.
   Eigen::VectorXd& p_eta = p_eta_[d];
   Eigen::RowVectorXd& lie_g = lie_g_[d];

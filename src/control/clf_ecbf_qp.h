@@ -10,6 +10,8 @@
 // inputs than outputs and it picks the least-torque internal force distribution.
 // The contact rows hold each sole's wrench, in the sole frame, to: normal force ≥ f_min,
 // a friction pyramid, the centre of pressure inside a shrunken sole, a bounded yaw moment.
+// With QpContacts::track_cop the cost also pulls the first sole's centre of pressure to
+// a target (the walking controller's divergent-component feedback, sim/walking_controller.h).
 //
 // Failure behaviour: if the QP is not solved to optimality, the command is the solution
 // of a reduced QP with only the (always feasible, relaxed) CLF row and the torque bounds;
@@ -80,6 +82,11 @@ struct QpContacts {
   int feet = 1;                             // 1 (single support) or 2 (double support)
   std::array<Eigen::Matrix3d, 2> rotation;  // each sole's frame (columns: axes in world)
   std::array<double, 2> min_normal_force{0.0, 0.0};  // [N]
+  // Optional, first foot: cop_weight·‖m − (cop × f)‖² over the sole-frame moment rows,
+  // pulling that sole's centre of pressure to `cop` (sole frame, from the sole centre).
+  bool track_cop = false;
+  Eigen::Vector2d cop = Eigen::Vector2d::Zero();  // [m]
+  double cop_weight = 0.0;                        // per (N·m)²
 };
 
 struct ClfEcbfQpResult {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace stonewalk {
 namespace {
@@ -30,11 +31,12 @@ StepFactors Factors(const LipGait& gait) {
 
 double LipGait::omega() const { return std::sqrt(gravity / com_height); }
 
-Eigen::Vector2d NominalDcmOffset(const LipGait& gait, const Eigen::Vector2d& step) {
+Eigen::Vector2d NominalDcmOffset(const LipGait& gait, const Eigen::Vector2d& step,
+                                 const Eigen::Vector2d& dcm_bias) {
   const StepFactors f = Factors(gait);
   const double sy = step.y() >= 0.0 ? gait.step_width : -gait.step_width;
-  return {gait.step_length * f.k * (f.Ed - 1.0) / (f.E * f.Ed - 1.0),
-          sy * f.k * (f.Ed - 1.0) / (f.E * f.Ed + 1.0)};
+  return {(gait.step_length * f.k * (f.Ed - 1.0) - dcm_bias.x() * f.Ed) / (f.E * f.Ed - 1.0),
+          (sy * f.k * (f.Ed - 1.0) - dcm_bias.y() * f.Ed) / (f.E * f.Ed + 1.0)};
 }
 
 Eigen::Vector2d PredictStepEndDcm(const LipGait& gait, const ComState& start,
@@ -47,14 +49,41 @@ Eigen::Vector2d PredictStepEndDcm(const LipGait& gait, const ComState& start,
 
 Eigen::Vector2d PlanZmpOffset(const LipGait& gait, const ComState& start,
                               const Eigen::Vector2d& foothold, const Eigen::Vector2d& dcm_bias) {
-  const StepFactors f = Factors(gait);
-  // The next step goes to the other side: its lateral direction is −foothold.y().
-  const Eigen::Vector2d target = NominalDcmOffset(gait, Eigen::Vector2d(1.0, -foothold.y()));
-  const double gain = f.k * (1.0 - f.Ed) + f.E * f.Ed;  // −∂(ξ_end − f)/∂u
-  // The prediction is affine in u: solve prediction(0) − gain·u = target.
-  Eigen::Vector2d u =
-      (PredictStepEndDcm(gait, start, foothold, Eigen::Vector2d::Zero(), dcm_bias) - target) / gain;
-  return u.cwiseMax(-gait.zmp_limit).cwiseMin(gait.zmp_limit);
+  return PlanStep(gait, start, foothold, dcm_bias,
+                  StepTiming{gait.single_support, gait.single_support, 1, 0.0})
+      .zmp_offset;
+}
+
+StepPlan PlanStep(const LipGait& gait, const ComState& start, const Eigen::Vector2d& foothold,
+                  const Eigen::Vector2d& dcm_bias, const StepTiming& timing,
+                  const Eigen::Vector2d& next_bias) {
+  // The next step goes to the other side: its lateral direction is −foothold.y(). Its
+  // nominal ξ is the nominal gait's, whatever this step's duration.
+  const Eigen::Vector2d target =
+      NominalDcmOffset(gait, Eigen::Vector2d(1.0, -foothold.y()), next_bias);
+  StepPlan best;
+  double best_cost = std::numeric_limits<double>::infinity();
+  LipGait timed = gait;
+  for (int i = 0; i < std::max(timing.candidates, 1); ++i) {
+    timed.single_support =
+        timing.candidates > 1
+            ? timing.shortest + (timing.longest - timing.shortest) * i / (timing.candidates - 1)
+            : timing.shortest;
+    const StepFactors f = Factors(timed);
+    const double gain = f.k * (1.0 - f.Ed) + f.E * f.Ed;  // −∂(ξ_end − f)/∂u
+    // The prediction is affine in u: solve prediction(0) − gain·u = target, then clamp.
+    const Eigen::Vector2d free_end =
+        PredictStepEndDcm(timed, start, foothold, Eigen::Vector2d::Zero(), dcm_bias);
+    const Eigen::Vector2d u =
+        ((free_end - target) / gain).cwiseMax(-gait.zmp_limit).cwiseMin(gait.zmp_limit);
+    const double dt = timed.single_support - gait.single_support;
+    const double cost = (free_end - gain * u - target).squaredNorm() + timing.weight * dt * dt;
+    if (cost < best_cost) {
+      best_cost = cost;
+      best = {u, timed.single_support};
+    }
+  }
+  return best;
 }
 
 Eigen::Vector2d LiftoffDcmOffset(const LipGait& gait, const Eigen::Vector2d& foothold) {

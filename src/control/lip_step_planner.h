@@ -42,7 +42,12 @@ struct ComState {
 // ξ − p of the nominal periodic gait at the start of single support, relative to the
 // stance sole centre p, for a step toward `step` (next foothold − p; its y sign says
 // which side the next foot is on). Derived in lip_step_planner.cc.
-Eigen::Vector2d NominalDcmOffset(const LipGait& gait, const Eigen::Vector2d& step);
+// `dcm_bias`: the step's extra shift of ξ at the end of single support (as in
+// PlanZmpOffset), the same every step with y mirrored; the swing leg's angular momentum
+// alone moves ξ by about 14 cm forward (measured on the IK poses), so a nominal gait
+// that ignored it would need u near the toe on every step.
+Eigen::Vector2d NominalDcmOffset(const LipGait& gait, const Eigen::Vector2d& step,
+                                 const Eigen::Vector2d& dcm_bias = Eigen::Vector2d::Zero());
 
 // The single-support ZMP offset u (clamped to ±zmp_limit) that brings ξ at the end of
 // the step's double support to the nominal offset of the next step, for the current
@@ -52,6 +57,31 @@ Eigen::Vector2d NominalDcmOffset(const LipGait& gait, const Eigen::Vector2d& ste
 Eigen::Vector2d PlanZmpOffset(const LipGait& gait, const ComState& start,
                               const Eigen::Vector2d& foothold,
                               const Eigen::Vector2d& dcm_bias = Eigen::Vector2d::Zero());
+
+// Step-timing adaptation: the single-support durations PlanStep may choose between. The
+// footholds are fixed by the stones, so beyond the sole's ZMP range the only other lever
+// on ξ at touchdown is when the touchdown happens (e^{ωT} in the prediction).
+struct StepTiming {
+  double shortest = 0.51;  // [s]; equal bounds: the nominal duration only
+  double longest = 0.51;   // [s]
+  int candidates = 1;      // durations tried, evenly spaced over [shortest, longest]
+  // Cost of leaving the nominal duration [m²/s²]: the step picks the T minimising
+  // |ξ_end − ξ_nominal|² + weight·(T − T_nominal)², so T moves only once u saturates.
+  double weight = 0.04;
+};
+
+struct StepPlan {
+  Eigen::Vector2d zmp_offset = Eigen::Vector2d::Zero();  // u, inside ±zmp_limit
+  double single_support = 0.0;                            // T [s]
+};
+
+// PlanZmpOffset over each candidate duration T (gait.single_support is the nominal
+// one): the T and its clamped u whose predicted ξ at the end of the double support is
+// closest to the nominal next step's, with the timing cost above.
+// `next_bias`: the next step's dcm_bias in its NominalDcmOffset.
+StepPlan PlanStep(const LipGait& gait, const ComState& start, const Eigen::Vector2d& foothold,
+                  const Eigen::Vector2d& dcm_bias, const StepTiming& timing,
+                  const Eigen::Vector2d& next_bias = Eigen::Vector2d::Zero());
 
 // ξ − f at the end of the step's double support (f = foothold, both relative to the
 // stance sole centre, like `start`) for single-support ZMP offset u and an extra shift

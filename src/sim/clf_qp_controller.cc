@@ -24,7 +24,8 @@ ClfQpController::ClfQpController(const mjModel* m, const GaitReference& referenc
       single_support_jacobian_(Eigen::MatrixXd::Zero(7, m->nv)),
       single_support_jdot_qdot_(Eigen::VectorXd::Zero(7)),
       qp_(m->nu, settings.qp),
-      swing_(m->nu) {}
+      swing_(m->nu),
+      free_com_outputs_(OutputCount(SupportDomain::kSingle), m->nu) {}
 
 void ClfQpController::Tick(const mjData* d, const StepContext& context, TickRecord& record) {
   adapter_.Update(d, &state_);
@@ -55,11 +56,24 @@ void ClfQpController::Tick(const mjData* d, const StepContext& context, TickReco
              : double_support_.Solve(state_.dynamics, stance_sole, swing_sole);
 
   constraints_.Evaluate(state_, domain, stance, &actual_);
-  const OutputDynamics& outputs = tracker_.Update(domain, entering, state_.time,
-                                                  context.domain_start_time, actual_,
-                                                  state_.qvel, dynamics);
-  output_dynamics_ = &outputs;
-  record.tau = outputs.tau;
+  const OutputDynamics* outputs = &tracker_.Update(domain, entering, state_.time,
+                                                   context.domain_start_time, actual_,
+                                                   state_.qvel, dynamics);
+  output_dynamics_ = outputs;
+  const bool track_cop = single && cop_target_.has_value();
+  if (track_cop) {
+    // η = (y1, y2, ẏ2): drop y1 and the stance ankle roll's pair (rows of A and L²f too).
+    free_com_outputs_ = *outputs;
+    const int n2 = free_com_outputs_.n2;
+    for (const int row : {0, 1 + kStanceAnkleRoll}) {
+      free_com_outputs_.A.row(row).setZero();
+      free_com_outputs_.drift(row) = 0.0;
+      free_com_outputs_.eta(row) = 0.0;
+      if (row > 0) free_com_outputs_.eta(row + n2) = 0.0;
+    }
+    outputs = &free_com_outputs_;
+  }
+  record.tau = outputs->tau;
 
   // Swing coordinates and, once per step, the barriers of eqs. (31), (36).
   const StepBarriers* barriers = nullptr;
@@ -101,6 +115,12 @@ void ClfQpController::Tick(const mjData* d, const StepContext& context, TickReco
   contacts.rotation[1] = swing_sole.rotation;
   contacts.min_normal_force[0] = single ? settings_.stance_min_normal_force : 0.0;
   contacts.min_normal_force[1] = 0.0;
+  if (track_cop) {
+    contacts.track_cop = true;
+    contacts.cop = (stance_sole.rotation.transpose() *
+                    Eigen::Vector3d(cop_target_->x(), cop_target_->y(), 0.0)).head<2>();
+    contacts.cop_weight = settings_.cop_weight;
+  }
 
   if (!dynamics.ok) {
     // Singular mass matrix or non-finite state: hold the previous command.
@@ -109,7 +129,7 @@ void ClfQpController::Tick(const mjData* d, const StepContext& context, TickReco
     return;
   }
   const auto start = std::chrono::steady_clock::now();
-  const ClfEcbfQpResult& result = qp_.Solve(domain, outputs, dynamics, contacts, barriers, swing);
+  const ClfEcbfQpResult& result = qp_.Solve(domain, *outputs, dynamics, contacts, barriers, swing);
   record.qp_us =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
 

@@ -38,6 +38,7 @@ struct ClfQpControllerSettings {
   double stance_min_normal_force = 20.0;  // f_z floor of the stance sole in ss [N]
   bool step_barriers = true;           // h1..h4 toward context.target in ss
   StepBarrierParams barrier_params;    // l1, d2, O3/O4 radii (step_barriers.h)
+  double cop_weight = 1.0;             // SetCopTarget's cost weight, per (N·m)²
 };
 
 class ClfQpController : public Controller {
@@ -53,6 +54,13 @@ class ClfQpController : public Controller {
   // old); meant for the first tick of a domain, when the entry blend restarts.
   void SetReference(const GaitReference& reference) { tracker_.SetReference(reference); }
   const GaitReference& reference() const { return tracker_.reference(); }
+
+  // Single support: with a target set, y1 (δp_hip) and the stance ankle roll, the two
+  // outputs that place the centre of mass over the stance sole, leave the CLF, and the QP
+  // instead pulls the stance sole's centre of pressure to `offset` (world xy, from the
+  // sole centre; QpContacts::track_cop with settings.cop_weight). The caller closes the
+  // loop on the centre of mass. std::nullopt (the default): every output is tracked.
+  void SetCopTarget(const std::optional<Eigen::Vector2d>& offset) { cop_target_ = offset; }
 
   // Fills ctrl (finite, within ±torque_limit), tau, h, B, V, delta, delta_gamma,
   // qp_status ("ok", or the failure word of the full QP when the fallback of
@@ -79,6 +87,8 @@ class ClfQpController : public Controller {
   SwingKinematics swing_;
   std::optional<StepBarriers> barriers_;
   const OutputDynamics* output_dynamics_ = nullptr;
+  std::optional<Eigen::Vector2d> cop_target_;
+  OutputDynamics free_com_outputs_;  // single-support outputs without the SetCopTarget rows
   bool started_ = false;
   Domain last_domain_ = Domain::kDoubleSupport;
   Foot last_stance_ = Foot::kLeft;

@@ -68,6 +68,8 @@ WalkingControllerSettings DefaultWalkingControllerSettings() {
   // planned swing clears by a margin instead of pressing against its barrier.
   settings.controller.qp.epsilon = 0.07;
   settings.controller.barrier_params.length_dome_depth = 0.6;
+  settings.timing = {0.40, 0.65, 26, 0.04};
+  settings.dcm_feedback_rate = 4.0;
   return settings;
 }
 
@@ -161,6 +163,10 @@ void WalkingController::Tick(const mjData* d, const StepContext& context, TickRe
   StepContext inner = context;
   inner.domain_start_time = phase_start_;
   if (phase_ == Phase::kUnload) inner.domain = Domain::kSingleSupport;
+  const bool balancing = settings_.dcm_feedback_rate > 0.0 && swing_plan_.valid &&
+                         (phase_ == Phase::kSwing || phase_ == Phase::kUnload) &&
+                         inner.domain == Domain::kSingleSupport;
+  controller_.SetCopTarget(balancing ? std::optional<Eigen::Vector2d>(BalanceCop(d)) : std::nullopt);
   controller_.Tick(d, inner, record);
 }
 
@@ -219,9 +225,9 @@ const GaitReference& WalkingController::SwingReference(Side stance, const StepCo
                              stance_sole.position.z() - settings_.landing_depth);
   double height = 0.0;
   ComState start = MeasureCom(stance, &height);
-  const LipGait gait = PlanningGait(height);
+  LipGait gait = PlanningGait(height);
   const int n = settings_.samples;
-  const double dt = gait.single_support / (n - 1);
+  double dt = gait.single_support / (n - 1);
   const Eigen::Vector2d correction =
       UpdateDcmCorrection(stance, start.position + start.velocity / gait.omega(), gait);
 
@@ -267,11 +273,21 @@ const GaitReference& WalkingController::SwingReference(Side stance, const StepCo
       dcm_at_end(com_path(Eigen::Vector2d::Zero(), &plan_.other_path));
   PropagateLipThrough(gait, start, plan_.no_shift, dt, &plan_.other_path);
   const Eigen::Vector2d bias = dcm_with_shift - dcm_at_end(&plan_.other_path);
-  zmp_offset_ = PlanZmpOffset(gait, start, target - p, bias + correction);
+  // Pass 2: u and the single-support duration for the bias. The poses are resampled over
+  // the new duration; the shifts, at the same phases, scale with 1/T² (the same swing
+  // made faster or slower).
+  const StepPlan plan = PlanStep(gait, start, target - p, bias + correction, settings_.timing,
+                                 Eigen::Vector2d(bias.x(), -bias.y()));
+  zmp_offset_ = plan.zmp_offset;
+  const double time_scale = gait.single_support / plan.single_support;
+  for (Eigen::Vector2d& s : shift) s *= time_scale * time_scale;
+  gait.single_support = plan.single_support;
+  dt = gait.single_support / (n - 1);
   if (!context.course_done) {
     predicted_dcm_ = target + PredictStepEndDcm(gait, start, target - p, zmp_offset_, bias + correction);
   }
   com_path(zmp_offset_, &plan_.com_path);
+  swing_plan_ = {p, dt, gait.omega(), true};
   FitReference(SupportDomain::kSingle, stance, gait.single_support, targets);
   return reference_;
 }
@@ -421,20 +437,43 @@ Eigen::Vector2d WalkingController::UpdateDcmCorrection(Side stance, const Eigen:
 }
 
 ComState WalkingController::MeasureCom(Side stance, double* height) {
+  const SoleKinematics& sole = stance == Side::kLeft ? state_.left_sole : state_.right_sole;
+  const ComState com = MeasureCom(state_.qpos.data(), state_.qvel.data(), height);
+  *height -= sole.position.z();
+  return com;
+}
+
+ComState WalkingController::MeasureCom(const double* qpos, const double* qvel, double* height) {
   const mjModel* m = model_;
   mjData* s = scratch_.get();
   const int body = constraints_.joint_map().pelvis_body;
-  const SoleKinematics& sole = stance == Side::kLeft ? state_.left_sole : state_.right_sole;
-  mju_copy(s->qpos, state_.qpos.data(), m->nq);
+  mju_copy(s->qpos, qpos, m->nq);
   mj_kinematics(m, s);
   mj_comPos(m, s);
   RowMajor3& jacobian = plan_.com_jacobian;
   mj_jacSubtreeCom(m, s, jacobian.data(), body);
   ComState com;
   com.position = Eigen::Map<const Eigen::Vector2d>(s->subtree_com + 3 * body);
-  com.velocity = (jacobian * state_.qvel).head<2>();
-  *height = s->subtree_com[3 * body + 2] - sole.position.z();
+  com.velocity = (jacobian * Eigen::Map<const Eigen::VectorXd>(qvel, m->nv)).head<2>();
+  *height = s->subtree_com[3 * body + 2];
   return com;
+}
+
+Eigen::Vector2d WalkingController::BalanceCop(const mjData* d) {
+  double height = 0.0;
+  const ComState com = MeasureCom(d->qpos, d->qvel, &height);
+  const double omega = swing_plan_.omega;
+  const std::vector<ComState>& path = plan_.com_path;
+  // The planned ξ at this time, between the samples of the plan.
+  const double phase = std::clamp((d->time - phase_start_) / swing_plan_.dt, 0.0,
+                                  static_cast<double>(path.size() - 1));
+  const size_t i = std::min(static_cast<size_t>(phase), path.size() - 2);
+  const double w = phase - static_cast<double>(i);
+  const auto dcm = [&](const ComState& c) { return Eigen::Vector2d(c.position + c.velocity / omega); };
+  const Eigen::Vector2d planned = swing_plan_.origin + (1.0 - w) * dcm(path[i]) + w * dcm(path[i + 1]);
+  const Eigen::Vector2d measured = com.position + com.velocity / omega;
+  // ξ̇ = ω(ξ − z): z = z_plan + (1 + k/ω)(ξ − ξ_plan) makes the error decay at rate k.
+  return zmp_offset_ + (1.0 + settings_.dcm_feedback_rate / omega) * (measured - planned);
 }
 
 void WalkingController::SolvePose(Side stance, const PoseTarget& target, Outputs* outputs,

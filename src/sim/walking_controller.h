@@ -68,6 +68,10 @@ struct WalkingControllerSettings {
   // Step-to-step correction: the share of each step's divergent-component prediction
   // error (measured at the next plan) added to the bias every later step plans with.
   double dcm_correction_gain = 0.6;
+  StepTiming timing;               // single-support durations the step planner may pick
+  // Single support: the rate k [1/s] at which the stance sole's centre of pressure steers
+  // the measured ξ back to the planned one (BalanceCop); 0 tracks every output instead.
+  double dcm_feedback_rate = 0.0;
   int samples = 12;                // inverse-kinematics poses per reference
   int ik_iterations = 200;
 };
@@ -115,6 +119,12 @@ class WalkingController : public Controller {
   // The centre of mass and its velocity (world xy) in state_, and its height above the
   // stance sole (the LIP's z0 for the plan made from this state).
   ComState MeasureCom(Side stance, double* height);
+  // The centre of mass (world xy), its velocity and its height (world z) for qpos, qvel.
+  ComState MeasureCom(const double* qpos, const double* qvel, double* height);
+  // The stance sole's centre-of-pressure target in single support (world xy, from the
+  // stance sole centre at planning): the planned u plus (1 + k/ω) times the error of the
+  // measured ξ from the planned one at this time, k = dcm_feedback_rate.
+  Eigen::Vector2d BalanceCop(const mjData* d);
   // settings_.gait with the measured centre-of-mass height.
   LipGait PlanningGait(double com_height) const;
   // Folds the last prediction's error into dcm_correction_ (see the settings) and returns
@@ -179,6 +189,14 @@ class WalkingController : public Controller {
   enum class Phase { kStart, kSwing, kLoad, kUnload };
   Phase phase_ = Phase::kStart;
   Eigen::Vector2d zmp_offset_ = Eigen::Vector2d::Zero();  // u of the last single support
+  // The last swing plan, for BalanceCop: the stance sole centre its path is relative to,
+  // the samples' spacing and ω.
+  struct SwingPlan {
+    Eigen::Vector2d origin = Eigen::Vector2d::Zero();
+    double dt = 0.0;
+    double omega = 0.0;
+    bool valid = false;
+  } swing_plan_;
   // The step-to-step correction, y mirrored to a left stance (x forward, y toward the
   // stance side), and the last plan's predicted ξ at the end of its step (world).
   Eigen::Vector2d dcm_correction_ = Eigen::Vector2d::Zero();

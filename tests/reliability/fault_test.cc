@@ -78,7 +78,15 @@ TEST_F(Faults, TheFallAfterThePushIsReportedWithStepAndTime) {
   EXPECT_TRUE(run["status"] == "fell" || run["status"] == "missed_stone") << run["status"];
   ASSERT_TRUE(run["failure"].is_object());
   EXPECT_GT(run["failure"]["t"].get<double>(), kPushStart);
-  EXPECT_EQ(run["failure"]["step"].get<int>(), 0);
+  // The step in progress: steps.csv has a row per touchdown before it (plus, for a missed
+  // stone, the failing touchdown itself, at the failure's time).
+  const CsvTable steps = ReadCsv(root_ + "/pushed/steps.csv");
+  const bool missed = run["status"] == "missed_stone";
+  EXPECT_EQ(run["failure"]["step"].get<int>(), static_cast<int>(steps.rows.size()) - (missed ? 1 : 0));
+  if (!steps.rows.empty()) {
+    EXPECT_LE(steps.number(steps.rows.size() - 1, steps.column("t")),
+              run["failure"]["t"].get<double>());
+  }
 }
 
 // Infeasible QPs are injected in tests/sim/closed_loop_walk_test.cc (an inadmissible
