@@ -31,12 +31,15 @@ StepFactors Factors(const LipGait& gait) {
 
 double LipGait::omega() const { return std::sqrt(gravity / com_height); }
 
+Eigen::Vector2d NominalNextStep(const LipGait& gait, const Eigen::Vector2d& foothold) {
+  return {gait.step_length, foothold.y() >= 0.0 ? -gait.step_width : gait.step_width};
+}
+
 Eigen::Vector2d NominalDcmOffset(const LipGait& gait, const Eigen::Vector2d& step,
                                  const Eigen::Vector2d& dcm_bias) {
   const StepFactors f = Factors(gait);
-  const double sy = step.y() >= 0.0 ? gait.step_width : -gait.step_width;
-  return {(gait.step_length * f.k * (f.Ed - 1.0) - dcm_bias.x() * f.Ed) / (f.E * f.Ed - 1.0),
-          (sy * f.k * (f.Ed - 1.0) - dcm_bias.y() * f.Ed) / (f.E * f.Ed + 1.0)};
+  return {(step.x() * f.k * (f.Ed - 1.0) - dcm_bias.x() * f.Ed) / (f.E * f.Ed - 1.0),
+          (step.y() * f.k * (f.Ed - 1.0) - dcm_bias.y() * f.Ed) / (f.E * f.Ed + 1.0)};
 }
 
 Eigen::Vector2d PredictStepEndDcm(const LipGait& gait, const ComState& start,
@@ -50,17 +53,16 @@ Eigen::Vector2d PredictStepEndDcm(const LipGait& gait, const ComState& start,
 Eigen::Vector2d PlanZmpOffset(const LipGait& gait, const ComState& start,
                               const Eigen::Vector2d& foothold, const Eigen::Vector2d& dcm_bias) {
   return PlanStep(gait, start, foothold, dcm_bias,
-                  StepTiming{gait.single_support, gait.single_support, 1, 0.0})
+                  StepTiming{gait.single_support, gait.single_support, 1, 0.0},
+                  NominalNextStep(gait, foothold))
       .zmp_offset;
 }
 
 StepPlan PlanStep(const LipGait& gait, const ComState& start, const Eigen::Vector2d& foothold,
                   const Eigen::Vector2d& dcm_bias, const StepTiming& timing,
-                  const Eigen::Vector2d& next_bias) {
-  // The next step goes to the other side: its lateral direction is −foothold.y(). Its
-  // nominal ξ is the nominal gait's, whatever this step's duration.
-  const Eigen::Vector2d target =
-      NominalDcmOffset(gait, Eigen::Vector2d(1.0, -foothold.y()), next_bias);
+                  const Eigen::Vector2d& next_step, const Eigen::Vector2d& next_bias) {
+  // ξ where the next step's periodic gait starts, whatever this step's duration.
+  const Eigen::Vector2d target = NominalDcmOffset(gait, next_step, next_bias);
   StepPlan best;
   double best_cost = std::numeric_limits<double>::infinity();
   LipGait timed = gait;
@@ -88,7 +90,7 @@ StepPlan PlanStep(const LipGait& gait, const ComState& start, const Eigen::Vecto
 
 Eigen::Vector2d LiftoffDcmOffset(const LipGait& gait, const Eigen::Vector2d& foothold) {
   const StepFactors f = Factors(gait);
-  const Eigen::Vector2d target = NominalDcmOffset(gait, Eigen::Vector2d(1.0, -foothold.y()));
+  const Eigen::Vector2d target = NominalDcmOffset(gait, NominalNextStep(gait, foothold));
   return (target - foothold * f.k * (1.0 - f.Ed)) / (f.E * f.Ed);
 }
 

@@ -39,15 +39,15 @@ struct ComState {
   Eigen::Vector2d velocity = Eigen::Vector2d::Zero();
 };
 
-// ξ − p of the nominal periodic gait at the start of single support, relative to the
-// stance sole centre p, for a step toward `step` (next foothold − p; its y sign says
-// which side the next foot is on). Derived in lip_step_planner.cc.
-// `dcm_bias`: the step's extra shift of ξ at the end of single support (as in
-// PlanZmpOffset), the same every step with y mirrored; the swing leg's angular momentum
-// alone moves ξ by about 14 cm forward (measured on the IK poses), so a nominal gait
-// that ignored it would need u near the toe on every step.
+// ξ − p of the periodic gait that repeats `step` (the next foothold − p, y mirrored on
+// every other step) at the start of single support, relative to the stance sole centre
+// p. Derived in lip_step_planner.cc.
 Eigen::Vector2d NominalDcmOffset(const LipGait& gait, const Eigen::Vector2d& step,
                                  const Eigen::Vector2d& dcm_bias = Eigen::Vector2d::Zero());
+
+// The nominal step (gait.step_length, ±gait.step_width) that follows a step to `foothold`
+// (relative to the stance sole): to the other side.
+Eigen::Vector2d NominalNextStep(const LipGait& gait, const Eigen::Vector2d& foothold);
 
 // The single-support ZMP offset u (clamped to ±zmp_limit) that brings ξ at the end of
 // the step's double support to the nominal offset of the next step, for the current
@@ -78,9 +78,11 @@ struct StepPlan {
 // PlanZmpOffset over each candidate duration T (gait.single_support is the nominal
 // one): the T and its clamped u whose predicted ξ at the end of the double support is
 // closest to the nominal next step's, with the timing cost above.
-// `next_bias`: the next step's dcm_bias in its NominalDcmOffset.
+// `next_step` (from the foothold to the one after) and `next_bias` set the next step's
+// NominalDcmOffset.
 StepPlan PlanStep(const LipGait& gait, const ComState& start, const Eigen::Vector2d& foothold,
                   const Eigen::Vector2d& dcm_bias, const StepTiming& timing,
+                  const Eigen::Vector2d& next_step,
                   const Eigen::Vector2d& next_bias = Eigen::Vector2d::Zero());
 
 // ξ − f at the end of the step's double support (f = foothold, both relative to the

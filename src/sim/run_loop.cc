@@ -134,7 +134,13 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
   context.stance = tracker.stance();
   context.tolerance = course.spec.tolerance;
   context.walk_speed = scenario.walk.speed;
-  context.target = course.stones.front().target;
+  const auto aim_at = [&](int step) {
+    const size_t i = static_cast<size_t>(step);
+    context.target = course.stones[i].target;
+    context.has_next_target = i + 1 < course.stones.size();
+    if (context.has_next_target) context.next_target = course.stones[i + 1].target;
+  };
+  aim_at(0);
   context.stance_sole = sole_xy(context.stance);
 
   const int planned = static_cast<int>(course.stones.size());
@@ -221,7 +227,7 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
         context.course_done = true;
         end_time = d->time + settings.settle_time;
       } else {
-        context.target = course.stones[static_cast<size_t>(context.step)].target;
+        aim_at(context.step);
       }
     }
     context.domain = tracker.domain();

@@ -25,6 +25,8 @@ struct StepContext {
   Foot stance = Foot::kRight;          // the foot that stays on the ground
   double domain_start_time = 0.0;      // when the current domain began [s]
   Eigen::Vector2d target{0, 0};        // where the swing sole centre should land [m]
+  bool has_next_target = false;        // a stone follows the target's
+  Eigen::Vector2d next_target{0, 0};   // its target point, when has_next_target [m]
   double tolerance = 0.025;            // half-size of the foothold window [m]
   Eigen::Vector2d stance_sole{0, 0};   // stance sole centre at its touchdown [m]
   double walk_speed = 0.6;             // vd [m/s]

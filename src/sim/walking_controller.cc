@@ -276,8 +276,11 @@ const GaitReference& WalkingController::SwingReference(Side stance, const StepCo
   // Pass 2: u and the single-support duration for the bias. The poses are resampled over
   // the new duration; the shifts, at the same phases, scale with 1/T² (the same swing
   // made faster or slower).
+  const Eigen::Vector2d next_step = context.has_next_target && !context.course_done
+                                        ? Eigen::Vector2d(context.next_target - target)
+                                        : NominalNextStep(gait, target - p);
   const StepPlan plan = PlanStep(gait, start, target - p, bias + correction, settings_.timing,
-                                 Eigen::Vector2d(bias.x(), -bias.y()));
+                                 next_step, Eigen::Vector2d(bias.x(), -bias.y()));
   zmp_offset_ = plan.zmp_offset;
   const double time_scale = gait.single_support / plan.single_support;
   for (Eigen::Vector2d& s : shift) s *= time_scale * time_scale;

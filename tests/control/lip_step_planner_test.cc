@@ -72,7 +72,7 @@ TEST(LipStepPlanner, PlannedOffsetReachesTheNominalOffsetOfTheNextStep) {
   ASSERT_GT(u.norm(), 1e-3);
   ASSERT_LT(std::abs(u.x()), gait.zmp_limit.x());
   ASSERT_LT(std::abs(u.y()), gait.zmp_limit.y());
-  const Eigen::Vector2d next = NominalDcmOffset(gait, Eigen::Vector2d(1.0, -f.y()));
+  const Eigen::Vector2d next = NominalDcmOffset(gait, NominalNextStep(gait, f));
   EXPECT_LT((DcmAfterStep(gait, start, u, f) - next).norm(), 1e-12);
   // A bias b at the end of single support is cancelled: the same end with ξ_T moved by b.
   const Eigen::Vector2d b(0.02, -0.01);
@@ -109,7 +109,7 @@ TEST(LipStepPlanner, PredictionMatchesThePropagatedStep) {
   const Eigen::Vector2d u = PlanZmpOffset(gait, near, f, b);
   ASSERT_LT(std::abs(u.x()), gait.zmp_limit.x());
   ASSERT_LT(std::abs(u.y()), gait.zmp_limit.y());
-  EXPECT_LT((PredictStepEndDcm(gait, near, f, u, b) - NominalDcmOffset(gait, Eigen::Vector2d(1.0, -f.y()))).norm(),
+  EXPECT_LT((PredictStepEndDcm(gait, near, f, u, b) - NominalDcmOffset(gait, NominalNextStep(gait, f))).norm(),
             1e-12);
 }
 
