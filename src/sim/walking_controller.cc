@@ -70,6 +70,7 @@ WalkingControllerSettings DefaultWalkingControllerSettings() {
   settings.controller.barrier_params.length_dome_depth = 0.6;
   settings.timing = {0.40, 0.65, 26, 0.04};
   settings.dcm_feedback_rate = 4.0;
+  settings.landing_correction_gain = 0.5;
   return settings;
 }
 
@@ -221,8 +222,8 @@ const GaitReference& WalkingController::SwingReference(Side stance, const StepCo
   const Eigen::Vector3d lift = swing_sole.position;
   const Eigen::Vector2d target =
       context.course_done ? Eigen::Vector2d(lift.head<2>()) : context.target;
-  const Eigen::Vector3d land(target.x(), target.y(),
-                             stance_sole.position.z() - settings_.landing_depth);
+  const Eigen::Vector2d aim = target - UpdateLandingCorrection(stance, p, target, context);
+  const Eigen::Vector3d land(aim.x(), aim.y(), stance_sole.position.z() - settings_.landing_depth);
   double height = 0.0;
   ComState start = MeasureCom(stance, &height);
   LipGait gait = PlanningGait(height);
@@ -423,6 +424,22 @@ LipGait WalkingController::PlanningGait(double com_height) const {
   LipGait gait = settings_.gait;
   gait.com_height = com_height;
   return gait;
+}
+
+Eigen::Vector2d WalkingController::UpdateLandingCorrection(Side stance, const Eigen::Vector2d& landed,
+                                                           const Eigen::Vector2d& target,
+                                                           const StepContext& context) {
+  // Errors are kept for a left foot being placed (y mirrored for a right one).
+  const double landed_mirror = stance == Side::kLeft ? 1.0 : -1.0;
+  if (aimed_target_) {
+    const Eigen::Vector2d error = landed - *aimed_target_;
+    landing_correction_ += settings_.landing_correction_gain *
+                           Eigen::Vector2d(error.x(), landed_mirror * error.y());
+    aimed_target_.reset();
+  }
+  if (context.course_done) return Eigen::Vector2d::Zero();
+  aimed_target_ = target;
+  return {landing_correction_.x(), -landed_mirror * landing_correction_.y()};
 }
 
 Eigen::Vector2d WalkingController::UpdateDcmCorrection(Side stance, const Eigen::Vector2d& dcm,

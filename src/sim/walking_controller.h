@@ -69,6 +69,10 @@ struct WalkingControllerSettings {
   // error (measured at the next plan) added to the bias every later step plans with.
   double dcm_correction_gain = 0.6;
   StepTiming timing;               // single-support durations the step planner may pick
+  // Step-to-step correction of where the swing sole is aimed: the share of each
+  // touchdown's error from its target (measured at the next plan) added to the offset
+  // every later step aims with, y mirrored per foot. 0: aim at the target.
+  double landing_correction_gain = 0.0;
   // Single support: the rate k [1/s] at which the stance sole's centre of pressure steers
   // the measured ξ back to the planned one (BalanceCop); 0 tracks every output instead.
   double dcm_feedback_rate = 0.0;
@@ -130,6 +134,11 @@ class WalkingController : public Controller {
   // Folds the last prediction's error into dcm_correction_ (see the settings) and returns
   // the correction for a step on `stance` from the divergent component ξ (world).
   Eigen::Vector2d UpdateDcmCorrection(Side stance, const Eigen::Vector2d& dcm, const LipGait& gait);
+  // Folds the error of the last touchdown (`landed`, the stance sole centre now, against
+  // the target it was aimed at) into landing_correction_ and returns the offset to aim
+  // the swing sole at `target` with (aim = target − offset); zero after the course.
+  Eigen::Vector2d UpdateLandingCorrection(Side stance, const Eigen::Vector2d& landed,
+                                          const Eigen::Vector2d& target, const StepContext& context);
   // Solves for a pose with the stance sole where it is now and the rest as in `target`,
   // the pelvis upright; starts from scratch_'s qpos. Returns the ss
   // outputs and δp_hip of the pose.
@@ -201,6 +210,9 @@ class WalkingController : public Controller {
   // stance side), and the last plan's predicted ξ at the end of its step (world).
   Eigen::Vector2d dcm_correction_ = Eigen::Vector2d::Zero();
   std::optional<Eigen::Vector2d> predicted_dcm_;
+  // The landing correction (a left foot's frame) and the target of the step in progress.
+  Eigen::Vector2d landing_correction_ = Eigen::Vector2d::Zero();
+  std::optional<Eigen::Vector2d> aimed_target_;
   double phase_start_ = 0.0;
   bool started_ = false;
   Domain last_domain_ = Domain::kDoubleSupport;
