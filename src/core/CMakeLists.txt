@@ -15,6 +15,7 @@ add_library(stonewalk_core STATIC
   json_file.cc
   run_directory.cc
   scenario.cc
+  process_memory.cc
   statistics.cc
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cc)
 target_include_directories(stonewalk_core PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "core/json_file.h"
+#include "core/process_memory.h"
 #include "core/statistics.h"
 #include "model/model.h"
 #include "model/scene.h"
@@ -51,6 +52,39 @@ bool SoleOnPolygon(const mjData* d, int site, const terrain::CourseSpec& spec,
     }
   }
   return true;
+}
+
+// The state at a touchdown, relative to the sole that landed: the pose (pelvis position
+// from the sole centre, pelvis orientation, joint angles) and every velocity. Touchdowns
+// of the same foot compare directly (no relabelling); their difference is the
+// step-to-step change of a limit cycle, zero once it has settled.
+struct TouchdownState {
+  std::vector<double> pose, velocity;
+};
+
+TouchdownState ReadTouchdownState(const mjModel* m, const mjData* d, int pelvis, int site) {
+  TouchdownState x;
+  for (int k = 0; k < 3; ++k) x.pose.push_back(d->xpos[3 * pelvis + k] - d->site_xpos[3 * site + k]);
+  for (int k = 3; k < m->nq; ++k) x.pose.push_back(d->qpos[k]);
+  x.velocity.assign(d->qvel, d->qvel + m->nv);
+  return x;
+}
+
+double MaxAbsDifference(const std::vector<double>& a, const std::vector<double>& b) {
+  double out = 0.0;
+  for (size_t i = 0; i < a.size(); ++i) out = std::max(out, std::abs(a[i] - b[i]));
+  return out;
+}
+
+// The largest of the last ten entries (null when empty).
+nlohmann::json MaxOfLastTen(const std::vector<double>& v) {
+  if (v.empty()) return nullptr;
+  return *std::max_element(v.end() - static_cast<long>(std::min<size_t>(v.size(), 10)), v.end());
+}
+
+// Touchdown counts at which the run records its resident set size.
+bool IsMemoryCheckpoint(size_t touchdowns) {
+  return touchdowns == 10 || touchdowns == 50 || touchdowns % 100 == 0;
 }
 
 }  // namespace
@@ -153,6 +187,10 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
   double end_time = std::numeric_limits<double>::infinity();
 
   std::vector<TouchdownRow> touchdowns;
+  std::vector<TouchdownState> touchdown_states;
+  // Per touchdown from the third, against the same foot's last one (two touchdowns before).
+  std::vector<double> pose_change, velocity_change;
+  nlohmann::json rss_kib = nlohmann::json::object();
   std::vector<double> qp_times;
   std::vector<double> tick_times;  // the controller's Tick, wall [µs]
   long tick_allocations = 0;
@@ -214,6 +252,17 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
                      SoleOnPolygon(d, sole_site[static_cast<size_t>(foot)], course.spec,
                                    stone.support_polygon);
       touchdowns.push_back(row);
+      touchdown_states.push_back(
+          ReadTouchdownState(m, d, pelvis, sole_site[static_cast<size_t>(foot)]));
+      if (touchdown_states.size() >= 3) {
+        const TouchdownState& now = touchdown_states.back();
+        const TouchdownState& before = touchdown_states[touchdown_states.size() - 3];
+        pose_change.push_back(MaxAbsDifference(now.pose, before.pose));
+        velocity_change.push_back(MaxAbsDifference(now.velocity, before.velocity));
+      }
+      if (IsMemoryCheckpoint(touchdowns.size())) {
+        rss_kib[std::to_string(touchdowns.size())] = ResidentSetKib();
+      }
       if (settings.observer) settings.observer->OnTouchdown(row);
       if (!row.on_stone) {
         status = RunStatus::kMissedStone;
@@ -327,6 +376,14 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
                  {"on_stone", on_stone},
                  {"ticks", ticks}};
   j["barrier_min"] = barrier_min;
+  // Max-abs change of the touchdown pose [m, rad] and velocity [m/s, rad/s] from the same
+  // foot's last touchdown (ReadTouchdownState): per touchdown from the third, and the
+  // largest of the last ten.
+  j["limit_cycle"] = {{"touchdown_pose_change", pose_change},
+                      {"touchdown_velocity_change", velocity_change},
+                      {"max_pose_change_last_10", MaxOfLastTen(pose_change)},
+                      {"max_velocity_change_last_10", MaxOfLastTen(velocity_change)}};
+  j["memory"] = {{"rss_kib_at_touchdown", rss_kib}, {"rss_kib_at_end", ResidentSetKib()}};
   j["qp"] = {{"solves", qp_times.size()},
              {"failures", qp_failures},
              {"median_us", qp_median},

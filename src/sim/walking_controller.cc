@@ -484,13 +484,20 @@ Eigen::Vector2d WalkingController::BalanceCop(const mjData* d) {
   const ComState com = MeasureCom(d->qpos, d->qvel, &height);
   const double omega = swing_plan_.omega;
   const std::vector<ComState>& path = plan_.com_path;
-  // The planned ξ at this time, between the samples of the plan.
-  const double phase = std::clamp((d->time - phase_start_) / swing_plan_.dt, 0.0,
-                                  static_cast<double>(path.size() - 1));
-  const size_t i = std::min(static_cast<size_t>(phase), path.size() - 2);
-  const double w = phase - static_cast<double>(i);
+  // The planned ξ at this time, between the samples of the plan; past its end (a late
+  // touchdown) ξ keeps diverging from the planned ZMP.
   const auto dcm = [&](const ComState& c) { return Eigen::Vector2d(c.position + c.velocity / omega); };
-  const Eigen::Vector2d planned = swing_plan_.origin + (1.0 - w) * dcm(path[i]) + w * dcm(path[i + 1]);
+  const double last = static_cast<double>(path.size() - 1);
+  const double phase = std::max((d->time - phase_start_) / swing_plan_.dt, 0.0);
+  Eigen::Vector2d planned;
+  if (phase >= last) {
+    planned = swing_plan_.origin + zmp_offset_ +
+              (dcm(path.back()) - zmp_offset_) * std::exp(omega * (phase - last) * swing_plan_.dt);
+  } else {
+    const size_t i = static_cast<size_t>(phase);
+    const double w = phase - static_cast<double>(i);
+    planned = swing_plan_.origin + (1.0 - w) * dcm(path[i]) + w * dcm(path[i + 1]);
+  }
   const Eigen::Vector2d measured = com.position + com.velocity / omega;
   // ξ̇ = ω(ξ − z): z = z_plan + (1 + k/ω)(ξ − ξ_plan) makes the error decay at rate k.
   return zmp_offset_ + (1.0 + settings_.dcm_feedback_rate / omega) * (measured - planned);

@@ -1,7 +1,9 @@
 // The walking controller (sim/walking_controller.h) in the run loop on the built-in
 // `flat` course, from the run's own files: gait initiation from standing on the platform
 // under the CLF-ECBF-QP lifts the left foot and lands it inside the window of stone 0; a
-// two-step walk completes inside its windows with no QP failure; a controller whose
+// two-step walk completes inside its windows with no QP failure; a 20-step walk keeps the
+// nominal gait's speed, step length and width (issue 4) and settles into a limit cycle;
+// a controller whose
 // torque limit cannot hold the robot up reports infeasible QPs and never exceeds it; a
 // three-step walk makes no heap allocation in any tick after the first (issue 8 budget).
 #include <gtest/gtest.h>
@@ -16,6 +18,7 @@
 
 #include "core/allocation_counter.h"
 #include "core/csv.h"
+#include "core/json_file.h"
 #include "core/scenario.h"
 #include "model/model.h"
 #include "sim/run_loop.h"
@@ -122,6 +125,45 @@ TEST(WalkingController, WalksTwoStepsInsideTheirWindowsWithoutQpFailure) {
   for (size_t i = 0; i < trace.rows.size(); ++i) {
     ASSERT_EQ(trace.rows[i][status], "ok") << "row " << i;
   }
+}
+
+TEST(WalkingController, WalksTwentyStepsAtTheNominalSpeedLengthAndWidth) {
+  const FlatRun run = RunFlat(20, "walk_twenty");
+  ASSERT_EQ(run.outcome.status, RunStatus::kCompleted) << run.outcome.summary.dump();
+  const CsvTable steps = ReadCsv(run.dir + "/steps.csv");
+  ASSERT_EQ(steps.rows.size(), 20u);
+  // Measured from the simulated touchdowns: sole-to-sole length and width per step, and
+  // the speed as the distance the landing soles advanced over the time between them.
+  double length = 0.0, width = 0.0, advance = 0.0;
+  for (size_t i = 0; i < steps.rows.size(); ++i) {
+    length += steps.number(i, steps.column("length"));
+    width += steps.number(i, steps.column("width"));
+    if (i > 0) advance += steps.number(i, steps.column("length"));
+    EXPECT_EQ(steps.number(i, steps.column("on_stone")), 1.0) << "step " << i;
+  }
+  const double n = static_cast<double>(steps.rows.size());
+  const double elapsed = steps.number(steps.rows.size() - 1, steps.column("t")) - steps.number(0, steps.column("t"));
+  EXPECT_NEAR(length / n, 0.366, 0.015);
+  EXPECT_NEAR(width / n, 0.233, 0.015);
+  EXPECT_NEAR(advance / elapsed, 0.6, 0.03);
+
+  const nlohmann::json summary = ReadJson(run.dir + "/run.json");
+  EXPECT_EQ(summary["qp"]["failures"].get<int>(), 0);
+  const CsvTable trace = ReadCsv(run.dir + "/trace.csv");
+  for (int k = 0; k < 15; ++k) {
+    const int column = trace.column("ctrl" + std::to_string(k));
+    for (size_t i = 0; i < trace.rows.size(); ++i) {
+      ASSERT_LE(std::abs(trace.number(i, column)), 250.0) << "ctrl" << k << " row " << i;
+    }
+  }
+  // Settled: the touchdown pose changes by less than 3 cm / 0.03 rad from the same
+  // foot's last touchdown over the last five steps, well below the first change.
+  const std::vector<double> change =
+      summary["limit_cycle"]["touchdown_pose_change"].get<std::vector<double>>();
+  ASSERT_EQ(change.size(), 18u);
+  const double recent = *std::max_element(change.end() - 5, change.end());
+  EXPECT_LT(recent, 0.03);
+  EXPECT_LT(recent, change.front());
 }
 
 TEST(WalkingController, AnInadmissibleContactGivesInfeasibleQpsAndBoundedTorques) {
