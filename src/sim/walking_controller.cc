@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -71,6 +72,7 @@ WalkingControllerSettings DefaultWalkingControllerSettings() {
   settings.timing = {0.40, 0.65, 26, 0.04};
   settings.dcm_feedback_rate = 4.0;
   settings.landing_correction_gain = 0.5;
+  settings.load_timing = {0.04, 0.16, 13, 0.04};
   return settings;
 }
 
@@ -149,7 +151,7 @@ void WalkingController::Tick(const mjData* d, const StepContext& context, TickRe
   } else if ((phase_ == Phase::kStart || phase_ == Phase::kLoad) && !context.course_done &&
              d->time - phase_start_ >=
                  (phase_ == Phase::kStart ? settings_.initiation_shift + settings_.initiation_settle
-                                          : settings_.gait.double_support)) {
+                                          : load_duration_)) {
     adapter_.Update(d, &state_);
     phase_ = Phase::kUnload;
     phase_start_ = d->time;
@@ -328,8 +330,10 @@ const GaitReference& WalkingController::LoadReference(Side front, const StepCont
   }
   // The centre of pressure runs from the last single support's (rear sole + u) to the
   // front sole centre.
-  const LipGait gait = PlanningGait(height);
+  LipGait gait = PlanningGait(height);
   const Eigen::Vector2d zmp_start = rear_sole.position.head<2>() + zmp_offset_;
+  gait.double_support = LoadDuration(gait, start, zmp_start, front_sole.position.head<2>());
+  load_duration_ = gait.double_support;
   const Eigen::Vector2d zmp_rate = (front_sole.position.head<2>() - zmp_start) / gait.double_support;
   FitReference(SupportDomain::kDouble, front, gait.double_support, [&](double t) {
     const double s = t / gait.double_support;
@@ -424,6 +428,26 @@ LipGait WalkingController::PlanningGait(double com_height) const {
   LipGait gait = settings_.gait;
   gait.com_height = com_height;
   return gait;
+}
+
+double WalkingController::LoadDuration(const LipGait& gait, const ComState& start,
+                                       const Eigen::Vector2d& zmp_start,
+                                       const Eigen::Vector2d& zmp_end) const {
+  const DoubleSupportTiming& timing = settings_.load_timing;
+  if (!predicted_dcm_ || timing.candidates < 2) return gait.double_support;
+  double best = gait.double_support, best_cost = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < timing.candidates; ++i) {
+    const double t = timing.shortest + (timing.longest - timing.shortest) * i / (timing.candidates - 1);
+    const ComState end = PropagateLip(gait, start, zmp_start, (zmp_end - zmp_start) / t, t);
+    const Eigen::Vector2d dcm = end.position + end.velocity / gait.omega();
+    const double change = t - gait.double_support;
+    const double cost = (dcm - *predicted_dcm_).squaredNorm() + timing.weight * change * change;
+    if (cost < best_cost) {
+      best_cost = cost;
+      best = t;
+    }
+  }
+  return best;
 }
 
 Eigen::Vector2d WalkingController::UpdateLandingCorrection(Side stance, const Eigen::Vector2d& landed,

@@ -56,6 +56,16 @@
 
 namespace stonewalk {
 
+// The double-support (load) durations LoadDuration chooses between: a touchdown that comes
+// late finds ξ ahead of the plan, and handing the centre of pressure to the front foot
+// sooner takes that back (ξ diverges from a ZMP still near the rear sole).
+struct DoubleSupportTiming {
+  double shortest = 0.10;  // [s]
+  double longest = 0.10;   // [s]
+  int candidates = 1;      // evenly spaced over [shortest, longest]; 1: the nominal only
+  double weight = 0.04;    // cost of leaving the nominal duration [m²/s²]
+};
+
 struct WalkingControllerSettings {
   ClfQpControllerSettings controller;
   double initiation_shift = 0.5;   // gait initiation: ZMP to its via point [s]
@@ -69,6 +79,7 @@ struct WalkingControllerSettings {
   // error (measured at the next plan) added to the bias every later step plans with.
   double dcm_correction_gain = 0.6;
   StepTiming timing;               // single-support durations the step planner may pick
+  DoubleSupportTiming load_timing;  // double-support durations after a touchdown
   // Step-to-step correction of where the swing sole is aimed: the share of each
   // touchdown's error from its target (measured at the next plan) added to the offset
   // every later step aims with, y mirrored per foot. 0: aim at the target.
@@ -134,6 +145,11 @@ class WalkingController : public Controller {
   // Folds the last prediction's error into dcm_correction_ (see the settings) and returns
   // the correction for a step on `stance` from the divergent component ξ (world).
   Eigen::Vector2d UpdateDcmCorrection(Side stance, const Eigen::Vector2d& dcm, const LipGait& gait);
+  // The load duration whose LIP end state (ZMP from zmp_start to zmp_end) brings ξ nearest
+  // the last plan's prediction for the end of this double support, with the timing cost
+  // (settings.load_timing); the nominal one without a prediction.
+  double LoadDuration(const LipGait& gait, const ComState& start, const Eigen::Vector2d& zmp_start,
+                      const Eigen::Vector2d& zmp_end) const;
   // Folds the error of the last touchdown (`landed`, the stance sole centre now, against
   // the target it was aimed at) into landing_correction_ and returns the offset to aim
   // the swing sole at `target` with (aim = target − offset); zero after the course.
@@ -214,6 +230,7 @@ class WalkingController : public Controller {
   Eigen::Vector2d landing_correction_ = Eigen::Vector2d::Zero();
   std::optional<Eigen::Vector2d> aimed_target_;
   double phase_start_ = 0.0;
+  double load_duration_ = 0.0;  // of the load reference in progress [s]
   bool started_ = false;
   Domain last_domain_ = Domain::kDoubleSupport;
   Foot last_stance_ = Foot::kLeft;
