@@ -84,8 +84,9 @@ TEST_F(Faults, TheFallAfterThePushIsReportedWithStepAndTime) {
   const bool missed = run["status"] == "missed_stone";
   EXPECT_EQ(run["failure"]["step"].get<int>(), static_cast<int>(steps.rows.size()) - (missed ? 1 : 0));
   if (!steps.rows.empty()) {
+    // steps.csv writes t to the millisecond.
     EXPECT_LE(steps.number(steps.rows.size() - 1, steps.column("t")),
-              run["failure"]["t"].get<double>());
+              run["failure"]["t"].get<double>() + 1e-3);
   }
 }
 
