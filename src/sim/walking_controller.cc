@@ -72,6 +72,8 @@ WalkingControllerSettings DefaultWalkingControllerSettings() {
   settings.timing = {0.40, 0.65, 26, 0.04};
   settings.dcm_feedback_rate = 4.0;
   settings.landing_correction_gain = 0.5;
+  settings.placement_range = 0.01;
+  settings.placement_limit = 0.015;
   settings.load_timing = {0.04, 0.16, 13, 0.04};
   return settings;
 }
@@ -225,7 +227,7 @@ const GaitReference& WalkingController::SwingReference(Side stance, const StepCo
   const Eigen::Vector2d target =
       context.course_done ? Eigen::Vector2d(lift.head<2>()) : context.target;
   const Eigen::Vector2d aim = target - UpdateLandingCorrection(stance, p, target, context);
-  const Eigen::Vector3d land(aim.x(), aim.y(), stance_sole.position.z() - settings_.landing_depth);
+  Eigen::Vector3d land(aim.x(), aim.y(), stance_sole.position.z() - settings_.landing_depth);
   double height = 0.0;
   ComState start = MeasureCom(stance, &height);
   LipGait gait = PlanningGait(height);
@@ -290,7 +292,24 @@ const GaitReference& WalkingController::SwingReference(Side stance, const StepCo
   gait.single_support = plan.single_support;
   dt = gait.single_support / (n - 1);
   if (!context.course_done) {
-    predicted_dcm_ = target + PredictStepEndDcm(gait, start, target - p, zmp_offset_, bias + correction);
+    // What u could not steer: move the foothold inside the window to take it up
+    // (ξ_end − f falls by k(E_d − 1) per metre the foothold moves forward).
+    const Eigen::Vector2d base = target - p;
+    const Eigen::Vector2d miss =
+        PredictStepEndDcm(gait, start, base, zmp_offset_, bias + correction) -
+        NominalDcmOffset(PlanningGait(height), next_step, Eigen::Vector2d(bias.x(), -bias.y()));
+    const double gain = PredictStepEndDcm(gait, start, base, zmp_offset_, bias + correction).x() -
+                        PredictStepEndDcm(gait, start, base + Eigen::Vector2d(1.0, 0.0), zmp_offset_,
+                                          bias + correction).x();
+    const double range = settings_.placement_range;
+    const Eigen::Vector2d placed =
+        (aim + (miss / gain).cwiseMax(-range).cwiseMin(range) - target)
+            .cwiseMax(-settings_.placement_limit)
+            .cwiseMin(settings_.placement_limit) +
+        target;
+    land.head<2>() = placed;
+    predicted_dcm_ =
+        placed + PredictStepEndDcm(gait, start, placed - p, zmp_offset_, bias + correction);
   }
   com_path(zmp_offset_, &plan_.com_path);
   swing_plan_ = {p, dt, gait.omega(), true};

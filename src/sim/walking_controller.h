@@ -80,6 +80,11 @@ struct WalkingControllerSettings {
   double dcm_correction_gain = 0.6;
   StepTiming timing;               // single-support durations the step planner may pick
   DoubleSupportTiming load_timing;  // double-support durations after a touchdown
+  // Foot placement inside the stone's window: the foothold moves by up to this [m] per
+  // axis to take up the divergent-component miss that u could not steer, and the aim
+  // (with the landing correction) stays within placement_limit of the target.
+  double placement_range = 0.0;
+  double placement_limit = 0.02;
   // Step-to-step correction of where the swing sole is aimed: the share of each
   // touchdown's error from its target (measured at the next plan) added to the offset
   // every later step aims with, y mirrored per foot. 0: aim at the target.
