@@ -75,6 +75,7 @@ std::map<std::string, std::string> TreeHashes(const std::string& dir) {
 // run.json without what is measured (wall times, QP and tick times).
 nlohmann::json WithoutMeasuredTimes(nlohmann::json run) {
   run.erase("timings");
+  run.erase("memory");  // the process's resident set, measured
   run.erase("control_tick");
   for (const char* key : {"median_us", "p99_us", "max_us"}) run["qp"].erase(key);
   return run;
@@ -83,7 +84,7 @@ nlohmann::json WithoutMeasuredTimes(nlohmann::json run) {
 // `run` renders video.mp4 and strip.png on a second thread while it simulates;
 // --render-after renders them from the finished files. Both must write the same bytes
 // in every file, except the ones that hold measured times: timing.csv, run.json's
-// timings, and the report's QP-time figure and tables.
+// timings and memory, and the report's QP-time figure and tables.
 TEST(Determinism, VideoRenderedBesideTheSimulationIsByteIdenticalToAfterIt) {
   const std::string root = ScratchDir("render_beside");
   const std::string beside = (fs::path(root) / "beside").string();
