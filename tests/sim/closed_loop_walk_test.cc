@@ -116,7 +116,7 @@ TEST(WalkingController, WalksTwoStepsInsideTheirWindowsWithoutQpFailure) {
     EXPECT_EQ(steps.number(i, steps.column("within_tolerance")), 1.0) << "step " << i;
     EXPECT_EQ(steps.number(i, steps.column("on_stone")), 1.0) << "step " << i;
   }
-  // Single support lasts about the planned 0.51 s (the sole lands on time).
+  // Single support lasts about the planned 0.55 s (the sole lands on time).
   const double swing = steps.number(1, steps.column("t")) - steps.number(0, steps.column("t"));
   EXPECT_GT(swing, 0.45);
   EXPECT_LT(swing, 0.75);
