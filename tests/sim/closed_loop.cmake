@@ -17,3 +17,8 @@ stonewalk_test(closed_loop_walk_tests
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/closed_loop_walk_test.cc
   LIBS stonewalk_sim stonewalk_control stonewalk_model stonewalk_core
        stonewalk_allocation_counter)
+
+# The walking controller on the paper's stepping-stone courses (stepping_stones_tests).
+stonewalk_test(stepping_stones_tests
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/stepping_stones_test.cc
+  LIBS stonewalk_sim stonewalk_control stonewalk_model stonewalk_core)

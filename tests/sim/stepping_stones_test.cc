@@ -1,0 +1,85 @@
+// The walking controller on the paper's stepping-stone courses (issue 5), from the run's
+// own files: the built-in case1 (length 22–50 cm), case2 (width 12–33 cm) and case3
+// (both), and an explicit course alternating the width's extremes (12 ↔ 33 cm) every
+// step. Each must land every touchdown on its stone and inside its ±2.5 cm window, with
+// no QP failure, no torque past its limit and every barrier h ≥ −1e-3 m over the run.
+// Fewer steps than the issue's 30 keep CI short; README "Status" has the 30-step figures.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/csv.h"
+#include "core/json_file.h"
+#include "core/scenario.h"
+#include "model/model.h"
+#include "sim/run_loop.h"
+#include "sim/walking_controller.h"
+
+namespace stonewalk {
+namespace {
+
+constexpr int kSteps = 12;
+
+// Simulates `scenario` for kSteps steps into a fresh directory and checks the issue's
+// criteria from what the run wrote.
+void ExpectEveryStepOnItsStone(Scenario scenario, const std::string& name) {
+  scenario.walk.steps = kSteps;
+  RunSettings settings;
+  settings.robot_xml = DefaultModelPath();
+  const auto dir = std::filesystem::temp_directory_path() / ("stonewalk_stones_" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const RunOutcome outcome =
+      SimulateRun(scenario, settings, WalkingControllerFactory(scenario), dir.string());
+  EXPECT_EQ(outcome.status, RunStatus::kCompleted) << outcome.summary["failure"].dump();
+
+  const CsvTable steps = ReadCsv((dir / "steps.csv").string());
+  ASSERT_EQ(steps.rows.size(), static_cast<size_t>(kSteps));
+  for (size_t i = 0; i < steps.rows.size(); ++i) {
+    EXPECT_LE(std::abs(steps.number(i, steps.column("length_error"))), 0.025) << "step " << i;
+    EXPECT_LE(std::abs(steps.number(i, steps.column("width_error"))), 0.025) << "step " << i;
+    EXPECT_EQ(steps.number(i, steps.column("on_stone")), 1.0) << "step " << i;
+  }
+  const nlohmann::json run = ReadJson((dir / "run.json").string());
+  EXPECT_EQ(run["qp"]["failures"].get<int>(), 0);
+  for (const char* h : {"h1", "h2", "h3", "h4"}) {
+    ASSERT_TRUE(run["barrier_min"][h].is_number()) << h;
+    EXPECT_GE(run["barrier_min"][h].get<double>(), -1e-3) << h;
+  }
+  const CsvTable trace = ReadCsv((dir / "trace.csv").string());
+  for (int k = 0; k < 15; ++k) {
+    const int column = trace.column("ctrl" + std::to_string(k));
+    for (size_t i = 0; i < trace.rows.size(); ++i) {
+      ASSERT_LE(std::abs(trace.number(i, column)), 250.0) << "ctrl" << k << " row " << i;
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(SteppingStones, Case1LengthVariesFrom22To50Centimetres) {
+  ExpectEveryStepOnItsStone(LoadScenario("case1"), "case1");
+}
+
+TEST(SteppingStones, Case2WidthVariesFrom12To33Centimetres) {
+  ExpectEveryStepOnItsStone(LoadScenario("case2"), "case2");
+}
+
+TEST(SteppingStones, Case3LengthAndWidthVary) {
+  ExpectEveryStepOnItsStone(LoadScenario("case3"), "case3");
+}
+
+TEST(SteppingStones, WidthAlternatingBetweenItsExtremesEveryStep) {
+  Scenario scenario = LoadScenario("flat");
+  scenario.terrain.targets.clear();
+  for (int i = 0; i < kSteps; ++i) {
+    scenario.terrain.targets.push_back({0.366, i % 2 == 0 ? 0.12 : 0.33});
+  }
+  ExpectEveryStepOnItsStone(scenario, "alternating_width");
+}
+
+}  // namespace
+}  // namespace stonewalk
