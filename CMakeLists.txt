@@ -37,8 +37,11 @@ target_compile_definitions(stonewalk_flags INTERFACE
                            STONEWALK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            STONEWALK_VERSION="${PROJECT_VERSION}")
 if(STONEWALK_SANITIZE)
+  # GCC 12 with the sanitizers reports std::regex's own std::function members as "maybe
+  # uninitialized" (a false positive inside libstdc++); keep it a warning there.
   target_compile_options(stonewalk_flags INTERFACE -fsanitize=address,undefined
-                         -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+                         -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+                         -Wno-error=maybe-uninitialized)
   target_link_options(stonewalk_flags INTERFACE -fsanitize=address,undefined)
 endif()
 
