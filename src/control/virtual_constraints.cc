@@ -178,6 +178,17 @@ OutputDynamics::OutputDynamics(int n2_in, int nu)
       drift(Eigen::VectorXd::Zero(1 + n2_in)),
       desired(Eigen::VectorXd::Zero(n2_in)) {}
 
+void ReleaseCentreOfMassOutputs(const OutputDynamics& in, OutputDynamics* out) {
+  *out = in;
+  // η = (y1, y2, ẏ2): y1 is row 0 of A and L²f, output r is row 1 + r.
+  for (const int row : {0, 1 + kStanceAnkleRoll}) {
+    out->A.row(row).setZero();
+    out->drift(row) = 0.0;
+    out->eta(row) = 0.0;
+    if (row > 0) out->eta(row + out->n2) = 0.0;
+  }
+}
+
 OutputTracker::OutputTracker(const GaitReference& reference, int nv, int nu, double blend_time)
     : reference_(reference),
       blend_time_(blend_time),

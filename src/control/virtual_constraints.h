@@ -161,6 +161,12 @@ struct OutputDynamics {
   Eigen::VectorXd desired;  // y2^d including the entry blend, n2
 };
 
+// Single support: `in` without y1 (δp_hip) and the stance ankle roll, the two outputs
+// that place the centre of mass over the stance sole (their η entries and their rows of
+// A and L²f zeroed), into *out (sized like `in`; no allocation then). A controller that
+// steers the centre of pressure instead (QpContacts::track_cop) leaves them free.
+void ReleaseCentreOfMassOutputs(const OutputDynamics& in, OutputDynamics* out);
+
 // Desired outputs in τ, the decaying entry offset (BRIEF §8: after a domain switch the
 // desired outputs start at the actual ones and blend into the Bézier curves), and the
 // assembly of η, A and L²f from the constrained dynamics q̈ = a_q + B_q u.

@@ -62,15 +62,7 @@ void ClfQpController::Tick(const mjData* d, const StepContext& context, TickReco
   output_dynamics_ = outputs;
   const bool track_cop = single && cop_target_.has_value();
   if (track_cop) {
-    // η = (y1, y2, ẏ2): drop y1 and the stance ankle roll's pair (rows of A and L²f too).
-    free_com_outputs_ = *outputs;
-    const int n2 = free_com_outputs_.n2;
-    for (const int row : {0, 1 + kStanceAnkleRoll}) {
-      free_com_outputs_.A.row(row).setZero();
-      free_com_outputs_.drift(row) = 0.0;
-      free_com_outputs_.eta(row) = 0.0;
-      if (row > 0) free_com_outputs_.eta(row + n2) = 0.0;
-    }
+    ReleaseCentreOfMassOutputs(*outputs, &free_com_outputs_);
     outputs = &free_com_outputs_;
   }
   record.tau = outputs->tau;

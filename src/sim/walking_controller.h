@@ -11,21 +11,31 @@
 // Steps. The controller does not track the optimised gait (models/durus/gait_nominal.json)
 // yet (README Status); each domain's reference is planned when the domain begins, from
 // the measured state, with the linear inverted pendulum of control/lip_step_planner.h:
-// - Single support (swing): the planner picks the centre-of-pressure offset u that steers
-//   the divergent component toward the nominal gait's for the next foothold, and predicts
-//   the centre of mass over the step. The swing sole goes from where it is to the target,
-//   `landing_depth` below the stance sole, over a bump of `swing_clearance`. Step barriers
-//   h1..h4 act as in ClfQpController. The pendulum's height z0 is the centre of mass's
-//   measured height above the stance sole (about 0.91 m while walking, not the pelvis's
-//   0.95). Each plan's predicted ξ at the end of its step is compared with the ξ measured
-//   at the next plan; a share of that error (`dcm_correction_gain`) accumulates into a
-//   bias the later steps plan with, step-to-step integral action against what the
+// - Single support (swing): the planner (PlanStep) picks the centre-of-pressure offset u
+//   and the single-support duration (settings.timing) that steer the divergent component
+//   ξ toward the periodic gait of the next step (the stone after the target), and
+//   predicts the centre of mass over the step. The swing sole goes from where it is to
+//   the aim, `landing_depth` below the stance sole, over a bump of `swing_clearance`. The
+//   aim is the target moved by a step-to-step landing correction and, up to
+//   `placement_range`, by the foothold change that takes up the ξ miss u could not steer
+//   (it stays within `placement_limit` of the target, inside the barriers' window). Step
+//   barriers h1..h4 act as in ClfQpController. The pendulum's height z0 is the centre of
+//   mass's measured height above the stance sole (about 0.91 m while walking, not the
+//   pelvis's 0.95). Each plan's predicted ξ at the end of its step is compared with the ξ
+//   measured at the next plan; a share of that error (`dcm_correction_gain`) accumulates
+//   into a bias the later steps plan with, step-to-step integral action against what the
 //   pendulum does not model (measured: x errors of +1 to +4 cm every step).
+//   Every tick of single support closes the loop on ξ (BalanceCop): the QP stops tracking
+//   the two outputs that place the centre of mass over the stance sole and instead pulls
+//   the stance sole's centre of pressure to u + (1 + k/ω)(ξ − ξ_plan), k =
+//   `dcm_feedback_rate` (ClfQpController::SetCopTarget).
 // - Double support after a touchdown (load): the centre of pressure moves from the rear
-//   sole to the front one over gait.double_support while the springs hand the weight
-//   over (front from its measured compression to the full weight's, rear to none). When
-//   that time is up the next step's swing reference starts on the front foot; the run
-//   loop's lift-off of the rear sole continues it without a restart.
+//   sole to the front one while the springs hand the weight over (front from its
+//   measured compression to the full weight's, rear to none). Its duration
+//   (settings.load_timing, LoadDuration) brings ξ to the last plan's prediction, so a
+//   touchdown that came late is caught up. When that time is up the next step's swing
+//   reference starts on the front foot; the run loop's lift-off of the rear sole
+//   continues it without a restart.
 // - After the last stone the centre of mass moves to between the feet in `stop_time`.
 // Each reference is `samples` poses by inverse kinematics on the model (damped least
 // squares on a scratch mjData: soles flat, pelvis upright at `pelvis_height` above the

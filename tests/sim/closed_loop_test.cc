@@ -221,6 +221,59 @@ TEST(ClfEcbfQp, BarrierClfAndContactRowsHoldAtTheQpSolution) {
   EXPECT_LE(std::abs(moment.z()), c.yaw_moment_arm * f.z() + 1e-6);
 }
 
+// With the centre-of-mass outputs released (ReleaseCentreOfMassOutputs) and the stance
+// sole's centre of pressure tracked, the QP's predicted wrench puts the centre of
+// pressure at each target inside the sole, and the released rows no longer enter V.
+TEST(ClfEcbfQp, TrackedCentreOfPressureIsWhereTheSoleWrenchActs) {
+  testing::WeightShiftLoop loop;
+  TickRecord record;
+  while (loop.data()->time < 3.0) loop.Step(&record);
+  ASSERT_EQ(loop.context().domain, Domain::kSingleSupport);
+  const mjModel* m = loop.model();
+  const JointMap& map = loop.map();
+  const RobotState& state = loop.controller().state();
+  Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(7, m->nv);
+  Eigen::VectorXd jdot_qdot = Eigen::VectorXd::Zero(7);
+  jacobian.topRows<6>() = state.left_sole.jacobian;
+  jacobian(6, map.dof[kRightSpring]) = 1.0;
+  jdot_qdot.head<6>() = state.left_sole.jdot_qdot;
+  ConstrainedDynamics single_support(m->nv, m->nu, 7);
+  const ConstrainedDynamicsResult& dynamics =
+      single_support.Solve(state.dynamics, jacobian, jdot_qdot);
+  ASSERT_TRUE(dynamics.ok);
+  VirtualConstraints constraints(map);
+  ActualOutputs actual = constraints.MakeOutputs();
+  constraints.Evaluate(state, SupportDomain::kSingle, Side::kLeft, &actual);
+  OutputTracker tracker(loop.reference(), m->nv, m->nu, 0.15);
+  const OutputDynamics& outputs = tracker.Update(SupportDomain::kSingle, true, state.time, 2.0,
+                                                 actual, state.qvel, dynamics);
+  OutputDynamics released(outputs.n2, m->nu);
+  ReleaseCentreOfMassOutputs(outputs, &released);
+  EXPECT_EQ(released.A.row(0).norm(), 0.0);
+  EXPECT_EQ(released.A.row(1 + kStanceAnkleRoll).norm(), 0.0);
+  EXPECT_EQ(released.A.row(1 + kStanceKnee), outputs.A.row(1 + kStanceKnee));
+
+  ClfEcbfQp qp(m->nu);
+  for (const Eigen::Vector2d& target : {Eigen::Vector2d(0.03, -0.01), Eigen::Vector2d(-0.04, 0.015)}) {
+    QpContacts contacts;
+    contacts.feet = 1;
+    contacts.rotation[0] = state.left_sole.rotation;
+    contacts.min_normal_force[0] = 20.0;
+    contacts.track_cop = true;
+    contacts.cop = target;
+    contacts.cop_weight = 1.0;
+    const ClfEcbfQpResult& result =
+        qp.Solve(SupportDomain::kSingle, released, dynamics, contacts, nullptr, nullptr);
+    ASSERT_EQ(result.status, QpStatus::kOptimal);
+    const Eigen::VectorXd lambda = dynamics.force_offset + dynamics.force_gain * result.u;
+    const Eigen::Vector3d f = state.left_sole.rotation.transpose() * lambda.head<3>();
+    const Eigen::Vector3d moment = state.left_sole.rotation.transpose() * lambda.segment<3>(3);
+    // A pressure resultant f_z at (px, py) has sole-frame moment (py f_z, −px f_z).
+    EXPECT_NEAR(-moment.y() / f.z(), target.x(), 1e-3);
+    EXPECT_NEAR(moment.x() / f.z(), target.y(), 1e-3);
+  }
+}
+
 // The Jacobians and J̇q̇ of the virtual constraints (both domains, both stance feet) equal
 // central differences along q(t) = q ⊕ t q̇ (for which q̈ = 0): dy/dt = J q̇ and
 // d(J q̇)/dt = J̇q̇.
