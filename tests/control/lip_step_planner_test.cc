@@ -1,6 +1,7 @@
 // The linear-inverted-pendulum step planner (control/lip_step_planner.h): the closed-form
 // motion solves c̈ = ω²(c − z), the nominal divergent-component offsets make a periodic
-// gait, the planned ZMP offsets and initiation via point reach their goals, and the
+// gait (also with the swing's bias), the planned ZMP offsets, step durations and
+// initiation via point reach their goals, and the
 // angular-momentum ZMP shift balances the moment about the centre of mass.
 #include "control/lip_step_planner.h"
 
@@ -111,6 +112,49 @@ TEST(LipStepPlanner, PredictionMatchesThePropagatedStep) {
   ASSERT_LT(std::abs(u.y()), gait.zmp_limit.y());
   EXPECT_LT((PredictStepEndDcm(gait, near, f, u, b) - NominalDcmOffset(gait, NominalNextStep(gait, f))).norm(),
             1e-12);
+}
+
+// With a bias b every step (y mirrored with the stance), the offset NominalDcmOffset gives
+// for it makes the gait periodic with u = 0: the step ends at the next step's offset.
+TEST(LipStepPlanner, BiasedNominalOffsetsMakeAPeriodicGait) {
+  const LipGait gait;
+  const Eigen::Vector2d f(0.40, -0.21);  // left stance, right foot next
+  const Eigen::Vector2d b(0.14, 0.05);
+  ComState start;
+  start.velocity = {0.5, 0.1};
+  start.position = NominalDcmOffset(gait, f, b) - start.velocity / gait.omega();
+  const Eigen::Vector2d next_step(f.x(), -f.y());
+  const Eigen::Vector2d end = PredictStepEndDcm(gait, start, f, Eigen::Vector2d::Zero(), b);
+  EXPECT_LT((end - NominalDcmOffset(gait, next_step, Eigen::Vector2d(b.x(), -b.y()))).norm(), 1e-12);
+}
+
+// PlanStep with one candidate is PlanZmpOffset. When the offset saturates, the duration it
+// picks misses the goal by less than the nominal duration would, and stays in range.
+TEST(LipStepPlanner, StepTimingTakesUpWhatTheSaturatedOffsetCannot) {
+  const LipGait gait;
+  const Eigen::Vector2d f(0.30, 0.233);  // right stance, left foot next
+  const Eigen::Vector2d next_step = NominalNextStep(gait, f);
+  ComState start;  // 4 mm off the state that needs no correction
+  start.position = LiftoffDcmOffset(gait, f) + Eigen::Vector2d(0.004, -0.002);
+  const StepTiming fixed{gait.single_support, gait.single_support, 1, 0.0};
+  const StepPlan one = PlanStep(gait, start, f, Eigen::Vector2d::Zero(), fixed, next_step);
+  EXPECT_EQ(one.zmp_offset, PlanZmpOffset(gait, start, f));
+  EXPECT_EQ(one.single_support, gait.single_support);
+
+  start.position.x() += 0.08;  // ξ 8 cm further ahead: u_x saturates
+  const StepTiming adaptive{0.40, 0.65, 26, 0.04};
+  const StepPlan timed = PlanStep(gait, start, f, Eigen::Vector2d::Zero(), adaptive, next_step);
+  EXPECT_GE(timed.single_support, adaptive.shortest - 1e-12);
+  EXPECT_LE(timed.single_support, adaptive.longest + 1e-12);
+  EXPECT_NE(timed.single_support, gait.single_support);
+  const auto miss = [&](const StepPlan& plan) {
+    LipGait g = gait;
+    g.single_support = plan.single_support;
+    return (PredictStepEndDcm(g, start, f, plan.zmp_offset) - NominalDcmOffset(gait, next_step)).norm();
+  };
+  const StepPlan nominal = PlanStep(gait, start, f, Eigen::Vector2d::Zero(), fixed, next_step);
+  EXPECT_DOUBLE_EQ(std::abs(nominal.zmp_offset.x()), gait.zmp_limit.x());
+  EXPECT_LT(miss(timed), 0.5 * miss(nominal));
 }
 
 TEST(LipStepPlanner, InitiationViaPointBringsTheDcmToItsGoal) {
