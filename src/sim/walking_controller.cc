@@ -299,12 +299,12 @@ const GaitReference& WalkingController::SwingReference(Side stance, const StepCo
     // What u could not steer: move the foothold inside the window to take it up
     // (ξ_end − f falls by k(E_d − 1) per metre the foothold moves forward).
     const Eigen::Vector2d base = target - p;
+    const Eigen::Vector2d end = PredictStepEndDcm(gait, start, base, zmp_offset_, bias + correction);
     const Eigen::Vector2d miss =
-        PredictStepEndDcm(gait, start, base, zmp_offset_, bias + correction) -
-        NominalDcmOffset(PlanningGait(height), next_step, Eigen::Vector2d(bias.x(), -bias.y()));
-    const double gain = PredictStepEndDcm(gait, start, base, zmp_offset_, bias + correction).x() -
-                        PredictStepEndDcm(gait, start, base + Eigen::Vector2d(1.0, 0.0), zmp_offset_,
-                                          bias + correction).x();
+        end - NominalDcmOffset(PlanningGait(height), next_step, Eigen::Vector2d(bias.x(), -bias.y()));
+    // The prediction is affine in the foothold with the same slope on both axes.
+    const double gain = end.x() - PredictStepEndDcm(gait, start, base + Eigen::Vector2d(1.0, 0.0),
+                                                    zmp_offset_, bias + correction).x();
     const double range = settings_.placement_range;
     const Eigen::Vector2d placed =
         (aim + (miss / gain).cwiseMax(-range).cwiseMin(range) - target)
