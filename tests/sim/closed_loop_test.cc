@@ -140,31 +140,61 @@ TEST(ClosedLoop, StandsShiftsWeightAndLiftsAFootWithClfQp) {
 // satisfies, checked independently from the constrained dynamics, every ECBF condition
 // Ḃ + (γd − δγ)B ≥ 0 (eqs. (16), (25)), the relaxed CLF condition (10), the torque bounds
 // and the stance foot's contact admissibility.
-TEST(ClfEcbfQp, BarrierClfAndContactRowsHoldAtTheQpSolution) {
+// A real single-support state (the left foot stands, the right foot lifted by the closed
+// loop above, at 3 s): its constrained dynamics (stance sole and swing spring held) and
+// output dynamics.
+struct SingleSupportState {
+  SingleSupportState()
+      : m(loop.model()),
+        state(AdvanceToSingleSupport(loop)),
+        single_support(m->nv, m->nu, 7),
+        dynamics(Solve(loop.map(), state, &single_support)),
+        constraints(loop.map()),
+        actual(constraints.MakeOutputs()),
+        tracker(loop.reference(), m->nv, m->nu, 0.15),
+        outputs(Track(constraints, state, dynamics, &actual, &tracker)) {}
+
+  static const RobotState& AdvanceToSingleSupport(testing::WeightShiftLoop& loop) {
+    TickRecord record;
+    while (loop.data()->time < 3.0) loop.Step(&record);
+    return loop.controller().state();
+  }
+  static const ConstrainedDynamicsResult& Solve(const JointMap& map, const RobotState& state,
+                                                ConstrainedDynamics* single_support) {
+    Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(7, state.qvel.size());
+    Eigen::VectorXd jdot_qdot = Eigen::VectorXd::Zero(7);
+    jacobian.topRows<6>() = state.left_sole.jacobian;
+    jacobian(6, map.dof[kRightSpring]) = 1.0;
+    jdot_qdot.head<6>() = state.left_sole.jdot_qdot;
+    return single_support->Solve(state.dynamics, jacobian, jdot_qdot);
+  }
+  static const OutputDynamics& Track(const VirtualConstraints& constraints, const RobotState& state,
+                                     const ConstrainedDynamicsResult& dynamics, ActualOutputs* actual,
+                                     OutputTracker* tracker) {
+    constraints.Evaluate(state, SupportDomain::kSingle, Side::kLeft, actual);
+    return tracker->Update(SupportDomain::kSingle, true, state.time, 2.0, *actual, state.qvel,
+                           dynamics);
+  }
+
   testing::WeightShiftLoop loop;
-  TickRecord record;
-  while (loop.data()->time < 3.0) loop.Step(&record);
-  ASSERT_EQ(loop.context().domain, Domain::kSingleSupport);
-  const mjModel* m = loop.model();
-  const JointMap& map = loop.map();
-  const RobotState& state = loop.controller().state();
+  const mjModel* m;
+  const RobotState& state;
+  ConstrainedDynamics single_support;
+  const ConstrainedDynamicsResult& dynamics;
+  VirtualConstraints constraints;
+  ActualOutputs actual;
+  OutputTracker tracker;
+  const OutputDynamics& outputs;
+};
 
-  Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(7, m->nv);
-  Eigen::VectorXd jdot_qdot = Eigen::VectorXd::Zero(7);
-  jacobian.topRows<6>() = state.left_sole.jacobian;
-  jacobian(6, map.dof[kRightSpring]) = 1.0;
-  jdot_qdot.head<6>() = state.left_sole.jdot_qdot;
-  ConstrainedDynamics single_support(m->nv, m->nu, 7);
-  const ConstrainedDynamicsResult& dynamics =
-      single_support.Solve(state.dynamics, jacobian, jdot_qdot);
-  ASSERT_TRUE(dynamics.ok);
-
-  VirtualConstraints constraints(map);
-  ActualOutputs actual = constraints.MakeOutputs();
-  constraints.Evaluate(state, SupportDomain::kSingle, Side::kLeft, &actual);
-  OutputTracker tracker(loop.reference(), m->nv, m->nu, 0.15);
-  const OutputDynamics& outputs = tracker.Update(SupportDomain::kSingle, true, state.time, 2.0,
-                                                 actual, state.qvel, dynamics);
+TEST(ClfEcbfQp, BarrierClfAndContactRowsHoldAtTheQpSolution) {
+  const SingleSupportState ss;
+  ASSERT_EQ(ss.loop.context().domain, Domain::kSingleSupport);
+  ASSERT_TRUE(ss.dynamics.ok);
+  const mjModel* m = ss.m;
+  const RobotState& state = ss.state;
+  const ConstrainedDynamicsResult& dynamics = ss.dynamics;
+  const OutputDynamics& outputs = ss.outputs;
 
   const Eigen::Matrix3d to_swing = SwingCoordinateMatrix(0.0, false);
   SwingKinematics swing(m->nu);
@@ -225,28 +255,13 @@ TEST(ClfEcbfQp, BarrierClfAndContactRowsHoldAtTheQpSolution) {
 // sole's centre of pressure tracked, the QP's predicted wrench puts the centre of
 // pressure at each target inside the sole, and the released rows no longer enter V.
 TEST(ClfEcbfQp, TrackedCentreOfPressureIsWhereTheSoleWrenchActs) {
-  testing::WeightShiftLoop loop;
-  TickRecord record;
-  while (loop.data()->time < 3.0) loop.Step(&record);
-  ASSERT_EQ(loop.context().domain, Domain::kSingleSupport);
-  const mjModel* m = loop.model();
-  const JointMap& map = loop.map();
-  const RobotState& state = loop.controller().state();
-  Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(7, m->nv);
-  Eigen::VectorXd jdot_qdot = Eigen::VectorXd::Zero(7);
-  jacobian.topRows<6>() = state.left_sole.jacobian;
-  jacobian(6, map.dof[kRightSpring]) = 1.0;
-  jdot_qdot.head<6>() = state.left_sole.jdot_qdot;
-  ConstrainedDynamics single_support(m->nv, m->nu, 7);
-  const ConstrainedDynamicsResult& dynamics =
-      single_support.Solve(state.dynamics, jacobian, jdot_qdot);
-  ASSERT_TRUE(dynamics.ok);
-  VirtualConstraints constraints(map);
-  ActualOutputs actual = constraints.MakeOutputs();
-  constraints.Evaluate(state, SupportDomain::kSingle, Side::kLeft, &actual);
-  OutputTracker tracker(loop.reference(), m->nv, m->nu, 0.15);
-  const OutputDynamics& outputs = tracker.Update(SupportDomain::kSingle, true, state.time, 2.0,
-                                                 actual, state.qvel, dynamics);
+  const SingleSupportState ss;
+  ASSERT_EQ(ss.loop.context().domain, Domain::kSingleSupport);
+  ASSERT_TRUE(ss.dynamics.ok);
+  const mjModel* m = ss.m;
+  const RobotState& state = ss.state;
+  const ConstrainedDynamicsResult& dynamics = ss.dynamics;
+  const OutputDynamics& outputs = ss.outputs;
   OutputDynamics released(outputs.n2, m->nu);
   ReleaseCentreOfMassOutputs(outputs, &released);
   EXPECT_EQ(released.A.row(0).norm(), 0.0);
