@@ -266,10 +266,16 @@ const OutputDynamics& OutputTracker::Update(SupportDomain domain, bool entering,
   }
   const double tau = SaturatePhase(tau_raw);
   curves_[static_cast<size_t>(d)].Evaluate(tau, bez_.head(n2), bez1_.head(n2), bez2_.head(n2));
-  if (tau != tau_raw) {  // past either end the desired outputs hold their end values
+  double hip_tau_dot = tau_dot;  // δp_hip^d holds past either end
+  if (tau_raw > 1.0 && tau_raw <= 1.0 + ref.overrun) {  // on along the end tangents
+    bez_.head(n2) += (tau_raw - 1.0) * bez1_.head(n2);
+    bez2_.setZero();
+    hip_tau_dot = 0.0;
+  } else if (tau != tau_raw) {  // past either end the desired outputs hold their end values
+    if (tau_raw > 1.0) bez_.head(n2) += ref.overrun * bez1_.head(n2);
     bez1_.setZero();
     bez2_.setZero();
-    tau_dot = 0.0;
+    tau_dot = hip_tau_dot = 0.0;
     phase_gain = 0.0;
   }
   o.tau = tau;
@@ -313,13 +319,13 @@ const OutputDynamics& OutputTracker::Update(SupportDomain domain, bool entering,
     if (hip_curves_.empty()) {
       const double sigma = tau * tau * (3.0 - 2.0 * tau);
       hip_desired = ref.hip_start + sigma * span;
-      hip_desired_rate = 6.0 * tau * (1.0 - tau) * tau_dot * span;
-      hip_desired_acc = 6.0 * (1.0 - 2.0 * tau) * tau_dot * tau_dot * span;
-    } else {  // τ̇ is 0 past the ends, so the hip holds its end value there
+      hip_desired_rate = 6.0 * tau * (1.0 - tau) * hip_tau_dot * span;
+      hip_desired_acc = 6.0 * (1.0 - 2.0 * tau) * hip_tau_dot * hip_tau_dot * span;
+    } else {  // hip_tau_dot is 0 past the ends, so the hip holds its end value there
       hip_curves_[static_cast<size_t>(d)].Evaluate(tau, hip_value_, hip_first_, hip_second_);
       hip_desired = hip_value_(0);
-      hip_desired_rate = hip_first_(0) * tau_dot;
-      hip_desired_acc = hip_second_(0) * tau_dot * tau_dot;
+      hip_desired_rate = hip_first_(0) * hip_tau_dot;
+      hip_desired_acc = hip_second_(0) * hip_tau_dot * hip_tau_dot;
     }
     hip_feedback = gain * (hip_desired - actual.hip_position);
     hip_feedback_rate = gain * (hip_desired_rate - hip_rate);

@@ -104,6 +104,10 @@ struct DomainReference {
   double hip_start = 0.0;  // δp_hip(q⁺), where τ = 0 [m]
   double hip_end = 0.1;    // δp_hip(q⁻), where τ = 1 [m]
   double duration = 0.3;   // nominal time in the domain [s]; sets τ for PhaseSource::kTime
+  // How far past τ = 1 the desired outputs go on along the curves' end tangents before
+  // they hold (a swing whose touchdown comes late keeps descending); 0: they hold at 1.
+  // δp_hip^d holds at τ = 1 either way.
+  double overrun = 0.0;
   // PhaseSource::kTime only, optional: 8 Bézier coefficients of δp_hip^d(τ). Empty: the
   // smoothstep from hip_start to hip_end of GaitReference::hip_position_gain's comment.
   Eigen::RowVectorXd hip_path;

@@ -80,11 +80,12 @@ void ClfQpController::Tick(const mjData* d, const StepContext& context, TickReco
         const Eigen::Vector3d target =
             to_swing * Eigen::Vector3d(context.target.x() - stance_sole.position.x(),
                                        context.target.y() - stance_sole.position.y(), 0.0);
+        const double half = context.tolerance - settings_.window_margin;
         StepWindow window;
-        window.length_min = target.x() - context.tolerance;
-        window.length_max = target.x() + context.tolerance;
-        window.width_min = target.y() - context.tolerance;
-        window.width_max = target.y() + context.tolerance;
+        window.length_min = target.x() - half;
+        window.length_max = target.x() + half;
+        window.width_min = target.y() - half;
+        window.width_max = target.y() + half;
         try {
           barriers_.emplace(window, SwingStart{swing_.p.x(), swing_.p.y()},
                             settings_.barrier_params);

@@ -38,6 +38,11 @@ struct ClfQpControllerSettings {
   double stance_min_normal_force = 20.0;  // f_z floor of the stance sole in ss [N]
   bool step_barriers = true;           // h1..h4 toward context.target in ss
   StepBarrierParams barrier_params;    // l1, d2, O3/O4 radii (step_barriers.h)
+  // The barriers' window is the stone's tolerance less this [m] on each side: h1..h4 hold
+  // the sole centre inside the window at zero height, but a sole first touches with its
+  // centre a few millimetres up (tilted by a degree), where the O2 dome is a few
+  // millimetres shorter (eq. (31)).
+  double window_margin = 0.0;
   double cop_weight = 1.0;             // SetCopTarget's cost weight, per (N·m)²
 };
 

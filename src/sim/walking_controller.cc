@@ -79,6 +79,13 @@ WalkingControllerSettings DefaultWalkingControllerSettings() {
   settings.placement_range = 0.01;
   settings.placement_limit = 0.015;
   settings.load_timing = {0.04, 0.16, 13, 0.04};
+  // A late touchdown (measured: 50-120 ms late before most missed stones) left ξ far
+  // ahead of its plan; the sole now meets the ground moving down at 0.2 m/s and keeps
+  // descending past the planned end. The window margin takes up the O2 dome's few
+  // millimetres at the height where a slightly tilted sole first touches.
+  settings.touchdown_speed = 0.2;
+  settings.swing_overrun = 0.2;
+  settings.controller.window_margin = 0.005;
   return settings;
 }
 
@@ -256,13 +263,15 @@ const GaitReference& WalkingController::SwingReference(Side stance, const StepCo
   const double clearance = settings_.swing_clearance;
   const auto targets = [&](double t) {
     const double s = t / gait.single_support;
-    // Horizontally minimum jerk; vertically a bump of height `clearance` and the descent
-    // to `land` in the last part, so the sole meets the ground near s = 1.
+    // Horizontally minimum jerk; vertically a bump of height `clearance`, the descent to
+    // `land` in the last part, and v·T·s²(1 − s), whose slope at s = 1 makes the sole
+    // meet the ground moving down at v = touchdown_speed.
     const double sigma = s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
     PoseTarget pose;
     pose.swing_position.head<2>() = lift.head<2>() + sigma * (land - lift).head<2>();
     pose.swing_position.z() = lift.z() + std::pow(s, 6) * (land.z() - lift.z()) +
-                              clearance * 16.0 * s * s * (1.0 - s) * (1.0 - s);
+                              clearance * 16.0 * s * s * (1.0 - s) * (1.0 - s) +
+                              settings_.touchdown_speed * gait.single_support * s * s * (1.0 - s);
     pose.swing_rotation = rotation;
     pose.com = p + path[static_cast<size_t>(std::lround(t / dt))].position;
     pose.pelvis_height = settings_.pelvis_height;
@@ -416,6 +425,7 @@ void WalkingController::FitReference(SupportDomain domain, Side stance, double d
     ref.hip_start = fit(rows, 0);
     ref.hip_end = fit(rows, kBezierOrder);
     ref.duration = duration;
+    ref.overrun = each == SupportDomain::kSingle ? settings_.swing_overrun : 0.0;
   }
 }
 

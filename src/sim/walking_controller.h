@@ -15,8 +15,9 @@
 //   and the single-support duration (settings.timing) that steer the divergent component
 //   ξ toward the periodic gait of the next step (the stone after the target), and
 //   predicts the centre of mass over the step. The swing sole goes from where it is to
-//   the aim, `landing_depth` below the stance sole, over a bump of `swing_clearance`. The
-//   aim is the target moved by a step-to-step landing correction and, up to
+//   the aim, `landing_depth` below the stance sole, over a bump of `swing_clearance`,
+//   arriving at `touchdown_speed`; a touchdown later than planned finds the reference
+//   still descending (`swing_overrun`). The aim is the target moved by a step-to-step landing correction and, up to
 //   `placement_range`, by the foothold change that takes up the ξ miss u could not steer
 //   (it stays within `placement_limit` of the target, inside the barriers' window). Step
 //   barriers h1..h4 act as in ClfQpController. The pendulum's height z0 is the centre of
@@ -83,6 +84,10 @@ struct WalkingControllerSettings {
   LipGait gait;                    // durations, nominal step (its com_height is measured, see below)
   double swing_clearance = 0.09;   // sole height at mid-swing [m]
   double landing_depth = 0.005;    // end-of-swing sole below the stance sole height [m]
+  double touchdown_speed = 0.0;    // the swing sole's planned descent speed at the end [m/s]
+  // A touchdown later than planned: the swing reference goes on along its end tangent
+  // for this share of the single-support duration (DomainReference::overrun).
+  double swing_overrun = 0.0;
   double pelvis_height = 0.95;     // pelvis origin above the stance sole in the poses [m]
   double stop_time = 1.0;          // after the last stone: centre of mass to mid-feet [s]
   // Step-to-step correction: the share of each step's divergent-component prediction

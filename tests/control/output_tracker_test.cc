@@ -2,7 +2,8 @@
 // DomainReference::hip_path): the velocity output y1 = δṗ_hip − ḃ(τ) − k(b(τ) − δp_hip)
 // follows the hip Bézier b, its drift carries −b̈ − k(ḃ − δṗ_hip), past τ = 1 the hip holds
 // b(1), and the reference is refused with a state-based phase or a wrong size; a
-// same-sized reference replaces the old in place.
+// same-sized reference replaces the old in place. With an overrun, the outputs past τ = 1
+// go on along the curves' end tangents and then hold.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -64,6 +65,46 @@ TEST(OutputTracker, VelocityOutputFollowsTheHipPath) {
       tracker.Update(SupportDomain::kSingle, false, 2 * duration, 0.0, actual, qvel, dynamics);
   const double end = reference.domains[1].hip_path(7);
   EXPECT_NEAR(late.eta(0), hip_rate - k * (end - hip), 1e-12);
+}
+
+TEST(OutputTracker, PastTheEndTheOutputsGoOnAlongTheEndTangentsForTheOverrun) {
+  const double duration = 0.5, overrun = 0.2;
+  GaitReference reference = HipPathReference(duration);
+  DomainReference& single = reference.domains[static_cast<size_t>(SupportDomain::kSingle)];
+  for (int i = 0; i < single.alpha.rows(); ++i) {
+    for (int j = 0; j < 8; ++j) single.alpha(i, j) = 0.1 * (i + 1) * j * j - 0.05 * i;
+  }
+  single.overrun = overrun;
+  OutputTracker tracker(reference, kNv, kNu, 0.1);
+  ActualOutputs actual(kNv);
+  actual.count = OutputCount(SupportDomain::kSingle);
+  const Eigen::VectorXd qvel = Eigen::VectorXd::Zero(kNv);
+  ConstrainedDynamicsResult dynamics;
+  dynamics.qacc_offset = Eigen::VectorXd::Zero(kNv);
+  dynamics.qacc_gain = Eigen::MatrixXd::Zero(kNv, kNu);
+  tracker.Update(SupportDomain::kSingle, true, 0.0, 0.0, actual, qvel, dynamics);
+
+  const BezierValue end = Bezier(single.alpha).Evaluate(1.0);
+  const int n2 = actual.count;
+  const double k = reference.hip_position_gain, hip_end = single.hip_path(7);
+  // Halfway through the overrun (τ = 1.1): b(1) + 0.1 b′(1), rate b′(1)/T, no b″ term.
+  const OutputDynamics& over = tracker.Update(SupportDomain::kSingle, false,
+                                              duration * (1.0 + 0.5 * overrun), 0.0, actual,
+                                              qvel, dynamics);
+  for (int i = 0; i < n2; ++i) {
+    EXPECT_NEAR(over.desired(i), end.value(i) + 0.5 * overrun * end.first(i), 1e-12) << i;
+    EXPECT_NEAR(over.eta(1 + n2 + i), -end.first(i) / duration, 1e-12) << i;
+    EXPECT_NEAR(over.drift(1 + i), 0.0, 1e-12) << i;
+  }
+  EXPECT_NEAR(over.eta(0), -k * hip_end, 1e-12);  // the hip holds b(1) all the same
+  // Past the overrun: held where the tangent ended, at rest.
+  const OutputDynamics& held =
+      tracker.Update(SupportDomain::kSingle, false, 2.0 * duration, 0.0, actual, qvel, dynamics);
+  for (int i = 0; i < n2; ++i) {
+    EXPECT_NEAR(held.desired(i), end.value(i) + overrun * end.first(i), 1e-12) << i;
+    EXPECT_NEAR(held.eta(1 + n2 + i), 0.0, 1e-12) << i;
+  }
+  EXPECT_NEAR(held.eta(0), -k * hip_end, 1e-12);
 }
 
 TEST(OutputTracker, HipPathNeedsATimePhaseAndEightCoefficients) {
