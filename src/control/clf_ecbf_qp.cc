@@ -1,5 +1,6 @@
 #include "control/clf_ecbf_qp.h"
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -78,9 +79,18 @@ ClfEcbfQp::ClfEcbfQp(int nu, const ClfEcbfQpSettings& settings)
 
 void ClfEcbfQp::AddWrenchCost(int foot, const Eigen::Matrix<double, 6, 1>& direction,
                               double weight, const ConstrainedDynamicsResult& dynamics) {
+  wrench_row_.setZero();
+  AddWrenchRowCost(AccumulateWrenchRow(foot, direction, dynamics), weight);
+}
+
+double ClfEcbfQp::AccumulateWrenchRow(int foot, const Eigen::Matrix<double, 6, 1>& direction,
+                                      const ConstrainedDynamicsResult& dynamics) {
   const int block = 6 * foot;
-  wrench_row_.noalias() = direction.transpose() * dynamics.force_gain.middleRows<6>(block);
-  const double offset = direction.dot(dynamics.force_offset.segment<6>(block));
+  wrench_row_.noalias() += direction.transpose() * dynamics.force_gain.middleRows<6>(block);
+  return direction.dot(dynamics.force_offset.segment<6>(block));
+}
+
+void ClfEcbfQp::AddWrenchRowCost(double offset, double weight) {
   problem_.H.topLeftCorner(nu_, nu_).noalias() += (2.0 * weight) * wrench_row_.transpose() * wrench_row_;
   problem_.g.head(nu_).noalias() += (2.0 * weight * offset) * wrench_row_.transpose();
 }
@@ -174,13 +184,23 @@ const ClfEcbfQpResult& ClfEcbfQp::Solve(SupportDomain domain, const OutputDynami
   }
 
   if (contacts.track_cop) {
-    // A centre of pressure (px, py) means sole-frame moments m = (py f_z, −px f_z).
+    // The feet's net moment about the target point c has no component along the first
+    // sole's x and y axes a when the centre of pressure is at c: Σ (m_i + r_i × f_i)·a = 0
+    // with r_i = p_i − c, and (r × f)·a = f·(a × r). One foot: m = (py f_z, −px f_z).
     const Eigen::Matrix3d& rotation = contacts.rotation[0];
-    Eigen::Matrix<double, 6, 1> direction;
-    direction << -contacts.cop.y() * rotation.col(2), rotation.col(0);
-    AddWrenchCost(0, direction, contacts.cop_weight, dynamics);
-    direction << contacts.cop.x() * rotation.col(2), rotation.col(1);
-    AddWrenchCost(0, direction, contacts.cop_weight, dynamics);
+    const Eigen::Vector3d target =
+        contacts.position[0] + rotation * Eigen::Vector3d(contacts.cop.x(), contacts.cop.y(), 0.0);
+    for (int axis = 0; axis < 2; ++axis) {
+      const Eigen::Vector3d a = rotation.col(axis);
+      wrench_row_.setZero();
+      double offset = 0.0;
+      for (int foot = 0; foot < contacts.feet; ++foot) {
+        Eigen::Matrix<double, 6, 1> direction;
+        direction << a.cross(contacts.position[static_cast<size_t>(foot)] - target), a;
+        offset += AccumulateWrenchRow(foot, direction, dynamics);
+      }
+      AddWrenchRowCost(offset, contacts.cop_weight);
+    }
   }
 
   // CLF row (10): −L_G V A u + δ ≥ (λ/ε)V + L_F V + L_G V L²f.

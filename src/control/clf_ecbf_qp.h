@@ -10,8 +10,8 @@
 // inputs than outputs and it picks the least-torque internal force distribution.
 // The contact rows hold each sole's wrench, in the sole frame, to: normal force ≥ f_min,
 // a friction pyramid, the centre of pressure inside a shrunken sole, a bounded yaw moment.
-// With QpContacts::track_cop the cost also pulls the first sole's centre of pressure to
-// a target (the walking controller's divergent-component feedback, sim/walking_controller.h).
+// With QpContacts::track_cop the cost also pulls the feet's centre of pressure to a
+// target (the walking controller's divergent-component feedback, sim/walking_controller.h).
 //
 // Failure behaviour: if the QP is not solved to optimality, the command is the solution
 // of a reduced QP with only the (always feasible, relaxed) CLF row and the torque bounds;
@@ -82,8 +82,11 @@ struct QpContacts {
   int feet = 1;                             // 1 (single support) or 2 (double support)
   std::array<Eigen::Matrix3d, 2> rotation;  // each sole's frame (columns: axes in world)
   std::array<double, 2> min_normal_force{0.0, 0.0};  // [N]
-  // Optional, first foot: cop_weight·‖m − (cop × f)‖² over the sole-frame moment rows,
-  // pulling that sole's centre of pressure to `cop` (sole frame, from the sole centre).
+  std::array<Eigen::Vector3d, 2> position{Eigen::Vector3d::Zero(),
+                                          Eigen::Vector3d::Zero()};  // sole centres (world) [m]
+  // Optional: cop_weight times the squared x and y components (first sole's axes) of the
+  // feet's net moment about the point `cop` (first sole's frame, from its centre),
+  // pulling the centre of pressure of every foot on the ground to that point.
   bool track_cop = false;
   Eigen::Vector2d cop = Eigen::Vector2d::Zero();  // [m]
   double cop_weight = 0.0;                        // per (N·m)²
@@ -124,6 +127,11 @@ class ClfEcbfQp {
   // Adds w‖cᵀλ_foot‖² to the cost for the sole-frame direction c (6, world coordinates).
   void AddWrenchCost(int foot, const Eigen::Matrix<double, 6, 1>& direction, double weight,
                      const ConstrainedDynamicsResult& dynamics);
+  // wrench_row_ += cᵀB_λ of `foot`; returns cᵀa_λ of that foot.
+  double AccumulateWrenchRow(int foot, const Eigen::Matrix<double, 6, 1>& direction,
+                             const ConstrainedDynamicsResult& dynamics);
+  // Adds w(wrench_row_·u + offset)² to the cost.
+  void AddWrenchRowCost(double offset, double weight);
   void AddContactRows(int foot, const Eigen::Matrix3d& rotation, double min_normal_force,
                       const ConstrainedDynamicsResult& dynamics, int first_row);
 

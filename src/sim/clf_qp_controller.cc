@@ -25,7 +25,8 @@ ClfQpController::ClfQpController(const mjModel* m, const GaitReference& referenc
       single_support_jdot_qdot_(Eigen::VectorXd::Zero(7)),
       qp_(m->nu, settings.qp),
       swing_(m->nu),
-      free_com_outputs_(OutputCount(SupportDomain::kSingle), m->nu) {}
+      free_com_outputs_{OutputDynamics(OutputCount(SupportDomain::kDouble), m->nu),
+                        OutputDynamics(OutputCount(SupportDomain::kSingle), m->nu)} {}
 
 void ClfQpController::Tick(const mjData* d, const StepContext& context, TickRecord& record) {
   adapter_.Update(d, &state_);
@@ -60,10 +61,11 @@ void ClfQpController::Tick(const mjData* d, const StepContext& context, TickReco
                                                    context.domain_start_time, actual_,
                                                    state_.qvel, dynamics);
   output_dynamics_ = outputs;
-  const bool track_cop = single && cop_target_.has_value();
+  const bool track_cop = cop_target_.has_value();
   if (track_cop) {
-    ReleaseCentreOfMassOutputs(*outputs, &free_com_outputs_);
-    outputs = &free_com_outputs_;
+    OutputDynamics& released = free_com_outputs_[static_cast<size_t>(domain)];
+    ReleaseCentreOfMassOutputs(*outputs, &released);
+    outputs = &released;
   }
   record.tau = outputs->tau;
 
@@ -106,6 +108,8 @@ void ClfQpController::Tick(const mjData* d, const StepContext& context, TickReco
   contacts.feet = single ? 1 : 2;
   contacts.rotation[0] = stance_sole.rotation;
   contacts.rotation[1] = swing_sole.rotation;
+  contacts.position[0] = stance_sole.position;
+  contacts.position[1] = swing_sole.position;
   contacts.min_normal_force[0] = single ? settings_.stance_min_normal_force : 0.0;
   contacts.min_normal_force[1] = 0.0;
   if (track_cop) {

@@ -17,6 +17,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <array>
 #include <optional>
 #include <string>
 
@@ -60,11 +61,12 @@ class ClfQpController : public Controller {
   void SetReference(const GaitReference& reference) { tracker_.SetReference(reference); }
   const GaitReference& reference() const { return tracker_.reference(); }
 
-  // Single support: with a target set, y1 (δp_hip) and the stance ankle roll, the two
-  // outputs that place the centre of mass over the stance sole, leave the CLF, and the QP
-  // instead pulls the stance sole's centre of pressure to `offset` (world xy, from the
-  // sole centre; QpContacts::track_cop with settings.cop_weight). The caller closes the
-  // loop on the centre of mass. std::nullopt (the default): every output is tracked.
+  // With a target set, y1 (δp_hip) and the stance ankle roll, the two outputs that place
+  // the centre of mass over the stance sole, leave the CLF, and the QP instead pulls the
+  // centre of pressure of the soles on the ground to `offset` (world xy, from the stance
+  // sole centre, the front one in double support; QpContacts::track_cop with
+  // settings.cop_weight). The caller closes the loop on the centre of mass.
+  // std::nullopt (the default): every output is tracked.
   void SetCopTarget(const std::optional<Eigen::Vector2d>& offset) { cop_target_ = offset; }
 
   // Fills ctrl (finite, within ±torque_limit), tau, h, B, V, delta, delta_gamma,
@@ -93,7 +95,7 @@ class ClfQpController : public Controller {
   std::optional<StepBarriers> barriers_;
   const OutputDynamics* output_dynamics_ = nullptr;
   std::optional<Eigen::Vector2d> cop_target_;
-  OutputDynamics free_com_outputs_;  // single-support outputs without the SetCopTarget rows
+  std::array<OutputDynamics, 2> free_com_outputs_;  // by domain, without the SetCopTarget rows
   bool started_ = false;
   Domain last_domain_ = Domain::kDoubleSupport;
   Foot last_stance_ = Foot::kLeft;

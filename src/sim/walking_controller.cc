@@ -86,6 +86,12 @@ WalkingControllerSettings DefaultWalkingControllerSettings() {
   settings.touchdown_speed = 0.2;
   settings.swing_overrun = 0.2;
   settings.controller.window_margin = 0.005;
+  // The ξ feedback goes on through the load part of double support, on both soles'
+  // centre of pressure; and the poses stay 0.05 rad inside the joint ranges (the swing
+  // ankle's pitch had reached its −0.8 rad stop mid-swing every step, and the sole then
+  // landed tilted, its centre a few millimetres up).
+  settings.load_feedback = true;
+  settings.joint_limit_margin = 0.05;
   return settings;
 }
 
@@ -182,7 +188,11 @@ void WalkingController::Tick(const mjData* d, const StepContext& context, TickRe
   const bool balancing = settings_.dcm_feedback_rate > 0.0 && swing_plan_.valid &&
                          (phase_ == Phase::kSwing || phase_ == Phase::kUnload) &&
                          inner.domain == Domain::kSingleSupport;
-  controller_.SetCopTarget(balancing ? std::optional<Eigen::Vector2d>(BalanceCop(d)) : std::nullopt);
+  const bool loading = settings_.load_feedback && settings_.dcm_feedback_rate > 0.0 &&
+                       load_plan_.valid && phase_ == Phase::kLoad;
+  controller_.SetCopTarget(balancing ? std::optional<Eigen::Vector2d>(BalanceCop(d))
+                           : loading ? std::optional<Eigen::Vector2d>(LoadBalanceCop(d))
+                                     : std::nullopt);
   controller_.Tick(d, inner, record);
 }
 
@@ -343,6 +353,7 @@ const GaitReference& WalkingController::LoadReference(Side front, const StepCont
   const Eigen::Vector3d rear_position = rear_sole.position;
   const Eigen::Matrix3d rear_rotation = rear_sole.rotation;
 
+  load_plan_.valid = false;
   if (context.course_done) {  // come to rest with the centre of mass between the feet
     const Eigen::Vector2d middle = 0.5 * (front_sole.position + rear_sole.position).head<2>();
     const double duration = settings_.stop_time;
@@ -367,6 +378,7 @@ const GaitReference& WalkingController::LoadReference(Side front, const StepCont
   gait.double_support = LoadDuration(gait, start, zmp_start, front_sole.position.head<2>());
   load_duration_ = gait.double_support;
   const Eigen::Vector2d zmp_rate = (front_sole.position.head<2>() - zmp_start) / gait.double_support;
+  load_plan_ = {gait, start, zmp_start, zmp_rate, front_sole.position.head<2>(), true};
   FitReference(SupportDomain::kDouble, front, gait.double_support, [&](double t) {
     const double s = t / gait.double_support;
     PoseTarget target;
@@ -536,6 +548,23 @@ ComState WalkingController::MeasureCom(const double* qpos, const double* qvel, d
   return com;
 }
 
+Eigen::Vector2d WalkingController::LoadBalanceCop(const mjData* d) {
+  double height = 0.0;
+  const ComState com = MeasureCom(d->qpos, d->qvel, &height);
+  const LoadPlan& plan = load_plan_;
+  const double omega = plan.gait.omega();
+  const double duration = plan.gait.double_support;
+  // The planned ξ now; past the ramp's end ξ keeps diverging from the front sole centre.
+  const double t = std::max(d->time - phase_start_, 0.0);
+  const ComState at = PropagateLip(plan.gait, plan.start, plan.zmp_start, plan.zmp_rate,
+                                   std::min(t, duration));
+  Eigen::Vector2d planned = at.position + at.velocity / omega;
+  Eigen::Vector2d zmp = plan.zmp_start + plan.zmp_rate * std::min(t, duration);
+  if (t > duration) planned = plan.front + (planned - plan.front) * std::exp(omega * (t - duration));
+  const Eigen::Vector2d measured = com.position + com.velocity / omega;
+  return zmp - plan.front + (1.0 + settings_.dcm_feedback_rate / omega) * (measured - planned);
+}
+
 Eigen::Vector2d WalkingController::BalanceCop(const mjData* d) {
   double height = 0.0;
   const ComState com = MeasureCom(d->qpos, d->qvel, &height);
@@ -632,7 +661,8 @@ void WalkingController::SolvePose(Side stance, const PoseTarget& target, Outputs
     for (int j = 0; j < m->njnt; ++j) {
       if (m->jnt_type[j] != mjJNT_HINGE || !m->jnt_limited[j]) continue;
       mjtNum& q = s->qpos[m->jnt_qposadr[j]];
-      q = std::clamp(q, m->jnt_range[2 * j], m->jnt_range[2 * j + 1]);
+      q = std::clamp(q, m->jnt_range[2 * j] + settings_.joint_limit_margin,
+                     m->jnt_range[2 * j + 1] - settings_.joint_limit_margin);
     }
   }
   mju_zero(s->qvel, m->nv);

@@ -29,7 +29,9 @@
 //   Every tick of single support closes the loop on ξ (BalanceCop): the QP stops tracking
 //   the two outputs that place the centre of mass over the stance sole and instead pulls
 //   the stance sole's centre of pressure to u + (1 + k/ω)(ξ − ξ_plan), k =
-//   `dcm_feedback_rate` (ClfQpController::SetCopTarget).
+//   `dcm_feedback_rate` (ClfQpController::SetCopTarget). With `load_feedback` the same
+//   holds through the load part of double support (LoadBalanceCop), for both soles'
+//   centre of pressure about the planned ZMP ramp.
 // - Double support after a touchdown (load): the centre of pressure moves from the rear
 //   sole to the front one while the springs hand the weight over (front from its
 //   measured compression to the full weight's, rear to none). Its duration
@@ -107,6 +109,9 @@ struct WalkingControllerSettings {
   // Single support: the rate k [1/s] at which the stance sole's centre of pressure steers
   // the measured ξ back to the planned one (BalanceCop); 0 tracks every output instead.
   double dcm_feedback_rate = 0.0;
+  // Also in the load part of double support, with both soles' centre of pressure.
+  bool load_feedback = false;
+  double joint_limit_margin = 0.0;  // the poses keep this far inside each joint's range [rad]
   int samples = 12;                // inverse-kinematics poses per reference
   int ik_iterations = 200;
 };
@@ -160,6 +165,9 @@ class WalkingController : public Controller {
   // stance sole centre at planning): the planned u plus (1 + k/ω) times the error of the
   // measured ξ from the planned one at this time, k = dcm_feedback_rate.
   Eigen::Vector2d BalanceCop(const mjData* d);
+  // The same in the load part of double support (both soles' centre of pressure, from
+  // the front sole centre), about the load plan's ZMP ramp.
+  Eigen::Vector2d LoadBalanceCop(const mjData* d);
   // settings_.gait with the measured centre-of-mass height.
   LipGait PlanningGait(double com_height) const;
   // Folds the last prediction's error into dcm_correction_ (see the settings) and returns
@@ -242,6 +250,16 @@ class WalkingController : public Controller {
     double omega = 0.0;
     bool valid = false;
   } swing_plan_;
+  // The load reference in progress, for LoadBalanceCop: its pendulum (world), the ZMP's
+  // start and rate, and the front sole centre the ZMP runs to.
+  struct LoadPlan {
+    LipGait gait;
+    ComState start;
+    Eigen::Vector2d zmp_start = Eigen::Vector2d::Zero();
+    Eigen::Vector2d zmp_rate = Eigen::Vector2d::Zero();
+    Eigen::Vector2d front = Eigen::Vector2d::Zero();
+    bool valid = false;
+  } load_plan_;
   // The step-to-step correction, y mirrored to a left stance (x forward, y toward the
   // stance side), and the last plan's predicted ξ at the end of its step (world).
   Eigen::Vector2d dcm_correction_ = Eigen::Vector2d::Zero();

@@ -273,6 +273,7 @@ TEST(ClfEcbfQp, TrackedCentreOfPressureIsWhereTheSoleWrenchActs) {
     QpContacts contacts;
     contacts.feet = 1;
     contacts.rotation[0] = state.left_sole.rotation;
+    contacts.position[0] = state.left_sole.position;
     contacts.min_normal_force[0] = 20.0;
     contacts.track_cop = true;
     contacts.cop = target;
@@ -286,6 +287,64 @@ TEST(ClfEcbfQp, TrackedCentreOfPressureIsWhereTheSoleWrenchActs) {
     // A pressure resultant f_z at (px, py) has sole-frame moment (py f_z, −px f_z).
     EXPECT_NEAR(-moment.y() / f.z(), target.x(), 1e-3);
     EXPECT_NEAR(moment.x() / f.z(), target.y(), 1e-3);
+  }
+}
+
+// In double support the tracked centre of pressure is that of both soles together: with
+// the centre-of-mass outputs released, the predicted wrenches' net moment about each
+// target between the feet has no horizontal part (to 1 mm of lever on the total weight).
+// The passive springs fix each sole's normal force at an instant, so the targets are
+// ones each sole's own centre of pressure can reach: measured, halfway into the weight
+// shift the net one reaches 32–66 % of the way from the left sole to the right.
+TEST(ClfEcbfQp, TrackedCentreOfPressureInDoubleSupportIsWhereBothSolesWrenchesAct) {
+  testing::WeightShiftLoop loop;
+  TickRecord record;
+  while (loop.data()->time < 0.5) loop.Step(&record);
+  ASSERT_EQ(loop.context().domain, Domain::kDoubleSupport);
+  const mjModel* m = loop.model();
+  const RobotState& state = loop.controller().state();
+  ConstrainedDynamics double_support(m->nv, m->nu, 12);
+  const ConstrainedDynamicsResult& dynamics =
+      double_support.Solve(state.dynamics, state.left_sole, state.right_sole);
+  ASSERT_TRUE(dynamics.ok);
+  VirtualConstraints constraints(loop.map());
+  ActualOutputs actual = constraints.MakeOutputs();
+  constraints.Evaluate(state, SupportDomain::kDouble, Side::kLeft, &actual);
+  OutputTracker tracker(loop.reference(), m->nv, m->nu, 0.15);
+  const OutputDynamics& outputs =
+      tracker.Update(SupportDomain::kDouble, true, state.time, 0.0, actual, state.qvel, dynamics);
+  OutputDynamics released(outputs.n2, m->nu);
+  ReleaseCentreOfMassOutputs(outputs, &released);
+
+  ClfEcbfQp qp(m->nu);
+  const Eigen::Vector3d left = state.left_sole.position, right = state.right_sole.position;
+  for (const Eigen::Vector2d& at : {Eigen::Vector2d(0.4, 0.02), Eigen::Vector2d(0.5, -0.03),
+                                    Eigen::Vector2d(0.6, 0.0)}) {
+    // at: the share of the way from the left sole to the right, and a forward offset [m]
+    const double share = at.x();
+    const Eigen::Vector3d target =
+        left + share * (right - left) + Eigen::Vector3d(at.y(), 0.0, 0.0);
+    QpContacts contacts;
+    contacts.feet = 2;
+    contacts.rotation = {state.left_sole.rotation, state.right_sole.rotation};
+    contacts.position = {left, right};
+    contacts.track_cop = true;
+    contacts.cop = (state.left_sole.rotation.transpose() * (target - left)).head<2>();
+    contacts.cop_weight = 1.0;
+    const ClfEcbfQpResult& result =
+        qp.Solve(SupportDomain::kDouble, released, dynamics, contacts, nullptr, nullptr);
+    ASSERT_EQ(result.status, QpStatus::kOptimal) << share;
+    const Eigen::VectorXd lambda = dynamics.force_offset + dynamics.force_gain * result.u;
+    Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+    double normal = 0.0;
+    for (int foot = 0; foot < 2; ++foot) {
+      const Eigen::Vector3d f = lambda.segment<3>(6 * foot);
+      moment += lambda.segment<3>(6 * foot + 3) + (contacts.position[foot] - target).cross(f);
+      normal += f.z();
+    }
+    EXPECT_GT(normal, 0.5 * mj_getTotalmass(m) * -m->opt.gravity[2]) << share;
+    EXPECT_LT(std::abs(moment.x()), 1e-3 * normal) << share;
+    EXPECT_LT(std::abs(moment.y()), 1e-3 * normal) << share;
   }
 }
 
