@@ -90,7 +90,7 @@ WalkingControllerSettings DefaultWalkingControllerSettings() {
   // centre of pressure; and the poses stay 0.05 rad inside the joint ranges (the swing
   // ankle's pitch had reached its −0.8 rad stop mid-swing every step, and the sole then
   // landed tilted, its centre a few millimetres up).
-  settings.load_feedback = true;
+  settings.load_feedback_rate = 4.0;
   settings.joint_limit_margin = 0.05;
   return settings;
 }
@@ -188,8 +188,8 @@ void WalkingController::Tick(const mjData* d, const StepContext& context, TickRe
   const bool balancing = settings_.dcm_feedback_rate > 0.0 && swing_plan_.valid &&
                          (phase_ == Phase::kSwing || phase_ == Phase::kUnload) &&
                          inner.domain == Domain::kSingleSupport;
-  const bool loading = settings_.load_feedback && settings_.dcm_feedback_rate > 0.0 &&
-                       load_plan_.valid && phase_ == Phase::kLoad;
+  const bool loading = settings_.load_feedback_rate > 0.0 && load_plan_.valid &&
+                       phase_ == Phase::kLoad;
   controller_.SetCopTarget(balancing ? std::optional<Eigen::Vector2d>(BalanceCop(d))
                            : loading ? std::optional<Eigen::Vector2d>(LoadBalanceCop(d))
                                      : std::nullopt);
@@ -562,7 +562,7 @@ Eigen::Vector2d WalkingController::LoadBalanceCop(const mjData* d) {
   Eigen::Vector2d zmp = plan.zmp_start + plan.zmp_rate * std::min(t, duration);
   if (t > duration) planned = plan.front + (planned - plan.front) * std::exp(omega * (t - duration));
   const Eigen::Vector2d measured = com.position + com.velocity / omega;
-  return zmp - plan.front + (1.0 + settings_.dcm_feedback_rate / omega) * (measured - planned);
+  return zmp - plan.front + (1.0 + settings_.load_feedback_rate / omega) * (measured - planned);
 }
 
 Eigen::Vector2d WalkingController::BalanceCop(const mjData* d) {

@@ -29,8 +29,8 @@
 //   Every tick of single support closes the loop on ξ (BalanceCop): the QP stops tracking
 //   the two outputs that place the centre of mass over the stance sole and instead pulls
 //   the stance sole's centre of pressure to u + (1 + k/ω)(ξ − ξ_plan), k =
-//   `dcm_feedback_rate` (ClfQpController::SetCopTarget). With `load_feedback` the same
-//   holds through the load part of double support (LoadBalanceCop), for both soles'
+//   `dcm_feedback_rate` (ClfQpController::SetCopTarget). With `load_feedback_rate` the
+//   same holds through the load part of double support (LoadBalanceCop), for both soles'
 //   centre of pressure about the planned ZMP ramp.
 // - Double support after a touchdown (load): the centre of pressure moves from the rear
 //   sole to the front one while the springs hand the weight over (front from its
@@ -109,8 +109,9 @@ struct WalkingControllerSettings {
   // Single support: the rate k [1/s] at which the stance sole's centre of pressure steers
   // the measured ξ back to the planned one (BalanceCop); 0 tracks every output instead.
   double dcm_feedback_rate = 0.0;
-  // Also in the load part of double support, with both soles' centre of pressure.
-  bool load_feedback = false;
+  // The same rate in the load part of double support, on both soles' centre of pressure
+  // (LoadBalanceCop); 0 tracks every output there.
+  double load_feedback_rate = 0.0;
   double joint_limit_margin = 0.0;  // the poses keep this far inside each joint's range [rad]
   int samples = 12;                // inverse-kinematics poses per reference
   int ik_iterations = 200;
