@@ -60,6 +60,12 @@ void ZeroWaistOutputs(Outputs* y) {
   }
 }
 
+// ξ̇ = ω(ξ − z): z = z_plan + (1 + k/ω)(ξ − ξ_plan) makes the error decay at rate k.
+Eigen::Vector2d DcmFeedbackCop(const Eigen::Vector2d& planned_zmp, const Eigen::Vector2d& measured,
+                               const Eigen::Vector2d& planned, double rate, double omega) {
+  return planned_zmp + (1.0 + rate / omega) * (measured - planned);
+}
+
 }  // namespace
 
 WalkingControllerSettings DefaultWalkingControllerSettings() {
@@ -562,7 +568,7 @@ Eigen::Vector2d WalkingController::LoadBalanceCop(const mjData* d) {
   Eigen::Vector2d zmp = plan.zmp_start + plan.zmp_rate * std::min(t, duration);
   if (t > duration) planned = plan.front + (planned - plan.front) * std::exp(omega * (t - duration));
   const Eigen::Vector2d measured = com.position + com.velocity / omega;
-  return zmp - plan.front + (1.0 + settings_.load_feedback_rate / omega) * (measured - planned);
+  return DcmFeedbackCop(zmp - plan.front, measured, planned, settings_.load_feedback_rate, omega);
 }
 
 Eigen::Vector2d WalkingController::BalanceCop(const mjData* d) {
@@ -585,8 +591,7 @@ Eigen::Vector2d WalkingController::BalanceCop(const mjData* d) {
     planned = swing_plan_.origin + (1.0 - w) * dcm(path[i]) + w * dcm(path[i + 1]);
   }
   const Eigen::Vector2d measured = com.position + com.velocity / omega;
-  // ξ̇ = ω(ξ − z): z = z_plan + (1 + k/ω)(ξ − ξ_plan) makes the error decay at rate k.
-  return zmp_offset_ + (1.0 + settings_.dcm_feedback_rate / omega) * (measured - planned);
+  return DcmFeedbackCop(zmp_offset_, measured, planned, settings_.dcm_feedback_rate, omega);
 }
 
 void WalkingController::SolvePose(Side stance, const PoseTarget& target, Outputs* outputs,

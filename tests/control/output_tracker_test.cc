@@ -33,6 +33,14 @@ GaitReference HipPathReference(double duration) {
   return r;
 }
 
+// Constrained dynamics with q̈ = 0 whatever the input.
+ConstrainedDynamicsResult StillDynamics() {
+  ConstrainedDynamicsResult dynamics;
+  dynamics.qacc_offset = Eigen::VectorXd::Zero(kNv);
+  dynamics.qacc_gain = Eigen::MatrixXd::Zero(kNv, kNu);
+  return dynamics;
+}
+
 TEST(OutputTracker, VelocityOutputFollowsTheHipPath) {
   const double duration = 0.5, t = 0.2, hip = -0.03, hip_rate = 0.55, hip_acc = 1.5;
   const GaitReference reference = HipPathReference(duration);
@@ -79,9 +87,7 @@ TEST(OutputTracker, PastTheEndTheOutputsGoOnAlongTheEndTangentsForTheOverrun) {
   ActualOutputs actual(kNv);
   actual.count = OutputCount(SupportDomain::kSingle);
   const Eigen::VectorXd qvel = Eigen::VectorXd::Zero(kNv);
-  ConstrainedDynamicsResult dynamics;
-  dynamics.qacc_offset = Eigen::VectorXd::Zero(kNv);
-  dynamics.qacc_gain = Eigen::MatrixXd::Zero(kNv, kNu);
+  const ConstrainedDynamicsResult dynamics = StillDynamics();
   tracker.Update(SupportDomain::kSingle, true, 0.0, 0.0, actual, qvel, dynamics);
 
   const BezierValue end = Bezier(single.alpha).Evaluate(1.0);
@@ -138,9 +144,7 @@ TEST(OutputTracker, SetReferenceOfTheSameSizesDoesNotAllocate) {
   ActualOutputs actual(kNv);
   actual.count = OutputCount(SupportDomain::kDouble);
   const Eigen::VectorXd qvel = Eigen::VectorXd::Zero(kNv);
-  ConstrainedDynamicsResult dynamics;
-  dynamics.qacc_offset = Eigen::VectorXd::Zero(kNv);
-  dynamics.qacc_gain = Eigen::MatrixXd::Zero(kNv, kNu);
+  const ConstrainedDynamicsResult dynamics = StillDynamics();
   const OutputDynamics& out =
       tracker.Update(SupportDomain::kDouble, true, 2.0, 0.0, actual, qvel, dynamics);
   EXPECT_NEAR(out.eta(0), -next.hip_position_gain * next.domains[0].hip_path(7), 1e-12);
