@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -56,6 +57,11 @@ class MediaObserver : public RunObserver {
   LiveRunMedia& media_;
 };
 
+// The lock of RunCommandOptions::video_turn (none without one).
+std::unique_lock<std::mutex> TakeVideoTurn(std::mutex* turn) {
+  return turn ? std::unique_lock<std::mutex>(*turn) : std::unique_lock<std::mutex>();
+}
+
 }  // namespace
 
 ControllerFactory DefaultController(const Scenario& scenario) {
@@ -96,9 +102,11 @@ int RunCommand(const RunCommandOptions& options) {
   settings.progress = ProgressPrinter("run " + scenario.name);
   settings.interrupted = InterruptRequested;
   const std::string dir = staged.path();
+  std::unique_lock<std::mutex> video_turn;
   std::unique_ptr<LiveRunMedia> media;
   std::unique_ptr<MediaObserver> observer;
   if (options.video && options.render_beside) {
+    video_turn = TakeVideoTurn(options.video_turn);
     media = std::make_unique<LiveRunMedia>(
         dir, RunTitle(scenario.name, static_cast<long long>(scenario.terrain.seed)),
         VideoFormat{scenario.render.width, scenario.render.height, scenario.render.fps});
@@ -112,9 +120,12 @@ int RunCommand(const RunCommandOptions& options) {
     std::fprintf(stderr, "%s: finishing video.mp4 and strip.png\n", scenario.name.c_str());
     media->Finish();
   } else if (options.video) {
+    video_turn = TakeVideoTurn(options.video_turn);
+    ThrowIfInterrupted();  // the run holding the turn before may have stopped on a signal
     WriteRunVideo(dir, dir + "/video.mp4", StderrFrameProgress(scenario.name + " video"));
     WriteStrip(dir, dir + "/strip.png");
   }
+  if (video_turn.owns_lock()) video_turn.unlock();
   if (options.report) {
     std::fprintf(stderr, "%s: writing figures and report.html\n", scenario.name.c_str());
     WriteRunReport(staged.path());
@@ -132,6 +143,10 @@ int DemoCommand(const std::string& out_dir) {
   const std::vector<std::string> names = BuiltinScenarioNames();
   // The four runs are independent: two workers (this machine's two cores) take them in
   // order. Each run owns its model, data and files, so the files are those of a serial run.
+  // A run renders its video after its simulation, one video at a time: a video's renderer
+  // and H.264 encoder hold about 380 MB, and two at once took the demo to 1.05 GB, over its
+  // 1 GB budget. Meanwhile the other worker simulates its next run or writes a report.
+  std::mutex video_turn;
   std::vector<int> status(names.size(), 0);
   std::vector<std::string> errors(names.size());
   std::atomic<size_t> next{0};
@@ -140,6 +155,8 @@ int DemoCommand(const std::string& out_dir) {
       RunCommandOptions options;
       options.scenario = names[i];
       options.out = (std::filesystem::path(out_dir) / names[i]).string();
+      options.render_beside = false;
+      options.video_turn = &video_turn;
       try {
         status[i] = RunCommand(options);
       } catch (const Interrupted&) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <mutex>
 #include <optional>
 #include <string>
 
@@ -22,6 +23,9 @@ struct RunCommandOptions {
   // Render video.mp4 and strip.png on a second thread while the simulation runs
   // (false: from the files afterwards; the bytes are the same).
   bool render_beside = true;
+  // When set, held while this run renders video.mp4 and strip.png (with render_beside,
+  // from before the simulation): runs sharing it render one video at a time.
+  std::mutex* video_turn = nullptr;
 };
 
 // The controller `run` and `demo` use: the CLF-ECBF-QP walking controller with its
