@@ -12,6 +12,7 @@
 #include <initializer_list>
 #include <iterator>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <stdexcept>
 
@@ -95,14 +96,9 @@ Range WithLegendRoom(Range y, int entries, int panels) {
   return {y.lo, y.hi + share / (1 - share) * (y.hi - y.lo)};
 }
 
-// Creating an mglGraph loads its font (about 0.2 s of CPU), so the figures of a
-// process share one graph, reset, resized and cleared for each figure.
-mglGraph& SharedGraph() {
-  static mglGraph graph = [] {
-    mgl_set_num_thr(1);
-    return mglGraph(0, kWidth, kHeight);
-  }();
-  return graph;
+std::unique_ptr<mglGraph> NewGraph() {
+  mgl_set_num_thr(1);
+  return std::make_unique<mglGraph>(0, kWidth, kHeight);
 }
 
 // MathGL draws in OpenMP loops whose idle workers spin, costing more CPU than they
@@ -137,11 +133,33 @@ void RemoveCreationDate(const std::string& svg_path) {
   std::ofstream(svg_path, std::ios::binary | std::ios::trunc) << text;
 }
 
-// One figure on the shared MathGL graph; Save() writes <stem>.svg and <stem>.png
-// (opaque white).
+// Creating an mglGraph loads its font (about 0.2 s of CPU), so the figures of one
+// WriteFigures share one graph, reset, resized and cleared for each figure. It goes
+// when they are written: with its canvas it holds about 60 MB, which a process writing
+// several reports (the demo) would otherwise keep.
+class FigureSetGraph {
+ public:
+  FigureSetGraph() : graph_(NewGraph()) { current_ = graph_.get(); }
+  ~FigureSetGraph() { current_ = nullptr; }
+  FigureSetGraph(const FigureSetGraph&) = delete;
+  FigureSetGraph& operator=(const FigureSetGraph&) = delete;
+
+  // The graph of the figure set being written, or null.
+  static mglGraph* current() { return current_; }
+
+ private:
+  static inline mglGraph* current_ = nullptr;
+  SingleThreadedOpenMp single_thread_;  // before graph_, as in Canvas
+  std::unique_ptr<mglGraph> graph_;
+};
+
+// One figure on the figure set's graph (a plot drawn alone makes its own); Save()
+// writes <stem>.svg and <stem>.png (opaque white).
 class Canvas {
  public:
-  explicit Canvas(int height = kHeight) : graph_(SharedGraph()) {
+  explicit Canvas(int height = kHeight)
+      : own_graph_(FigureSetGraph::current() ? nullptr : NewGraph()),
+        graph_(own_graph_ ? *own_graph_ : *FigureSetGraph::current()) {
     graph_.DefaultPlotParam();
     graph_.SetSize(kWidth, height);
     graph_.Clf();
@@ -170,7 +188,8 @@ class Canvas {
   }
 
  private:
-  SingleThreadedOpenMp single_thread_;  // before graph_: set before any drawing
+  SingleThreadedOpenMp single_thread_;  // before the graphs: set before any drawing
+  std::unique_ptr<mglGraph> own_graph_;
   mglGraph& graph_;
 };
 
@@ -543,10 +562,11 @@ const std::vector<FigureSpec>& FigureSet() {
 }
 
 void WriteFigures(const FigureData& data, const std::string& dir) {
-  // The shared graph (and MathGL's own process-wide settings) serve one figure set at a
-  // time, so runs written side by side (the demo's workers) take turns here.
-  static std::mutex shared_graph_in_use;
-  const std::lock_guard<std::mutex> lock(shared_graph_in_use);
+  // MathGL's process-wide settings serve one figure set at a time, so runs written side
+  // by side (the demo's workers) take turns here.
+  static std::mutex figure_set_in_progress;
+  const std::lock_guard<std::mutex> lock(figure_set_in_progress);
+  const FigureSetGraph graph;
   for (const auto& figure : FigureSet()) {
     ThrowIfInterrupted();
     figure.plot(data, (fs::path(dir) / figure.name).string());

@@ -2,8 +2,8 @@
 // QP-timing and CLF plots, drawn headless with MathGL. Each figure is a function of a
 // FigureData (plain vectors extracted from the run's files) and an output path stem;
 // it writes <stem>.svg and <stem>.png. Time plots mark every touchdown with a
-// vertical line, so step boundaries line up across figures. The plots share one
-// MathGL graph (its font loads once), so draw them from one thread at a time.
+// vertical line, so step boundaries line up across figures. The plots of a figure set
+// share one MathGL graph (its font loads once), so draw them from one thread at a time.
 #pragma once
 
 #include <array>
