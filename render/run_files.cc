@@ -40,8 +40,8 @@ TraceSamples ReadTrace(const std::string& path, int nq) {
       trace.qpos[r * static_cast<size_t>(nq) + static_cast<size_t>(i)] =
           table.number(r, qpos_columns[static_cast<size_t>(i)]);
     }
-    trace.stance[r] = table.rows[r][static_cast<size_t>(stance)];
-    trace.domain[r] = table.rows[r][static_cast<size_t>(domain)];
+    trace.stance[r] = std::string(table.rows[r][static_cast<size_t>(stance)]);
+    trace.domain[r] = std::string(table.rows[r][static_cast<size_t>(domain)]);
     for (int k = 0; k < 4; ++k) {
       // An inactive barrier may be written as an empty field.
       const bool empty = table.rows[r][static_cast<size_t>(barrier_columns[k])].empty();
@@ -97,7 +97,7 @@ std::vector<Touchdown> ReadTouchdowns(const std::string& path) {
   for (size_t r = 0; r < table.rows.size(); ++r) {
     Touchdown touchdown;
     touchdown.step = static_cast<int>(table.number(r, step));
-    touchdown.foot = table.rows[r][static_cast<size_t>(foot)];
+    touchdown.foot = std::string(table.rows[r][static_cast<size_t>(foot)]);
     touchdown.t = table.number(r, t);
     touchdowns.push_back(touchdown);
   }

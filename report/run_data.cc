@@ -25,9 +25,9 @@ void RequireFile(const fs::path& path) {
   if (!fs::is_regular_file(path, ec)) throw InputError(path.string(), 0, "", "missing file");
 }
 
-const std::string& Word(const CsvTable& table, size_t row, int col,
-                        const std::set<std::string>& allowed) {
-  const std::string& text = table.rows[row][static_cast<size_t>(col)];
+std::string Word(const CsvTable& table, size_t row, int col,
+                 const std::set<std::string>& allowed) {
+  std::string text(table.rows[row][static_cast<size_t>(col)]);
   if (allowed.count(text) == 0) {
     std::string list;
     for (const auto& word : allowed) list += (list.empty() ? "" : ", ") + word;
@@ -222,7 +222,7 @@ bool MayBeEmpty(const std::string& column) {
 }
 
 double Value(const CsvTable& table, size_t row, int col) {
-  const std::string& text = table.rows[row][static_cast<size_t>(col)];
+  const std::string_view text = table.rows[row][static_cast<size_t>(col)];
   if (text.empty() && MayBeEmpty(table.header[static_cast<size_t>(col)])) return kNaN;
   return table.number(row, col);
 }

@@ -1,11 +1,13 @@
 #include "core/csv.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 #include <system_error>
 
 #include "core/error.h"
@@ -37,6 +39,22 @@ void AppendNumber(std::string& out, double value) {
 
 }  // namespace
 
+std::string_view CsvRows::at(size_t row, size_t col) const {
+  if (row >= size() || col >= columns_) throw std::out_of_range("CsvRows::at");
+  return (*this)[row][col];
+}
+
+void CsvRows::Append(std::string_view line) {
+  // The previous row's end is this row's first field's start: one more start per comma,
+  // and the row's end after the separator that closes its last field.
+  for (size_t i = 0; i < line.size(); ++i) {
+    if (line[i] == ',') starts_.push_back(text_.size() + i + 1);
+  }
+  text_.append(line);
+  text_ += ',';
+  starts_.push_back(text_.size());
+}
+
 int CsvTable::column(const std::string& name) const {
   for (size_t i = 0; i < header.size(); ++i) {
     if (header[i] == name) return static_cast<int>(i);
@@ -52,17 +70,18 @@ bool CsvTable::has_column(const std::string& name) const {
 }
 
 double CsvTable::number(size_t row, int col) const {
-  const std::string& text = rows.at(row).at(static_cast<size_t>(col));
-  const char* begin = text.c_str();
+  const std::string_view text = rows.at(row, static_cast<size_t>(col));
+  const char* begin = text.data();
   char* end = nullptr;
   errno = 0;
+  // strtod stops at the separator after the field, if not before.
   const double value = std::strtod(begin, &end);
   // ERANGE on underflow still gives the nearest (subnormal or zero) value, which %.9g
   // writes for tiny velocities; only an overflow is not a number of the file.
   const bool overflow = errno == ERANGE && std::isinf(value);
   if (text.empty() || end != begin + text.size() || overflow) {
     throw InputError(path, line_of(row), header[static_cast<size_t>(col)],
-                     "expected a number, found '" + text + "'");
+                     "expected a number, found '" + std::string(text) + "'");
   }
   return value;
 }
@@ -97,16 +116,17 @@ CsvTable ReadCsv(const std::string& path) {
           }
         }
       }
+      table.rows = CsvRows(table.header.size());
       continue;
     }
     if (line.empty()) continue;
-    auto fields = SplitLine(line);
-    if (fields.size() != table.header.size()) {
+    const size_t fields = 1 + static_cast<size_t>(std::count(line.begin(), line.end(), ','));
+    if (fields != table.header.size()) {
       throw InputError(path, line_number, "",
                        "expected " + std::to_string(table.header.size()) + " columns, found " +
-                           std::to_string(fields.size()));
+                           std::to_string(fields));
     }
-    table.rows.push_back(std::move(fields));
+    table.rows.Append(line);
   }
   if (line_number == 0 || table.header.empty() || table.header[0].empty()) {
     throw InputError(path, 1, "", "empty file or missing header");

@@ -6,14 +6,53 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace stonewalk {
 
+// The data rows of a CSV file: their fields in one text, each followed by a separator,
+// and where each field starts. (A string per field made a 13 MB trace.csv take about
+// 60 MB of memory; this takes about 22 MB.)
+class CsvRows {
+ public:
+  // One row; row[col] is the text of its field col, as the file has it.
+  class Row {
+   public:
+    Row(const CsvRows& rows, size_t first) : rows_(rows), first_(first) {}
+    std::string_view operator[](size_t col) const { return rows_.field(first_ + col); }
+    size_t size() const { return rows_.columns_; }
+
+   private:
+    const CsvRows& rows_;
+    size_t first_;  // index of the row's first field
+  };
+
+  CsvRows() = default;
+  explicit CsvRows(size_t columns) : columns_(columns) {}
+
+  size_t size() const { return columns_ == 0 ? 0 : (starts_.size() - 1) / columns_; }
+  bool empty() const { return size() == 0; }
+  Row operator[](size_t row) const { return Row(*this, row * columns_); }
+  // Field col of row; throws std::out_of_range outside the table.
+  std::string_view at(size_t row, size_t col) const;
+  // Appends a line of comma-separated fields, as many as the columns.
+  void Append(std::string_view line);
+
+ private:
+  std::string_view field(size_t index) const {
+    return std::string_view(text_).substr(starts_[index], starts_[index + 1] - starts_[index] - 1);
+  }
+
+  size_t columns_ = 0;
+  std::string text_;
+  std::vector<size_t> starts_ = {0};  // field i is text_[starts_[i], starts_[i + 1] - 1)
+};
+
 struct CsvTable {
   std::string path;
   std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
+  CsvRows rows;
 
   // Index of a column; throws InputError naming the file and the column if absent.
   int column(const std::string& name) const;
