@@ -2,6 +2,7 @@
 
 #include "app/command_registry.h"
 
+#include <malloc.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -56,6 +57,12 @@ class MediaObserver : public RunObserver {
  private:
   LiveRunMedia& media_;
 };
+
+// glibc keeps the memory a thread frees in that thread's arena for its later use, large
+// blocks too once it has raised its mmap threshold (which it does as they are freed). A
+// run hands it back at the end of each phase (simulation, video, report), or the demo's
+// phases stacked up: each later video sat on 100-200 MB its other worker had freed.
+void ReturnFreedMemory() { malloc_trim(0); }
 
 // The lock of RunCommandOptions::video_turn (none without one).
 std::unique_lock<std::mutex> TakeVideoTurn(std::mutex* turn) {
@@ -114,6 +121,7 @@ int RunCommand(const RunCommandOptions& options) {
     settings.observer = observer.get();
   }
   const RunOutcome outcome = SimulateRun(scenario, settings, DefaultController(scenario), dir);
+  ReturnFreedMemory();
   if (settings.progress) std::fputc('\n', stderr);
   ThrowIfInterrupted();
   if (media) {
@@ -125,10 +133,12 @@ int RunCommand(const RunCommandOptions& options) {
     WriteRunVideo(dir, dir + "/video.mp4", StderrFrameProgress(scenario.name + " video"));
     WriteStrip(dir, dir + "/strip.png");
   }
+  if (options.video) ReturnFreedMemory();
   if (video_turn.owns_lock()) video_turn.unlock();
   if (options.report) {
     std::fprintf(stderr, "%s: writing figures and report.html\n", scenario.name.c_str());
     WriteRunReport(staged.path());
+    ReturnFreedMemory();
   }
   staged.Commit();
   const auto& counts = outcome.summary["counts"];
