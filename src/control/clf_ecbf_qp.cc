@@ -1,6 +1,7 @@
 #include "control/clf_ecbf_qp.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -147,17 +148,50 @@ void ClfEcbfQp::AddContactRows(int foot, const Eigen::Matrix3d& rotation,
   }
 }
 
+void ClfEcbfQp::AddJointLimitRows(const JointLimits* joint_limits,
+                                  const ConstrainedDynamicsResult& dynamics, int first_row) {
+  const JointLimitParams& params = settings_.joint_limits;
+  const int count = joint_limits != nullptr ? joint_limits->count : 0;
+  for (int i = 0; i < kJointLimitRows; ++i) {
+    const int row = first_row + i;
+    problem_.A_in.row(row).setZero();
+    problem_.b_in(row) = -1.0;  // inert: 0 ≥ −1
+    if (i >= count) continue;
+    const JointLimitState& joint = joint_limits->joints[static_cast<size_t>(i)];
+    // s = +1 for the lower limit (h = q − lower), −1 for the upper (h = upper − q).
+    const double to_lower = joint.position - joint.lower;
+    const double to_upper = joint.upper - joint.position;
+    const double sign = to_lower <= to_upper ? 1.0 : -1.0;
+    const double h = std::min(to_lower, to_upper);
+    if (h > params.activation) continue;
+    const double h_dot = sign * joint.velocity;
+    // s·(a_q + B_q u)_j + (β + γ)ḣ + βγh ≥ 0.
+    problem_.A_in.row(row).head(nu_) = sign * dynamics.qacc_gain.row(joint.dof);
+    problem_.b_in(row) = -sign * dynamics.qacc_offset(joint.dof) -
+                         (params.beta + params.gamma) * h_dot - params.beta * params.gamma * h;
+  }
+}
+
 const ClfEcbfQpResult& ClfEcbfQp::Solve(SupportDomain domain, const OutputDynamics& outputs,
                                         const ConstrainedDynamicsResult& dynamics,
                                         const QpContacts& contacts,
                                         const StepBarriers* barriers,
-                                        const SwingKinematics* swing) {
+                                        const SwingKinematics* swing,
+                                        const JointLimits* joint_limits) {
   const size_t d = static_cast<size_t>(domain);
   const ResClf& clf = clf_[d];
   if (outputs.eta.size() != clf.num_states() || outputs.A.cols() != nu_ ||
       (barriers == nullptr) != (swing == nullptr) || contacts.feet < 1 || contacts.feet > 2 ||
       dynamics.force_offset.size() < 6 * contacts.feet) {
     throw std::invalid_argument("ClfEcbfQp::Solve: inputs do not match the domain");
+  }
+  if (joint_limits != nullptr) {
+    bool valid = joint_limits->count >= 0 && joint_limits->count <= kJointLimitRows;
+    for (int i = 0; valid && i < joint_limits->count; ++i) {
+      const int dof = joint_limits->joints[static_cast<size_t>(i)].dof;
+      valid = dof >= 0 && dof < dynamics.qacc_offset.size();
+    }
+    if (!valid) throw std::invalid_argument("ClfEcbfQp::Solve: bad joint-limit rows");
   }
   const int n = nu_ + 2;
 
@@ -257,6 +291,7 @@ const ClfEcbfQpResult& ClfEcbfQp::Solve(SupportDomain domain, const OutputDynami
     problem_.lb(nu_ + 1) = -kInf;
     problem_.ub(nu_ + 1) = kInf;
   }
+  AddJointLimitRows(joint_limits, dynamics, barrier_row + 4);
 
   const QpResult& qp = solver_.Solve(problem_);
   result_.V = V;

@@ -4,6 +4,7 @@
 //   s.t.      L_G V·A u − δ ≤ −(λ/ε)V − L_F V − L_G V·L²f          (CLF, eq. (10))
 //             L_G B_i u − B_i δγ ≥ −(L_F B_i + γd B_i), i = 1..4      (ECBF, eqs. (16), (25))
 //             contact admissibility of every foot on the ground       (beyond the paper)
+//             joint-limit barriers of the swing leg                   (beyond the paper)
 //             −u_max ≤ u ≤ u_max,  γd − γmax ≤ δγ ≤ γd               (TS, γ ≥ 0)
 // A, L²f and η come from OutputTracker (virtual_constraints.h), λ = a_λ + B_λ u from the
 // constrained dynamics. ρ is a small regularisation: in double support there are more
@@ -41,6 +42,31 @@ struct ContactLimits {
   double yaw_moment_arm = 0.02;     // |m_z| ≤ this · f_z [m]
 };
 
+// Joint-limit barriers (beyond the paper). For a joint with range [lower, upper] and the
+// nearer limit's h = q − lower or upper − q, ḧ = ±(a_q + B_q u)_j from the constrained
+// dynamics, the row ḧ + (β + γ)ḣ + βγ·h ≥ 0 keeps h ≥ 0 (eq. (17) with fixed poles and no
+// relaxation), so the QP gives up an output rather than drive a joint into its stop,
+// where the model's limit impulse is something the dynamics do not predict.
+struct JointLimitParams {
+  double activation = 0.05;  // a joint's row acts once it is this near a limit [rad]
+  double beta = 5.0;         // [1/s]
+  double gamma = 5.0;        // [1/s]
+};
+
+// The joints whose limits the QP keeps, with their state.
+struct JointLimitState {
+  int dof = 0;  // index into q̇ (and the rows of a_q, B_q)
+  double position = 0.0;
+  double velocity = 0.0;
+  double lower = 0.0;  // the range the barrier keeps [rad]
+  double upper = 0.0;
+};
+constexpr int kJointLimitRows = 6;
+struct JointLimits {
+  int count = 0;  // ≤ kJointLimitRows
+  std::array<JointLimitState, kJointLimitRows> joints;
+};
+
 struct ClfEcbfQpSettings {
   double epsilon = 0.1;          // ε of eq. (7): output convergence rate about 1/ε [s]
   double clf_state_weight = 1.0;  // Q = clf_state_weight · I in the CARE (6)
@@ -56,6 +82,7 @@ struct ClfEcbfQpSettings {
   double sole_shear_weight = 1e-3;     // per N²
   ContactLimits contact;
   EcbfParams ecbf;               // β, γd, γmax of eqs. (15), (24)
+  JointLimitParams joint_limits;
   QpSettings solver{200, 1e-9, true};
 };
 
@@ -111,17 +138,19 @@ class ClfEcbfQp {
 
   // barriers and swing are both null (no step barriers) or both set (single support).
   // λ's first 6·contacts.feet entries are the feet's wrenches; any further rows (other
-  // constraints of the dynamics) get no contact rows.
+  // constraints of the dynamics) get no contact rows. joint_limits: null for none.
   const ClfEcbfQpResult& Solve(SupportDomain domain, const OutputDynamics& outputs,
                                const ConstrainedDynamicsResult& dynamics,
                                const QpContacts& contacts, const StepBarriers* barriers,
-                               const SwingKinematics* swing);
+                               const SwingKinematics* swing,
+                               const JointLimits* joint_limits = nullptr);
 
   const ResClf& clf(SupportDomain domain) const { return clf_[static_cast<size_t>(domain)]; }
   const ClfEcbfQpResult& result() const { return result_; }
-  // Rows of the full QP: 1 CLF, 11 per foot for two feet, 4 barriers.
+  // Rows of the full QP: 1 CLF, 11 per foot for two feet, 4 step barriers, the joint
+  // limits.
   static constexpr int kContactRowsPerFoot = 11;
-  static constexpr int kInequalities = 1 + 2 * kContactRowsPerFoot + 4;
+  static constexpr int kInequalities = 1 + 2 * kContactRowsPerFoot + 4 + kJointLimitRows;
 
  private:
   // Adds w‖cᵀλ_foot‖² to the cost for the sole-frame direction c (6, world coordinates).
@@ -134,6 +163,9 @@ class ClfEcbfQp {
   void AddWrenchRowCost(double offset, double weight);
   void AddContactRows(int foot, const Eigen::Matrix3d& rotation, double min_normal_force,
                       const ConstrainedDynamicsResult& dynamics, int first_row);
+  // The joint-limit rows from first_row on (inert for joints far from their limits).
+  void AddJointLimitRows(const JointLimits* joint_limits, const ConstrainedDynamicsResult& dynamics,
+                         int first_row);
 
   int nu_;
   ClfEcbfQpSettings settings_;

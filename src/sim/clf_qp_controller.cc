@@ -26,7 +26,13 @@ ClfQpController::ClfQpController(const mjModel* m, const GaitReference& referenc
       qp_(m->nu, settings.qp),
       swing_(m->nu),
       free_com_outputs_{OutputDynamics(OutputCount(SupportDomain::kDouble), m->nu),
-                        OutputDynamics(OutputCount(SupportDomain::kSingle), m->nu)} {}
+                        OutputDynamics(OutputCount(SupportDomain::kSingle), m->nu)} {
+  for (int j = 0; j < kJointCount; ++j) {
+    const int id = mj_name2id(m, mjOBJ_JOINT, kJointNames[static_cast<size_t>(j)]);
+    joint_range_[static_cast<size_t>(j)] = {m->jnt_range[2 * id] + settings.joint_limit_inset,
+                                            m->jnt_range[2 * id + 1] - settings.joint_limit_inset};
+  }
+}
 
 void ClfQpController::Tick(const mjData* d, const StepContext& context, TickRecord& record) {
   adapter_.Update(d, &state_);
@@ -125,8 +131,21 @@ void ClfQpController::Tick(const mjData* d, const StepContext& context, TickReco
     record.qp_status = ToString(QpStatus::kInvalidInput);
     return;
   }
+  joint_limits_.count = 0;
+  if (single && settings_.joint_limit_inset >= 0.0) {
+    const JointMap& map = constraints_.joint_map();
+    for (LegJoint leg : {kHipYaw, kHipRoll, kHipPitch, kKneePitch, kAnklePitch, kAnkleRoll}) {
+      const Joint joint = LegJointOf(Opposite(stance), leg);
+      const std::array<double, 2>& range = joint_range_[static_cast<size_t>(joint)];
+      joint_limits_.joints[static_cast<size_t>(joint_limits_.count++)] = {
+          map.dof[joint], state_.qpos(map.qpos[joint]), state_.qvel(map.dof[joint]), range[0],
+          range[1]};
+    }
+  }
+
   const auto start = std::chrono::steady_clock::now();
-  const ClfEcbfQpResult& result = qp_.Solve(domain, *outputs, dynamics, contacts, barriers, swing);
+  const ClfEcbfQpResult& result =
+      qp_.Solve(domain, *outputs, dynamics, contacts, barriers, swing, &joint_limits_);
   record.qp_us =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
 

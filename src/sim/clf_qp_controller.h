@@ -45,6 +45,9 @@ struct ClfQpControllerSettings {
   // millimetres shorter (eq. (31)).
   double window_margin = 0.0;
   double cop_weight = 1.0;             // SetCopTarget's cost weight, per (N·m)²
+  // In single support the QP keeps the swing leg's six joints this far [rad] inside
+  // their model ranges (ClfEcbfQp's joint-limit barriers); negative: no such rows.
+  double joint_limit_inset = -1.0;
 };
 
 class ClfQpController : public Controller {
@@ -96,6 +99,8 @@ class ClfQpController : public Controller {
   const OutputDynamics* output_dynamics_ = nullptr;
   std::optional<Eigen::Vector2d> cop_target_;
   std::array<OutputDynamics, 2> free_com_outputs_;  // by domain, without the SetCopTarget rows
+  std::array<std::array<double, 2>, kJointCount> joint_range_;  // model range less the inset
+  JointLimits joint_limits_;
   bool started_ = false;
   Domain last_domain_ = Domain::kDoubleSupport;
   Foot last_stance_ = Foot::kLeft;

@@ -98,6 +98,12 @@ WalkingControllerSettings DefaultWalkingControllerSettings() {
   // landed tilted, its centre a few millimetres up).
   settings.load_feedback_rate = 4.0;
   settings.joint_limit_margin = 0.05;
+  // The QP itself keeps the swing leg's joints inside their ranges (ClfEcbfQp's joint-limit
+  // rows): mid-swing the torso pitches a few degrees off its reference and the world-flat
+  // sole then asks the ankle for more than its −0.8 rad stop, whose impulse the QP's
+  // dynamics do not predict. Measured (README, Status): the alternating 23↔49 and 24↔48 cm
+  // courses now pass.
+  settings.controller.joint_limit_inset = 0.0;
   return settings;
 }
 

@@ -251,6 +251,54 @@ TEST(ClfEcbfQp, BarrierClfAndContactRowsHoldAtTheQpSolution) {
   EXPECT_LE(std::abs(moment.z()), c.yaw_moment_arm * f.z() + 1e-6);
 }
 
+// The joint-limit rows on the same state: the swing knee given a lower limit 1 cm below
+// where it is and a velocity of 2 rad/s toward it (the row reads the velocity it is
+// given) needs ḧ ≥ 40 − 1 rad/s², which the solution without the rows does not have;
+// with them it holds and every other row still does. A joint farther from its limit than
+// the activation distance changes nothing.
+TEST(ClfEcbfQp, JointLimitRowsKeepTheirBarrierConditionAtTheQpSolution) {
+  const SingleSupportState ss;
+  ASSERT_TRUE(ss.dynamics.ok);
+  const mjModel* m = ss.m;
+  const ConstrainedDynamicsResult& dynamics = ss.dynamics;
+  const int dof = ss.loop.map().dof[kRightKneePitch];
+  const double q = ss.state.qpos(ss.loop.map().qpos[kRightKneePitch]);
+
+  ClfEcbfQpSettings settings;
+  ClfEcbfQp qp(m->nu, settings);
+  QpContacts contacts;
+  contacts.feet = 1;
+  contacts.rotation[0] = ss.state.left_sole.rotation;
+  contacts.position[0] = ss.state.left_sole.position;
+  contacts.min_normal_force[0] = 20.0;
+  const Eigen::VectorXd free_u =
+      qp.Solve(SupportDomain::kSingle, ss.outputs, dynamics, contacts, nullptr, nullptr).u;
+
+  const JointLimitParams& p = settings.joint_limits;
+  const double h = 0.01, h_dot = -2.0;
+  const auto condition = [&](const Eigen::VectorXd& u) {
+    const double h_ddot = dynamics.qacc_offset(dof) + dynamics.qacc_gain.row(dof).dot(u);
+    return h_ddot + (p.beta + p.gamma) * h_dot + p.beta * p.gamma * h;
+  };
+  ASSERT_LT(condition(free_u), -1.0);
+
+  JointLimits limits;
+  limits.count = 1;
+  limits.joints[0] = {dof, q, h_dot, q - h, q + 10.0};
+  const ClfEcbfQpResult& kept =
+      qp.Solve(SupportDomain::kSingle, ss.outputs, dynamics, contacts, nullptr, nullptr, &limits);
+  ASSERT_EQ(kept.status, QpStatus::kOptimal);
+  EXPECT_GE(condition(kept.u), -1e-6);
+  const Eigen::VectorXd lambda = dynamics.force_offset + dynamics.force_gain * kept.u;
+  EXPECT_GE((ss.state.left_sole.rotation.transpose() * lambda.head<3>()).z(), 20.0 - 1e-6);
+
+  limits.joints[0] = {dof, q, h_dot, q - (p.activation + 0.01), q + 10.0};
+  const ClfEcbfQpResult& far =
+      qp.Solve(SupportDomain::kSingle, ss.outputs, dynamics, contacts, nullptr, nullptr, &limits);
+  ASSERT_EQ(far.status, QpStatus::kOptimal);
+  EXPECT_LT((far.u - free_u).cwiseAbs().maxCoeff(), 1e-6);
+}
+
 // With the centre-of-mass outputs released (ReleaseCentreOfMassOutputs) and the stance
 // sole's centre of pressure tracked, the QP's predicted wrench puts the centre of
 // pressure at each target inside the sole, and the released rows no longer enter V.
