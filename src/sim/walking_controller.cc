@@ -72,8 +72,10 @@ WalkingControllerSettings DefaultWalkingControllerSettings() {
   WalkingControllerSettings settings;
   // Measured on the built-in courses (README, Status): a faster output convergence than the
   // QP controller's default (ε 0.1), and a lower O2 dome (d2 0.6 m, top ≈ 2.5 cm) that the
-  // planned swing clears by a margin instead of pressing against its barrier.
-  settings.controller.qp.epsilon = 0.07;
+  // planned swing clears by a margin instead of pressing against its barrier. With ε 0.07
+  // the torso pitched 3–6° off its reference in the swing after a 50 cm step and no
+  // course alternating 22 ↔ 50 cm passed; with 0.045 they do (0.03 loses random courses).
+  settings.controller.qp.epsilon = 0.045;
   settings.controller.barrier_params.length_dome_depth = 0.6;
   // Nominal single support 0.55 s (the pendulum's nominal gait, 0.51 s, would walk at
   // 0.6 m/s): the load durations come out shorter than 0.10 s on average, and with 0.55 s

@@ -1,9 +1,11 @@
 // The walking controller on the paper's stepping-stone courses (issue 5), from the run's
 // own files: the built-in case1 (length 22–50 cm), case2 (width 12–33 cm) and case3
-// (both), and an explicit course alternating the width's extremes (12 ↔ 33 cm) every
-// step. Each must land every touchdown on its stone and inside its ±2.5 cm window, with
+// (both), and explicit courses alternating the extremes of the width (12 ↔ 33 cm), the
+// length (22 ↔ 50 cm) and both together every step. Each must land every touchdown on its stone and inside its ±2.5 cm window, with
 // no QP failure, no torque past its limit and every barrier h ≥ −1e-3 m over the run.
-// Fewer steps than the issue's 30 keep CI short; README "Status" has the 30-step figures.
+// The random cases take fewer steps than the issue's 30 to keep CI short (README "Status"
+// has the 30-step figures); the length alternations take all 30, since with the output
+// convergence of earlier sessions (ε 0.07) the 22 ↔ 50 cm one first missed at step 15.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -23,11 +25,12 @@ namespace stonewalk {
 namespace {
 
 constexpr int kSteps = 12;
+constexpr int kIssueSteps = 30;
 
-// Simulates `scenario` for kSteps steps into a fresh directory and checks the issue's
+// Simulates `scenario` for `count` steps into a fresh directory and checks the issue's
 // criteria from what the run wrote.
-void ExpectEveryStepOnItsStone(Scenario scenario, const std::string& name) {
-  scenario.walk.steps = kSteps;
+void ExpectEveryStepOnItsStone(Scenario scenario, const std::string& name, int count = kSteps) {
+  scenario.walk.steps = count;
   RunSettings settings;
   settings.robot_xml = DefaultModelPath();
   const auto dir = std::filesystem::temp_directory_path() / ("stonewalk_stones_" + name);
@@ -38,7 +41,7 @@ void ExpectEveryStepOnItsStone(Scenario scenario, const std::string& name) {
   EXPECT_EQ(outcome.status, RunStatus::kCompleted) << outcome.summary["failure"].dump();
 
   const CsvTable steps = ReadCsv((dir / "steps.csv").string());
-  ASSERT_EQ(steps.rows.size(), static_cast<size_t>(kSteps));
+  ASSERT_EQ(steps.rows.size(), static_cast<size_t>(count));
   for (size_t i = 0; i < steps.rows.size(); ++i) {
     EXPECT_LE(std::abs(steps.number(i, steps.column("length_error"))), 0.025) << "step " << i;
     EXPECT_LE(std::abs(steps.number(i, steps.column("width_error"))), 0.025) << "step " << i;
@@ -79,6 +82,25 @@ TEST(SteppingStones, WidthAlternatingBetweenItsExtremesEveryStep) {
     scenario.terrain.targets.push_back({0.366, i % 2 == 0 ? 0.12 : 0.33});
   }
   ExpectEveryStepOnItsStone(scenario, "alternating_width");
+}
+
+TEST(SteppingStones, LengthAlternatingBetweenItsExtremesEveryStep) {
+  Scenario scenario = LoadScenario("flat");
+  scenario.terrain.targets.clear();
+  for (int i = 0; i < kIssueSteps; ++i) {
+    scenario.terrain.targets.push_back({i % 2 == 0 ? 0.22 : 0.50, 0.233});
+  }
+  ExpectEveryStepOnItsStone(scenario, "alternating_length", kIssueSteps);
+}
+
+TEST(SteppingStones, LengthAndWidthAlternatingBetweenTheirExtremesTogether) {
+  Scenario scenario = LoadScenario("flat");
+  scenario.terrain.targets.clear();
+  for (int i = 0; i < kIssueSteps; ++i) {
+    scenario.terrain.targets.push_back(i % 2 == 0 ? std::array<double, 2>{0.22, 0.12}
+                                                  : std::array<double, 2>{0.50, 0.33});
+  }
+  ExpectEveryStepOnItsStone(scenario, "alternating_both", kIssueSteps);
 }
 
 }  // namespace
