@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -143,7 +144,7 @@ double AsWritten(double value) {
 
 CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& header)
     : file_(std::fopen(path.c_str(), "wb")), path_(path) {
-  if (!file_) throw std::runtime_error("cannot write " + path);
+  if (!file_) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
   for (const auto& name : header) field(name);
   end_row();
 }
@@ -168,14 +169,21 @@ void CsvWriter::field(const char* text) {
 
 void CsvWriter::end_row() {
   line_ += '\n';
-  std::fwrite(line_.data(), 1, line_.size(), file_.get());
+  if (std::fwrite(line_.data(), 1, line_.size(), file_.get()) != line_.size() &&
+      write_errno_ == 0) {
+    write_errno_ = errno;
+  }
   line_.clear();  // keeps its capacity: no allocation per row
   row_started_ = false;
 }
 
 void CsvWriter::close() {
-  if (file_ && std::fflush(file_.get()) != 0) throw std::runtime_error("cannot write " + path_);
+  if (!file_) return;
+  if (std::fflush(file_.get()) != 0 && write_errno_ == 0) write_errno_ = errno;
   file_.reset();
+  if (write_errno_ != 0) {
+    throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(write_errno_));
+  }
 }
 
 }  // namespace stonewalk

@@ -78,7 +78,8 @@ double AsWritten(double value);
 
 // Appends rows to a CSV file with a fixed number format (%.9g), so equal inputs give
 // byte-identical files; each row is formatted in memory and written at once. Not
-// thread-safe; one writer per file.
+// thread-safe; one writer per file. A failed write (a full disk) throws from close(),
+// with the system's reason.
 class CsvWriter {
  public:
   CsvWriter(const std::string& path, const std::vector<std::string>& header);
@@ -96,6 +97,7 @@ class CsvWriter {
   std::string path_;
   std::string line_;  // the row being formatted
   bool row_started_ = false;
+  int write_errno_ = 0;  // errno of the first failed write, 0 while none failed
 };
 
 }  // namespace stonewalk

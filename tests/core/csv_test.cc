@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -90,6 +91,23 @@ TEST(Csv, WriterDigitsArePrintfsAndAsWrittenIsWhatTheReaderGets) {
   }
   EXPECT_TRUE(std::isnan(AsWritten(std::nan(""))));
   EXPECT_EQ(AsWritten(-HUGE_VAL), -HUGE_VAL);
+}
+
+// A full disk: /dev/full takes the open and fails every write with ENOSPC.
+TEST(Csv, WriterOnAFullDiskThrowsWithTheSystemsReason) {
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  CsvWriter w("/dev/full", {"x"});
+  for (int i = 0; i < 10000; ++i) {  // past stdio's buffer
+    w.field(static_cast<double>(i));
+    w.end_row();
+  }
+  try {
+    w.close();
+    FAIL() << "close() did not throw";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot write /dev/full: "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(std::strerror(ENOSPC)), std::string::npos) << e.what();
+  }
 }
 
 TEST(Csv, MalformedValueNamesFileLineAndColumn) {
