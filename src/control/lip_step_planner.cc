@@ -58,6 +58,10 @@ Eigen::Vector2d PlanZmpOffset(const LipGait& gait, const ComState& start,
       .zmp_offset;
 }
 
+double CandidateDuration(double shortest, double longest, int candidates, int i) {
+  return candidates > 1 ? shortest + (longest - shortest) * i / (candidates - 1) : shortest;
+}
+
 StepPlan PlanStep(const LipGait& gait, const ComState& start, const Eigen::Vector2d& foothold,
                   const Eigen::Vector2d& dcm_bias, const StepTiming& timing,
                   const Eigen::Vector2d& next_step, const Eigen::Vector2d& next_bias) {
@@ -68,9 +72,7 @@ StepPlan PlanStep(const LipGait& gait, const ComState& start, const Eigen::Vecto
   LipGait timed = gait;
   for (int i = 0; i < std::max(timing.candidates, 1); ++i) {
     timed.single_support =
-        timing.candidates > 1
-            ? timing.shortest + (timing.longest - timing.shortest) * i / (timing.candidates - 1)
-            : timing.shortest;
+        CandidateDuration(timing.shortest, timing.longest, timing.candidates, i);
     const StepFactors f = Factors(timed);
     const double gain = f.k * (1.0 - f.Ed) + f.E * f.Ed;  // −∂(ξ_end − f)/∂u
     // The prediction is affine in u: solve prediction(0) − gain·u = target, then clamp.

@@ -70,6 +70,11 @@ struct StepTiming {
   double weight = 0.04;
 };
 
+// Candidate i of `candidates` durations evenly spaced over [shortest, longest]; with one
+// candidate, `shortest`. PlanStep's single-support durations and the walking controller's
+// double-support ones are both searched over this grid.
+double CandidateDuration(double shortest, double longest, int candidates, int i);
+
 struct StepPlan {
   Eigen::Vector2d zmp_offset = Eigen::Vector2d::Zero();  // u, inside ±zmp_limit
   double single_support = 0.0;                            // T [s]

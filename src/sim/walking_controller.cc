@@ -103,8 +103,7 @@ WalkingControllerSettings DefaultWalkingControllerSettings() {
   // The QP itself keeps the swing leg's joints inside their ranges (ClfEcbfQp's joint-limit
   // rows): mid-swing the torso pitches a few degrees off its reference and the world-flat
   // sole then asks the ankle for more than its −0.8 rad stop, whose impulse the QP's
-  // dynamics do not predict. Measured (README, Status): the alternating 23↔49 and 24↔48 cm
-  // courses now pass.
+  // dynamics do not predict. Measured in README, Status.
   settings.controller.joint_limit_inset = 0.0;
   return settings;
 }
@@ -496,7 +495,7 @@ double WalkingController::LoadDuration(const LipGait& gait, const ComState& star
   if (!predicted_dcm_ || timing.candidates < 2) return gait.double_support;
   double best = gait.double_support, best_cost = std::numeric_limits<double>::infinity();
   for (int i = 0; i < timing.candidates; ++i) {
-    const double t = timing.shortest + (timing.longest - timing.shortest) * i / (timing.candidates - 1);
+    const double t = CandidateDuration(timing.shortest, timing.longest, timing.candidates, i);
     const ComState end = PropagateLip(gait, start, zmp_start, (zmp_end - zmp_start) / t, t);
     const Eigen::Vector2d dcm = end.position + end.velocity / gait.omega();
     const double change = t - gait.double_support;
