@@ -14,6 +14,8 @@
 namespace stonewalk {
 namespace {
 
+constexpr double kPi = 3.14159265358979323846;
+
 Side ToSide(Foot foot) { return foot == Foot::kLeft ? Side::kLeft : Side::kRight; }
 
 using Outputs = Eigen::Matrix<double, kOutputRowCount, 1>;
@@ -105,6 +107,11 @@ WalkingControllerSettings DefaultWalkingControllerSettings() {
   // sole then asks the ankle for more than its −0.8 rad stop, whose impulse the QP's
   // dynamics do not predict. Measured in README, Status.
   settings.controller.joint_limit_inset = 0.0;
+  // Those rows cannot keep the ankle off its stop when the pose itself needs it there:
+  // early in the swing, knee bent and hip still back, a world-flat sole asks the ankle
+  // for −0.8 rad. A toe-down swing sole (0.1 rad at 35 % of single support, flat from
+  // 70 %) took the stops during 80 runs of 30 steps from 77 to 3. Measured in README, Status.
+  settings.swing_pitch = 0.1;
   return settings;
 }
 
@@ -295,7 +302,11 @@ const GaitReference& WalkingController::SwingReference(Side stance, const StepCo
     pose.swing_position.z() = lift.z() + std::pow(s, 6) * (land.z() - lift.z()) +
                               clearance * 16.0 * s * s * (1.0 - s) * (1.0 - s) +
                               settings_.touchdown_speed * gait.single_support * s * s * (1.0 - s);
-    pose.swing_rotation = rotation;
+    const double toe_down =
+        s < settings_.swing_pitch_end
+            ? settings_.swing_pitch * std::pow(std::sin(kPi * s / settings_.swing_pitch_end), 2)
+            : 0.0;
+    pose.swing_rotation = rotation * Eigen::AngleAxisd(toe_down, Eigen::Vector3d::UnitY()).toRotationMatrix();
     pose.com = p + path[static_cast<size_t>(std::lround(t / dt))].position;
     pose.pelvis_height = settings_.pelvis_height;
     pose.spring[static_cast<size_t>(stance)] = compression;

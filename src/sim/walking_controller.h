@@ -16,7 +16,8 @@
 //   ξ toward the periodic gait of the next step (the stone after the target), and
 //   predicts the centre of mass over the step. The swing sole goes from where it is to
 //   the aim, `landing_depth` below the stance sole, over a bump of `swing_clearance`,
-//   arriving at `touchdown_speed`; a touchdown later than planned finds the reference
+//   toe-down by up to `swing_pitch` early on and flat before it lands, arriving at
+//   `touchdown_speed`; a touchdown later than planned finds the reference
 //   still descending (`swing_overrun`). The aim is the target moved by a step-to-step landing correction and, up to
 //   `placement_range`, by the foothold change that takes up the ξ miss u could not steer
 //   (it stays within `placement_limit` of the target, inside the barriers' window). Step
@@ -85,6 +86,11 @@ struct WalkingControllerSettings {
   double initiation_settle = 0.5;  // then onto the stance sole [s]
   LipGait gait;                    // durations, nominal step (its com_height is measured, see below)
   double swing_clearance = 0.09;   // sole height at mid-swing [m]
+  // The swing sole pitches toe-down by up to this [rad] in the first `swing_pitch_end` of
+  // single support (θ·sin²(π s / end), flat again well before touchdown): with the knee
+  // bent and the hip still back, a world-flat sole needs the ankle at its −0.8 rad stop.
+  double swing_pitch = 0.0;
+  double swing_pitch_end = 0.7;    // share of single support
   double landing_depth = 0.005;    // end-of-swing sole below the stance sole height [m]
   double touchdown_speed = 0.0;    // the swing sole's planned descent speed at the end [m/s]
   // A touchdown later than planned: the swing reference goes on along its end tangent

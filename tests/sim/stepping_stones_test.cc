@@ -28,8 +28,9 @@ constexpr int kSteps = 12;
 constexpr int kIssueSteps = 30;
 
 // Simulates `scenario` for `count` steps into a fresh directory and checks the issue's
-// criteria from what the run wrote.
-void ExpectEveryStepOnItsStone(Scenario scenario, const std::string& name, int count = kSteps) {
+// criteria from what the run wrote; with `run_json`, also gives back run.json.
+void ExpectEveryStepOnItsStone(Scenario scenario, const std::string& name, int count = kSteps,
+                               nlohmann::json* run_json = nullptr) {
   scenario.walk.steps = count;
   RunSettings settings;
   settings.robot_xml = DefaultModelPath();
@@ -61,6 +62,7 @@ void ExpectEveryStepOnItsStone(Scenario scenario, const std::string& name, int c
     }
   }
   std::filesystem::remove_all(dir);
+  if (run_json != nullptr) *run_json = run;
 }
 
 TEST(SteppingStones, Case1LengthVariesFrom22To50Centimetres) {
@@ -73,6 +75,22 @@ TEST(SteppingStones, Case2WidthVariesFrom12To33Centimetres) {
 
 TEST(SteppingStones, Case3LengthAndWidthVary) {
   ExpectEveryStepOnItsStone(LoadScenario("case3"), "case3");
+}
+
+// Early in the swing, knee bent and hip still back, a world-flat swing sole needs the
+// ankle at its −0.8 rad pitch stop; the toe-down swing sole keeps it off. On this
+// course (seed 4) a flat swing sole reached the stop at steps 5, 10 and 11.
+TEST(SteppingStones, SwingAnkleStaysOffItsPitchStopOnLongAndShortSteps) {
+  Scenario scenario = LoadScenario("case1");
+  scenario.terrain.seed = 4;
+  nlohmann::json run;
+  ExpectEveryStepOnItsStone(scenario, "case1_seed4", kSteps, &run);
+  ASSERT_TRUE(run["faults"]["events"].is_array());
+  for (const nlohmann::json& event : run["faults"]["events"]) {
+    const std::string detail = event["detail"].get<std::string>();
+    EXPECT_FALSE(event["kind"] == "joint_limit" && detail.find("ankle_pitch") != std::string::npos)
+        << detail << " at its stop in step " << event["step"] << ", t = " << event["t"];
+  }
 }
 
 TEST(SteppingStones, WidthAlternatingBetweenItsExtremesEveryStep) {
