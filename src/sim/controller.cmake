@@ -1,4 +1,6 @@
 # The CLF-ECBF-QP controller (src/sim/clf_qp_controller.*) and the walking controller of
-# `stonewalk run` (src/sim/walking_controller.*); included by src/sim/CMakeLists.txt.
+# `stonewalk run` (src/sim/walking_controller.*) with the gait file reader it tracks in
+# reference = "gait" (src/sim/gait_file.*); included by src/sim/CMakeLists.txt.
 target_sources(stonewalk_sim PRIVATE ${CMAKE_CURRENT_LIST_DIR}/clf_qp_controller.cc
-                                     ${CMAKE_CURRENT_LIST_DIR}/walking_controller.cc)
+                                     ${CMAKE_CURRENT_LIST_DIR}/walking_controller.cc
+                                     ${CMAKE_CURRENT_LIST_DIR}/gait_file.cc)

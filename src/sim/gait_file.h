@@ -1,0 +1,64 @@
+// Reading the optimised HZD gait (models/durus/gait_nominal.json, written by
+// `stonewalk gait optimize`, src/gait/) into the controller's GaitReference.
+//
+// The file's outputs are those of src/gait/gait_outputs.h; the controller's are those of
+// control/virtual_constraints.h. Both use the same row order, the same δp_hip and
+// swing slope and a left stance foot (the controller relabels a right one), but the
+// swing-sole orientation rows differ in scale: the file writes raw differences of sole
+// points (roll: inner − outer height over the sole's width 2·half_width; pitch and yaw:
+// toe − heel height and lateral offset over its length 2·half_length), the controller
+// the same differences per metre of separation. ReadGaitFile divides those rows of α by
+// the separations. tests/sim/gait_file_test.cc checks both definitions agree at every
+// node of the shipped file.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <string>
+#include <vector>
+
+#include "control/virtual_constraints.h"
+
+namespace stonewalk {
+
+// The sole the orientation outputs are measured on (the model's left_foot box).
+struct SoleSize {
+  double half_length = 0.0;  // [m]
+  double half_width = 0.0;   // [m]
+};
+
+// One domain's collocation nodes as the file stores them (MuJoCo coordinates, left
+// stance, the stance sole at the origin).
+struct GaitNodes {
+  std::vector<double> t;             // time from the domain's start [s]
+  std::vector<Eigen::VectorXd> qpos;  // nq each
+  std::vector<Eigen::VectorXd> qvel;  // nv each
+  // The contact wrench on each sole in contact, [f; m] in world axes about the sole
+  // centre: 12 in ds (the stance sole, then the trailing one), 6 in ss.
+  std::vector<Eigen::VectorXd> wrench;
+};
+
+struct GaitFile {
+  GaitReference reference;  // PhaseSource::kHipPosition, the controller's output scaling
+  LegLengths legs;          // the file's leg_geometry
+  double step_length = 0.0;  // achieved, sole to sole [m]
+  double step_width = 0.0;   // [m]
+  double step_time = 0.0;    // ds + ss duration [s]
+  std::array<GaitNodes, 2> nodes;  // by SupportDomain
+  Eigen::VectorXd fixed_point_qpos, fixed_point_qvel;  // the ds start (post-impact) state
+};
+
+// Divides the swing-sole rows of a single-support α written as sole-point differences
+// (src/gait) by the points' separations, giving the controller's per-metre rows.
+void ScaleSwingFootRows(const SoleSize& sole, Eigen::MatrixXd* single_support_alpha);
+
+// Reads and checks a gait file. Throws InputError naming the file and the key (e.g.
+// "domains.ss.alpha") for a missing, mistyped, wrongly sized or non-finite entry, a
+// format other than stonewalk-gait-1, a Bézier order other than 7, a stance other than
+// left, or outputs not in the controller's order; nq, nv size the node states.
+GaitFile ReadGaitFile(const std::string& path, const SoleSize& sole, int nq, int nv);
+
+// The shipped gait, models/durus/gait_nominal.json in the source tree.
+std::string DefaultGaitPath();
+
+}  // namespace stonewalk
