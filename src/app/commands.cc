@@ -72,7 +72,9 @@ std::unique_lock<std::mutex> TakeVideoTurn(std::mutex* turn) {
 }  // namespace
 
 ControllerFactory DefaultController(const Scenario& scenario) {
-  return WalkingControllerFactory(scenario);
+  WalkingControllerSettings settings = DefaultWalkingControllerSettings();
+  if (scenario.controller.reference == ReferenceKind::kGait) settings.reference = ReferenceSource::kGait;
+  return WalkingControllerFactory(scenario, settings);
 }
 
 // --seed as a whole decimal number in the scenario's range [0, 2^63 - 1].

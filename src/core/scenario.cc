@@ -326,8 +326,8 @@ Scenario ParseScenario(const std::string& toml_text, const std::string& file) {
   Scenario s;
   s.name = StemOf(file);
   s.source = file;
-  TableReader top(root, "", file, {"walk", "terrain", "render", "push", "inject"});
-  for (const char* section : {"walk", "terrain", "render"}) {
+  TableReader top(root, "", file, {"walk", "terrain", "render", "controller", "push", "inject"});
+  for (const char* section : {"walk", "terrain", "render", "controller"}) {
     const toml::node* node = top.find(section);
     if (node && !node->is_table()) top.fail(*node, section, "expected a table");
   }
@@ -365,6 +365,16 @@ Scenario ParseScenario(const std::string& toml_text, const std::string& file) {
       }
     }
     s.render.fps = r.number("fps", s.render.fps, 1.0, 120.0);
+  }
+  if (const toml::node* controller = top.find("controller")) {
+    TableReader r(*controller->as_table(), "controller.", file, {"reference"});
+    if (const toml::node* reference = r.find("reference")) {
+      const std::string value = reference->value_or(std::string());
+      if (!reference->is_string() || (value != "planned" && value != "gait")) {
+        r.fail(*reference, "reference", "expected \"planned\" or \"gait\"");
+      }
+      s.controller.reference = value == "gait" ? ReferenceKind::kGait : ReferenceKind::kPlanned;
+    }
   }
   if (const toml::node* push = top.find("push")) s.pushes = ReadPushes(*push, file);
   if (const toml::node* inject = top.find("inject")) s.injections = ReadInjections(*inject, file);

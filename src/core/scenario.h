@@ -30,6 +30,16 @@ struct TerrainSettings {
   std::vector<std::array<double, 2>> targets;
 };
 
+// Which reference the walking controller tracks (sim/walking_controller.h).
+enum class ReferenceKind { kPlanned, kGait };
+
+struct ControllerChoice {
+  // "planned": each step planned by the linear inverted pendulum (the stepping-stone
+  // cases); "gait": the optimised HZD gait models/durus/gait_nominal.json after the
+  // planned first step.
+  ReferenceKind reference = ReferenceKind::kPlanned;
+};
+
 struct RenderSettings {
   int width = 1280;   // video and snapshot width [px]
   int height = 720;   // video and snapshot height [px]
@@ -60,6 +70,7 @@ struct Scenario {
   WalkSettings walk;
   TerrainSettings terrain;
   RenderSettings render;
+  ControllerChoice controller;  // [controller]
   std::vector<Push> pushes;  // [[push]] tables, in time order
   std::vector<Injection> injections;  // [[inject]] tables, in time order
 };

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "control/bezier.h"
+#include "core/error.h"
 #include "model/joint_map.h"
 
 namespace stonewalk {
@@ -160,6 +161,96 @@ WalkingController::WalkingController(const mjModel* m, const WalkingControllerSe
       reference_(ZeroReference()) {
   const int spring = mj_name2id(m, mjOBJ_JOINT, kJointNames[kLeftSpring]);
   full_load_compression_ = mj_getTotalmass(m) * -m->opt.gravity[2] / m->jnt_stiffness[spring];
+  if (settings.reference == ReferenceSource::kGait) LoadGait();
+}
+
+void WalkingController::LoadGait() {
+  if (settings_.gait_entry_steps < 1) {
+    throw std::invalid_argument("WalkingController: gait_entry_steps must be >= 1");
+  }
+  const mjModel* m = model_;
+  const int foot = mj_name2id(m, mjOBJ_GEOM, "left_foot");
+  if (foot < 0) throw InputError("", 0, "left_foot", "the model has no left_foot geom");
+  const SoleSize sole{m->geom_size[3 * foot], m->geom_size[3 * foot + 1]};
+  gait_ = ReadGaitFile(settings_.gait_path.empty() ? DefaultGaitPath() : settings_.gait_path, sole,
+                       m->nq, m->nv);
+  DomainReference& ss = gait_->reference.domains[static_cast<size_t>(SupportDomain::kSingle)];
+  ss.overrun = settings_.swing_overrun;  // a late touchdown finds the sole still descending
+
+  // The centre of mass and the centre of pressure (from the contact wrenches) at every
+  // node, relative to the stance (left, front) sole centre; then ξ = c + ċ/ω.
+  const JointMap& map = constraints_.joint_map();
+  const mjData* s = scratch_.get();
+  std::array<std::vector<ComState>, 2> com;
+  double height_sum = 0.0;
+  int count = 0;
+  for (SupportDomain domain : {SupportDomain::kDouble, SupportDomain::kSingle}) {
+    const size_t i = static_cast<size_t>(domain);
+    const GaitNodes& nodes = gait_->nodes[i];
+    const DomainReference& ref = gait_->reference.domains[i];
+    NominalBalance& b = gait_balance_[i];
+    for (size_t k = 0; k < nodes.t.size(); ++k) {
+      double height = 0.0;
+      com[i].push_back(MeasureCom(nodes.qpos[k].data(), nodes.qvel[k].data(), &height));
+      // MeasureCom left the node's kinematics in scratch_.
+      const auto sole_at = [&](Side side) {
+        return Eigen::Vector3d(Eigen::Map<const Eigen::Vector3d>(
+            s->site_xpos + 3 * map.sole_site[static_cast<size_t>(side)]));
+      };
+      const Eigen::Vector3d stance = sole_at(Side::kLeft);
+      com[i].back().position -= stance.head<2>();
+      height_sum += height - stance.z();
+      ++count;
+      b.tau.push_back((HipPosition(nodes.qpos[k].data(), Side::kLeft) - ref.hip_start) /
+                      (ref.hip_end - ref.hip_start));
+      Eigen::Vector2d moment = Eigen::Vector2d::Zero();
+      double force = 0.0;
+      const Eigen::VectorXd& w = nodes.wrench[k];
+      for (int f = 0; 6 * f < w.size(); ++f) {
+        const Eigen::Vector3d p = sole_at(f == 0 ? Side::kLeft : Side::kRight) - stance;
+        const double fz = w(6 * f + 2);
+        moment += fz * p.head<2>() + Eigen::Vector2d(-w(6 * f + 4), w(6 * f + 3));  // p + (−m_y, m_x)/f_z
+        force += fz;
+      }
+      b.cop.push_back(moment / std::max(force, 1.0));
+    }
+  }
+  gait_omega_ = std::sqrt(-m->opt.gravity[2] / (height_sum / count));
+  for (size_t i = 0; i < 2; ++i) {
+    for (const ComState& c : com[i]) gait_balance_[i].dcm.push_back(c.position + c.velocity / gait_omega_);
+  }
+}
+
+double WalkingController::HipPosition(const double* qpos, Side stance) const {
+  const LegLengths& legs = settings_.controller.legs;
+  const JointMap& map = constraints_.joint_map();
+  const auto angle = [&](LegJoint j) { return qpos[map.qpos[LegJointOf(stance, j)]]; };
+  return legs.ankle * angle(kAnklePitch) + (legs.ankle + legs.calf) * angle(kKneePitch) +
+         (legs.ankle + legs.calf + legs.thigh) * angle(kHipPitch);
+}
+
+bool WalkingController::GaitTakesOver(const StepContext& context) const {
+  return gait_.has_value() && !context.course_done && context.step >= settings_.gait_entry_steps;
+}
+
+Eigen::Vector2d WalkingController::GaitBalanceCop(const mjData* d, SupportDomain domain, Side stance) {
+  const NominalBalance& b = gait_balance_[static_cast<size_t>(domain)];
+  const DomainReference& ref = gait_->reference.domains[static_cast<size_t>(domain)];
+  const double tau = std::clamp((HipPosition(d->qpos, stance) - ref.hip_start) /
+                                    (ref.hip_end - ref.hip_start),
+                                b.tau.front(), b.tau.back());
+  // Linear between the nodes (their τ increase along the domain).
+  size_t k = 0;
+  while (k + 2 < b.tau.size() && b.tau[k + 1] < tau) ++k;
+  const double w = std::clamp((tau - b.tau[k]) / std::max(b.tau[k + 1] - b.tau[k], 1e-9), 0.0, 1.0);
+  const double mirror = stance == Side::kLeft ? 1.0 : -1.0;  // the nodes are left stance
+  const Eigen::Vector2d flip(1.0, mirror);
+  const Eigen::Vector2d dcm = flip.cwiseProduct((1.0 - w) * b.dcm[k] + w * b.dcm[k + 1]);
+  const Eigen::Vector2d cop = flip.cwiseProduct((1.0 - w) * b.cop[k] + w * b.cop[k + 1]);
+  double height = 0.0;
+  const ComState com = MeasureCom(d->qpos, d->qvel, &height);
+  const Eigen::Vector2d measured = com.position - gait_origin_ + com.velocity / gait_omega_;
+  return DcmFeedbackCop(cop, measured, dcm, settings_.gait_dcm_feedback_rate, gait_omega_);
 }
 
 void WalkingController::Tick(const mjData* d, const StepContext& context, TickRecord& record) {
@@ -173,6 +264,11 @@ void WalkingController::Tick(const mjData* d, const StepContext& context, TickRe
     if (!started_) {
       phase_ = Phase::kStart;
       controller_.SetReference(StartReference(stance, context));
+    } else if (GaitTakesOver(context)) {
+      phase_ = Phase::kGait;
+      const SoleKinematics& sole = stance == Side::kLeft ? state_.left_sole : state_.right_sole;
+      gait_origin_ = sole.position.head<2>();
+      controller_.SetReference(gait_->reference);
     } else if (context.domain == Domain::kSingleSupport) {
       phase_ = Phase::kSwing;
       controller_.SetReference(SwingReference(stance, context));
@@ -203,9 +299,14 @@ void WalkingController::Tick(const mjData* d, const StepContext& context, TickRe
                          inner.domain == Domain::kSingleSupport;
   const bool loading = settings_.load_feedback_rate > 0.0 && load_plan_.valid &&
                        phase_ == Phase::kLoad;
-  controller_.SetCopTarget(balancing ? std::optional<Eigen::Vector2d>(BalanceCop(d))
-                           : loading ? std::optional<Eigen::Vector2d>(LoadBalanceCop(d))
-                                     : std::nullopt);
+  const bool gait_balancing = phase_ == Phase::kGait && settings_.gait_dcm_feedback_rate > 0.0;
+  const SupportDomain support =
+      inner.domain == Domain::kSingleSupport ? SupportDomain::kSingle : SupportDomain::kDouble;
+  controller_.SetCopTarget(
+      gait_balancing ? std::optional<Eigen::Vector2d>(GaitBalanceCop(d, support, stance))
+      : balancing    ? std::optional<Eigen::Vector2d>(BalanceCop(d))
+      : loading      ? std::optional<Eigen::Vector2d>(LoadBalanceCop(d))
+                     : std::nullopt);
   controller_.Tick(d, inner, record);
 }
 
@@ -686,9 +787,22 @@ void WalkingController::SolvePose(Side stance, const PoseTarget& target, Outputs
   *hip = pose.hip_position;
 }
 
-ControllerFactory WalkingControllerFactory(const Scenario&) {
-  return [](const mjModel* m, const terrain::Course&) -> std::unique_ptr<Controller> {
-    return std::make_unique<WalkingController>(m);
+ControllerFactory WalkingControllerFactory(const Scenario& scenario,
+                                           const WalkingControllerSettings& settings) {
+  if (settings.reference == ReferenceSource::kGait) {
+    // Read now, so that a bad file fails before the run (the controller reads it again
+    // for its model). The DURUS model: a free joint (7 qpos, 6 dofs) and kJointCount
+    // hinges and slides; SoleSize only scales α, which is not used here.
+    const std::string path = settings.gait_path.empty() ? DefaultGaitPath() : settings.gait_path;
+    const GaitFile gait = ReadGaitFile(path, SoleSize{0.1, 0.05}, 7 + kJointCount, 6 + kJointCount);
+    if (std::abs(gait.reference.vd - scenario.walk.speed) > 1e-6) {
+      throw InputError(scenario.source, 0, "walk.speed",
+                       "the gait " + path + " walks at vd = " + std::to_string(gait.reference.vd) +
+                           " m/s, not " + std::to_string(scenario.walk.speed));
+    }
+  }
+  return [settings](const mjModel* m, const terrain::Course&) -> std::unique_ptr<Controller> {
+    return std::make_unique<WalkingController>(m, settings);
   };
 }
 

@@ -8,9 +8,9 @@
 // knee bends until the left sole's force crosses the ds→ss guard. Single support then
 // enters step 0 like any other step.
 //
-// Steps. The controller does not track the optimised gait (models/durus/gait_nominal.json)
-// yet (README Status); each domain's reference is planned when the domain begins, from
-// the measured state, with the linear inverted pendulum of control/lip_step_planner.h:
+// Steps, settings.reference = kPlanned (the default): each domain's reference is planned
+// when the domain begins, from the measured state, with the linear inverted pendulum of
+// control/lip_step_planner.h:
 // - Single support (swing): the planner (PlanStep) picks the centre-of-pressure offset u
 //   and the single-support duration (settings.timing) that steer the divergent component
 //   ξ toward the periodic gait of the next step (the stone after the target), and
@@ -40,7 +40,18 @@
 //   reference starts on the front foot; the run loop's lift-off of the rear sole
 //   continues it without a restart.
 // - After the last stone the centre of mass moves to between the feet in `stop_time`.
-// Each reference is `samples` poses by inverse kinematics on the model (damped least
+// Steps, settings.reference = kGait: the first `gait_entry_steps` steps from standing are
+// planned as above (the way into walking); at the touchdown that ends them the
+// controller hands over to the optimised HZD gait (models/durus/gait_nominal.json,
+// sim/gait_file.h): in every domain until the last stone the QP tracks the file's Bézier
+// curves in the state-based τ(q) of δp_hip (paper §II-C), with vd from the file and the
+// tracker's entry blend taking up the step from the planned motion. The regulator that
+// makes the 3D underactuated orbit stable step to step is the same ξ feedback on the
+// centre of pressure as above (`gait_dcm_feedback_rate`), about the gait's own nominal ξ
+// and centre of pressure at this τ (from the file's nodes and their contact wrenches);
+// with it y1 and the stance ankle roll leave the CLF. After the last stone the planned
+// stop follows.
+// Each planned reference is `samples` poses by inverse kinematics on the model (damped least
 // squares on a scratch mjData: soles flat, pelvis upright at `pelvis_height` above the
 // stance sole, centre of mass on the planned path, springs at the planned loads),
 // whose outputs and δp_hip are fitted with 7th-order Béziers in a time-based τ.
@@ -64,6 +75,7 @@
 #include "core/scenario.h"
 #include "model/model.h"
 #include "sim/clf_qp_controller.h"
+#include "sim/gait_file.h"
 #include "sim/mujoco_adapter.h"
 #include "sim/run_loop.h"
 
@@ -79,8 +91,17 @@ struct DoubleSupportTiming {
   double weight = 0.04;    // cost of leaving the nominal duration [m²/s²]
 };
 
+// The reference the steps track (see the header comment).
+enum class ReferenceSource { kPlanned, kGait };
+
 struct WalkingControllerSettings {
   ClfQpControllerSettings controller;
+  ReferenceSource reference = ReferenceSource::kPlanned;
+  std::string gait_path;        // kGait: the gait file; empty: DefaultGaitPath()
+  int gait_entry_steps = 1;     // kGait: planned steps from standing before the gait [≥ 1]
+  // kGait: the rate k [1/s] of the ξ feedback on the centre of pressure about the gait's
+  // nominal ξ(τ); 0 tracks every output (pure HZD tracking).
+  double gait_dcm_feedback_rate = 4.0;
   double initiation_shift = 0.5;   // gait initiation: ZMP to its via point [s]
   double initiation_settle = 0.5;  // then onto the stance sole [s]
   LipGait gait;                    // durations, nominal step (its com_height is measured, see below)
@@ -121,8 +142,8 @@ WalkingControllerSettings DefaultWalkingControllerSettings();
 
 class WalkingController : public Controller {
  public:
-  // Throws InputError for a model without the DURUS names, std::invalid_argument for
-  // fewer than 8 samples.
+  // Throws InputError for a model without the DURUS names or (kGait) a bad gait file,
+  // std::invalid_argument for fewer than 8 samples.
   WalkingController(const mjModel* m,
                     const WalkingControllerSettings& settings = DefaultWalkingControllerSettings());
 
@@ -169,6 +190,15 @@ class WalkingController : public Controller {
   // The same in the load part of double support (both soles' centre of pressure, from
   // the front sole centre), about the load plan's ZMP ramp.
   Eigen::Vector2d LoadBalanceCop(const mjData* d);
+  // kGait: the stance sole's centre-of-pressure target (from its centre, the front sole
+  // in double support) that steers the measured ξ to the gait's nominal ξ at this τ.
+  Eigen::Vector2d GaitBalanceCop(const mjData* d, SupportDomain domain, Side stance);
+  // kGait: reads the gait file and the nominal balance of its nodes (constructor).
+  void LoadGait();
+  // δp_hip of qpos on `stance` (BRIEF §2), linear in the joint angles.
+  double HipPosition(const double* qpos, Side stance) const;
+  // kGait: whether the domain being entered tracks the gait.
+  bool GaitTakesOver(const StepContext& context) const;
   // settings_.gait with the measured centre-of-mass height.
   LipGait PlanningGait(double com_height) const;
   // Folds the last prediction's error into dcm_correction_ (see the settings) and returns
@@ -240,7 +270,8 @@ class WalkingController : public Controller {
   GaitReference reference_;  // the last planned reference (sized like the QP controller's)
   // kUnload: the next step's swing reference, from the end of the load part until the
   // rear sole has lifted off and through that single support.
-  enum class Phase { kStart, kSwing, kLoad, kUnload };
+  // kGait: a domain tracked on the optimised gait.
+  enum class Phase { kStart, kSwing, kLoad, kUnload, kGait };
   Phase phase_ = Phase::kStart;
   Eigen::Vector2d zmp_offset_ = Eigen::Vector2d::Zero();  // u of the last single support
   // The last swing plan, for BalanceCop: the stance sole centre its path is relative to,
@@ -268,6 +299,16 @@ class WalkingController : public Controller {
   // The landing correction (a left foot's frame) and the target of the step in progress.
   Eigen::Vector2d landing_correction_ = Eigen::Vector2d::Zero();
   std::optional<Eigen::Vector2d> aimed_target_;
+  // kGait: the gait file, and per SupportDomain the nominal ξ and centre of pressure
+  // (relative to the stance sole centre, left stance) at the nodes' τ, for GaitBalanceCop.
+  std::optional<GaitFile> gait_;
+  struct NominalBalance {
+    std::vector<double> tau;
+    std::vector<Eigen::Vector2d> dcm, cop;
+  };
+  std::array<NominalBalance, 2> gait_balance_;
+  double gait_omega_ = 0.0;  // √(g/z0), z0 the nodes' mean centre-of-mass height [1/s]
+  Eigen::Vector2d gait_origin_ = Eigen::Vector2d::Zero();  // stance sole centre at entry
   double phase_start_ = 0.0;
   double load_duration_ = 0.0;  // of the load reference in progress [s]
   bool started_ = false;
@@ -276,9 +317,13 @@ class WalkingController : public Controller {
   double last_domain_start_ = 0.0;
 };
 
-// The factory DefaultController() returns. The scenario is not read yet: the planned
+// The factory DefaultController() returns, with `settings`' reference source. The planned
 // references take their speed from the nominal step and durations (LipGait); the gait
-// file's vd will be checked against scenario.walk.speed once it exists.
-ControllerFactory WalkingControllerFactory(const Scenario& scenario);
+// file's vd is checked against scenario.walk.speed here (InputError naming both when they
+// differ by more than 1e-6), and the file is read here too, so a bad one fails before the
+// run.
+ControllerFactory WalkingControllerFactory(
+    const Scenario& scenario,
+    const WalkingControllerSettings& settings = DefaultWalkingControllerSettings());
 
 }  // namespace stonewalk

@@ -66,6 +66,24 @@ TEST(Scenario, UnknownKeyIsNamedWithItsLine) {
   EXPECT_NE(std::string(e.what()).find("bad.toml:3: walk.stesp: unknown key"), std::string::npos);
 }
 
+TEST(Scenario, ControllerReferenceIsPlannedUnlessGaitIsChosen) {
+  EXPECT_EQ(ParseScenario("[walk]\nsteps = 3\n", "a.toml").controller.reference,
+            ReferenceKind::kPlanned);
+  EXPECT_EQ(ParseScenario("[controller]\nreference = \"gait\"\n", "a.toml").controller.reference,
+            ReferenceKind::kGait);
+  EXPECT_EQ(ParseScenario("[controller]\nreference = \"planned\"\n", "a.toml").controller.reference,
+            ReferenceKind::kPlanned);
+  for (const char* text : {"[controller]\nreference = \"hzd\"\n", "[controller]\nreference = 1\n"}) {
+    const InputError e = ErrorOf(text);
+    EXPECT_EQ(e.key(), "controller.reference") << text;
+    EXPECT_EQ(e.line(), 2) << text;
+  }
+  EXPECT_EQ(ErrorOf("[controller]\nrefrence = \"gait\"\n").key(), "controller.refrence");
+  for (const std::string& name : BuiltinScenarioNames()) {
+    EXPECT_EQ(LoadScenario(name).controller.reference, ReferenceKind::kPlanned) << name;
+  }
+}
+
 TEST(Scenario, BadValuesAreNamed) {
   struct Case {
     const char* text;

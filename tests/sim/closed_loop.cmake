@@ -22,3 +22,9 @@ stonewalk_test(closed_loop_walk_tests
 stonewalk_test(stepping_stones_tests
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/stepping_stones_test.cc
   LIBS stonewalk_sim stonewalk_control stonewalk_model stonewalk_core)
+
+# The walking controller's hand-over to the optimised HZD gait on flat ground
+# (gait_walk_tests).
+stonewalk_test(gait_walk_tests
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/gait_walk_test.cc
+  LIBS stonewalk_sim stonewalk_control stonewalk_model stonewalk_core)
