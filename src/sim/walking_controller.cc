@@ -268,6 +268,7 @@ void WalkingController::Tick(const mjData* d, const StepContext& context, TickRe
       phase_ = Phase::kGait;
       const SoleKinematics& sole = stance == Side::kLeft ? state_.left_sole : state_.right_sole;
       gait_origin_ = sole.position.head<2>();
+      gait_settled_ = context.domain == Domain::kSingleSupport || settings_.gait_impact_settle <= 0.0;
       controller_.SetReference(gait_->reference);
     } else if (context.domain == Domain::kSingleSupport) {
       phase_ = Phase::kSwing;
@@ -284,6 +285,12 @@ void WalkingController::Tick(const mjData* d, const StepContext& context, TickRe
     phase_ = Phase::kUnload;
     phase_start_ = d->time;
     controller_.SetReference(SwingReference(stance, context));
+  } else if (phase_ == Phase::kGait && !gait_settled_ &&
+             d->time - phase_start_ >= settings_.gait_impact_settle - 1e-9) {
+    // The impact has settled: a new domain start for the QP controller re-takes the entry
+    // blend's offsets (τ is state-based, so it does not restart).
+    gait_settled_ = true;
+    phase_start_ = d->time;
   }
   started_ = true;
   last_domain_ = context.domain;

@@ -102,6 +102,11 @@ struct WalkingControllerSettings {
   // kGait: the rate k [1/s] of the ξ feedback on the centre of pressure about the gait's
   // nominal ξ(τ); 0 tracks every output (pure HZD tracking).
   double gait_dcm_feedback_rate = 4.0;
+  // kGait: this long [s] after a touchdown the entry blend takes its offsets again. The
+  // touchdown is detected at the swing sole's first 20 N; MuJoCo's soft impact goes on for
+  // some milliseconds and moves the new stance knee up to 6 rad/s away from the curve
+  // (measured), which an entry blend taken at detection then leaves to the CLF. 0: no.
+  double gait_impact_settle = 0.008;
   double initiation_shift = 0.5;   // gait initiation: ZMP to its via point [s]
   double initiation_settle = 0.5;  // then onto the stance sole [s]
   LipGait gait;                    // durations, nominal step (its com_height is measured, see below)
@@ -309,6 +314,7 @@ class WalkingController : public Controller {
   std::array<NominalBalance, 2> gait_balance_;
   double gait_omega_ = 0.0;  // √(g/z0), z0 the nodes' mean centre-of-mass height [1/s]
   Eigen::Vector2d gait_origin_ = Eigen::Vector2d::Zero();  // stance sole centre at entry
+  bool gait_settled_ = false;  // the entry blend was taken again after the impact
   double phase_start_ = 0.0;
   double load_duration_ = 0.0;  // of the load reference in progress [s]
   bool started_ = false;
