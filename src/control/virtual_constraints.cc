@@ -121,6 +121,11 @@ void ValidateGaitReference(const GaitReference& reference) {
       throw std::invalid_argument("GaitReference: " + std::string(name) +
                                   " hip_path needs a time-based phase and 8 finite coefficients");
     }
+    if (d.hip_velocity.size() != 0 &&
+        (!state_phase || d.hip_velocity.size() != kBezierColumns || !d.hip_velocity.allFinite())) {
+      throw std::invalid_argument("GaitReference: " + std::string(name) +
+                                  " hip_velocity needs a state-based phase and 8 finite coefficients");
+    }
     if ((state_phase && !(d.hip_end != d.hip_start)) || !(d.duration > 0.0) ||
         !std::isfinite(d.hip_start) || !std::isfinite(d.hip_end)) {
       throw std::invalid_argument("GaitReference: " + std::string(name) +
@@ -203,7 +208,10 @@ OutputTracker::OutputTracker(const GaitReference& reference, int nv, int nu, dou
       curvature_(Eigen::Matrix<double, kOutputRowCount, 1>::Zero()),
       hip_value_(1),
       hip_first_(1),
-      hip_second_(1) {
+      hip_second_(1),
+      velocity_value_(1),
+      velocity_first_(1),
+      velocity_second_(1) {
   ValidateGaitReference(reference_);
   if (!(blend_time > 0.0)) throw std::invalid_argument("OutputTracker: blend_time must be > 0");
   UpdateCurves();
@@ -222,6 +230,23 @@ void OutputTracker::UpdateCurves() {
   } else {
     for (size_t i = 0; i < curves_.size(); ++i) {
       curves_[i].SetCoefficients(reference_.domains[i].alpha);
+    }
+  }
+  // The desired hip velocity curves: all domains or none.
+  bool every_velocity = true;
+  for (const DomainReference& d : reference_.domains) every_velocity &= d.hip_velocity.size() != 0;
+  velocity_active_ = every_velocity;
+  if (every_velocity) {
+    const auto velocity = [&](size_t i) {
+      const Eigen::RowVectorXd& v = reference_.domains[i].hip_velocity;
+      return Eigen::Map<const Eigen::MatrixXd>(v.data(), 1, v.size());
+    };
+    if (velocity_curves_.size() == reference_.domains.size()) {
+      for (size_t i = 0; i < velocity_curves_.size(); ++i) velocity_curves_[i].SetCoefficients(velocity(i));
+    } else {
+      for (size_t i = 0; i < reference_.domains.size(); ++i) {
+        velocity_curves_.emplace_back(Eigen::MatrixXd(velocity(i)));
+      }
     }
   }
   // The hip curves: all domains or none.
@@ -330,7 +355,15 @@ const OutputDynamics& OutputTracker::Update(SupportDomain domain, bool entering,
     hip_feedback = gain * (hip_desired - actual.hip_position);
     hip_feedback_rate = gain * (hip_desired_rate - hip_rate);
   }
-  o.eta(0) = hip_rate - reference_.vd - hip_desired_rate - hip_feedback;
+  // The desired hip velocity: vd, or δṗ_hip^d(τ) whose rate b′(τ)τ̇ enters L_f y1.
+  double velocity_desired = reference_.vd, velocity_desired_rate = 0.0;
+  if (velocity_active_) {
+    velocity_curves_[static_cast<size_t>(d)].Evaluate(tau, velocity_value_, velocity_first_,
+                                                      velocity_second_);
+    velocity_desired = velocity_value_(0);
+    velocity_desired_rate = velocity_first_(0) * hip_tau_dot;
+  }
+  o.eta(0) = hip_rate - velocity_desired - hip_desired_rate - hip_feedback;
   for (int i = 0; i < n2; ++i) {
     const double linear = offset0_(i) + offset_rate0_(i) * elapsed;
     const double offset = w * linear;
@@ -344,7 +377,8 @@ const OutputDynamics& OutputTracker::Update(SupportDomain domain, bool entering,
 
   // ẏ1 = J_hip q̈ and ÿ2 = J_eff q̈ + curvature with q̈ = a_q + B_q u (eq. (4)).
   o.A.row(0).noalias() = actual.hip_jacobian * dynamics.qacc_gain;
-  o.drift(0) = actual.hip_jacobian.dot(dynamics.qacc_offset) - hip_desired_acc - hip_feedback_rate;
+  o.drift(0) = actual.hip_jacobian.dot(dynamics.qacc_offset) - hip_desired_acc - hip_feedback_rate -
+               velocity_desired_rate;
   o.A.bottomRows(n2).noalias() = jacobian_.topRows(n2) * dynamics.qacc_gain;
   o.drift.tail(n2).noalias() = jacobian_.topRows(n2) * dynamics.qacc_offset;
   o.drift.tail(n2) += curvature_.head(n2);

@@ -111,6 +111,11 @@ struct DomainReference {
   // PhaseSource::kTime only, optional: 8 Bézier coefficients of δp_hip^d(τ). Empty: the
   // smoothstep from hip_start to hip_end of GaitReference::hip_position_gain's comment.
   Eigen::RowVectorXd hip_path;
+  // PhaseSource::kHipPosition only, optional: 8 Bézier coefficients of the desired hip
+  // velocity δṗ_hip^d(τ), and then y1 = δṗ_hip − δṗ_hip^d(τ): an optimised gait keeps
+  // δṗ_hip only within a band about vd (gait/gait_problem.h), and a y1 about the constant
+  // vd would pull it off its own orbit. Empty: y1 = δṗ_hip − vd.
+  Eigen::RowVectorXd hip_velocity;
 };
 
 // The gait the controller tracks: per domain (indexed by SupportDomain) the Bézier
@@ -127,7 +132,8 @@ struct GaitReference {
 };
 
 // Throws std::invalid_argument when a domain has the wrong number of rows, not 8
-// columns, non-finite entries, duration ≤ 0, or (state-based phase) hip_start == hip_end.
+// columns, non-finite entries, duration ≤ 0, (state-based phase) hip_start == hip_end,
+// or a hip_path / hip_velocity with the wrong phase source, size or non-finite entries.
 // Allocates only to throw.
 void ValidateGaitReference(const GaitReference& reference);
 
@@ -200,6 +206,10 @@ class OutputTracker {
   GaitReference reference_;
   std::vector<Bezier> curves_;  // by SupportDomain
   std::vector<Bezier> hip_curves_;  // by SupportDomain when every domain has a hip_path
+  // By SupportDomain when every domain has a hip_velocity; velocity_active_ says whether
+  // the reference has them (the curves stay, so switching back and forth does not allocate).
+  std::vector<Bezier> velocity_curves_;
+  bool velocity_active_ = false;
   double blend_time_;
   std::array<OutputDynamics, 2> out_;
   // Entry offset o(t) = w(t − t0)·(o0 + ȯ0 (t − t0)), w a quintic from 1 to 0.
@@ -209,6 +219,7 @@ class OutputTracker {
   Eigen::Matrix<double, kOutputRowCount, Eigen::Dynamic> jacobian_;  // J_a − b′ J_τ
   Eigen::Matrix<double, kOutputRowCount, 1> curvature_;            // J̇q̇ − b″τ̇² − ö
   Eigen::VectorXd hip_value_, hip_first_, hip_second_;  // 1 each, for hip_curves_
+  Eigen::VectorXd velocity_value_, velocity_first_, velocity_second_;  // 1 each
 };
 
 }  // namespace stonewalk

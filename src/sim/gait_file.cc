@@ -3,6 +3,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "control/bezier.h"
 #include "core/error.h"
 #include "core/json_file.h"
 
@@ -149,6 +150,34 @@ GaitFile ReadGaitFile(const std::string& path, const SoleSize& sole, int nq, int
     throw InputError(path, 0, "domains", e.what());
   }
   return gait;
+}
+
+void FitHipVelocity(const JointMap& map, GaitFile* gait) {
+  const LegLengths& legs = gait->legs;
+  const auto hip = [&](const Eigen::VectorXd& v, bool velocity) {
+    const auto at = [&](LegJoint j) {
+      const Joint joint = LegJointOf(Side::kLeft, j);
+      return v(velocity ? map.dof[joint] : map.qpos[joint]);
+    };
+    return legs.ankle * at(kAnklePitch) + (legs.ankle + legs.calf) * at(kKneePitch) +
+           (legs.ankle + legs.calf + legs.thigh) * at(kHipPitch);
+  };
+  for (size_t i = 0; i < gait->nodes.size(); ++i) {
+    const GaitNodes& nodes = gait->nodes[i];
+    DomainReference& ref = gait->reference.domains[i];
+    const int n = static_cast<int>(nodes.t.size());
+    Eigen::VectorXd tau(n);
+    Eigen::MatrixXd rate(1, n);
+    for (int k = 0; k < n; ++k) {
+      tau(k) = (hip(nodes.qpos[static_cast<size_t>(k)], false) - ref.hip_start) /
+               (ref.hip_end - ref.hip_start);
+      rate(0, k) = hip(nodes.qvel[static_cast<size_t>(k)], true);
+    }
+    BezierFitter fitter(tau, kBezierColumns - 1, 1);
+    Eigen::MatrixXd coefficients;
+    fitter.Fit(rate, &coefficients);
+    ref.hip_velocity = coefficients.row(0);
+  }
 }
 
 std::string DefaultGaitPath() { return STONEWALK_SOURCE_DIR "/models/durus/gait_nominal.json"; }

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "control/virtual_constraints.h"
+#include "model/joint_map.h"
 
 namespace stonewalk {
 
@@ -57,6 +58,11 @@ void ScaleSwingFootRows(const SoleSize& sole, Eigen::MatrixXd* single_support_al
 // format other than stonewalk-gait-1, a Bézier order other than 7, a stance other than
 // left, or outputs not in the controller's order; nq, nv size the node states.
 GaitFile ReadGaitFile(const std::string& path, const SoleSize& sole, int nq, int nv);
+
+// Sets each domain's hip_velocity (control/virtual_constraints.h) to the least-squares
+// 7th-order Bézier through δṗ_hip at the nodes against their τ: the optimiser holds the
+// hip velocity only within a band about vd. `map` gives the nodes' joint addresses.
+void FitHipVelocity(const JointMap& map, GaitFile* gait);
 
 // The shipped gait, models/durus/gait_nominal.json in the source tree.
 std::string DefaultGaitPath();

@@ -174,6 +174,7 @@ void WalkingController::LoadGait() {
   const SoleSize sole{m->geom_size[3 * foot], m->geom_size[3 * foot + 1]};
   gait_ = ReadGaitFile(settings_.gait_path.empty() ? DefaultGaitPath() : settings_.gait_path, sole,
                        m->nq, m->nv);
+  if (settings_.gait_hip_velocity) FitHipVelocity(constraints_.joint_map(), &*gait_);
   DomainReference& ss = gait_->reference.domains[static_cast<size_t>(SupportDomain::kSingle)];
   ss.overrun = settings_.swing_overrun;  // a late touchdown finds the sole still descending
 

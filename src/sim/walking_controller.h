@@ -107,6 +107,11 @@ struct WalkingControllerSettings {
   // some milliseconds and moves the new stance knee up to 6 rad/s away from the curve
   // (measured), which an entry blend taken at detection then leaves to the CLF. 0: no.
   double gait_impact_settle = 0.008;
+  // kGait: y1 tracks the gait's own hip velocity δṗ_hip^d(τ) (FitHipVelocity; the shipped
+  // gait's spans 0.3–0.9 m/s) instead of the constant vd. Matters only where y1 is in the
+  // CLF (gait_dcm_feedback_rate 0). Off: from the gait's fixed point, pure tracking made 5
+  // steps without it and 2 with it (README Status).
+  bool gait_hip_velocity = false;
   double initiation_shift = 0.5;   // gait initiation: ZMP to its via point [s]
   double initiation_settle = 0.5;  // then onto the stance sole [s]
   LipGait gait;                    // durations, nominal step (its com_height is measured, see below)

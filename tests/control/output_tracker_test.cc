@@ -3,7 +3,8 @@
 // follows the hip Bézier b, its drift carries −b̈ − k(ḃ − δṗ_hip), past τ = 1 the hip holds
 // b(1), and the reference is refused with a state-based phase or a wrong size; a
 // same-sized reference replaces the old in place. With an overrun, the outputs past τ = 1
-// go on along the curves' end tangents and then hold.
+// go on along the curves' end tangents and then hold. With a state-based phase and a
+// desired hip velocity v(τ) (DomainReference::hip_velocity) y1 = δṗ_hip − v(τ).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -73,6 +74,60 @@ TEST(OutputTracker, VelocityOutputFollowsTheHipPath) {
       tracker.Update(SupportDomain::kSingle, false, 2 * duration, 0.0, actual, qvel, dynamics);
   const double end = reference.domains[1].hip_path(7);
   EXPECT_NEAR(late.eta(0), hip_rate - k * (end - hip), 1e-12);
+}
+
+TEST(OutputTracker, VelocityOutputFollowsTheDesiredHipVelocityOfAStateBasedGait) {
+  // τ = (δp_hip − start)/span; y1 = δṗ_hip − v(τ) with v a Bézier, so ẏ1 = δp̈_hip − v′(τ)τ̇
+  // (τ̇ = δṗ_hip/span, a velocity term in L_f y1; A unchanged).
+  GaitReference reference;
+  reference.phase = PhaseSource::kHipPosition;
+  reference.vd = 0.6;
+  for (SupportDomain d : {SupportDomain::kDouble, SupportDomain::kSingle}) {
+    DomainReference& ref = reference.domains[static_cast<size_t>(d)];
+    ref.alpha = Eigen::MatrixXd::Zero(OutputCount(d), 8);
+    ref.hip_start = -0.35;
+    ref.hip_end = -0.10;
+    ref.hip_velocity.resize(8);
+    ref.hip_velocity << 0.9, 0.8, 0.5, 0.4, 0.45, 0.6, 0.7, 0.72;
+  }
+  EXPECT_NO_THROW(ValidateGaitReference(reference));
+  const double hip = -0.2, hip_rate = 0.55, hip_acc = 1.5, span = 0.25;
+  OutputTracker tracker(reference, kNv, kNu, 0.1);
+  ActualOutputs actual(kNv);
+  actual.count = OutputCount(SupportDomain::kSingle);
+  actual.hip_position = hip;
+  actual.hip_jacobian(0) = 1.0;
+  Eigen::VectorXd qvel = Eigen::VectorXd::Zero(kNv);
+  qvel(0) = hip_rate;
+  ConstrainedDynamicsResult dynamics = StillDynamics();
+  dynamics.qacc_offset(0) = hip_acc;
+  dynamics.qacc_gain(0, 2) = -0.4;
+  const OutputDynamics& out =
+      tracker.Update(SupportDomain::kSingle, true, 0.0, 0.0, actual, qvel, dynamics);
+  const BezierValue v = Bezier(Eigen::MatrixXd(reference.domains[1].hip_velocity)).Evaluate((hip + 0.35) / span);
+  EXPECT_NEAR(out.eta(0), hip_rate - v.value(0), 1e-12);
+  EXPECT_NEAR(out.drift(0), hip_acc - v.first(0) * hip_rate / span, 1e-12);
+  EXPECT_NEAR(out.A(0, 2), -0.4, 1e-15);
+  // Past τ = 1 the desired velocity holds v(1), at rest.
+  actual.hip_position = 0.0;
+  const OutputDynamics& late =
+      tracker.Update(SupportDomain::kSingle, false, 0.1, 0.0, actual, qvel, dynamics);
+  EXPECT_NEAR(late.eta(0), hip_rate - 0.72, 1e-12);
+  EXPECT_NEAR(late.drift(0), hip_acc, 1e-12);
+  // Without hip_velocity, y1 = δṗ_hip − vd.
+  GaitReference constant = reference;
+  for (DomainReference& d : constant.domains) d.hip_velocity.resize(0);
+  tracker.SetReference(constant);
+  const OutputDynamics& plain =
+      tracker.Update(SupportDomain::kSingle, true, 0.2, 0.0, actual, qvel, dynamics);
+  EXPECT_NEAR(plain.eta(0), hip_rate - 0.6, 1e-12);
+  // A time-based phase or a wrong size is refused.
+  GaitReference timed = HipPathReference(0.5);
+  timed.domains[0].hip_velocity = reference.domains[0].hip_velocity;
+  EXPECT_THROW(ValidateGaitReference(timed), std::invalid_argument);
+  GaitReference short_velocity = reference;
+  short_velocity.domains[1].hip_velocity.resize(3);
+  EXPECT_THROW(ValidateGaitReference(short_velocity), std::invalid_argument);
 }
 
 TEST(OutputTracker, PastTheEndTheOutputsGoOnAlongTheEndTangentsForTheOverrun) {

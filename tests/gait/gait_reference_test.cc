@@ -4,10 +4,14 @@
 // the swing-sole rows per metre of sole-point separation; δp_hip is the same; the
 // controller's Bézier curves at the node's state-based τ reproduce the node's outputs
 // and rates; a right stance (the node state mirrored through y = 0) gives the same
-// outputs as the left one. A bad gait file is an InputError naming the key.
+// outputs as the left one. The hip velocity curve fitted to the nodes passes through them.
+// A bad gait file is an InputError naming the key.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -147,6 +151,36 @@ TEST_F(GaitReferenceTest, ScalesTheSwingFootRowsToPerMetre) {
     EXPECT_NEAR(alpha(kSwingFootPitch, k) * 2 * sole_.half_length,
                 ss[kSwingFootPitch][k].get<double>(), 1e-15);
   }
+}
+
+TEST_F(GaitReferenceTest, FittedHipVelocityPassesThroughTheNodes) {
+  GaitFile gait = ReadGaitFile(DefaultGaitPath(), sole_, model_->nq, model_->nv);
+  FitHipVelocity(map_, &gait);
+  const VirtualConstraints constraints(map_, gait.legs);
+  const MujocoAdapter adapter(model_.get());
+  ActualOutputs actual = constraints.MakeOutputs();
+  double worst = 0.0, lowest = 1e9, highest = -1e9;
+  for (SupportDomain domain : {SupportDomain::kDouble, SupportDomain::kSingle}) {
+    const auto d = static_cast<size_t>(domain);
+    const DomainReference& ref = gait.reference.domains[d];
+    const Bezier curve(Eigen::MatrixXd(ref.hip_velocity));
+    for (size_t k = 0; k < gait.nodes[d].t.size(); ++k) {
+      const RobotState state = StateAt(adapter, gait.nodes[d].qpos[k], gait.nodes[d].qvel[k]);
+      constraints.Evaluate(state, domain, Side::kLeft, &actual);
+      const double tau = (actual.hip_position - ref.hip_start) / (ref.hip_end - ref.hip_start);
+      const double rate = actual.hip_jacobian.dot(gait.nodes[d].qvel[k]);
+      worst = std::max(worst, std::abs(curve.Evaluate(std::clamp(tau, 0.0, 1.0)).value(0) - rate));
+      lowest = std::min(lowest, rate);
+      highest = std::max(highest, rate);
+    }
+  }
+  std::printf("hip velocity at the nodes %.3f..%.3f m/s, largest fit residual %.4f m/s\n", lowest,
+              highest, worst);
+  // A 7th-order least-squares fit of 9 and 11 nodes: within a sixth of the range it covers.
+  EXPECT_LT(worst, (highest - lowest) / 6.0);
+  // The optimiser kept it within its band about vd, not at vd.
+  EXPECT_GE(lowest, gait.reference.vd - 0.3 - 1e-6);
+  EXPECT_LE(highest, gait.reference.vd + 0.3 + 1e-6);
 }
 
 // Writes `file` with `edit` applied to the shipped gait and expects an InputError naming
