@@ -5,7 +5,8 @@
 // nominal gait's speed, step length and width (issue 4) and settles into a limit cycle;
 // a controller whose
 // torque limit cannot hold the robot up reports infeasible QPs and never exceeds it; a
-// three-step walk makes no heap allocation in any tick after the first (issue 8 budget).
+// three-step walk makes no heap allocation in any tick after the first (issue 8 budget),
+// nor does the hand-over to the optimised gait and its ticks (reference = kGait).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -246,6 +247,25 @@ TEST(WalkingController, TicksAfterTheFirstDoNotAllocate) {
   ASSERT_EQ(run.outcome.status, RunStatus::kCompleted) << run.outcome.summary.dump();
   std::printf("%ld ticks: %ld allocations in the first, %ld in %ld later ticks\n", counts.ticks,
               counts.first_tick, counts.later_ticks, counts.allocating_ticks);
+  EXPECT_GT(counts.ticks, 2000);
+  EXPECT_EQ(counts.later_ticks, 0)
+      << counts.allocating_ticks
+      << " ticks allocated, the first at t = " << counts.first_allocating_time << " s";
+}
+
+TEST(WalkingController, GaitModeTicksAfterTheFirstDoNotAllocate) {
+  // The hand-over to the optimised gait (reference = kGait) and its domains, until the run
+  // ends (today at the first gait step's missed stone; README Status).
+  WalkingControllerSettings settings = DefaultWalkingControllerSettings();
+  settings.reference = ReferenceSource::kGait;
+  TickAllocations counts;
+  const ControllerFactory counted = [&counts, settings](const mjModel* m, const terrain::Course&) {
+    return std::unique_ptr<Controller>(std::make_unique<AllocationCountingController>(
+        std::make_unique<WalkingController>(m, settings), &counts));
+  };
+  const FlatRun run = RunFlat(3, "walk_gait_allocations", counted);
+  const CsvTable steps = ReadCsv(run.dir + "/steps.csv");
+  ASSERT_GE(steps.rows.size(), 2u) << run.outcome.summary.dump();  // the gait tracked a step
   EXPECT_GT(counts.ticks, 2000);
   EXPECT_EQ(counts.later_ticks, 0)
       << counts.allocating_ticks
