@@ -104,6 +104,8 @@ int RunCommand(const RunCommandOptions& options) {
     scenario.walk.steps = *options.steps;
   }
   const std::string out = options.out.empty() ? "output/" + scenario.name : options.out;
+  // Before anything is written: a bad gait file (reference = "gait") is exit 2.
+  const ControllerFactory controller = DefaultController(scenario);
   StagedDirectory staged(out);
 
   RunSettings settings;
@@ -122,7 +124,7 @@ int RunCommand(const RunCommandOptions& options) {
     observer = std::make_unique<MediaObserver>(*media);
     settings.observer = observer.get();
   }
-  const RunOutcome outcome = SimulateRun(scenario, settings, DefaultController(scenario), dir);
+  const RunOutcome outcome = SimulateRun(scenario, settings, controller, dir);
   ReturnFreedMemory();
   if (settings.progress) std::fputc('\n', stderr);
   ThrowIfInterrupted();

@@ -45,12 +45,13 @@
 // controller hands over to the optimised HZD gait (models/durus/gait_nominal.json,
 // sim/gait_file.h): in every domain until the last stone the QP tracks the file's Bézier
 // curves in the state-based τ(q) of δp_hip (paper §II-C), with vd from the file and the
-// tracker's entry blend taking up the step from the planned motion. The regulator that
-// makes the 3D underactuated orbit stable step to step is the same ξ feedback on the
-// centre of pressure as above (`gait_dcm_feedback_rate`), about the gait's own nominal ξ
-// and centre of pressure at this τ (from the file's nodes and their contact wrenches);
-// with it y1 and the stance ankle roll leave the CLF. After the last stone the planned
-// stop follows.
+// tracker's entry blend taking up the step from the planned motion (taken again once the
+// impact has settled, `gait_impact_settle`). As the step-to-step regulator a 3D
+// underactuated orbit needs, it uses the same ξ feedback on the centre of pressure as
+// above (`gait_dcm_feedback_rate`), about the gait's own nominal ξ and centre of
+// pressure at this τ (from the file's nodes and their contact wrenches); with it y1 and
+// the stance ankle roll leave the CLF. After the last stone the planned stop follows.
+// This mode does not walk the shipped gait yet (README Status): it is opt-in.
 // Each planned reference is `samples` poses by inverse kinematics on the model (damped least
 // squares on a scratch mjData: soles flat, pelvis upright at `pelvis_height` above the
 // stance sole, centre of mass on the planned path, springs at the planned loads),

@@ -73,6 +73,10 @@ TEST(Cli, BadInputExitsTwoAndWritesNothing) {
   const fs::path negative = WriteFile("neg.toml", "[terrain]\nlength = { min = -0.2, max = 0.3 }\n");
   const fs::path wide_tol = WriteFile("tol.toml", "[terrain]\ntolerance = 0.4\n");
   const fs::path zero_steps = WriteFile("zero.toml", "[walk]\nsteps = 0\n");
+  // The gait file walks at its own vd; another speed with reference = "gait" is an error.
+  const fs::path gait_speed =
+      WriteFile("gait_speed.toml", "[walk]\nspeed = 0.5\n[controller]\nreference = \"gait\"\n");
+  const fs::path bad_reference = WriteFile("reference.toml", "[controller]\nreference = \"hzd\"\n");
   struct Case {
     std::string args;
     std::string expected_in_message;
@@ -84,6 +88,8 @@ TEST(Cli, BadInputExitsTwoAndWritesNothing) {
       {"run " + negative.string(), "terrain.length.min"},
       {"run " + wide_tol.string(), "terrain.tolerance"},
       {"run " + zero_steps.string(), "walk.steps"},
+      {"run " + gait_speed.string(), "walk.speed: the gait"},
+      {"run " + bad_reference.string(), "reference.toml:2: controller.reference"},
       {"run flat --steps 0", "--steps"},
       {"run flat --seed notanumber", "--seed"},
       {"run /nonexistent/scenario.toml", "cannot open"},
