@@ -5,8 +5,8 @@
 // gait file (paper §II-C), saturated to [0, 1], computed here from the traced qpos; every
 // QP solves and every |u| is inside the torque limit while it does.
 //
-// It does not assert a walk: tracking the shipped gait does not yet keep the robot up
-// for more than its first gait step (README Status).
+// It does not assert a walk: tracking the shipped gait does not yet land even its first
+// gait step on its stone (README Status).
 #include <gtest/gtest.h>
 
 #include <algorithm>
