@@ -72,7 +72,9 @@ std::unique_lock<std::mutex> TakeVideoTurn(std::mutex* turn) {
 }  // namespace
 
 ControllerFactory DefaultController(const Scenario& scenario) {
-  return WalkingControllerFactory(scenario);
+  WalkingControllerSettings settings = DefaultWalkingControllerSettings();
+  if (scenario.controller.reference == ReferenceKind::kGait) settings.reference = ReferenceSource::kGait;
+  return WalkingControllerFactory(scenario, settings);
 }
 
 // --seed as a whole decimal number in the scenario's range [0, 2^63 - 1].
@@ -102,6 +104,8 @@ int RunCommand(const RunCommandOptions& options) {
     scenario.walk.steps = *options.steps;
   }
   const std::string out = options.out.empty() ? "output/" + scenario.name : options.out;
+  // Before anything is written: a bad gait file (reference = "gait") is exit 2.
+  const ControllerFactory controller = DefaultController(scenario);
   StagedDirectory staged(out);
 
   RunSettings settings;
@@ -120,7 +124,7 @@ int RunCommand(const RunCommandOptions& options) {
     observer = std::make_unique<MediaObserver>(*media);
     settings.observer = observer.get();
   }
-  const RunOutcome outcome = SimulateRun(scenario, settings, DefaultController(scenario), dir);
+  const RunOutcome outcome = SimulateRun(scenario, settings, controller, dir);
   ReturnFreedMemory();
   if (settings.progress) std::fputc('\n', stderr);
   ThrowIfInterrupted();
