@@ -82,7 +82,8 @@ WalkingControllerSettings DefaultWalkingControllerSettings() {
   settings.controller.barrier_params.length_dome_depth = 0.6;
   // Nominal single support 0.55 s (the pendulum's nominal gait, 0.51 s, would walk at
   // 0.6 m/s): the load durations come out shorter than 0.10 s on average, and with 0.55 s
-  // the measured speed over 50 flat steps is 0.604 m/s (0.632 with 0.51 s).
+  // the measured speed over 50 flat steps was 0.604 m/s (0.632 with 0.51 s); with the
+  // toe-down swing sole below it is 0.580 (0.53 s gives 0.602 but loses 3 of the 80 runs).
   settings.gait.single_support = 0.55;
   settings.timing = {0.40, 0.65, 26, 0.04};
   settings.dcm_feedback_rate = 4.0;
