@@ -8,7 +8,7 @@
 // points (roll: inner − outer height over the sole's width 2·half_width; pitch and yaw:
 // toe − heel height and lateral offset over its length 2·half_length), the controller
 // the same differences per metre of separation. ReadGaitFile divides those rows of α by
-// the separations. tests/sim/gait_file_test.cc checks both definitions agree at every
+// the separations. tests/gait/gait_reference_test.cc checks both definitions agree at every
 // node of the shipped file.
 #pragma once
 
