@@ -122,7 +122,9 @@ GaitConfig LoadGaitConfig(const std::string& path) {
     const Table t = table("bounds", {"torque", "friction", "cop_margin", "yaw_moment",
                                      "min_normal_force", "torso_angle", "impact_velocity_down",
                                      "impact_velocity_tangential", "swing_clearance",
-                                     "hip_velocity_band"});
+                                     "hip_velocity_band", "pelvis_yaw", "waist_angle",
+                                     "pelvis_forward_band", "pelvis_lateral_band",
+                                     "max_normal_force", "joint_rate", "pelvis_vertical_rate"});
     t.Number("torque", 1.0, 250.0, &s.torque);
     t.Number("friction", 0.05, 2.0, &s.friction);
     t.Number("cop_margin", 0.1, 1.0, &s.cop_margin);
@@ -133,6 +135,13 @@ GaitConfig LoadGaitConfig(const std::string& path) {
     t.Number("impact_velocity_tangential", 0.0, 5.0, &s.impact_velocity_tangential);
     t.Number("swing_clearance", 0.0, 0.3, &s.swing_clearance);
     t.Number("hip_velocity_band", 0.01, 2.0, &s.hip_velocity_band);
+    t.Number("pelvis_yaw", 0.001, 1.0, &s.pelvis_yaw);
+    t.Number("waist_angle", 0.001, 1.0, &s.waist_angle);
+    t.Number("pelvis_forward_band", 0.01, 1.0, &s.pelvis_forward_band);
+    t.Number("pelvis_lateral_band", 0.01, 1.0, &s.pelvis_lateral_band);
+    t.Number("max_normal_force", 100.0, 5000.0, &s.max_normal_force);
+    t.Number("joint_rate", 0.5, 20.0, &s.joint_rate);
+    t.Number("pelvis_vertical_rate", 0.01, 20.0, &s.pelvis_vertical_rate);
   }
   {
     auto& s = config.cost;

@@ -4,6 +4,7 @@
 // names file:line:key.
 #pragma once
 
+#include <limits>
 #include <string>
 
 namespace stonewalk::gait {
@@ -20,6 +21,8 @@ struct DomainSettings {
   int ss_intervals = 10;     // Hermite–Simpson intervals in ss
 };
 
+inline constexpr double kNoBound = std::numeric_limits<double>::infinity();
+
 struct BoundSettings {
   double torque = 250.0;             // |u| limit per motor [N·m]
   double friction = 0.6;             // friction pyramid |fx|, |fy| ≤ μ fz
@@ -31,6 +34,14 @@ struct BoundSettings {
   double impact_velocity_tangential = 0.3;  // swing sole horizontal speed at touchdown [m/s]
   double swing_clearance = 0.05;     // swing sole height at mid-swing, profile (4σ(1−σ))² [m]
   double hip_velocity_band = 0.3;    // |δṗ_hip − vd| at every node [m/s]
+  // Bounds that keep the orbit an ordinary walk; absent from a file (infinite) they are off.
+  double pelvis_yaw = kNoBound;           // |pelvis yaw|, where tighter than torso_angle [rad]
+  double waist_angle = kNoBound;          // |waist yaw|, |roll|, |pitch|, inside the joint ranges [rad]
+  double pelvis_forward_band = kNoBound;  // |x_pelvis − (−L/2 + vd·t)| from the stance sole, t from ds start [m]
+  double pelvis_lateral_band = kNoBound;  // |y_pelvis + W/2| from the stance sole [m]
+  double max_normal_force = kNoBound;     // per sole in contact, every node [N]
+  double joint_rate = 20.0;          // |q̇| of the actuated joints [rad/s]
+  double pelvis_vertical_rate = 20.0;  // |ż_pelvis| [m/s]
 };
 
 struct CostSettings {

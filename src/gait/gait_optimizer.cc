@@ -143,7 +143,7 @@ class GaitTnlp : public Ipopt::TNLP {
 nlohmann::json ToJson(const Vec& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
 nlohmann::json SettingsJson(const GaitConfig& c) {
-  return {{"model", c.model},
+  nlohmann::json settings = {{"model", c.model},
           {"target", {{"speed", c.target.speed}, {"step_length", c.target.step_length},
                       {"step_width", c.target.step_width}}},
           {"domains", {{"ds_duration", c.domains.ds_duration}, {"ds_intervals", c.domains.ds_intervals},
@@ -167,6 +167,21 @@ nlohmann::json SettingsJson(const GaitConfig& c) {
                       {"bound_relax_factor", 0.0}, {"linear_solver", "mumps"},
                       {"mumps_mem_percent", 100},
                       {"collocation", "Hermite-Simpson (separated)"}, {"jacobian", "finite differences per block, probed sparsity"}}}};
+  // The ordinary-walk bounds appear only when set, so a file made without them keeps
+  // the settings it had before they existed.
+  const BoundSettings off;
+  const struct { const char* key; double value, unset; } optional[] = {
+      {"pelvis_yaw", c.bounds.pelvis_yaw, off.pelvis_yaw},
+      {"waist_angle", c.bounds.waist_angle, off.waist_angle},
+      {"pelvis_forward_band", c.bounds.pelvis_forward_band, off.pelvis_forward_band},
+      {"pelvis_lateral_band", c.bounds.pelvis_lateral_band, off.pelvis_lateral_band},
+      {"max_normal_force", c.bounds.max_normal_force, off.max_normal_force},
+      {"joint_rate", c.bounds.joint_rate, off.joint_rate},
+      {"pelvis_vertical_rate", c.bounds.pelvis_vertical_rate, off.pelvis_vertical_rate}};
+  for (const auto& bound : optional) {
+    if (bound.value != bound.unset) settings["bounds"][bound.key] = bound.value;
+  }
+  return settings;
 }
 
 nlohmann::json GaitJson(GaitProblem& problem, const Vec& x, const mjModel* model) {

@@ -1,6 +1,7 @@
 #include "gait/gait_problem.h"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -130,24 +131,39 @@ void GaitProblem::AddDomainVariables(Domain domain, int intervals, double durati
   d.outputs = OutputCount(domain);
   d.node_size = DomainLayout::kForce + d.contacts;
   d.first_variable = static_cast<int>(lower_list_.size());
-  const double torso = config_.bounds.torso_angle;
+  const BoundSettings& b = config_.bounds;
+  const double torso = b.torso_angle;
+  const double step_length = config_.target.step_length, step_width = config_.target.step_width;
+  const double t0 = domain == Domain::kSingleSupport ? config_.domains.ds_duration : 0.0;
+  auto is_waist = [](int i) { return i >= CoordinateOf(kWaistYaw) && i <= CoordinateOf(kWaistPitch); };
+  auto is_spring = [](int i) { return i == CoordinateOf(kLeftSpring) || i == CoordinateOf(kRightSpring); };
   for (int k = 0; k < d.nodes; ++k) {
+    // The pelvis advances with the pattern of the initial guess (gait/initial_guess.h):
+    // between the soles in ds, over the stance sole in mid-ss, half a step behind the
+    // new stance sole at impact.
+    const double pelvis_x = -0.5 * step_length + config_.target.speed * (t0 + 0.5 * k * d.interval());
     for (int i = 0; i < kCoordinates; ++i) {
       double lo = -kInf, hi = kInf;
+      if (i == 0) lo = pelvis_x - b.pelvis_forward_band, hi = pelvis_x + b.pelvis_forward_band;
+      if (i == 1) lo = -0.5 * step_width - b.pelvis_lateral_band, hi = -0.5 * step_width + b.pelvis_lateral_band;
       if (i == 2) lo = 0.5, hi = 1.3;
       if (i >= kBaseRoll && i <= kBaseYaw) lo = -torso, hi = torso;
+      if (i == kBaseYaw) lo = std::max(lo, -b.pelvis_yaw), hi = std::min(hi, b.pelvis_yaw);
       if (i >= kFirstJoint) {
         const int joint = mj_name2id(model_, mjOBJ_JOINT, kJointNames[i - kFirstJoint]);
         lo = model_->jnt_range[2 * joint];
         hi = model_->jnt_range[2 * joint + 1];
+        if (is_waist(i)) lo = std::max(lo, -b.waist_angle), hi = std::min(hi, b.waist_angle);
       }
       lower_list_.push_back(lo);
       upper_list_.push_back(hi);
       scale_list_.push_back(1.0);
     }
     for (int i = 0; i < kCoordinates; ++i) {
-      lower_list_.push_back(-20.0);
-      upper_list_.push_back(20.0);
+      double rate = i >= kFirstJoint && !is_spring(i) ? b.joint_rate : 20.0;
+      if (i == 2) rate = b.pelvis_vertical_rate;
+      lower_list_.push_back(-rate);
+      upper_list_.push_back(rate);
       scale_list_.push_back(1.0);
     }
     for (int i = 0; i < kCoordinates; ++i) {
@@ -286,7 +302,7 @@ void GaitProblem::BuildBlocks() {
           continue;
         }
         clo[11 * foot] = d.domain == Domain::kSingleSupport || !trailing ? b.min_normal_force : 0.0;
-        chi[11 * foot] = kInf;
+        chi[11 * foot] = b.max_normal_force;
       }
       const double mu = b.friction, cx = b.cop_margin * leg.foot_half_length,
                    cy = b.cop_margin * leg.foot_half_width, cz = b.yaw_moment;

@@ -17,7 +17,8 @@
 //  - at the last ss node: swing sole (L, −W, 0) from the stance sole (the guard and the
 //    step targets, measured sole to sole) with bounded touchdown velocity; plastic impact
 //    with both feet; relabelling to the first ds node, which closes the periodic orbit.
-// Bounds: torques, joint ranges, pelvis orientation. Cost: mechanical cost of transport
+// Bounds: torques, joint ranges and rates, pelvis orientation, waist angles, the pelvis
+// position in a band about the guess's pattern, the soles' normal force. Cost: mechanical cost of transport
 // ∫ Σ|u_j q̇_j| dt / (m g L) (smoothed), plus an optional small ∫|u|² regulariser.
 //
 // Every block is evaluated in physical units; its Jacobian is a forward (or, with

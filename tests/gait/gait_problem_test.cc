@@ -102,5 +102,42 @@ TEST_F(GaitProblemTest, ObjectiveGradientMatchesCentralDifferences) {
   }
 }
 
+TEST(GaitProblemBounds, OrdinaryWalkBoundsFollowTheConfig) {
+  // The pelvis band advances at vd: centred half a step behind the stance sole at the
+  // first ds node and, one step time T = L/vd later, half a step ahead at impact.
+  ModelPtr model = LoadGaitModel(DefaultModelPath());
+  GaitConfig config = CoarseConfig();
+  config.bounds.pelvis_forward_band = 0.03;
+  config.bounds.pelvis_lateral_band = 0.04;
+  config.bounds.waist_angle = 0.05;
+  config.bounds.pelvis_yaw = 0.02;
+  config.bounds.joint_rate = 8.0;
+  config.bounds.pelvis_vertical_rate = 0.3;
+  const GaitProblem p(model.get(), config);
+  const double half_step = 0.5 * config.target.step_length, half_width = 0.5 * config.target.step_width;
+  const int first = p.layout(Domain::kDoubleSupport).Node(0);
+  const DomainLayout& ss = p.layout(Domain::kSingleSupport);
+  const int last = ss.Node(ss.nodes - 1);
+  EXPECT_NEAR(p.lower()[first], -half_step - 0.03, 1e-12);
+  EXPECT_NEAR(p.upper()[first], -half_step + 0.03, 1e-12);
+  EXPECT_NEAR(p.lower()[last], half_step - 0.03, 1e-9);
+  EXPECT_NEAR(p.upper()[last], half_step + 0.03, 1e-9);
+  EXPECT_NEAR(p.lower()[last + 1], -half_width - 0.04, 1e-12);
+  EXPECT_NEAR(p.upper()[last + 1], -half_width + 0.04, 1e-12);
+  EXPECT_DOUBLE_EQ(p.upper()[last + kBaseYaw], 0.02);
+  for (Joint joint : {kWaistYaw, kWaistRoll, kWaistPitch}) {
+    EXPECT_DOUBLE_EQ(p.lower()[last + CoordinateOf(joint)], -0.05);
+    EXPECT_DOUBLE_EQ(p.upper()[last + CoordinateOf(joint)], 0.05);
+  }
+  EXPECT_DOUBLE_EQ(p.upper()[last + DomainLayout::kQdot + CoordinateOf(kLeftKneePitch)], 8.0);
+  EXPECT_DOUBLE_EQ(p.upper()[last + DomainLayout::kQdot + 2], 0.3);
+  // The spring is passive: its rate keeps the wide bound.
+  EXPECT_DOUBLE_EQ(p.upper()[last + DomainLayout::kQdot + CoordinateOf(kLeftSpring)], 20.0);
+  // The initial guess's pattern moves the pelvis exactly this way, so it satisfies them.
+  const Eigen::VectorXd& x = p.initial_guess();
+  EXPECT_NEAR(x[first], -half_step, 1e-9);
+  EXPECT_NEAR(x[last], half_step, 1e-9);
+}
+
 }  // namespace
 }  // namespace stonewalk::gait
