@@ -223,6 +223,35 @@ void OutputTracker::SetReference(const GaitReference& reference) {
   UpdateCurves();
 }
 
+namespace {
+
+using Domains = std::array<DomainReference, 2>;
+
+bool EveryDomainHas(const Domains& domains, Eigen::RowVectorXd DomainReference::*row) {
+  for (const DomainReference& d : domains) {
+    if ((d.*row).size() == 0) return false;
+  }
+  return true;
+}
+
+// One single-row Bézier per domain from its `row` coefficients, in place when `curves`
+// already has one per domain.
+void SetRowCurves(const Domains& domains, Eigen::RowVectorXd DomainReference::*row,
+                  std::vector<Bezier>* curves) {
+  const auto coefficients = [&](size_t i) {
+    const Eigen::RowVectorXd& v = domains[i].*row;
+    return Eigen::Map<const Eigen::MatrixXd>(v.data(), 1, v.size());
+  };
+  if (curves->size() == domains.size()) {
+    for (size_t i = 0; i < curves->size(); ++i) (*curves)[i].SetCoefficients(coefficients(i));
+    return;
+  }
+  curves->clear();
+  for (size_t i = 0; i < domains.size(); ++i) curves->emplace_back(Eigen::MatrixXd(coefficients(i)));
+}
+
+}  // namespace
+
 void OutputTracker::UpdateCurves() {
   // Validated, so SetCoefficients does not throw; each domain's alpha has a fixed size.
   if (curves_.empty()) {
@@ -232,41 +261,13 @@ void OutputTracker::UpdateCurves() {
       curves_[i].SetCoefficients(reference_.domains[i].alpha);
     }
   }
-  // The desired hip velocity curves: all domains or none.
-  bool every_velocity = true;
-  for (const DomainReference& d : reference_.domains) every_velocity &= d.hip_velocity.size() != 0;
-  velocity_active_ = every_velocity;
-  if (every_velocity) {
-    const auto velocity = [&](size_t i) {
-      const Eigen::RowVectorXd& v = reference_.domains[i].hip_velocity;
-      return Eigen::Map<const Eigen::MatrixXd>(v.data(), 1, v.size());
-    };
-    if (velocity_curves_.size() == reference_.domains.size()) {
-      for (size_t i = 0; i < velocity_curves_.size(); ++i) velocity_curves_[i].SetCoefficients(velocity(i));
-    } else {
-      for (size_t i = 0; i < reference_.domains.size(); ++i) {
-        velocity_curves_.emplace_back(Eigen::MatrixXd(velocity(i)));
-      }
-    }
-  }
-  // The hip curves: all domains or none.
-  bool every_hip_path = true;
-  for (const DomainReference& d : reference_.domains) every_hip_path &= d.hip_path.size() != 0;
-  if (!every_hip_path) {
-    hip_curves_.clear();
-    return;
-  }
-  const auto hip_path = [&](size_t i) {
-    const Eigen::RowVectorXd& path = reference_.domains[i].hip_path;
-    return Eigen::Map<const Eigen::MatrixXd>(path.data(), 1, path.size());
-  };
-  if (hip_curves_.size() == reference_.domains.size()) {
-    for (size_t i = 0; i < hip_curves_.size(); ++i) hip_curves_[i].SetCoefficients(hip_path(i));
+  // The desired hip velocity and hip path curves: each for all domains or none.
+  velocity_active_ = EveryDomainHas(reference_.domains, &DomainReference::hip_velocity);
+  if (velocity_active_) SetRowCurves(reference_.domains, &DomainReference::hip_velocity, &velocity_curves_);
+  if (EveryDomainHas(reference_.domains, &DomainReference::hip_path)) {
+    SetRowCurves(reference_.domains, &DomainReference::hip_path, &hip_curves_);
   } else {
     hip_curves_.clear();
-    for (size_t i = 0; i < reference_.domains.size(); ++i) {
-      hip_curves_.emplace_back(Eigen::MatrixXd(hip_path(i)));
-    }
   }
 }
 
