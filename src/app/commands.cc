@@ -74,6 +74,7 @@ std::unique_lock<std::mutex> TakeVideoTurn(std::mutex* turn) {
 ControllerFactory DefaultController(const Scenario& scenario) {
   WalkingControllerSettings settings = DefaultWalkingControllerSettings();
   if (scenario.controller.reference == ReferenceKind::kGait) settings.reference = ReferenceSource::kGait;
+  settings.gait_path = scenario.controller.gait;
   return WalkingControllerFactory(scenario, settings);
 }
 

@@ -367,13 +367,20 @@ Scenario ParseScenario(const std::string& toml_text, const std::string& file) {
     s.render.fps = r.number("fps", s.render.fps, 1.0, 120.0);
   }
   if (const toml::node* controller = top.find("controller")) {
-    TableReader r(*controller->as_table(), "controller.", file, {"reference"});
+    TableReader r(*controller->as_table(), "controller.", file, {"reference", "gait"});
     if (const toml::node* reference = r.find("reference")) {
       const std::string value = reference->value_or(std::string());
       if (!reference->is_string() || (value != "planned" && value != "gait")) {
         r.fail(*reference, "reference", "expected \"planned\" or \"gait\"");
       }
       s.controller.reference = value == "gait" ? ReferenceKind::kGait : ReferenceKind::kPlanned;
+    }
+    if (const toml::node* gait = r.find("gait")) {
+      if (!gait->is_string() || gait->value_or(std::string()).empty()) {
+        r.fail(*gait, "gait", "expected the path of a gait file");
+      }
+      const std::filesystem::path path(gait->value_or(std::string()));
+      s.controller.gait = (path.is_absolute() ? path : std::filesystem::path(file).parent_path() / path).string();
     }
   }
   if (const toml::node* push = top.find("push")) s.pushes = ReadPushes(*push, file);

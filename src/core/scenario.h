@@ -38,6 +38,9 @@ struct ControllerChoice {
   // cases); "gait": the optimised HZD gait models/durus/gait_nominal.json after the
   // planned first step.
   ReferenceKind reference = ReferenceKind::kPlanned;
+  // "gait": the gait file to track instead of the shipped one; a relative path is read
+  // from the scenario file's directory. Empty: models/durus/gait_nominal.json.
+  std::string gait;
 };
 
 struct RenderSettings {

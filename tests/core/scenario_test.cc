@@ -84,6 +84,18 @@ TEST(Scenario, ControllerReferenceIsPlannedUnlessGaitIsChosen) {
   }
 }
 
+TEST(Scenario, ControllerGaitFileIsReadFromTheScenarioDirectory) {
+  EXPECT_EQ(ParseScenario("[walk]\nsteps = 3\n", "dir/a.toml").controller.gait, "");
+  EXPECT_EQ(ParseScenario("[controller]\ngait = \"g.json\"\n", "dir/a.toml").controller.gait, "dir/g.json");
+  EXPECT_EQ(ParseScenario("[controller]\ngait = \"/abs/g.json\"\n", "dir/a.toml").controller.gait,
+            "/abs/g.json");
+  for (const char* text : {"[controller]\ngait = 3\n", "[controller]\ngait = \"\"\n"}) {
+    const InputError e = ErrorOf(text);
+    EXPECT_EQ(e.key(), "controller.gait") << text;
+    EXPECT_EQ(e.line(), 2) << text;
+  }
+}
+
 TEST(Scenario, BadValuesAreNamed) {
   struct Case {
     const char* text;
