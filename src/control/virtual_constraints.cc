@@ -219,7 +219,7 @@ OutputTracker::OutputTracker(const GaitReference& reference, int nv, int nu, dou
 
 void OutputTracker::SetReference(const GaitReference& reference) {
   ValidateGaitReference(reference);
-  reference_ = reference;  // Eigen keeps the storage of same-sized matrices
+  reference_ = reference;  // alpha keeps its storage (same size per domain); BezierRow has none
   UpdateCurves();
 }
 
@@ -227,7 +227,7 @@ namespace {
 
 using Domains = std::array<DomainReference, 2>;
 
-bool EveryDomainHas(const Domains& domains, Eigen::RowVectorXd DomainReference::*row) {
+bool EveryDomainHas(const Domains& domains, BezierRow DomainReference::*row) {
   for (const DomainReference& d : domains) {
     if ((d.*row).size() == 0) return false;
   }
@@ -236,10 +236,10 @@ bool EveryDomainHas(const Domains& domains, Eigen::RowVectorXd DomainReference::
 
 // One single-row Bézier per domain from its `row` coefficients, in place when `curves`
 // already has one per domain.
-void SetRowCurves(const Domains& domains, Eigen::RowVectorXd DomainReference::*row,
+void SetRowCurves(const Domains& domains, BezierRow DomainReference::*row,
                   std::vector<Bezier>* curves) {
   const auto coefficients = [&](size_t i) {
-    const Eigen::RowVectorXd& v = domains[i].*row;
+    const BezierRow& v = domains[i].*row;
     return Eigen::Map<const Eigen::MatrixXd>(v.data(), 1, v.size());
   };
   if (curves->size() == domains.size()) {
@@ -264,11 +264,8 @@ void OutputTracker::UpdateCurves() {
   // The desired hip velocity and hip path curves: each for all domains or none.
   velocity_active_ = EveryDomainHas(reference_.domains, &DomainReference::hip_velocity);
   if (velocity_active_) SetRowCurves(reference_.domains, &DomainReference::hip_velocity, &velocity_curves_);
-  if (EveryDomainHas(reference_.domains, &DomainReference::hip_path)) {
-    SetRowCurves(reference_.domains, &DomainReference::hip_path, &hip_curves_);
-  } else {
-    hip_curves_.clear();
-  }
+  hip_path_active_ = EveryDomainHas(reference_.domains, &DomainReference::hip_path);
+  if (hip_path_active_) SetRowCurves(reference_.domains, &DomainReference::hip_path, &hip_curves_);
 }
 
 const OutputDynamics& OutputTracker::Update(SupportDomain domain, bool entering, double time,
@@ -342,7 +339,7 @@ const OutputDynamics& OutputTracker::Update(SupportDomain domain, bool entering,
     const double gain = reference_.hip_position_gain;
     const double span = ref.hip_end - ref.hip_start;
     double hip_desired = 0.0;
-    if (hip_curves_.empty()) {
+    if (!hip_path_active_) {
       const double sigma = tau * tau * (3.0 - 2.0 * tau);
       hip_desired = ref.hip_start + sigma * span;
       hip_desired_rate = 6.0 * tau * (1.0 - tau) * hip_tau_dot * span;

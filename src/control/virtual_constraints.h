@@ -99,6 +99,10 @@ class VirtualConstraints {
 enum class PhaseSource { kHipPosition, kTime };
 
 // One domain of a gait, in the left-stance frame.
+// One row of up to 8 Bézier coefficients (7th order), stored inline: empty or full, it
+// is copied without touching the heap.
+using BezierRow = Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, 8>;
+
 struct DomainReference {
   Eigen::MatrixXd alpha;   // OutputCount(domain) × 8 Bézier coefficients (7th order)
   double hip_start = 0.0;  // δp_hip(q⁺), where τ = 0 [m]
@@ -110,12 +114,12 @@ struct DomainReference {
   double overrun = 0.0;
   // PhaseSource::kTime only, optional: 8 Bézier coefficients of δp_hip^d(τ). Empty: the
   // smoothstep from hip_start to hip_end of GaitReference::hip_position_gain's comment.
-  Eigen::RowVectorXd hip_path;
+  BezierRow hip_path;
   // PhaseSource::kHipPosition only, optional: 8 Bézier coefficients of the desired hip
   // velocity δṗ_hip^d(τ), and then y1 = δṗ_hip − δṗ_hip^d(τ): an optimised gait keeps
   // δṗ_hip only within a band about vd (gait/gait_problem.h), and a y1 about the constant
   // vd would pull it off its own orbit. Empty: y1 = δṗ_hip − vd.
-  Eigen::RowVectorXd hip_velocity;
+  BezierRow hip_velocity;
 };
 
 // The gait the controller tracks: per domain (indexed by SupportDomain) the Bézier
@@ -187,8 +191,8 @@ class OutputTracker {
 
   // Replaces the reference (throws what ValidateGaitReference throws, keeping the old
   // one); takes effect at the next Update, which should be a domain entry. Updates the
-  // curves in place: no heap allocation when every domain's hip_path has the size it had
-  // (a hip path appearing allocates once).
+  // curves in place: no heap allocation once each kind of curve (hip path, hip velocity)
+  // has appeared, so switching between planned references and a gait does not allocate.
   void SetReference(const GaitReference& reference);
   const GaitReference& reference() const { return reference_; }
 
@@ -205,10 +209,12 @@ class OutputTracker {
 
   GaitReference reference_;
   std::vector<Bezier> curves_;  // by SupportDomain
-  std::vector<Bezier> hip_curves_;  // by SupportDomain when every domain has a hip_path
-  // By SupportDomain when every domain has a hip_velocity; velocity_active_ says whether
-  // the reference has them (the curves stay, so switching back and forth does not allocate).
+  // By SupportDomain when every domain has a hip_path (hip_velocity); the *_active_ flags
+  // say whether the reference has them (the curves stay, so switching back and forth does
+  // not allocate).
+  std::vector<Bezier> hip_curves_;
   std::vector<Bezier> velocity_curves_;
+  bool hip_path_active_ = false;
   bool velocity_active_ = false;
   double blend_time_;
   std::array<OutputDynamics, 2> out_;

@@ -13,6 +13,11 @@ void HermiteSimpsonDefects(double h, const ConstVec& q0, const ConstVec& v0, con
   defects.segment(3 * n, n) = v1 - v0 - (h / 6.0) * (a0 + 4.0 * am + a1);
 }
 
+void AccelerationKink(const ConstVec& a0, const ConstVec& am, const ConstVec& a1,
+                      Eigen::Ref<Eigen::VectorXd> kink) {
+  kink = am - 0.5 * (a0 + a1);
+}
+
 double SimpsonWeight(int index, int intervals, double h) {
   if (index % 2 == 1) return 4.0 * h / 6.0;
   if (index == 0 || index == 2 * intervals) return h / 6.0;

@@ -17,6 +17,14 @@ void HermiteSimpsonDefects(double h, const ConstVec& q0, const ConstVec& v0, con
                            const ConstVec& q1, const ConstVec& v1, const ConstVec& a1,
                            Eigen::Ref<Eigen::VectorXd> defects);
 
+// The kink a_m − (a_0 + a_1)/2 of q̈ over one interval (zero when q̈ is linear, as on a
+// cubic q). q̈ = (+A, −A/2, +A) at the start, middle and end nodes leaves all four
+// defects above unchanged; on a coarse mesh the optimiser uses that mode, torques and
+// contact forces zig-zag from node to node, and the motion no longer follows the
+// continuous dynamics. The optimiser's cost can penalise the kink.
+void AccelerationKink(const ConstVec& a0, const ConstVec& am, const ConstVec& a1,
+                      Eigen::Ref<Eigen::VectorXd> kink);
+
 // Quadrature weight of node `index` of a domain with `intervals` intervals of length h
 // (2·intervals + 1 nodes, middle nodes odd): Simpson's h/6, 4h/6, h/6 per interval.
 double SimpsonWeight(int index, int intervals, double h);

@@ -145,9 +145,10 @@ GaitConfig LoadGaitConfig(const std::string& path) {
   }
   {
     auto& s = config.cost;
-    const Table t = table("cost", {"power_smoothing", "torque_regularisation"});
+    const Table t = table("cost", {"power_smoothing", "torque_regularisation", "acceleration_smoothing"});
     t.Number("power_smoothing", 1e-6, 100.0, &s.power_smoothing);
     t.Number("torque_regularisation", 0.0, 1.0, &s.torque_regularisation);
+    t.Number("acceleration_smoothing", 0.0, 100.0, &s.acceleration_smoothing);
   }
   {
     auto& s = config.guess;

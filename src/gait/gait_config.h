@@ -47,6 +47,9 @@ struct BoundSettings {
 struct CostSettings {
   double power_smoothing = 1.0;          // ε in √(p² + ε²) ≈ |p| for joint power p [W]
   double torque_regularisation = 1e-4;   // weight of ∫|u|² dt / (m g L), numerical only
+  // Weight of Σ h |a_m − (a_0 + a_1)/2|² / (m g L) over the intervals: damps the node-to-node
+  // zig-zag of q̈, torques and forces that the defects cannot see (gait/collocation.h).
+  double acceleration_smoothing = 0.0;
 };
 
 struct GuessSettings {

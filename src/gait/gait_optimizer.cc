@@ -181,6 +181,7 @@ nlohmann::json SettingsJson(const GaitConfig& c) {
   for (const auto& bound : optional) {
     if (bound.value != bound.unset) settings["bounds"][bound.key] = bound.value;
   }
+  if (c.cost.acceleration_smoothing > 0.0) settings["cost"]["acceleration_smoothing"] = c.cost.acceleration_smoothing;
   return settings;
 }
 
@@ -197,14 +198,16 @@ nlohmann::json GaitJson(GaitProblem& problem, const Vec& x, const mjModel* model
     for (int i = 0; i < d.outputs; ++i) alpha.push_back(ToJson(x.segment(d.alpha + i * kBezierCoefficients, kBezierCoefficients)));
     nlohmann::json names = nlohmann::json::array();
     for (int i = 0; i < d.outputs; ++i) names.push_back(OutputName(i));
-    nlohmann::json t = nlohmann::json::array(), qpos = t, qvel = t, ctrl = t, wrench = t;
+    nlohmann::json t = nlohmann::json::array(), qpos = t, qvel = t, ctrl = t, wrench = t, spring_stop = t;
     for (int k = 0; k < d.nodes; ++k) {
       const NodeValues v = problem.Node(x, domain, k);
       t.push_back(t0 + 0.5 * k * d.interval());
       qpos.push_back(ToJson(ToQpos(map, v.q)));
       qvel.push_back(ToJson(ToQvel(map, v.q, v.qdot)));
       ctrl.push_back(ToJson(v.torque));
-      wrench.push_back(ToJson(v.force));
+      const int sole_rows = domain == Domain::kDoubleSupport ? 12 : 6;
+      wrench.push_back(ToJson(v.force.head(sole_rows)));
+      if (v.force.size() > sole_rows) spring_stop.push_back(v.force[sole_rows]);
       max_torque = std::max(max_torque, v.torque.cwiseAbs().maxCoeff());
     }
     domains[DomainName(domain)] = {
@@ -213,6 +216,7 @@ nlohmann::json GaitJson(GaitProblem& problem, const Vec& x, const mjModel* model
         {"alpha", alpha},
         {"hip_position", {{"start", x[d.phase]}, {"end", x[d.phase + 1]}}},
         {"nodes", {{"t", t}, {"qpos", qpos}, {"qvel", qvel}, {"ctrl", ctrl}, {"wrench", wrench}}}};
+    if (!spring_stop.empty()) domains[DomainName(domain)]["nodes"]["swing_spring_stop_force"] = spring_stop;
     t0 += d.duration;
   }
   const DomainLayout& ds = problem.layout(Domain::kDoubleSupport);

@@ -18,6 +18,8 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kWrench = 6;
+constexpr int kSpringStop = 1;  // λ row of the swing spring's stop in single support
+constexpr double kSpringStopAllowance = 1e-3;  // [m] below the spring's range, see below
 constexpr double kMinPhaseSpan = 0.02;  // δp_hip must advance this much per domain [m]
 
 using Vec = Eigen::VectorXd;
@@ -35,15 +37,24 @@ std::vector<int> Join(std::initializer_list<std::vector<int>> parts) {
   return out;
 }
 
-// Stacked sole Jacobians and J̇q̇ of the soles in contact (left first).
-void ContactKinematics(const RobotState& s, int contacts, Eigen::MatrixXd* jacobian, Vec* jdot_qdot) {
-  jacobian->resize(contacts, s.qvel.size());
-  jdot_qdot->resize(contacts);
+// The constraints that λ holds, stacked: the left (stance) sole's pose, then in double
+// support the right sole's, or in single support the swing (right) foot's spring held
+// still (q̈ = 0 at every node, so it keeps the length it had at lift-off). Unloaded, the
+// real sole hangs on the spring's stop (its range starts at zero compression); the gait
+// model has no joint limits, and without this row gravity pulled the sole below the stop,
+// which the bounds forbid only at the nodes: the optimiser then zig-zagged the swing
+// leg's accelerations from node to node to stay inside them.
+void ContactKinematics(const RobotState& s, int contacts, int swing_spring_dof, Eigen::MatrixXd* jacobian,
+                       Vec* jdot_qdot) {
+  jacobian->setZero(contacts, s.qvel.size());
+  jdot_qdot->setZero(contacts);
   jacobian->topRows<6>() = s.left_sole.jacobian;
   jdot_qdot->head<6>() = s.left_sole.jdot_qdot;
   if (contacts == 12) {
     jacobian->bottomRows<6>() = s.right_sole.jacobian;
     jdot_qdot->tail<6>() = s.right_sole.jdot_qdot;
+  } else {
+    (*jacobian)(6, swing_spring_dof) = 1.0;
   }
 }
 
@@ -127,7 +138,7 @@ void GaitProblem::AddDomainVariables(Domain domain, int intervals, double durati
   d.intervals = intervals;
   d.nodes = 2 * intervals + 1;
   d.duration = duration;
-  d.contacts = domain == Domain::kDoubleSupport ? 2 * kWrench : kWrench;
+  d.contacts = domain == Domain::kDoubleSupport ? 2 * kWrench : kWrench + kSpringStop;
   d.outputs = OutputCount(domain);
   d.node_size = DomainLayout::kForce + d.contacts;
   d.first_variable = static_cast<int>(lower_list_.size());
@@ -153,6 +164,12 @@ void GaitProblem::AddDomainVariables(Domain domain, int intervals, double durati
         const int joint = mj_name2id(model_, mjOBJ_JOINT, kJointNames[i - kFirstJoint]);
         lo = model_->jnt_range[2 * joint];
         hi = model_->jnt_range[2 * joint + 1];
+        // An unloaded sole stretches its spring by m g / k (0.3 mm) past the stop that the
+        // gait model lacks; the swing spring then stays there (ContactKinematics).
+        if (is_spring(i)) lo -= kSpringStopAllowance;
+        // At lift-off the trailing sole carries no load, so its spring is back at rest
+        // (a compressed spring would push the unloaded sole into the ground).
+        if (i == CoordinateOf(kRightSpring) && domain == Domain::kDoubleSupport && k + 1 == d.nodes) hi = 0.0;
         if (is_waist(i)) lo = std::max(lo, -b.waist_angle), hi = std::min(hi, b.waist_angle);
       }
       lower_list_.push_back(lo);
@@ -210,6 +227,7 @@ void GaitProblem::BuildBlocks() {
   const JointMap map = map_;
   const int nv = model_->nv, nu = model_->nu;
   const Side stance = Side::kLeft;
+  const int swing_spring_dof = map_.dof[kRightSpring];
 
   for (const DomainLayout& d : domains_) {
     const int nc = d.contacts;
@@ -232,7 +250,7 @@ void GaitProblem::BuildBlocks() {
                                          CMap(x + DomainLayout::kQddot));
                  Eigen::MatrixXd jc;
                  Vec jdq;
-                 ContactKinematics(s, nc, &jc, &jdq);
+                 ContactKinematics(s, nc, swing_spring_dof, &jc, &jdq);
                  const Eigen::Map<const Vec> u(x + DomainLayout::kTorque, nu), f(x + DomainLayout::kForce, nc);
                  Eigen::Map<Vec>(out, nv) = s.dynamics.M * qacc + s.dynamics.bias - s.dynamics.B * u -
                                             jc.transpose() * f;
@@ -241,8 +259,11 @@ void GaitProblem::BuildBlocks() {
                    return;
                  }
                  SolePoseError(s.left_sole, Eigen::Vector3d::Zero(), out + nv);
-                 if (nc == 2 * kWrench)
+                 if (nc == 2 * kWrench) {
                    SolePoseError(s.right_sole, trailing_place, out + nv + kWrench);
+                 } else {
+                   out[nv + kWrench] = qacc[swing_spring_dof];  // at rest on its stop: see ContactKinematics
+                 }
                });
 
       // Virtual constraints, hip velocity band, swing clearance.
@@ -402,7 +423,7 @@ void GaitProblem::BuildBlocks() {
                const Eigen::Map<const Vec> impulse(x + state + kCoordinates, 2 * kWrench);
                Eigen::MatrixXd j;
                Vec unused;
-               ContactKinematics(s, 2 * kWrench, &j, &unused);
+               ContactKinematics(s, 2 * kWrench, swing_spring_dof, &j, &unused);
                Eigen::Map<Vec>(out, nv) = s.dynamics.M * (plus - s.qvel) - j.transpose() * impulse;
                Eigen::Map<Vec>(out + nv, 2 * kWrench) = j * plus;
              });
@@ -451,7 +472,7 @@ void GaitProblem::BuildGuess() {
       const RobotState& s = robot.Evaluate(q.data(), qdot.data());
       Eigen::MatrixXd jc;
       Vec jdq;
-      ContactKinematics(s, d.contacts, &jc, &jdq);
+      ContactKinematics(s, d.contacts, map_.dof[kRightSpring], &jc, &jdq);
       // Torques and wrenches that best explain the pattern's accelerations (least norm).
       Eigen::MatrixXd actuation(model_->nv, nu + d.contacts);
       actuation << s.dynamics.B, jc.transpose();
@@ -487,7 +508,7 @@ void GaitProblem::BuildGuess() {
   const RobotState& s = robot.Evaluate(pre.q.data(), pre.qdot.data());
   Eigen::MatrixXd j;
   Vec unused;
-  ContactKinematics(s, 2 * kWrench, &j, &unused);
+  ContactKinematics(s, 2 * kWrench, map_.dof[kRightSpring], &j, &unused);
   const ImpactResult impact = PlasticImpact(s.dynamics.M, j, s.qvel);
   guess_.segment<kCoordinates>(impact_velocity_) = FromQvel(map_, s.qpos, impact.qvel_plus);
   guess_.segment(impact_impulse_, 2 * kWrench) = impact.impulse;
@@ -588,6 +609,13 @@ void GaitProblem::FindSparsity() {
   }
 }
 
+Eigen::VectorXd GaitProblem::IntervalKink(const Eigen::VectorXd& x, const DomainLayout& d, int interval) {
+  const auto a = [&](int k) { return x.segment<kCoordinates>(d.Node(k) + DomainLayout::kQddot); };
+  Vec kink(kCoordinates);
+  AccelerationKink(a(2 * interval), a(2 * interval + 1), a(2 * interval + 2), kink);
+  return kink;
+}
+
 double GaitProblem::Objective(const Eigen::VectorXd& x) const {
   double total = 0.0;
   const double eps = config_.cost.power_smoothing;
@@ -600,6 +628,15 @@ double GaitProblem::Objective(const Eigen::VectorXd& x) const {
         const double rate = x[node + DomainLayout::kQdot + CoordinateOf(kActuatedJoints[static_cast<size_t>(a)])];
         const double power = u * rate;
         total += w * (std::sqrt(power * power + eps * eps) - eps + config_.cost.torque_regularisation * u * u);
+      }
+    }
+  }
+  const double smoothing = config_.cost.acceleration_smoothing;
+  if (smoothing > 0.0) {
+    for (const DomainLayout& d : domains_) {
+      for (int i = 0; i < d.intervals; ++i) {
+        const Vec e = IntervalKink(x, d, i);
+        total += smoothing * d.interval() * e.squaredNorm();
       }
     }
   }
@@ -621,6 +658,20 @@ Eigen::VectorXd GaitProblem::ObjectiveGradient(const Eigen::VectorXd& x) const {
         const double dpower = power / std::sqrt(power * power + eps * eps);
         grad[iu] += w * (dpower * x[ir] + 2.0 * config_.cost.torque_regularisation * x[iu]);
         grad[ir] += w * dpower * x[iu];
+      }
+    }
+  }
+  const double smoothing = config_.cost.acceleration_smoothing;
+  if (smoothing > 0.0) {
+    for (const DomainLayout& d : domains_) {
+      for (int i = 0; i < d.intervals; ++i) {
+        const Vec e = IntervalKink(x, d, i);
+        const double w = 2.0 * smoothing * d.interval() * norm;
+        const int a0 = d.Node(2 * i) + DomainLayout::kQddot, am = d.Node(2 * i + 1) + DomainLayout::kQddot,
+                  a1 = d.Node(2 * i + 2) + DomainLayout::kQddot;
+        grad.segment<kCoordinates>(am) += w * e;
+        grad.segment<kCoordinates>(a0) -= 0.5 * w * e;
+        grad.segment<kCoordinates>(a1) -= 0.5 * w * e;
       }
     }
   }
@@ -665,7 +716,9 @@ std::string GaitProblem::VariableName(int index) const {
       return name + "qddot[" + std::to_string(i - DomainLayout::kQddot) + "]";
     if (i < DomainLayout::kForce)
       return name + "torque[" + std::to_string(i - DomainLayout::kTorque) + "]";
-    return name + "wrench[" + std::to_string(i - DomainLayout::kForce) + "]";
+    const int row = i - DomainLayout::kForce;
+    if (d.domain == Domain::kSingleSupport && row == kWrench) return name + "swing spring stop force";
+    return name + "wrench[" + std::to_string(row) + "]";
   }
   for (const DomainLayout& d : domains_) {
     if (index >= d.alpha && index < d.alpha + d.outputs * kBezierCoefficients) {

@@ -9,6 +9,7 @@
 //    double support at (−L, −W, 0)) at every node but each domain's first, where the
 //    previous domain fixes position and velocity and the acceleration level
 //    J q̈ + J̇q̇ = 0 holds instead (one level per node: no sole drift, no redundant rows);
+//    in single support the swing foot's spring rests on its stop the same way;
 //    virtual constraints y2^a(q) = b(τ(q), α); |δṗ_hip − vd| ≤ band; swing clearance;
 //    contact wrench admissibility (normal force, friction pyramid, CoP, yaw moment);
 //  - per interval: Hermite–Simpson defects;
@@ -19,7 +20,8 @@
 //    with both feet; relabelling to the first ds node, which closes the periodic orbit.
 // Bounds: torques, joint ranges and rates, pelvis orientation, waist angles, the pelvis
 // position in a band about the guess's pattern, the soles' normal force. Cost: mechanical cost of transport
-// ∫ Σ|u_j q̇_j| dt / (m g L) (smoothed), plus an optional small ∫|u|² regulariser.
+// ∫ Σ|u_j q̇_j| dt / (m g L) (smoothed), plus an optional small ∫|u|² regulariser and an
+// optional penalty on each interval's a_m − (a_0 + a_1)/2 (gait/collocation.h).
 //
 // Every block is evaluated in physical units; its Jacobian is a forward (or, with
 // solver.central_differences, central) difference over the block's own variables only,
@@ -49,7 +51,7 @@ struct DomainLayout {
   int intervals = 0;
   int nodes = 0;           // 2·intervals + 1
   double duration = 0.0;   // [s]
-  int contacts = 0;        // λ rows: 12 in ds (left, right), 6 in ss (left)
+  int contacts = 0;        // λ rows: 12 in ds (left, right sole), 7 in ss (left sole, swing spring stop)
   int outputs = 0;         // relative degree 2 outputs
   int first_variable = 0;  // node 0's q
   int node_size = 0;       // 3·23 + 15 + contacts
@@ -116,6 +118,8 @@ class GaitProblem {
   struct Block;
   struct Worker;
 
+  // a_m − (a_0 + a_1)/2 of one Hermite–Simpson interval (gait/collocation.h).
+  static Eigen::VectorXd IntervalKink(const Eigen::VectorXd& x, const DomainLayout& d, int interval);
   void AddDomainVariables(Domain domain, int intervals, double duration);
   void AddBlock(std::string name, std::vector<int> variables, int rows, Eigen::VectorXd lower,
                 Eigen::VectorXd upper,

@@ -72,6 +72,9 @@ class ClfQpController : public Controller {
   // std::nullopt (the default): every output is tracked.
   void SetCopTarget(const std::optional<Eigen::Vector2d>& offset) { cop_target_ = offset; }
 
+  // Whether the single-support domains entered from now on have the step barriers.
+  void SetStepBarriers(bool on) { settings_.step_barriers = on; }
+
   // Fills ctrl (finite, within ±torque_limit), tau, h, B, V, delta, delta_gamma,
   // qp_status ("ok", or the failure word of the full QP when the fallback of
   // clf_ecbf_qp.h was applied) and qp_us (the QP solve time).

@@ -225,6 +225,15 @@ void WalkingController::LoadGait() {
     }
   }
   gait_omega_ = std::sqrt(-m->opt.gravity[2] / (height_sum / count));
+  // The planned steps before the handover carry the pelvis at the gait's post-impact
+  // height, so that the gait's first domain starts near its own orbit.
+  {
+    const GaitNodes& ds = gait_->nodes[static_cast<size_t>(SupportDomain::kDouble)];
+    double unused = 0.0;
+    MeasureCom(ds.qpos.front().data(), ds.qvel.front().data(), &unused);
+    settings_.pelvis_height = s->xpos[3 * map.pelvis_body + 2] -
+                              s->site_xpos[3 * map.sole_site[static_cast<size_t>(Side::kLeft)] + 2];
+  }
   for (size_t i = 0; i < 2; ++i) {
     for (const ComState& c : com[i]) gait_balance_[i].dcm.push_back(c.position + c.velocity / gait_omega_);
   }
@@ -301,6 +310,8 @@ void WalkingController::Tick(const mjData* d, const StepContext& context, TickRe
     gait_settled_ = true;
     phase_start_ = d->time;
   }
+  controller_.SetStepBarriers(settings_.controller.step_barriers &&
+                              (phase_ != Phase::kGait || settings_.gait_step_barriers));
   started_ = true;
   last_domain_ = context.domain;
   last_stance_ = context.stance;

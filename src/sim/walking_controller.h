@@ -52,7 +52,9 @@
 // above (`gait_dcm_feedback_rate`), about the gait's own nominal ξ and centre of
 // pressure at this τ (from the file's nodes and their contact wrenches); with it y1 and
 // the stance ankle roll leave the CLF. After the last stone the planned stop follows.
-// This mode does not walk the shipped gait yet (README Status): it is opt-in.
+// The planned poses then carry the pelvis at the gait's post-impact height instead of
+// `pelvis_height`. This mode walks `flat` with the shipped gait but is fragile to its
+// settings (README Status): it is opt-in.
 // Each planned reference is `samples` poses by inverse kinematics on the model (damped least
 // squares on a scratch mjData: soles flat, pelvis upright at `pelvis_height` above the
 // stance sole, centre of mass on the planned path, springs at the planned loads),
@@ -100,20 +102,28 @@ struct WalkingControllerSettings {
   ClfQpControllerSettings controller;
   ReferenceSource reference = ReferenceSource::kPlanned;
   std::string gait_path;        // kGait: the gait file; empty: DefaultGaitPath()
-  int gait_entry_steps = 1;     // kGait: planned steps from standing before the gait [≥ 1]
+  // kGait: planned steps from standing before the gait [≥ 1]. With the shipped gait on
+  // `flat` (50 steps), 2 completed the course with feedback rate 6; 1 and 3 did not
+  // (README Status): the handover is a transient the gait survives or not.
+  int gait_entry_steps = 2;
   // kGait: the rate k [1/s] of the ξ feedback on the centre of pressure about the gait's
   // nominal ξ(τ); 0 tracks every output (pure HZD tracking).
-  double gait_dcm_feedback_rate = 4.0;
+  double gait_dcm_feedback_rate = 6.0;
   // kGait: this long [s] after a touchdown the entry blend takes its offsets again. The
   // touchdown is detected at the swing sole's first 20 N; MuJoCo's soft impact goes on for
   // some milliseconds and moves the new stance knee up to 6 rad/s away from the curve
   // (measured), which an entry blend taken at detection then leaves to the CLF. 0: no.
   double gait_impact_settle = 0.008;
   // kGait: y1 tracks the gait's own hip velocity δṗ_hip^d(τ) (FitHipVelocity; the shipped
-  // gait's spans 0.3–0.9 m/s) instead of the constant vd. Matters only where y1 is in the
-  // CLF (gait_dcm_feedback_rate 0). Off: from the gait's fixed point, pure tracking made 5
-  // steps without it and 2 with it (README Status).
+  // gait's spans 0.42–0.77 m/s) instead of the constant vd. Matters only where y1 is in the
+  // CLF (gait_dcm_feedback_rate 0). Off: from the earlier gait's fixed point, pure tracking
+  // made 5 steps without it and 2 with it.
   bool gait_hip_velocity = false;
+  // kGait: the steps on the gait have the step barriers h1..h4 (the planned ones always do).
+  // Off: the optimised swing passes close to O2's dome and inside O4's arc, and the ECBF
+  // rows then slowed every step and raised V (from the gait's own fixed point the shipped
+  // gait walked 50 steps without them and fell with them).
+  bool gait_step_barriers = false;
   double initiation_shift = 0.5;   // gait initiation: ZMP to its via point [s]
   double initiation_settle = 0.5;  // then onto the stance sole [s]
   LipGait gait;                    // durations, nominal step (its com_height is measured, see below)

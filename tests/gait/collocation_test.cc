@@ -41,6 +41,31 @@ TEST(Collocation, DefectsShrinkAtFourthOrderOnASine) {
   EXPECT_LT(fine, coarse / 10.0);
 }
 
+TEST(Collocation, AccelerationKinkSeesTheZigZagTheDefectsCannot) {
+  // A cubic's q̈ is linear: no kink.
+  auto f = [](double t) { return 0.3 - 1.2 * t + 0.7 * t * t - 0.25 * t * t * t; };
+  auto df = [](double t) { return -1.2 + 1.4 * t - 0.75 * t * t; };
+  auto ddf = [](double t) { return 1.4 - 1.5 * t; };
+  const double t0 = 0.2, h = 0.13;
+  Eigen::VectorXd kink(3);
+  const auto at = [](double t, auto fn) { return Eigen::Vector3d(fn(t), fn(t + 1), fn(t + 2)); };
+  AccelerationKink(at(t0, ddf), at(t0 + 0.5 * h, ddf), at(t0 + h, ddf), kink);
+  EXPECT_LT(kink.cwiseAbs().maxCoeff(), 1e-14);
+
+  // Adding (+A, −A/2, +A) to q̈ at the start, middle and end nodes leaves every defect as
+  // it was, and the kink is −3A/2.
+  const double a = 40.0;
+  Eigen::VectorXd plain(12), zigzag(12);
+  HermiteSimpsonDefects(h, at(t0, f), at(t0, df), at(t0, ddf), at(t0 + 0.5 * h, f), at(t0 + 0.5 * h, df),
+                        at(t0 + 0.5 * h, ddf), at(t0 + h, f), at(t0 + h, df), at(t0 + h, ddf), plain);
+  const Eigen::Vector3d up = Eigen::Vector3d::Constant(a), down = Eigen::Vector3d::Constant(-0.5 * a);
+  HermiteSimpsonDefects(h, at(t0, f), at(t0, df), at(t0, ddf) + up, at(t0 + 0.5 * h, f), at(t0 + 0.5 * h, df),
+                        at(t0 + 0.5 * h, ddf) + down, at(t0 + h, f), at(t0 + h, df), at(t0 + h, ddf) + up, zigzag);
+  EXPECT_LT((zigzag - plain).cwiseAbs().maxCoeff(), 1e-12);
+  AccelerationKink(at(t0, ddf) + up, at(t0 + 0.5 * h, ddf) + down, at(t0 + h, ddf) + up, kink);
+  EXPECT_NEAR(kink[1], -1.5 * a, 1e-12);
+}
+
 TEST(Collocation, SimpsonWeightsIntegratePolynomialsExactly) {
   const int intervals = 5;
   const double duration = 0.7, h = duration / intervals;

@@ -254,8 +254,8 @@ TEST(WalkingController, TicksAfterTheFirstDoNotAllocate) {
 }
 
 TEST(WalkingController, GaitModeTicksAfterTheFirstDoNotAllocate) {
-  // The hand-over to the optimised gait (reference = kGait) and its domains, until the run
-  // ends (today at the first gait step's missed stone; README Status).
+  // The hand-over to the optimised gait (reference = kGait), its domains and the planned
+  // stop after the last stone (the switch from the gait back to planned references).
   WalkingControllerSettings settings = DefaultWalkingControllerSettings();
   settings.reference = ReferenceSource::kGait;
   TickAllocations counts;

@@ -1,12 +1,9 @@
 // The walking controller with reference = kGait (sim/walking_controller.h) in the run loop
-// on the built-in `flat` course, from the run's own files: the planned step 0 from
-// standing lands on its stone, and from its touchdown on the phase in trace.csv is the
-// gait's state-based τ(q) = (δp_hip(q) − δp_hip(q⁺)) / (δp_hip(q⁻) − δp_hip(q⁺)) of the
-// gait file (paper §II-C), saturated to [0, 1], computed here from the traced qpos; every
-// QP solves and every |u| is inside the torque limit while it does.
-//
-// It does not assert a walk: tracking the shipped gait does not yet land even its first
-// gait step on its stone (README Status).
+// on the built-in `flat` course, from the run's own files: the planned entry steps from
+// standing land on their stones, and from the last one's touchdown on the phase in
+// trace.csv is the gait's state-based τ(q) = (δp_hip(q) − δp_hip(q⁺)) / (δp_hip(q⁻) −
+// δp_hip(q⁺)) of the gait file (paper §II-C), saturated to [0, 1], computed here from the
+// traced qpos; every QP solves and every |u| is inside the torque limit while it does.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,6 +12,7 @@
 #include <string>
 
 #include "core/csv.h"
+#include "core/json_file.h"
 #include "core/scenario.h"
 #include "model/joint_map.h"
 #include "model/model.h"
@@ -25,9 +23,9 @@
 namespace stonewalk {
 namespace {
 
-TEST(GaitWalk, HandsOverToTheGaitsStateBasedPhaseAtTheFirstTouchdown) {
+TEST(GaitWalk, HandsOverToTheGaitsStateBasedPhaseAfterTheEntrySteps) {
   Scenario scenario = LoadScenario("flat");
-  scenario.walk.steps = 3;
+  scenario.walk.steps = 4;
   RunSettings run_settings;
   run_settings.robot_xml = DefaultModelPath();
   WalkingControllerSettings settings = DefaultWalkingControllerSettings();
@@ -39,10 +37,11 @@ TEST(GaitWalk, HandsOverToTheGaitsStateBasedPhaseAtTheFirstTouchdown) {
       SimulateRun(scenario, run_settings, WalkingControllerFactory(scenario, settings), dir.string());
 
   const CsvTable steps = ReadCsv((dir / "steps.csv").string());
-  ASSERT_GE(steps.rows.size(), 1u) << outcome.summary.dump();
-  EXPECT_EQ(steps.number(0, steps.column("on_stone")), 1.0);
-  const double handover = steps.number(0, steps.column("t"));
-  const double next = steps.rows.size() > 1 ? steps.number(1, steps.column("t")) : 1e9;
+  const size_t entry = static_cast<size_t>(settings.gait_entry_steps);
+  ASSERT_GE(steps.rows.size(), entry + 1) << outcome.summary.dump();
+  EXPECT_EQ(steps.number(entry - 1, steps.column("on_stone")), 1.0);
+  const double handover = steps.number(entry - 1, steps.column("t"));
+  const double next = steps.number(entry, steps.column("t"));
 
   const ModelPtr model = LoadModel(DefaultModelPath());
   const JointMap map = MakeJointMap(model.get());
@@ -74,6 +73,50 @@ TEST(GaitWalk, HandsOverToTheGaitsStateBasedPhaseAtTheFirstTouchdown) {
     ++checked;
   }
   EXPECT_GT(checked, 100);
+  std::filesystem::remove_all(dir);
+}
+
+// Issue 4's walk, short: 20 steps of `flat` on the gait (after the planned entry steps)
+// complete with every touchdown on its stone and no QP failure, at the gait's own step
+// (36.6 × 23.3 cm ± 1.5 cm, means over the gait's steps) and speed (0.6 ± 0.03 m/s, from
+// the touchdowns), and the touchdown pose repeats from step to step (run.json
+// limit_cycle; measured 0.039 m/rad over the last 10, 0.021 over 50 steps).
+TEST(GaitWalk, WalksFlatStepsAtTheGaitsLengthWidthAndSpeed) {
+  Scenario scenario = LoadScenario("flat");
+  scenario.walk.steps = 20;
+  RunSettings run_settings;
+  run_settings.robot_xml = DefaultModelPath();
+  WalkingControllerSettings settings = DefaultWalkingControllerSettings();
+  settings.reference = ReferenceSource::kGait;
+  const auto dir = std::filesystem::temp_directory_path() / "stonewalk_gait_walk_twenty";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const RunOutcome outcome =
+      SimulateRun(scenario, run_settings, WalkingControllerFactory(scenario, settings), dir.string());
+  ASSERT_EQ(outcome.status, RunStatus::kCompleted) << outcome.summary.dump();
+
+  const nlohmann::json run = ReadJson((dir / "run.json").string());
+  EXPECT_EQ(run["qp"]["failures"], 0);
+  EXPECT_LT(run["limit_cycle"]["max_pose_change_last_10"].get<double>(), 0.05);
+  const CsvTable steps = ReadCsv((dir / "steps.csv").string());
+  ASSERT_EQ(steps.rows.size(), 20u);
+  const size_t entry = static_cast<size_t>(settings.gait_entry_steps);
+  double length = 0.0, width = 0.0;
+  for (size_t i = 0; i < steps.rows.size(); ++i) {
+    EXPECT_EQ(steps.number(i, steps.column("on_stone")), 1.0) << "step " << i;
+    if (i < entry) continue;
+    length += steps.number(i, steps.column("length"));
+    width += steps.number(i, steps.column("width"));
+  }
+  const double gait_steps = static_cast<double>(steps.rows.size() - entry);
+  EXPECT_NEAR(length / gait_steps, 0.366, 0.015);
+  EXPECT_NEAR(width / gait_steps, 0.233, 0.015);
+  // Speed: forward travel of the touchdowns over their time, from the handover on.
+  const size_t last = steps.rows.size() - 1;
+  double travel = 0.0;
+  for (size_t i = entry; i <= last; ++i) travel += steps.number(i, steps.column("length"));
+  const double time = steps.number(last, steps.column("t")) - steps.number(entry - 1, steps.column("t"));
+  EXPECT_NEAR(travel / time, 0.6, 0.03);
   std::filesystem::remove_all(dir);
 }
 
