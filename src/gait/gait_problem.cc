@@ -38,8 +38,9 @@ std::vector<int> Join(std::initializer_list<std::vector<int>> parts) {
 }
 
 // The constraints that λ holds, stacked: the left (stance) sole's pose, then in double
-// support the right sole's, or in single support the swing (right) foot's spring held
-// still (q̈ = 0 at every node, so it keeps the length it had at lift-off). Unloaded, the
+// support the right sole's, or in single support the swing (right) foot's spring with
+// q̈ = 0 at every node (it keeps the rate it had at lift-off; the shipped gait's closes
+// 5 mm over the swing, within the spring's range). Unloaded, the
 // real sole hangs on the spring's stop (its range starts at zero compression); the gait
 // model has no joint limits, and without this row gravity pulled the sole below the stop,
 // which the bounds forbid only at the nodes: the optimiser then zig-zagged the swing
@@ -165,7 +166,7 @@ void GaitProblem::AddDomainVariables(Domain domain, int intervals, double durati
         lo = model_->jnt_range[2 * joint];
         hi = model_->jnt_range[2 * joint + 1];
         // An unloaded sole stretches its spring by m g / k (0.3 mm) past the stop that the
-        // gait model lacks; the swing spring then stays there (ContactKinematics).
+        // gait model lacks (ContactKinematics).
         if (is_spring(i)) lo -= kSpringStopAllowance;
         // At lift-off the trailing sole carries no load, so its spring is back at rest
         // (a compressed spring would push the unloaded sole into the ground).

@@ -9,7 +9,8 @@
 //    double support at (−L, −W, 0)) at every node but each domain's first, where the
 //    previous domain fixes position and velocity and the acceleration level
 //    J q̈ + J̇q̇ = 0 holds instead (one level per node: no sole drift, no redundant rows);
-//    in single support the swing foot's spring rests on its stop the same way;
+//    in single support the swing foot's spring has q̈ = 0 at every node (the stop the
+//    unloaded sole hangs on in the simulation, which the gait model lacks);
 //    virtual constraints y2^a(q) = b(τ(q), α); |δṗ_hip − vd| ≤ band; swing clearance;
 //    contact wrench admissibility (normal force, friction pyramid, CoP, yaw moment);
 //  - per interval: Hermite–Simpson defects;

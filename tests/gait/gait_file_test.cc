@@ -1,8 +1,8 @@
 // The shipped gait file (models/durus/gait_nominal.json) is a periodic orbit: the plastic
 // impact of its pre-impact state, computed here directly from MuJoCo (mj_fullM,
 // mj_jacSite), relabelled left <-> right and shifted by one step, is its fixed point. Its
-// soles in contact do not slide, and the step it lands, sole to sole (MuJoCo's sole
-// sites), is the target step.
+// soles in contact do not slide, the unloaded trailing sole's spring is at rest when it
+// lifts off, and the step it lands, sole to sole (MuJoCo's sole sites), is the target step.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -125,6 +125,24 @@ TEST_F(GaitFile, SolesInContactRestFlatAtTheirPlacesAtEveryNode) {
             << "ds node " << k;
       }
     }
+  }
+}
+
+TEST_F(GaitFile, TrailingSpringIsAtRestWhenItsSoleLiftsOff) {
+  // At the end of double support the trailing (right) sole carries no load, so its spring
+  // is not compressed; at most the sole's weight stretches it past the stop (m g / k).
+  const auto& ds = gait_["domains"]["ds"]["nodes"];
+  const auto& wrench = ds["wrench"].back();
+  for (int i = 6; i < 12; ++i) EXPECT_NEAR(wrench[static_cast<size_t>(i)].get<double>(), 0.0, 1e-6) << i;
+  const int spring = map_.qpos[kRightSpring];
+  const double compression = ds["qpos"].back()[static_cast<size_t>(spring)].get<double>();
+  EXPECT_LE(compression, 1e-9);
+  EXPECT_GE(compression, -1e-3);
+  // In single support that spring stays inside its range [0, 35 mm], less the same 1 mm.
+  for (const auto& qpos : gait_["domains"]["ss"]["nodes"]["qpos"]) {
+    const double q = qpos[static_cast<size_t>(spring)].get<double>();
+    EXPECT_GE(q, -1e-3 - 1e-9);
+    EXPECT_LE(q, 0.035 + 1e-9);
   }
 }
 
