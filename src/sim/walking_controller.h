@@ -53,8 +53,8 @@
 // pressure at this τ (from the file's nodes and their contact wrenches); with it y1 and
 // the stance ankle roll leave the CLF. After the last stone the planned stop follows.
 // The planned poses then carry the pelvis at the gait's post-impact height instead of
-// `pelvis_height`. This mode walks `flat` with the shipped gait but is fragile to its
-// settings (README Status): it is opt-in.
+// `pelvis_height`. This mode walks `flat` seed 1 with the shipped gait but is fragile (other
+// seeds and settings stop within a few gait steps; README Status): it is opt-in.
 // Each planned reference is `samples` poses by inverse kinematics on the model (damped least
 // squares on a scratch mjData: soles flat, pelvis upright at `pelvis_height` above the
 // stance sole, centre of mass on the planned path, springs at the planned loads),
@@ -103,8 +103,9 @@ struct WalkingControllerSettings {
   ReferenceSource reference = ReferenceSource::kPlanned;
   std::string gait_path;        // kGait: the gait file; empty: DefaultGaitPath()
   // kGait: planned steps from standing before the gait [≥ 1]. With the shipped gait on
-  // `flat` (50 steps), 2 completed the course with feedback rate 6; 1 and 3 did not
-  // (README Status): the handover is a transient the gait survives or not.
+  // `flat` seed 1 (50 steps), 2 completed the course with feedback rate 6; 1, 3 and 4 did
+  // not, nor did any of these on seeds 2–5 (README Status): the handover is a transient
+  // the gait rarely survives.
   int gait_entry_steps = 2;
   // kGait: the rate k [1/s] of the ξ feedback on the centre of pressure about the gait's
   // nominal ξ(τ); 0 tracks every output (pure HZD tracking).
