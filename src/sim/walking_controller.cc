@@ -53,14 +53,15 @@ Eigen::Vector3d RotationError(const Eigen::Matrix3d& current, const Eigen::Matri
   return 0.5 * e;
 }
 
-// The waist outputs of a pose: desired 0 (the IK holds the waist straight; this removes
-// its residual). The swing sole's orientation outputs keep the pose's values: with the
-// knee bent mid-swing the swing ankle reaches its pitch limit, and a flat-sole demand
-// there could not be tracked (measured: output errors of 0.06 rad and V ≈ 2 each step).
-void ZeroWaistOutputs(Outputs* y) {
-  for (int row : {kWaistRollOutput, kWaistPitchOutput, kWaistYawOutput}) {
-    (*y)(row) = 0.0;
-  }
+// The waist outputs of a pose: desired roll and yaw 0 and the poses' pitch (the IK holds
+// the waist there; this removes its residual). The swing sole's orientation outputs keep
+// the pose's values: with the knee bent mid-swing the swing ankle reaches its pitch limit,
+// and a flat-sole demand there could not be tracked (measured: output errors of 0.06 rad
+// and V ≈ 2 each step).
+void SetWaistOutputs(double pitch, Outputs* y) {
+  (*y)(kWaistRollOutput) = 0.0;
+  (*y)(kWaistPitchOutput) = pitch;
+  (*y)(kWaistYawOutput) = 0.0;
 }
 
 // ξ̇ = ω(ξ − z): z = z_plan + (1 + k/ω)(ξ − ξ_plan) makes the error decay at rate k.
@@ -226,13 +227,15 @@ void WalkingController::LoadGait() {
   }
   gait_omega_ = std::sqrt(-m->opt.gravity[2] / (height_sum / count));
   // The planned steps before the handover carry the pelvis at the gait's post-impact
-  // height, so that the gait's first domain starts near its own orbit.
+  // height and lean the torso on the waist as it does, so that the gait's first domain
+  // starts near its own orbit.
   {
     const GaitNodes& ds = gait_->nodes[static_cast<size_t>(SupportDomain::kDouble)];
     double unused = 0.0;
     MeasureCom(ds.qpos.front().data(), ds.qvel.front().data(), &unused);
     settings_.pelvis_height = s->xpos[3 * map.pelvis_body + 2] -
                               s->site_xpos[3 * map.sole_site[static_cast<size_t>(Side::kLeft)] + 2];
+    settings_.waist_pitch = ds.qpos.front()(map.qpos[kWaistPitch]);
   }
   for (size_t i = 0; i < 2; ++i) {
     for (const ComState& c : com[i]) gait_balance_[i].dcm.push_back(c.position + c.velocity / gait_omega_);
@@ -555,7 +558,7 @@ void WalkingController::FitReference(SupportDomain domain, Side stance, double d
     if (zmp_shift != nullptr) {
       plan_.poses.col(i) = Eigen::Map<const Eigen::VectorXd>(scratch_->qpos, model_->nq);
     }
-    ZeroWaistOutputs(&y);
+    SetWaistOutputs(settings_.waist_pitch, &y);
     values.col(i).head(rows) = y.head(rows);
     values(rows, i) = hip;
   }
@@ -746,9 +749,10 @@ void WalkingController::SolvePose(Side stance, const PoseTarget& target, Outputs
   const double yaw = std::atan2(stance_rotation(1, 0), stance_rotation(0, 0));
   const Eigen::Matrix3d upright = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
 
-  // Variables: the free base and the 12 actuated leg joints; waist straight, springs set.
+  // Variables: the free base and the 12 actuated leg joints; waist set, springs set.
   const std::array<int, kPoseVariables>& dofs = plan_.dofs;
-  for (Joint j : {kWaistYaw, kWaistRoll, kWaistPitch}) s->qpos[map.qpos[j]] = 0.0;
+  for (Joint j : {kWaistYaw, kWaistRoll}) s->qpos[map.qpos[j]] = 0.0;
+  s->qpos[map.qpos[kWaistPitch]] = settings_.waist_pitch;
   for (Side side : {Side::kLeft, Side::kRight}) {
     s->qpos[map.qpos[LegJointOf(side, kSpring)]] = target.spring[static_cast<size_t>(side)];
   }

@@ -52,8 +52,8 @@
 // above (`gait_dcm_feedback_rate`), about the gait's own nominal ξ and centre of
 // pressure at this τ (from the file's nodes and their contact wrenches); with it y1 and
 // the stance ankle roll leave the CLF. After the last stone the planned stop follows.
-// The planned poses then carry the pelvis at the gait's post-impact height instead of
-// `pelvis_height`. This mode walks `flat` seed 1 with the shipped gait but is fragile (other
+// The planned poses then carry the pelvis at the gait's post-impact height and waist
+// pitch instead of `pelvis_height` and `waist_pitch`. This mode walks `flat` seed 1 with the shipped gait but is fragile (other
 // seeds and settings stop within a few gait steps; README Status): it is opt-in.
 // Each planned reference is `samples` poses by inverse kinematics on the model (damped least
 // squares on a scratch mjData: soles flat, pelvis upright at `pelvis_height` above the
@@ -102,10 +102,10 @@ struct WalkingControllerSettings {
   ClfQpControllerSettings controller;
   ReferenceSource reference = ReferenceSource::kPlanned;
   std::string gait_path;        // kGait: the gait file; empty: DefaultGaitPath()
-  // kGait: planned steps from standing before the gait [≥ 1]. With the shipped gait on
-  // `flat` seed 1 (50 steps), 2 completed the course with feedback rate 6; 1, 3 and 4 did
-  // not, nor did any of these on seeds 2–5 (README Status): the handover is a transient
-  // the gait rarely survives.
+  // kGait: planned steps from standing before the gait [≥ 1]. With the shipped gait, 2
+  // and feedback rate 6 complete 50 steps of `flat` seed 1 but not seeds 2–5; no setting
+  // tried completes more than 2 of those 5 seeds (README Status): the handover is a
+  // transient the gait often does not survive.
   int gait_entry_steps = 2;
   // kGait: the rate k [1/s] of the ξ feedback on the centre of pressure about the gait's
   // nominal ξ(τ); 0 tracks every output (pure HZD tracking).
@@ -140,6 +140,7 @@ struct WalkingControllerSettings {
   // for this share of the single-support duration (DomainReference::overrun).
   double swing_overrun = 0.0;
   double pelvis_height = 0.95;     // pelvis origin above the stance sole in the poses [m]
+  double waist_pitch = 0.0;        // waist pitch of the poses [rad]
   double stop_time = 1.0;          // after the last stone: centre of mass to mid-feet [s]
   // Step-to-step correction: the share of each step's divergent-component prediction
   // error (measured at the next plan) added to the bias every later step plans with.

@@ -80,9 +80,9 @@ TEST(GaitWalk, HandsOverToTheGaitsStateBasedPhaseAfterTheEntrySteps) {
 // complete with every touchdown on its stone and no QP failure, at the gait's own step
 // (36.6 × 23.3 cm ± 1.5 cm, means over the gait's steps) and speed (0.6 ± 0.03 m/s, from
 // the touchdowns), and the touchdown pose repeats from step to step (run.json
-// limit_cycle; measured 0.039 m/rad over the last 10, 0.021 over 50 steps). This is the
-// one case measured that gets through the handover: on `flat` seeds 2–5 the gait mode
-// stops within its first gait steps (README Status), which this test does not claim.
+// limit_cycle; measured 0.023 m/rad over the last 10, 0.014 over 50 steps). Seed 1 gets
+// through the handover; on `flat` seeds 2–5 these settings stop within 3–32 touchdowns
+// (README Status), which this test does not claim.
 TEST(GaitWalk, WalksFlatStepsAtTheGaitsLengthWidthAndSpeed) {
   Scenario scenario = LoadScenario("flat");
   scenario.walk.steps = 20;
