@@ -73,6 +73,11 @@ VirtualConstraints::VirtualConstraints(const JointMap& map, const LegLengths& le
   }
 }
 
+double LinearHipPosition(const LegLengths& legs, double ankle_pitch, double knee_pitch, double hip_pitch) {
+  return legs.ankle * ankle_pitch + (legs.ankle + legs.calf) * knee_pitch +
+         (legs.ankle + legs.calf + legs.thigh) * hip_pitch;
+}
+
 void VirtualConstraints::Evaluate(const RobotState& state, SupportDomain domain, Side stance,
                                   ActualOutputs* out) const {
   const int rows = OutputCount(domain);

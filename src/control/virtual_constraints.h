@@ -57,6 +57,10 @@ struct LegLengths {
   double thigh = 0.44;  // Lt: hip to knee [m]
 };
 
+// δp_hip = La·θa + (La+Lc)·θk + (La+Lc+Lt)·θh (BRIEF §2) from the stance leg's ankle,
+// knee and hip pitch; of their rates it is δṗ_hip.
+double LinearHipPosition(const LegLengths& legs, double ankle_pitch, double knee_pitch, double hip_pitch);
+
 // The actual outputs ya(q) with ẏa = J q̇ and ÿa = J q̈ + J̇q̇, and δp_hip(q), the
 // forward position of the hip over the stance sole in the pelvis frame, linearised
 // (its J̇q̇ is zero). Rows beyond `count` are unused.

@@ -4,6 +4,8 @@
 #include <array>
 #include <stdexcept>
 
+#include "control/virtual_constraints.h"
+
 namespace stonewalk::gait {
 namespace {
 
@@ -69,10 +71,9 @@ LegGeometry ReadLegGeometry(const mjModel* model) {
 }
 
 double HipPosition(const LegGeometry& leg, Side stance, const Coordinates& q) {
-  const double la = leg.ankle, lc = leg.calf, lt = leg.thigh;
-  return la * q[CoordinateOf(LegJointOf(stance, kAnklePitch))] +
-         (la + lc) * q[CoordinateOf(LegJointOf(stance, kKneePitch))] +
-         (la + lc + lt) * q[CoordinateOf(LegJointOf(stance, kHipPitch))];
+  const auto at = [&](LegJoint j) { return q[CoordinateOf(LegJointOf(stance, j))]; };
+  return LinearHipPosition(LegLengths{leg.ankle, leg.calf, leg.thigh}, at(kAnklePitch), at(kKneePitch),
+                           at(kHipPitch));
 }
 
 double HipVelocity(const LegGeometry& leg, Side stance, const Coordinates& qdot) {

@@ -159,8 +159,7 @@ void FitHipVelocity(const JointMap& map, GaitFile* gait) {
       const Joint joint = LegJointOf(Side::kLeft, j);
       return v(velocity ? map.dof[joint] : map.qpos[joint]);
     };
-    return legs.ankle * at(kAnklePitch) + (legs.ankle + legs.calf) * at(kKneePitch) +
-           (legs.ankle + legs.calf + legs.thigh) * at(kHipPitch);
+    return LinearHipPosition(legs, at(kAnklePitch), at(kKneePitch), at(kHipPitch));
   };
   for (size_t i = 0; i < gait->nodes.size(); ++i) {
     const GaitNodes& nodes = gait->nodes[i];

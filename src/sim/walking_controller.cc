@@ -246,8 +246,7 @@ double WalkingController::HipPosition(const double* qpos, Side stance) const {
   const LegLengths& legs = settings_.controller.legs;
   const JointMap& map = constraints_.joint_map();
   const auto angle = [&](LegJoint j) { return qpos[map.qpos[LegJointOf(stance, j)]]; };
-  return legs.ankle * angle(kAnklePitch) + (legs.ankle + legs.calf) * angle(kKneePitch) +
-         (legs.ankle + legs.calf + legs.thigh) * angle(kHipPitch);
+  return LinearHipPosition(legs, angle(kAnklePitch), angle(kKneePitch), angle(kHipPitch));
 }
 
 bool WalkingController::GaitTakesOver(const StepContext& context) const {

@@ -23,18 +23,31 @@
 namespace stonewalk {
 namespace {
 
-TEST(GaitWalk, HandsOverToTheGaitsStateBasedPhaseAfterTheEntrySteps) {
-  Scenario scenario = LoadScenario("flat");
-  scenario.walk.steps = 4;
-  RunSettings run_settings;
-  run_settings.robot_xml = DefaultModelPath();
+// The walking controller's defaults with the gait mode chosen.
+WalkingControllerSettings GaitModeSettings() {
   WalkingControllerSettings settings = DefaultWalkingControllerSettings();
   settings.reference = ReferenceSource::kGait;
-  const auto dir = std::filesystem::temp_directory_path() / "stonewalk_gait_walk";
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  const RunOutcome outcome =
-      SimulateRun(scenario, run_settings, WalkingControllerFactory(scenario, settings), dir.string());
+  return settings;
+}
+
+// `steps` steps of the built-in `flat` course with `settings`, into a fresh directory
+// `name` under the temporary directory.
+RunOutcome RunFlat(int steps, const char* name, const WalkingControllerSettings& settings,
+                   std::filesystem::path* dir) {
+  Scenario scenario = LoadScenario("flat");
+  scenario.walk.steps = steps;
+  RunSettings run_settings;
+  run_settings.robot_xml = DefaultModelPath();
+  *dir = std::filesystem::temp_directory_path() / name;
+  std::filesystem::remove_all(*dir);
+  std::filesystem::create_directories(*dir);
+  return SimulateRun(scenario, run_settings, WalkingControllerFactory(scenario, settings), dir->string());
+}
+
+TEST(GaitWalk, HandsOverToTheGaitsStateBasedPhaseAfterTheEntrySteps) {
+  const WalkingControllerSettings settings = GaitModeSettings();
+  std::filesystem::path dir;
+  const RunOutcome outcome = RunFlat(4, "stonewalk_gait_walk", settings, &dir);
 
   const CsvTable steps = ReadCsv((dir / "steps.csv").string());
   const size_t entry = static_cast<size_t>(settings.gait_entry_steps);
@@ -84,17 +97,9 @@ TEST(GaitWalk, HandsOverToTheGaitsStateBasedPhaseAfterTheEntrySteps) {
 // through the handover; on `flat` seeds 2–5 these settings stop within 3–32 touchdowns
 // (README Status), which this test does not claim.
 TEST(GaitWalk, WalksFlatStepsAtTheGaitsLengthWidthAndSpeed) {
-  Scenario scenario = LoadScenario("flat");
-  scenario.walk.steps = 20;
-  RunSettings run_settings;
-  run_settings.robot_xml = DefaultModelPath();
-  WalkingControllerSettings settings = DefaultWalkingControllerSettings();
-  settings.reference = ReferenceSource::kGait;
-  const auto dir = std::filesystem::temp_directory_path() / "stonewalk_gait_walk_twenty";
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  const RunOutcome outcome =
-      SimulateRun(scenario, run_settings, WalkingControllerFactory(scenario, settings), dir.string());
+  const WalkingControllerSettings settings = GaitModeSettings();
+  std::filesystem::path dir;
+  const RunOutcome outcome = RunFlat(20, "stonewalk_gait_walk_twenty", settings, &dir);
   ASSERT_EQ(outcome.status, RunStatus::kCompleted) << outcome.summary.dump();
 
   const nlohmann::json run = ReadJson((dir / "run.json").string());
