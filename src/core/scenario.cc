@@ -379,6 +379,9 @@ Scenario ParseScenario(const std::string& toml_text, const std::string& file) {
       if (!gait->is_string() || gait->value_or(std::string()).empty()) {
         r.fail(*gait, "gait", "expected the path of a gait file");
       }
+      if (s.controller.reference != ReferenceKind::kGait) {
+        r.fail(*gait, "gait", "a gait file is tracked only with reference = \"gait\"");
+      }
       const std::filesystem::path path(gait->value_or(std::string()));
       s.controller.gait = (path.is_absolute() ? path : std::filesystem::path(file).parent_path() / path).string();
     }

@@ -86,13 +86,17 @@ TEST(Scenario, ControllerReferenceIsPlannedUnlessGaitIsChosen) {
 
 TEST(Scenario, ControllerGaitFileIsReadFromTheScenarioDirectory) {
   EXPECT_EQ(ParseScenario("[walk]\nsteps = 3\n", "dir/a.toml").controller.gait, "");
-  EXPECT_EQ(ParseScenario("[controller]\ngait = \"g.json\"\n", "dir/a.toml").controller.gait, "dir/g.json");
-  EXPECT_EQ(ParseScenario("[controller]\ngait = \"/abs/g.json\"\n", "dir/a.toml").controller.gait,
+  const char* gait = "[controller]\nreference = \"gait\"\n";
+  EXPECT_EQ(ParseScenario(std::string(gait) + "gait = \"g.json\"\n", "dir/a.toml").controller.gait,
+            "dir/g.json");
+  EXPECT_EQ(ParseScenario(std::string(gait) + "gait = \"/abs/g.json\"\n", "dir/a.toml").controller.gait,
             "/abs/g.json");
-  for (const char* text : {"[controller]\ngait = 3\n", "[controller]\ngait = \"\"\n"}) {
-    const InputError e = ErrorOf(text);
+  for (const std::string& text : {std::string(gait) + "gait = 3\n", std::string(gait) + "gait = \"\"\n",
+                                 std::string("[controller]\ngait = \"g.json\"\n"),
+                                 std::string("[controller]\nreference = \"planned\"\ngait = \"g.json\"\n")}) {
+    const InputError e = ErrorOf(text.c_str());
     EXPECT_EQ(e.key(), "controller.gait") << text;
-    EXPECT_EQ(e.line(), 2) << text;
+    EXPECT_EQ(e.line(), text.find("reference") == std::string::npos ? 2 : 3) << text;
   }
 }
 
