@@ -131,6 +131,11 @@ void ValidateGaitReference(const GaitReference& reference) {
       throw std::invalid_argument("GaitReference: " + std::string(name) +
                                   " hip_velocity needs a state-based phase and 8 finite coefficients");
     }
+    if (!(d.overrun >= 0.0) || !(d.underrun >= 0.0) || !std::isfinite(d.overrun) ||
+        !std::isfinite(d.underrun)) {
+      throw std::invalid_argument("GaitReference: " + std::string(name) +
+                                  " overrun and underrun must be finite and >= 0");
+    }
     if ((state_phase && !(d.hip_end != d.hip_start)) || !(d.duration > 0.0) ||
         !std::isfinite(d.hip_start) || !std::isfinite(d.hip_end)) {
       throw std::invalid_argument("GaitReference: " + std::string(name) +
@@ -295,12 +300,14 @@ const OutputDynamics& OutputTracker::Update(SupportDomain domain, bool entering,
   const double tau = SaturatePhase(tau_raw);
   curves_[static_cast<size_t>(d)].Evaluate(tau, bez_.head(n2), bez1_.head(n2), bez2_.head(n2));
   double hip_tau_dot = tau_dot;  // δp_hip^d holds past either end
-  if (tau_raw > 1.0 && tau_raw <= 1.0 + ref.overrun) {  // on along the end tangents
-    bez_.head(n2) += (tau_raw - 1.0) * bez1_.head(n2);
+  const double underrun = reference_.phase == PhaseSource::kHipPosition ? ref.underrun : 0.0;
+  if ((tau_raw > 1.0 && tau_raw <= 1.0 + ref.overrun) ||
+      (tau_raw < 0.0 && tau_raw >= -underrun)) {  // on along the end tangents
+    bez_.head(n2) += (tau_raw - tau) * bez1_.head(n2);
     bez2_.setZero();
     hip_tau_dot = 0.0;
   } else if (tau != tau_raw) {  // past either end the desired outputs hold their end values
-    if (tau_raw > 1.0) bez_.head(n2) += ref.overrun * bez1_.head(n2);
+    bez_.head(n2) += (tau_raw > 1.0 ? ref.overrun : -underrun) * bez1_.head(n2);
     bez1_.setZero();
     bez2_.setZero();
     tau_dot = hip_tau_dot = 0.0;

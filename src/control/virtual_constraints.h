@@ -116,6 +116,12 @@ struct DomainReference {
   // they hold (a swing whose touchdown comes late keeps descending); 0: they hold at 1.
   // δp_hip^d holds at τ = 1 either way.
   double overrun = 0.0;
+  // PhaseSource::kHipPosition only: how far below τ = 0 (the hip still behind hip_start)
+  // the desired outputs go back along the curves' start tangents, with their rates
+  // b′(0)·τ̇; beyond, or 0, they hold at τ = 0 at rest. Holding makes the desired rates
+  // jump by b′(0)·τ̇ when the hip reaches hip_start: after an early lift-off that jump
+  // in the swing outputs' rates spiked V from 0.1 to 90 in 10 ms (README, Status).
+  double underrun = 0.0;
   // PhaseSource::kTime only, optional: 8 Bézier coefficients of δp_hip^d(τ). Empty: the
   // smoothstep from hip_start to hip_end of GaitReference::hip_position_gain's comment.
   BezierRow hip_path;
@@ -140,7 +146,8 @@ struct GaitReference {
 };
 
 // Throws std::invalid_argument when a domain has the wrong number of rows, not 8
-// columns, non-finite entries, duration ≤ 0, (state-based phase) hip_start == hip_end,
+// columns, non-finite entries, duration ≤ 0, overrun or underrun negative or not finite,
+// (state-based phase) hip_start == hip_end,
 // or a hip_path / hip_velocity with the wrong phase source, size or non-finite entries.
 // Allocates only to throw.
 void ValidateGaitReference(const GaitReference& reference);
@@ -194,7 +201,8 @@ class OutputTracker {
   OutputTracker(const GaitReference& reference, int nv, int nu, double blend_time);
 
   // Replaces the reference (throws what ValidateGaitReference throws, keeping the old
-  // one); takes effect at the next Update, which should be a domain entry. Updates the
+  // one); takes effect at the next Update (a domain entry's blend offsets are taken
+  // against the curves of that Update; later changes move the desired outputs). Updates the
   // curves in place: no heap allocation once each kind of curve (hip path, hip velocity)
   // has appeared, so switching between planned references and a gait does not allocate.
   void SetReference(const GaitReference& reference);

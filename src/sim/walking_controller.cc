@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
+#include <Eigen/QR>
 #include <algorithm>
 #include <limits>
 #include <cmath>
@@ -68,6 +69,24 @@ void SetWaistOutputs(double pitch, Outputs* y) {
 Eigen::Vector2d DcmFeedbackCop(const Eigen::Vector2d& planned_zmp, const Eigen::Vector2d& measured,
                                const Eigen::Vector2d& planned, double rate, double omega) {
   return planned_zmp + (1.0 + rate / omega) * (measured - planned);
+}
+
+// The gait file's centre of pressure at its nodes zig-zags between each Hermite–Simpson
+// interval's end and middle nodes (±4 cm across the sole in the shipped gait's single
+// support: the defects do not see that mode of the wrenches, as they do not see the
+// accelerations', gait/collocation.h). Tracked as it is, the target rocked the stance sole
+// onto its edge (0.2 rad). Replaces `cop` by its least-squares cubic in τ.
+void FitCopTrend(const std::vector<double>& tau, std::vector<Eigen::Vector2d>* cop) {
+  constexpr int kOrder = 3;
+  const int n = static_cast<int>(tau.size());
+  Eigen::MatrixXd powers(n, kOrder + 1);
+  Eigen::MatrixXd values(n, 2);
+  for (int k = 0; k < n; ++k) {
+    for (int j = 0; j <= kOrder; ++j) powers(k, j) = std::pow(tau[static_cast<size_t>(k)], j);
+    values.row(k) = (*cop)[static_cast<size_t>(k)].transpose();
+  }
+  const Eigen::MatrixXd coefficients = powers.colPivHouseholderQr().solve(values);
+  for (int k = 0; k < n; ++k) (*cop)[static_cast<size_t>(k)] = (powers.row(k) * coefficients).transpose();
 }
 
 }  // namespace
@@ -186,6 +205,7 @@ void WalkingController::LoadGait() {
   if (settings_.gait_hip_velocity) FitHipVelocity(constraints_.joint_map(), &*gait_);
   DomainReference& ss = gait_->reference.domains[static_cast<size_t>(SupportDomain::kSingle)];
   ss.overrun = settings_.swing_overrun;  // a late touchdown finds the sole still descending
+  for (DomainReference& domain : gait_->reference.domains) domain.underrun = settings_.gait_underrun;
 
   // The centre of mass and the centre of pressure (from the contact wrenches) at every
   // node, relative to the stance (left, front) sole centre; then ξ = c + ċ/ω.
@@ -224,6 +244,7 @@ void WalkingController::LoadGait() {
       }
       b.cop.push_back(moment / std::max(force, 1.0));
     }
+    FitCopTrend(b.tau, &b.cop);
   }
   gait_omega_ = std::sqrt(-m->opt.gravity[2] / (height_sum / count));
   // The planned steps before the handover carry the pelvis at the gait's post-impact
@@ -236,10 +257,19 @@ void WalkingController::LoadGait() {
     settings_.pelvis_height = s->xpos[3 * map.pelvis_body + 2] -
                               s->site_xpos[3 * map.sole_site[static_cast<size_t>(Side::kLeft)] + 2];
     settings_.waist_pitch = ds.qpos.front()(map.qpos[kWaistPitch]);
+    // The gait's own step: the swing (right) sole from the stance one at ss τ = 1.
+    const GaitNodes& swing = gait_->nodes[static_cast<size_t>(SupportDomain::kSingle)];
+    MeasureCom(swing.qpos.back().data(), swing.qvel.back().data(), &unused);
+    const auto sole_xy = [&](Side side) {
+      return Eigen::Vector2d(s->site_xpos[3 * map.sole_site[static_cast<size_t>(side)]],
+                             s->site_xpos[3 * map.sole_site[static_cast<size_t>(side)] + 1]);
+    };
+    gait_step_ = sole_xy(Side::kRight) - sole_xy(Side::kLeft);
   }
   for (size_t i = 0; i < 2; ++i) {
     for (const ComState& c : com[i]) gait_balance_[i].dcm.push_back(c.position + c.velocity / gait_omega_);
   }
+  gait_placed_ = gait_->reference;
 }
 
 double WalkingController::HipPosition(const double* qpos, Side stance) const {
@@ -270,7 +300,34 @@ Eigen::Vector2d WalkingController::GaitBalanceCop(const mjData* d, SupportDomain
   double height = 0.0;
   const ComState com = MeasureCom(d->qpos, d->qvel, &height);
   const Eigen::Vector2d measured = com.position - gait_origin_ + com.velocity / gait_omega_;
+  gait_dcm_error_ = measured - dcm;
   return DcmFeedbackCop(cop, measured, dcm, settings_.gait_dcm_feedback_rate, gait_omega_);
+}
+
+void WalkingController::PlaceGaitSwing(Side stance, const StepContext& context) {
+  // The landing's move (world): the stone's miss and the ξ share; then in the left-stance
+  // frame of the curves.
+  const double mirror = stance == Side::kLeft ? 1.0 : -1.0;
+  const Eigen::Vector2d gait_landing = gait_origin_ + Eigen::Vector2d(gait_step_.x(), mirror * gait_step_.y());
+  const Eigen::Vector2d move =
+      context.target - gait_landing + settings_.gait_placement_gain.cwiseProduct(gait_dcm_error_);
+  // Linearised about a vertical swing leg, the sole lands −(Lc + Lt)·Δslope forward and
+  // −(Lc + Lt)·Δroll to the left (virtual_constraints.h: the slope is the swing thigh's
+  // absolute pitch plus the knee's share, the roll the hips' difference). The move comes
+  // in over the first part of the swing: s(τ) with Bézier coefficients 0, 0, ½, 1, …, 1
+  // (at rest at τ = 0, at the full move from about τ = 0.4 on).
+  constexpr std::array<double, 8> kRamp{0.0, 0.0, 0.5, 1.0, 1.0, 1.0, 1.0, 1.0};
+  const LegLengths& legs = settings_.controller.legs;
+  const double leg = legs.calf + legs.thigh;
+  const size_t ss = static_cast<size_t>(SupportDomain::kSingle);
+  const Eigen::MatrixXd& nominal = gait_->reference.domains[ss].alpha;
+  Eigen::MatrixXd& placed = gait_placed_.domains[ss].alpha;
+  for (int j = 0; j < static_cast<int>(kRamp.size()); ++j) {
+    placed(kSwingSlope, j) = nominal(kSwingSlope, j) - kRamp[static_cast<size_t>(j)] * move.x() / leg;
+    placed(kSwingLegRoll, j) =
+        nominal(kSwingLegRoll, j) - kRamp[static_cast<size_t>(j)] * mirror * move.y() / leg;
+  }
+  controller_.SetReference(gait_placed_);
 }
 
 void WalkingController::Tick(const mjData* d, const StepContext& context, TickRecord& record) {
@@ -336,6 +393,7 @@ void WalkingController::Tick(const mjData* d, const StepContext& context, TickRe
       : balancing    ? std::optional<Eigen::Vector2d>(BalanceCop(d))
       : loading      ? std::optional<Eigen::Vector2d>(LoadBalanceCop(d))
                      : std::nullopt);
+  if (gait_balancing && support == SupportDomain::kSingle) PlaceGaitSwing(stance, context);
   controller_.Tick(d, inner, record);
 }
 

@@ -47,14 +47,15 @@
 // sim/gait_file.h): in every domain until the last stone the QP tracks the file's Bézier
 // curves in the state-based τ(q) of δp_hip (paper §II-C), with vd from the file and the
 // tracker's entry blend taking up the step from the planned motion (taken again once the
-// impact has settled, `gait_impact_settle`). As the step-to-step regulator a 3D
+// impact has settled, `gait_impact_settle`); a hip still behind τ = 0 follows the curves'
+// start tangents back (`gait_underrun`). As the step-to-step regulator a 3D
 // underactuated orbit needs, it uses the same ξ feedback on the centre of pressure as
 // above (`gait_dcm_feedback_rate`), about the gait's own nominal ξ and centre of
-// pressure at this τ (from the file's nodes and their contact wrenches); with it y1 and
-// the stance ankle roll leave the CLF. After the last stone the planned stop follows.
-// The planned poses then carry the pelvis at the gait's post-impact height and waist
-// pitch instead of `pelvis_height` and `waist_pitch`. This mode walks `flat` seed 1 with the shipped gait but is fragile (other
-// seeds and settings stop within a few gait steps; README Status): it is opt-in.
+// pressure at this τ (from the file's nodes and their contact wrenches, the latter's
+// trend in τ); with it y1 and the stance ankle roll leave the CLF. The swing sole is
+// placed on the stone (`gait_placement_gain`). After the last stone the planned stop
+// follows. The planned poses then carry the pelvis at the gait's post-impact height and
+// waist pitch instead of `pelvis_height` and `waist_pitch`.
 // Each planned reference is `samples` poses by inverse kinematics on the model (damped least
 // squares on a scratch mjData: soles flat, pelvis upright at `pelvis_height` above the
 // stance sole, centre of mass on the planned path, springs at the planned loads),
@@ -102,10 +103,7 @@ struct WalkingControllerSettings {
   ClfQpControllerSettings controller;
   ReferenceSource reference = ReferenceSource::kPlanned;
   std::string gait_path;        // kGait: the gait file; empty: DefaultGaitPath()
-  // kGait: planned steps from standing before the gait [≥ 1]. With the shipped gait, 2
-  // and feedback rate 6 complete 50 steps of `flat` seed 1 but not seeds 2–5; no setting
-  // tried completes more than 2 of those 5 seeds (README Status): the handover is a
-  // transient the gait often does not survive.
+  // kGait: planned steps from standing before the gait [≥ 1].
   int gait_entry_steps = 2;
   // kGait: the rate k [1/s] of the ξ feedback on the centre of pressure about the gait's
   // nominal ξ(τ); 0 tracks every output (pure HZD tracking).
@@ -125,6 +123,17 @@ struct WalkingControllerSettings {
   // rows then slowed every step and raised V (from the gait's own fixed point the shipped
   // gait walked 50 steps without them and fell with them).
   bool gait_step_barriers = false;
+  // kGait: DomainReference::underrun of both gait domains. After a planned step the hip
+  // can still be behind the gait's τ = 0 when a domain begins (an early lift-off); with 0
+  // the desired rates then jumped when τ left 0, and 50-step `flat` runs completed for
+  // 8 of 30 seeds and settings (README Status), with 0.3 for 50 of 50 seeds.
+  double gait_underrun = 0.3;
+  // kGait, single support: the swing sole's landing moves by the stone's miss (its target
+  // less the gait's own step from the stance sole) plus these shares (x, y) of the ξ
+  // error of GaitBalanceCop, through the end coefficients of the swing slope and leg
+  // roll (PlaceGaitSwing). Without the ξ share 49 of 50 seeds completed, with neither
+  // the feet drift by about 1 mm per step.
+  Eigen::Vector2d gait_placement_gain{0.2, 0.15};
   double initiation_shift = 0.5;   // gait initiation: ZMP to its via point [s]
   double initiation_settle = 0.5;  // then onto the stance sole [s]
   LipGait gait;                    // durations, nominal step (its com_height is measured, see below)
@@ -221,7 +230,11 @@ class WalkingController : public Controller {
   Eigen::Vector2d LoadBalanceCop(const mjData* d);
   // kGait: the stance sole's centre-of-pressure target (from its centre, the front sole
   // in double support) that steers the measured ξ to the gait's nominal ξ at this τ.
+  // Also keeps the measured ξ's error from the nominal one in gait_dcm_error_.
   Eigen::Vector2d GaitBalanceCop(const mjData* d, SupportDomain domain, Side stance);
+  // kGait, single support: the gait's ss curves with the swing slope and leg roll moved
+  // so that the sole lands at the target plus the ξ share (settings); to the QP controller.
+  void PlaceGaitSwing(Side stance, const StepContext& context);
   // kGait: reads the gait file and the nominal balance of its nodes (constructor).
   void LoadGait();
   // δp_hip of qpos on `stance` (BRIEF §2), linear in the joint angles.
@@ -339,6 +352,9 @@ class WalkingController : public Controller {
   double gait_omega_ = 0.0;  // √(g/z0), z0 the nodes' mean centre-of-mass height [1/s]
   Eigen::Vector2d gait_origin_ = Eigen::Vector2d::Zero();  // stance sole centre at entry
   bool gait_settled_ = false;  // the entry blend was taken again after the impact
+  Eigen::Vector2d gait_step_ = Eigen::Vector2d::Zero();       // swing sole at ss τ = 1, left stance
+  Eigen::Vector2d gait_dcm_error_ = Eigen::Vector2d::Zero();  // measured − nominal ξ (world)
+  GaitReference gait_placed_;  // the gait with PlaceGaitSwing's swing curves
   double phase_start_ = 0.0;
   double load_duration_ = 0.0;  // of the load reference in progress [s]
   bool started_ = false;

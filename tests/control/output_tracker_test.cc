@@ -3,8 +3,10 @@
 // follows the hip Bézier b, its drift carries −b̈ − k(ḃ − δṗ_hip), past τ = 1 the hip holds
 // b(1), and the reference is refused with a state-based phase or a wrong size; a
 // same-sized reference replaces the old in place. With an overrun, the outputs past τ = 1
-// go on along the curves' end tangents and then hold. With a state-based phase and a
-// desired hip velocity v(τ) (DomainReference::hip_velocity) y1 = δṗ_hip − v(τ).
+// go on along the curves' end tangents and then hold; with a state-based phase and an
+// underrun, a hip behind τ = 0 follows the start tangents back, at a rate continuous
+// across τ = 0. With a state-based phase and a desired hip velocity v(τ)
+// (DomainReference::hip_velocity) y1 = δṗ_hip − v(τ).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -166,6 +168,69 @@ TEST(OutputTracker, PastTheEndTheOutputsGoOnAlongTheEndTangentsForTheOverrun) {
     EXPECT_NEAR(held.eta(1 + n2 + i), 0.0, 1e-12) << i;
   }
   EXPECT_NEAR(held.eta(0), -k * hip_end, 1e-12);
+}
+
+TEST(OutputTracker, BeforeTheStartAStateBasedPhaseGoesBackAlongTheStartTangents) {
+  const double hip_start = -0.35, span = 0.25, underrun = 0.2, hip_rate = 0.5;
+  GaitReference reference;
+  reference.phase = PhaseSource::kHipPosition;
+  DomainReference& single = reference.domains[static_cast<size_t>(SupportDomain::kSingle)];
+  for (DomainReference& d : reference.domains) {
+    d.hip_start = hip_start;
+    d.hip_end = hip_start + span;
+  }
+  reference.domains[0].alpha = Eigen::MatrixXd::Zero(OutputCount(SupportDomain::kDouble), 8);
+  single.alpha.resize(OutputCount(SupportDomain::kSingle), 8);
+  for (int i = 0; i < single.alpha.rows(); ++i) {
+    for (int j = 0; j < 8; ++j) single.alpha(i, j) = 0.1 * (i + 1) * j - 0.03 * j * j + 0.01 * i;
+  }
+  single.underrun = underrun;
+  EXPECT_NO_THROW(ValidateGaitReference(reference));
+  OutputTracker tracker(reference, kNv, kNu, 0.1);
+  ActualOutputs actual(kNv);
+  actual.count = OutputCount(SupportDomain::kSingle);
+  actual.hip_jacobian(0) = 1.0;
+  Eigen::VectorXd qvel = Eigen::VectorXd::Zero(kNv);
+  qvel(0) = hip_rate;  // τ̇ = 2 /s
+  const ConstrainedDynamicsResult dynamics = StillDynamics();
+  const int n2 = actual.count;
+  const auto at = [&](double tau) -> const OutputDynamics& {
+    actual.hip_position = hip_start + tau * span;
+    // Past the entry blend (0.1 s), so the outputs are the curves' alone.
+    return tracker.Update(SupportDomain::kSingle, false, 1.0, 0.0, actual, qvel, dynamics);
+  };
+  tracker.Update(SupportDomain::kSingle, true, 0.0, 0.0, actual, qvel, dynamics);
+  const BezierValue start = Bezier(single.alpha).Evaluate(0.0);
+  const double tau_dot = hip_rate / span;
+  // τ = −0.1: b(0) − 0.1 b′(0), moving at b′(0)·τ̇ (the actual outputs are at rest here).
+  const OutputDynamics& behind = at(-0.1);
+  EXPECT_EQ(behind.tau, 0.0);
+  for (int i = 0; i < n2; ++i) {
+    EXPECT_NEAR(behind.desired(i), start.value(i) - 0.1 * start.first(i), 1e-12) << i;
+    EXPECT_NEAR(behind.eta(1 + n2 + i), -start.first(i) * tau_dot, 1e-12) << i;
+  }
+  // The desired rate is continuous across τ = 0: just after it, b′(τ)·τ̇ with τ small.
+  const Eigen::VectorXd rate_behind = at(-1e-6).eta.segment(1 + n2, n2);
+  const Eigen::VectorXd rate_ahead = at(1e-6).eta.segment(1 + n2, n2);
+  EXPECT_LT((rate_behind - rate_ahead).cwiseAbs().maxCoeff(), 1e-4);
+  // Beyond the underrun: held where the tangent ended, at rest.
+  const OutputDynamics& held = at(-0.5);
+  for (int i = 0; i < n2; ++i) {
+    EXPECT_NEAR(held.desired(i), start.value(i) - underrun * start.first(i), 1e-12) << i;
+    EXPECT_NEAR(held.eta(1 + n2 + i), 0.0, 1e-12) << i;
+  }
+  // Without an underrun the outputs hold b(0) at rest behind the start: the rate jumps
+  // by b′(0)·τ̇ at τ = 0.
+  single.underrun = 0.0;
+  tracker.SetReference(reference);
+  tracker.Update(SupportDomain::kSingle, true, 0.0, 0.0, actual, qvel, dynamics);
+  const OutputDynamics& plain = at(-0.1);
+  for (int i = 0; i < n2; ++i) {
+    EXPECT_NEAR(plain.desired(i), start.value(i), 1e-12) << i;
+    EXPECT_NEAR(plain.eta(1 + n2 + i), 0.0, 1e-12) << i;
+  }
+  single.underrun = -0.1;
+  EXPECT_THROW(ValidateGaitReference(reference), std::invalid_argument);
 }
 
 TEST(OutputTracker, HipPathNeedsATimePhaseAndEightCoefficients) {

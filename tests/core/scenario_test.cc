@@ -79,8 +79,11 @@ TEST(Scenario, ControllerReferenceIsPlannedUnlessGaitIsChosen) {
     EXPECT_EQ(e.line(), 2) << text;
   }
   EXPECT_EQ(ErrorOf("[controller]\nrefrence = \"gait\"\n").key(), "controller.refrence");
+  // `flat` walks on the optimised gait; the stepping-stone cases on the planned reference.
   for (const std::string& name : BuiltinScenarioNames()) {
-    EXPECT_EQ(LoadScenario(name).controller.reference, ReferenceKind::kPlanned) << name;
+    EXPECT_EQ(LoadScenario(name).controller.reference,
+              name == "flat" ? ReferenceKind::kGait : ReferenceKind::kPlanned)
+        << name;
   }
 }
 

@@ -1,5 +1,6 @@
-// The walking controller (sim/walking_controller.h) in the run loop on the built-in
-// `flat` course, from the run's own files: gait initiation from standing on the platform
+// The walking controller (sim/walking_controller.h) with its default, planned reference
+// in the run loop on the built-in `flat` course (whose own [controller] picks the gait:
+// tests/sim/gait_walk_test.cc), from the run's own files: gait initiation from standing on the platform
 // under the CLF-ECBF-QP lifts the left foot and lands it inside the window of stone 0; a
 // two-step walk completes inside its windows with no QP failure; a 20-step walk keeps the
 // nominal gait's speed, step length and width (issue 4) and settles into a limit cycle;

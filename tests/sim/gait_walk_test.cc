@@ -90,12 +90,11 @@ TEST(GaitWalk, HandsOverToTheGaitsStateBasedPhaseAfterTheEntrySteps) {
 }
 
 // Issue 4's walk, short: 20 steps of `flat` on the gait (after the planned entry steps)
-// complete with every touchdown on its stone and no QP failure, at the gait's own step
-// (36.6 × 23.3 cm ± 1.5 cm, means over the gait's steps) and speed (0.6 ± 0.03 m/s, from
-// the touchdowns), and the touchdown pose repeats from step to step (run.json
-// limit_cycle; measured 0.023 m/rad over the last 10, 0.014 over 50 steps). Seed 1 gets
-// through the handover; on `flat` seeds 2–5 these settings stop within 3–32 touchdowns
-// (README Status), which this test does not claim.
+// complete with every touchdown inside its ±2.5 cm window and no QP failure, at the gait's
+// own step (36.6 × 23.3 cm ± 1.5 cm, means over the gait's steps; measured 36.57 × 22.5)
+// and speed (0.6 ± 0.03 m/s, from the touchdowns; measured 0.60), and the touchdown pose
+// repeats from step to step (run.json limit_cycle; measured 0.002 m/rad over the last 10).
+// The same settings complete 50 steps on seeds 1–50 (README Status).
 TEST(GaitWalk, WalksFlatStepsAtTheGaitsLengthWidthAndSpeed) {
   const WalkingControllerSettings settings = GaitModeSettings();
   std::filesystem::path dir;
@@ -104,13 +103,14 @@ TEST(GaitWalk, WalksFlatStepsAtTheGaitsLengthWidthAndSpeed) {
 
   const nlohmann::json run = ReadJson((dir / "run.json").string());
   EXPECT_EQ(run["qp"]["failures"], 0);
-  EXPECT_LT(run["limit_cycle"]["max_pose_change_last_10"].get<double>(), 0.05);
+  EXPECT_LT(run["limit_cycle"]["max_pose_change_last_10"].get<double>(), 0.02);
   const CsvTable steps = ReadCsv((dir / "steps.csv").string());
   ASSERT_EQ(steps.rows.size(), 20u);
   const size_t entry = static_cast<size_t>(settings.gait_entry_steps);
   double length = 0.0, width = 0.0;
   for (size_t i = 0; i < steps.rows.size(); ++i) {
     EXPECT_EQ(steps.number(i, steps.column("on_stone")), 1.0) << "step " << i;
+    EXPECT_EQ(steps.number(i, steps.column("within_tolerance")), 1.0) << "step " << i;
     if (i < entry) continue;
     length += steps.number(i, steps.column("length"));
     width += steps.number(i, steps.column("width"));
