@@ -75,7 +75,8 @@ Eigen::Vector2d DcmFeedbackCop(const Eigen::Vector2d& planned_zmp, const Eigen::
 // interval's end and middle nodes (±4 cm across the sole in the shipped gait's single
 // support: the defects do not see that mode of the wrenches, as they do not see the
 // accelerations', gait/collocation.h). Tracked as it is, the target rocked the stance sole
-// onto its edge (0.2 rad). Replaces `cop` by its least-squares cubic in τ.
+// onto its edge (0.2 rad of roll, before the underrun); 50 flat steps, seeds 1–50: 50
+// complete with the trend, 49 without. Replaces `cop` by its least-squares cubic in τ.
 void FitCopTrend(const std::vector<double>& tau, std::vector<Eigen::Vector2d>* cop) {
   constexpr int kOrder = 3;
   const int n = static_cast<int>(tau.size());
@@ -315,7 +316,7 @@ void WalkingController::PlaceGaitSwing(Side stance, const StepContext& context) 
   // −(Lc + Lt)·Δroll to the left (virtual_constraints.h: the slope is the swing thigh's
   // absolute pitch plus the knee's share, the roll the hips' difference). The move comes
   // in over the first part of the swing: s(τ) with Bézier coefficients 0, 0, ½, 1, …, 1
-  // (at rest at τ = 0, at the full move from about τ = 0.4 on).
+  // (at rest at τ = 0, 0.86 of the move at τ = 0.5, all of it at rest at τ = 1).
   constexpr std::array<double, 8> kRamp{0.0, 0.0, 0.5, 1.0, 1.0, 1.0, 1.0, 1.0};
   const LegLengths& legs = settings_.controller.legs;
   const double leg = legs.calf + legs.thigh;

@@ -124,15 +124,16 @@ struct WalkingControllerSettings {
   // gait walked 50 steps without them and fell with them).
   bool gait_step_barriers = false;
   // kGait: DomainReference::underrun of both gait domains. After a planned step the hip
-  // can still be behind the gait's τ = 0 when a domain begins (an early lift-off); with 0
-  // the desired rates then jumped when τ left 0, and 50-step `flat` runs completed for
-  // 8 of 30 seeds and settings (README Status), with 0.3 for 50 of 50 seeds.
+  // can still be behind the gait's τ = 0 when a domain begins (an early lift-off); held
+  // at τ = 0, the desired rates then jumped when τ left 0. 50 flat steps, seeds 1–50:
+  // 50 complete with 0.3, 37 with 0.
   double gait_underrun = 0.3;
   // kGait, single support: the swing sole's landing moves by the stone's miss (its target
   // less the gait's own step from the stance sole) plus these shares (x, y) of the ξ
   // error of GaitBalanceCop, through the end coefficients of the swing slope and leg
-  // roll (PlaceGaitSwing). Without the ξ share 49 of 50 seeds completed, with neither
-  // the feet drift by about 1 mm per step.
+  // roll (PlaceGaitSwing). 50 flat steps, seeds 1–50: all complete with every touchdown
+  // inside its window; without the ξ share 49 complete, without any placement 49, with
+  // 18 of 2454 touchdowns outside their windows.
   Eigen::Vector2d gait_placement_gain{0.2, 0.15};
   double initiation_shift = 0.5;   // gait initiation: ZMP to its via point [s]
   double initiation_settle = 0.5;  // then onto the stance sole [s]
