@@ -2,7 +2,6 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
-#include <Eigen/QR>
 #include <algorithm>
 #include <limits>
 #include <cmath>
@@ -78,16 +77,15 @@ Eigen::Vector2d DcmFeedbackCop(const Eigen::Vector2d& planned_zmp, const Eigen::
 // onto its edge (0.2 rad of roll, before the underrun); 50 flat steps, seeds 1–50: 50
 // complete with the trend, 49 without. Replaces `cop` by its least-squares cubic in τ.
 void FitCopTrend(const std::vector<double>& tau, std::vector<Eigen::Vector2d>* cop) {
-  constexpr int kOrder = 3;
-  const int n = static_cast<int>(tau.size());
-  Eigen::MatrixXd powers(n, kOrder + 1);
-  Eigen::MatrixXd values(n, 2);
-  for (int k = 0; k < n; ++k) {
-    for (int j = 0; j <= kOrder; ++j) powers(k, j) = std::pow(tau[static_cast<size_t>(k)], j);
-    values.row(k) = (*cop)[static_cast<size_t>(k)].transpose();
+  const Eigen::Index n = static_cast<Eigen::Index>(tau.size());
+  Eigen::VectorXd phase(n);
+  Eigen::MatrixXd values(2, n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    phase(k) = tau[static_cast<size_t>(k)];
+    values.col(k) = (*cop)[static_cast<size_t>(k)];
   }
-  const Eigen::MatrixXd coefficients = powers.colPivHouseholderQr().solve(values);
-  for (int k = 0; k < n; ++k) (*cop)[static_cast<size_t>(k)] = (powers.row(k) * coefficients).transpose();
+  const Bezier trend(FitBezier(phase, values, 3));
+  for (Eigen::Index k = 0; k < n; ++k) (*cop)[static_cast<size_t>(k)] = trend.Evaluate(phase(k)).value;
 }
 
 }  // namespace

@@ -126,14 +126,14 @@ struct WalkingControllerSettings {
   // kGait: DomainReference::underrun of both gait domains. After a planned step the hip
   // can still be behind the gait's τ = 0 when a domain begins (an early lift-off); held
   // at τ = 0, the desired rates then jumped when τ left 0. 50 flat steps, seeds 1–50:
-  // 50 complete with 0.3, 37 with 0.
+  // 50 complete with 0.3, 34 with 0.
   double gait_underrun = 0.3;
   // kGait, single support: the swing sole's landing moves by the stone's miss (its target
   // less the gait's own step from the stance sole) plus these shares (x, y) of the ξ
   // error of GaitBalanceCop, through the end coefficients of the swing slope and leg
   // roll (PlaceGaitSwing). 50 flat steps, seeds 1–50: all complete with every touchdown
-  // inside its window; without the ξ share 49 complete, without any placement 49, with
-  // 18 of 2454 touchdowns outside their windows.
+  // inside its window; without the ξ share 49 complete; without any placement all 50
+  // complete but 24 of 2500 touchdowns land outside their windows.
   Eigen::Vector2d gait_placement_gain{0.2, 0.15};
   double initiation_shift = 0.5;   // gait initiation: ZMP to its via point [s]
   double initiation_settle = 0.5;  // then onto the stance sole [s]

@@ -91,9 +91,9 @@ TEST(GaitWalk, HandsOverToTheGaitsStateBasedPhaseAfterTheEntrySteps) {
 
 // Issue 4's walk, short: 20 steps of `flat` on the gait (after the planned entry steps)
 // complete with every touchdown inside its ±2.5 cm window and no QP failure, at the gait's
-// own step (36.6 × 23.3 cm ± 1.5 cm, means over the gait's steps; measured 36.57 × 22.5)
+// own step (36.6 × 23.3 cm ± 1.5 cm, means over the gait's steps; measured 36.58 × 22.5)
 // and speed (0.6 ± 0.03 m/s, from the touchdowns; measured 0.60), and the touchdown pose
-// repeats from step to step (run.json limit_cycle; measured 0.002 m/rad over the last 10).
+// repeats from step to step (run.json limit_cycle; measured 0.004 m/rad over the last 10).
 // The same settings complete 50 steps on seeds 1–50 (README Status).
 TEST(GaitWalk, WalksFlatStepsAtTheGaitsLengthWidthAndSpeed) {
   const WalkingControllerSettings settings = GaitModeSettings();
