@@ -74,7 +74,14 @@ std::unique_lock<std::mutex> TakeVideoTurn(std::mutex* turn) {
 ControllerFactory DefaultController(const Scenario& scenario) {
   WalkingControllerSettings settings = DefaultWalkingControllerSettings();
   if (scenario.controller.reference == ReferenceKind::kGait) settings.reference = ReferenceSource::kGait;
+  if (scenario.controller.reference == ReferenceKind::kLibrary) settings.reference = ReferenceSource::kLibrary;
   settings.gait_path = scenario.controller.gait;
+  settings.library_path = scenario.controller.library;
+  settings.controller.step_barriers = scenario.controller.barriers;
+  // The gait steps carry the barriers too (the paper's method); with barriers = false none.
+  settings.gait_step_barriers = scenario.controller.barriers;
+  if (!scenario.controller.dcm_feedback) settings.gait_dcm_feedback_rate = 0.0;
+  settings.gait_swing_placement = scenario.controller.swing_placement;
   return WalkingControllerFactory(scenario, settings);
 }
 

@@ -3,11 +3,18 @@
 // (through a temporary file renamed into place) when IPOPT reports Solve_Succeeded;
 // exit 1 with IPOPT's status (or the wall-time limit it hit) on stderr, and nothing
 // written, when it does not converge; exit 2 for a bad config or --out.
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <cerrno>
 
 #include <cstdio>
 #include <filesystem>
+#include <algorithm>
+#include <chrono>
+#include <map>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "app/command_registry.h"
@@ -15,6 +22,7 @@
 #include "core/error.h"
 #include "core/interrupt.h"
 #include "core/json_file.h"
+#include "gait/gait_library.h"
 #include "gait/gait_optimizer.h"
 
 namespace stonewalk {
@@ -70,6 +78,362 @@ int GaitOptimizeCommand(const GaitOptimizeOptions& options) {
   return 0;
 }
 
+struct GaitLibraryOptions {
+  std::string config;
+  std::string out;
+  int jobs = 2;  // solves at a time (each with the config's solver.threads)
+};
+
+std::string NodeKey(double length, double width) {
+  char key[64];
+  std::snprintf(key, sizeof key, "%.4f x %.4f", length, width);
+  return key;
+}
+
+// The library file: the accepted gaits in continuation order and the grid nodes left out.
+nlohmann::json LibraryJson(const gait::GaitLibraryConfig& config, const nlohmann::json& gaits,
+                           const nlohmann::json& rejected, double wall_time) {
+  return {{"format", "stonewalk-gait-library-1"},
+          {"description", "HZD gaits over a grid of step length x width at one speed (stonewalk gait library); "
+                          "each entry is a gait file (stonewalk-gait-1)."},
+          {"vd", config.gait.target.speed},
+          {"step_lengths", config.step_lengths},
+          {"step_widths", config.step_widths},
+          {"build", {{"wall_time_s", wall_time},
+                     {"gaits", gaits.size()},
+                     {"grid_nodes", config.step_lengths.size() * config.step_widths.size()},
+                     {"max_torso_lean", config.max_torso_lean},
+                     {"max_violation", config.max_violation},
+                     {"continuation", config.continuation},
+                     {"warm_start_barrier", config.warm_start_barrier}}},
+          {"gaits", gaits},
+          {"rejected", rejected}};
+}
+
+void WriteAtomically(const std::string& path, const nlohmann::json& value) {
+  const std::string staging = path + ".partial-" + std::to_string(getpid());
+  WriteJson(staging, value);
+  std::filesystem::rename(staging, path);
+}
+
+// Builds the library with `jobs` solves at a time, in continuation order: a grid node
+// starts once a grid neighbour has converged, from that neighbour's primal-dual solution
+// (from the walking pattern only for the first node, or when every neighbour was left
+// out). The file is rewritten after each gait, so an interrupt keeps the finished gaits.
+// The solutions (x and multipliers, for warm starts) go to a sidecar OUT.solutions.json; a
+// rerun keeps every gait of OUT whose settings are this config's and warm-starts from the
+// sidecar where it has the neighbour.
+class LibraryBuild {
+ public:
+  LibraryBuild(const gait::GaitLibraryConfig& config, const GaitLibraryOptions& options)
+      : config_(config), options_(options), order_(gait::ContinuationOrder(config)),
+        sidecar_(options.out + ".solutions.json") {
+    for (const gait::ContinuationNode& node : order_) {
+      Node n;
+      n.config = gait::NodeConfig(config, node.length_index, node.width_index);
+      n.key = NodeKey(n.config.target.step_length, n.config.target.step_width);
+      nodes_.push_back(n);
+    }
+    Resume();
+  }
+
+  int Run() {
+    // IPOPT's MUMPS is not thread-safe, so parallel solves run in child processes: each
+    // solves one node and hands its result back through a file (ChildResultPath).
+    std::map<pid_t, int> children;  // pid → node
+    while (true) {
+      while (static_cast<int>(children.size()) < std::max(1, options_.jobs) && !InterruptRequested()) {
+        const auto [k, from] = NextNode();
+        if (k < 0) break;
+        Node& node = nodes_[static_cast<size_t>(k)];
+        node.state = State::kRunning;
+        std::optional<gait::WarmStart> warm;
+        node.from = "the walking pattern";
+        if (from >= 0) {
+          warm = nodes_[static_cast<size_t>(from)].solution;
+          warm->barrier = config_.warm_start_barrier;
+          warm->solved_config = nodes_[static_cast<size_t>(from)].config;
+          node.from = nodes_[static_cast<size_t>(from)].key;
+        }
+        if (!config_.continuation) node.from = "the walking pattern";
+        std::fprintf(stderr, "gait library: gait %d of %zu, %s m, from %s\n", k + 1, nodes_.size(), node.key.c_str(),
+                     node.from.c_str());
+        std::fflush(stderr);
+        const pid_t pid = fork();
+        if (pid < 0) throw std::runtime_error("gait library: fork failed");
+        if (pid == 0) _exit(SolveInChild(k, warm ? &*warm : nullptr));
+        children[pid] = k;
+      }
+      if (children.empty()) break;
+      int status = 0;
+      const pid_t pid = waitpid(-1, &status, 0);
+      if (pid < 0) {
+        if (errno == EINTR) continue;
+        throw std::runtime_error("gait library: waitpid failed");
+      }
+      const auto child = children.find(pid);
+      if (child == children.end()) continue;
+      const int k = child->second;
+      children.erase(child);
+      Collect(k, WIFEXITED(status) ? WEXITSTATUS(status) : -1);
+    }
+    ThrowIfInterrupted();
+    int accepted = 0;
+    double wall_time = 0.0;
+    for (const Node& n : nodes_) {
+      if (n.state == State::kSolved) {
+        ++accepted;
+        wall_time += n.gait["optimizer"]["result"]["wall_time_s"].get<double>();
+      }
+    }
+    std::printf("gait library: %d of %zu gaits accepted (%.0f s of optimisation; this run %.0f s wall, %d at a time) -> %s\n",
+                accepted, nodes_.size(), wall_time, Seconds(start_), options_.jobs, options_.out.c_str());
+    for (const Node& n : nodes_) {
+      if (n.state == State::kRejected) std::printf("gait library: left out %s m: %s\n", n.key.c_str(), n.reason.c_str());
+    }
+    return accepted == static_cast<int>(nodes_.size()) ? 0 : 1;
+  }
+
+ private:
+  enum class State { kPending, kRunning, kSolved, kRejected };
+  struct Node {
+    gait::GaitConfig config;
+    std::string key;
+    State state = State::kPending;
+    nlohmann::json gait;                    // kSolved
+    std::optional<gait::WarmStart> solution;  // kSolved, when known
+    std::string reason, from;                 // kRejected: why; the start used
+  };
+
+  static double Seconds(std::chrono::steady_clock::time_point since) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+  }
+
+  bool Adjacent(size_t a, size_t b) const {
+    return std::abs(order_[a].length_index - order_[b].length_index) +
+               std::abs(order_[a].width_index - order_[b].width_index) == 1;
+  }
+
+  void Resume() {
+    if (std::filesystem::exists(options_.out)) {
+      const nlohmann::json old = ReadJson(options_.out);
+      for (const auto& g : old.value("gaits", nlohmann::json::array())) {
+        for (Node& n : nodes_) {
+          if (g["optimizer"]["settings"] == gait::SettingsJson(n.config)) {
+            n.state = State::kSolved;
+            n.gait = g;
+          }
+        }
+      }
+    }
+    if (!std::filesystem::exists(sidecar_)) return;
+    const nlohmann::json stored = ReadJson(sidecar_);
+    const auto vector = [](const nlohmann::json& j) {
+      const std::vector<double> v = j.get<std::vector<double>>();
+      return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
+    };
+    for (Node& n : nodes_) {
+      const auto it = stored.find(n.key);
+      if (n.state != State::kSolved || it == stored.end() || !it->is_object()) continue;
+      gait::WarmStart start;
+      start.x = vector(it->at("x"));
+      start.bound_lower_multipliers = vector(it->at("bound_lower_multipliers"));
+      start.bound_upper_multipliers = vector(it->at("bound_upper_multipliers"));
+      start.constraint_multipliers = vector(it->at("constraint_multipliers"));
+      n.solution = start;
+    }
+  }
+
+  // The next node to solve and where it starts from (-1: the walking pattern); -1 when
+  // none is ready now.
+  std::pair<int, int> NextNode() const {
+    for (size_t k = 0; k < nodes_.size(); ++k) {
+      if (nodes_[k].state != State::kPending) continue;
+      bool waiting = false;
+      for (size_t j = 0; j < nodes_.size(); ++j) {
+        if (j == k || !Adjacent(j, k)) continue;
+        if (nodes_[j].state == State::kSolved && nodes_[j].solution) return {static_cast<int>(k), static_cast<int>(j)};
+        // Without continuation a node still waits for a neighbour (its fallback start).
+        if (nodes_[j].state == State::kPending || nodes_[j].state == State::kRunning) waiting = true;
+      }
+      // The first node starts from the pattern; so does one whose neighbours all failed
+      // (or were kept without their solutions).
+      if (k == 0 || !waiting || !config_.continuation) return {static_cast<int>(k), -1};
+    }
+    return {-1, -1};
+  }
+
+  // Named by the parent's pid, so the parent finds it and a crashed build leaves it recognisable.
+  std::string ChildResultPath(int k) const {
+    return options_.out + ".node" + std::to_string(k) + "-" + std::to_string(parent_pid_);
+  }
+
+  // In the child process: solve node k and write the result for the parent. Exit status
+  // 0 written, 2 interrupted, 3 an error (on stderr).
+  int SolveInChild(int k, const gait::WarmStart* warm) {
+    try {
+      const Node& node = nodes_[static_cast<size_t>(k)];
+      const int total = static_cast<int>(nodes_.size());
+      const int every = config_.gait.solver.print_every;
+      const auto progress = [&](const gait::IterationInfo& info) {
+        if (info.iteration % every == 0) {
+          std::fprintf(stderr, "gait library: gait %d of %d iter %4d  objective %.4e  infeasibility %.2e  %.0f s\n",
+                       k + 1, total, info.iteration, info.objective, info.infeasibility, info.elapsed);
+        }
+        return !InterruptRequested();
+      };
+      // With continuation: from the neighbour. Without: from the walking pattern, and from
+      // the neighbour where the pattern's inverse kinematics cannot reach the step.
+      std::string start = warm && config_.continuation ? node.from : "the walking pattern";
+      gait::GaitResult result;
+      if (warm && config_.continuation) {
+        result = gait::OptimizeGait(node.config, progress, warm);
+      } else {
+        try {
+          result = gait::OptimizeGait(node.config, progress, nullptr);
+        } catch (const std::runtime_error& e) {
+          if (!warm) throw;
+          std::fprintf(stderr, "gait library: gait %d: %s; starting from %s instead\n", k + 1, e.what(), node.from.c_str());
+          gait::WarmStart neighbour = *warm;
+          neighbour.solved_config.reset();  // the prediction needs the pattern too
+          result = gait::OptimizeGait(node.config, progress, &neighbour);
+          start = node.from;
+        }
+      }
+      if (InterruptRequested()) return 2;
+      const gait::GaitPosture posture = gait::MeasurePosture(result.gait, node.config.model);
+      const auto list = [](const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
+      const nlohmann::json out = {{"gait", result.gait},
+                                  {"start", start},
+                                  {"converged", result.converged},
+                                  {"status", result.status},
+                                  {"iterations", result.iterations},
+                                  {"constraint_violation", result.constraint_violation},
+                                  {"worst_constraint", result.worst_constraint},
+                                  {"wall_time", result.wall_time},
+                                  {"wall_time_exceeded", result.wall_time_exceeded},
+                                  {"max_torso_lean", posture.max_torso_lean},
+                                  {"min_knee", posture.min_knee},
+                                  {"x", list(result.solution)},
+                                  {"bound_lower_multipliers", list(result.bound_lower_multipliers)},
+                                  {"bound_upper_multipliers", list(result.bound_upper_multipliers)},
+                                  {"constraint_multipliers", list(result.constraint_multipliers)}};
+      WriteJson(ChildResultPath(k), out);
+      return 0;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "gait library: gait %d: %s\n", k + 1, e.what());
+      WriteJson(ChildResultPath(k), {{"error", e.what()}});
+      return 0;
+    }
+  }
+
+  // In the parent: take node k's result from its child (exit status `code`).
+  void Collect(int k, int code) {
+    Node& node = nodes_[static_cast<size_t>(k)];
+    const std::string path = ChildResultPath(k);
+    if (code != 0 || !std::filesystem::exists(path)) {
+      std::filesystem::remove(path);
+      node.state = State::kPending;
+      if (code == 2 || InterruptRequested()) return;  // interrupted: a rerun solves it
+      throw std::runtime_error("gait library: the solve of " + node.key + " m failed (exit " + std::to_string(code) + ")");
+    }
+    const nlohmann::json r = ReadJson(path);
+    std::filesystem::remove(path);
+    if (r.contains("error")) {
+      node.state = State::kRejected;
+      node.reason = r["error"].get<std::string>();
+      std::fprintf(stderr, "gait library: gait %d of %zu, %s m: left out: %s\n", k + 1, nodes_.size(), node.key.c_str(),
+                   node.reason.c_str());
+      Write();
+      return;
+    }
+    node.from = r["start"].get<std::string>();
+    const auto vector = [](const nlohmann::json& j) {
+      const std::vector<double> v = j.get<std::vector<double>>();
+      return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
+    };
+    gait::GaitResult result;
+    result.gait = r["gait"];
+    result.converged = r["converged"].get<bool>();
+    result.status = r["status"].get<std::string>();
+    result.iterations = r["iterations"].get<int>();
+    result.constraint_violation = r["constraint_violation"].get<double>();
+    result.worst_constraint = r["worst_constraint"].get<std::string>();
+    result.wall_time = r["wall_time"].get<double>();
+    result.wall_time_exceeded = r["wall_time_exceeded"].get<bool>();
+    gait::GaitPosture posture{r["max_torso_lean"].get<double>(), r["min_knee"].get<double>()};
+    const std::string reason = gait::RejectionReason(config_, node.config, result, posture);
+    std::fprintf(stderr, "gait library: gait %d of %zu, %s m: %s, %d iterations, violation %.2e, torso lean %.3f rad, %.1f s%s%s\n",
+                 k + 1, nodes_.size(), node.key.c_str(), result.status.c_str(), result.iterations,
+                 result.constraint_violation, posture.max_torso_lean, result.wall_time,
+                 reason.empty() ? "" : "; left out: ", reason.c_str());
+    if (reason.empty()) {
+      node.state = State::kSolved;
+      node.gait = result.gait;
+      node.gait["optimizer"]["result"]["warm_start"] = node.from;
+      node.gait["optimizer"]["result"]["max_torso_lean"] = posture.max_torso_lean;
+      node.gait["optimizer"]["result"]["min_knee"] = posture.min_knee;
+      gait::WarmStart solution;
+      solution.x = vector(r["x"]);
+      solution.bound_lower_multipliers = vector(r["bound_lower_multipliers"]);
+      solution.bound_upper_multipliers = vector(r["bound_upper_multipliers"]);
+      solution.constraint_multipliers = vector(r["constraint_multipliers"]);
+      node.solution = solution;
+    } else {
+      node.state = State::kRejected;
+      node.reason = reason;
+    }
+    Write();
+  }
+
+  // Both files, each replaced whole. Called with the lock held.
+  void Write() const {
+    nlohmann::json gaits = nlohmann::json::array(), rejected = nlohmann::json::array();
+    nlohmann::json solutions = nlohmann::json::object();
+    double wall_time = 0.0;
+    const auto list = [](const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
+    for (const Node& n : nodes_) {
+      if (n.state == State::kSolved) {
+        gaits.push_back(n.gait);
+        wall_time += n.gait["optimizer"]["result"]["wall_time_s"].get<double>();
+        if (n.solution) {
+          solutions[n.key] = {{"x", list(n.solution->x)},
+                              {"bound_lower_multipliers", list(n.solution->bound_lower_multipliers)},
+                              {"bound_upper_multipliers", list(n.solution->bound_upper_multipliers)},
+                              {"constraint_multipliers", list(n.solution->constraint_multipliers)}};
+        }
+      } else if (n.state == State::kRejected) {
+        rejected.push_back({{"step_length", n.config.target.step_length},
+                            {"step_width", n.config.target.step_width},
+                            {"warm_start", n.from},
+                            {"reason", n.reason}});
+      }
+    }
+    WriteAtomically(sidecar_, solutions);
+    WriteAtomically(options_.out, LibraryJson(config_, gaits, rejected, wall_time));
+  }
+
+  const gait::GaitLibraryConfig& config_;
+  const GaitLibraryOptions& options_;
+  std::vector<gait::ContinuationNode> order_;
+  std::string sidecar_;
+  std::vector<Node> nodes_;
+  pid_t parent_pid_ = getpid();
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+int GaitLibraryCommand(const GaitLibraryOptions& options) {
+  const gait::GaitLibraryConfig config = gait::LoadGaitLibraryConfig(options.config);
+  const std::filesystem::path out(options.out);
+  const std::filesystem::path parent = out.has_parent_path() ? out.parent_path() : ".";
+  if (!std::filesystem::is_directory(parent)) {
+    throw InputError("<command line>", 0, "--out", "directory " + parent.string() + " does not exist");
+  }
+  if (options.jobs < 1 || options.jobs > 64) throw InputError("<command line>", 0, "--jobs", "expected 1 to 64");
+  LibraryBuild build(config, options);
+  return build.Run();
+}
+
 }  // namespace
 
 void AddGaitCommands(CLI::App& app, CommandAction* selected) {
@@ -81,6 +445,17 @@ void AddGaitCommands(CLI::App& app, CommandAction* selected) {
   optimize->add_option("--config", options->config, "gait config TOML (default: built-in settings)");
   optimize->add_option("--out", options->out, "gait file to write (JSON)")->required();
   optimize->callback([=] { *selected = [options] { return GaitOptimizeCommand(*options); }; });
+  auto library_options = std::make_shared<GaitLibraryOptions>();
+  CLI::App* library = gait_cmd->add_subcommand(
+      "library",
+      "HZD gaits over a grid of step length x width (continuation from neighbours); progress on stderr; "
+      "rerun with the same --out to resume; exit 1 if a grid node was left out");
+  library->add_option("--config", library_options->config, "gait library config TOML (models/durus/gait_library.toml)")
+      ->required();
+  library->add_option("--out", library_options->out, "library file to write (JSON), rewritten after every gait")
+      ->required();
+  library->add_option("--jobs", library_options->jobs, "gaits optimised at a time (default 2)");
+  library->callback([=] { *selected = [library_options] { return GaitLibraryCommand(*library_options); }; });
 }
 
 }  // namespace stonewalk

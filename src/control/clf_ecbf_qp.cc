@@ -312,6 +312,12 @@ const ClfEcbfQpResult& ClfEcbfQp::Solve(SupportDomain domain, const OutputDynami
                     .cwiseMin(settings_.torque_limit);
     result_.delta = used->x(nu_);
     result_.delta_gamma = used == &qp ? used->x(n - 1) : 0.0;
+    result_.barriers_active = 0;
+    if (barriers != nullptr && used == &qp) {
+      for (int constraint : qp.active_set) {
+        result_.barriers_active += constraint >= barrier_row && constraint < barrier_row + 4;
+      }
+    }
   } else {
     // Hold the previous command (already finite and within bounds).
     result_.delta = kNaN;

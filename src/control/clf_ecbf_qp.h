@@ -126,6 +126,7 @@ struct ClfEcbfQpResult {
   double V = 0.0;            // V_ε(η), eq. (7)
   std::array<double, 4> h;   // h1..h4, NaN without barriers
   std::array<double, 4> B;   // B1..B4 of eq. (15), NaN without barriers
+  int barriers_active = 0;   // how many ECBF rows (16) hold with equality at the optimum
   QpStatus status = QpStatus::kInvalidInput;  // of the full QP
   bool fallback = false;     // the command is the failure fallback (see above)
   int iterations = 0;

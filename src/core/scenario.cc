@@ -367,24 +367,41 @@ Scenario ParseScenario(const std::string& toml_text, const std::string& file) {
     s.render.fps = r.number("fps", s.render.fps, 1.0, 120.0);
   }
   if (const toml::node* controller = top.find("controller")) {
-    TableReader r(*controller->as_table(), "controller.", file, {"reference", "gait"});
+    TableReader r(*controller->as_table(), "controller.", file,
+                  {"reference", "gait", "library", "barriers", "dcm_feedback", "swing_placement"});
     if (const toml::node* reference = r.find("reference")) {
       const std::string value = reference->value_or(std::string());
-      if (!reference->is_string() || (value != "planned" && value != "gait")) {
-        r.fail(*reference, "reference", "expected \"planned\" or \"gait\"");
+      if (!reference->is_string() || (value != "planned" && value != "gait" && value != "library")) {
+        r.fail(*reference, "reference", "expected \"planned\", \"gait\" or \"library\"");
       }
-      s.controller.reference = value == "gait" ? ReferenceKind::kGait : ReferenceKind::kPlanned;
+      s.controller.reference = value == "gait"      ? ReferenceKind::kGait
+                               : value == "library" ? ReferenceKind::kLibrary
+                                                    : ReferenceKind::kPlanned;
     }
-    if (const toml::node* gait = r.find("gait")) {
-      if (!gait->is_string() || gait->value_or(std::string()).empty()) {
-        r.fail(*gait, "gait", "expected the path of a gait file");
+    const auto read_path = [&](const char* key, ReferenceKind needs, const char* what, std::string* out) {
+      const toml::node* node = r.find(key);
+      if (!node) return;
+      if (!node->is_string() || node->value_or(std::string()).empty()) {
+        r.fail(*node, key, std::string("expected the path of a ") + what);
       }
-      if (s.controller.reference != ReferenceKind::kGait) {
-        r.fail(*gait, "gait", "a gait file is tracked only with reference = \"gait\"");
+      if (s.controller.reference != needs) {
+        r.fail(*node, key,
+               std::string("a ") + what + " is read only with reference = \"" + key + "\"");
       }
-      const std::filesystem::path path(gait->value_or(std::string()));
-      s.controller.gait = (path.is_absolute() ? path : std::filesystem::path(file).parent_path() / path).string();
-    }
+      const std::filesystem::path path(node->value_or(std::string()));
+      *out = (path.is_absolute() ? path : std::filesystem::path(file).parent_path() / path).string();
+    };
+    read_path("gait", ReferenceKind::kGait, "gait file", &s.controller.gait);
+    read_path("library", ReferenceKind::kLibrary, "gait library", &s.controller.library);
+    const auto read_bool = [&](const char* key, bool* out) {
+      const toml::node* node = r.find(key);
+      if (!node) return;
+      if (!node->is_boolean()) r.fail(*node, key, "expected true or false");
+      *out = node->value_or(*out);
+    };
+    read_bool("barriers", &s.controller.barriers);
+    read_bool("dcm_feedback", &s.controller.dcm_feedback);
+    read_bool("swing_placement", &s.controller.swing_placement);
   }
   if (const toml::node* push = top.find("push")) s.pushes = ReadPushes(*push, file);
   if (const toml::node* inject = top.find("inject")) s.injections = ReadInjections(*inject, file);

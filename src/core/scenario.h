@@ -31,16 +31,26 @@ struct TerrainSettings {
 };
 
 // Which reference the walking controller tracks (sim/walking_controller.h).
-enum class ReferenceKind { kPlanned, kGait };
+enum class ReferenceKind { kPlanned, kGait, kLibrary };
 
 struct ControllerChoice {
-  // "planned": each step planned by the linear inverted pendulum (the stepping-stone
-  // cases); "gait": the optimised HZD gait models/durus/gait_nominal.json after the
-  // planned first step.
+  // "planned": each step planned by the linear inverted pendulum; "gait": the optimised
+  // HZD gait models/durus/gait_nominal.json after the planned first steps; "library": per
+  // step the gait interpolated from the gait library models/durus/gait_library.json for
+  // that step's length and width.
   ReferenceKind reference = ReferenceKind::kPlanned;
-  // "gait": the gait file to track instead of the shipped one; a relative path is read
-  // from the scenario file's directory. Empty: models/durus/gait_nominal.json.
+  // "gait": the gait file to track instead of the shipped one; "library": the library
+  // file. A relative path is read from the scenario file's directory. Empty: shipped.
   std::string gait;
+  std::string library;
+  // The step barriers h1..h4 (ECBF rows, eq. (16) with (24)) on every step.
+  bool barriers = true;
+  // "gait", "library": the additions to the paper's tracking, each switchable for
+  // ablation. dcm_feedback: the ξ feedback on the stance centre of pressure (y1 and the
+  // stance ankle roll leave the CLF); swing_placement: the swing landing moved onto the
+  // stone (and by a share of the ξ error) through the swing slope and leg roll.
+  bool dcm_feedback = true;
+  bool swing_placement = true;
 };
 
 struct RenderSettings {

@@ -3,6 +3,7 @@ add_library(stonewalk_gait STATIC
   collocation.cc
   coordinates.cc
   gait_config.cc
+  gait_library.cc
   gait_optimizer.cc
   gait_outputs.cc
   gait_problem.cc
@@ -13,4 +14,5 @@ target_include_directories(stonewalk_gait PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(stonewalk_gait
   PUBLIC stonewalk_sim stonewalk_model stonewalk_control stonewalk_core PkgConfig::IPOPT
          Threads::Threads
-  PRIVATE tomlplusplus::tomlplusplus stonewalk_flags)
+  PRIVATE stonewalk_flags)
+target_link_libraries(stonewalk_gait PUBLIC tomlplusplus::tomlplusplus)

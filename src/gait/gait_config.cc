@@ -72,20 +72,29 @@ class Table {
 
 }  // namespace
 
-GaitConfig LoadGaitConfig(const std::string& path) {
+toml::table ParseTomlFile(const std::string& path, const char* what) {
   std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "", "cannot read the gait config");
+  if (!in) throw InputError(path, 0, "", std::string("cannot read the ") + what);
   std::stringstream text;
   text << in.rdbuf();
-  toml::table root;
   try {
-    root = toml::parse(text.str(), path);
+    return toml::parse(text.str(), path);
   } catch (const toml::parse_error& e) {
     throw InputError(path, static_cast<int>(e.source().begin.line), "",
                      "malformed TOML: " + std::string(e.description()));
   }
-  const std::set<std::string> tables = {"model", "target", "domains", "bounds", "cost", "guess", "solver"};
+}
+
+GaitConfig LoadGaitConfig(const std::string& path) {
+  return ParseGaitConfig(ParseTomlFile(path, "gait config"), path, {});
+}
+
+GaitConfig ParseGaitConfig(const toml::table& root, const std::string& path,
+                           const std::set<std::string>& other_tables) {
+  std::set<std::string> tables = {"model", "target", "domains", "bounds", "cost", "guess", "solver"};
+  tables.insert(other_tables.begin(), other_tables.end());
   for (const auto& [key, node] : root) {
+    if (other_tables.count(std::string(key.str()))) continue;
     if (!tables.count(std::string(key.str()))) {
       throw InputError(path, LineOf(node), std::string(key.str()), "unknown key");
     }
@@ -108,7 +117,7 @@ GaitConfig LoadGaitConfig(const std::string& path) {
     const Table t = table("target", {"speed", "step_length", "step_width"});
     t.Number("speed", 0.05, 2.0, &s.speed);
     t.Number("step_length", 0.05, 0.8, &s.step_length);
-    t.Number("step_width", 0.12, 0.5, &s.step_width);
+    t.Number("step_width", 0.05, 0.5, &s.step_width);
   }
   {
     auto& s = config.domains;

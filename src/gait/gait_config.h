@@ -5,7 +5,9 @@
 #pragma once
 
 #include <limits>
+#include <set>
 #include <string>
+#include <toml++/toml.h>
 
 namespace stonewalk::gait {
 
@@ -82,5 +84,14 @@ struct GaitConfig {
 };
 
 GaitConfig LoadGaitConfig(const std::string& path);
+
+// The same from a parsed TOML document; the root tables named in other_tables belong to
+// the caller (e.g. the gait library's [library]) and are skipped here.
+GaitConfig ParseGaitConfig(const toml::table& root, const std::string& path,
+                           const std::set<std::string>& other_tables);
+
+// Parses a TOML file; InputError naming file and line for an unreadable or malformed one
+// (`what` names the file's kind in the message).
+toml::table ParseTomlFile(const std::string& path, const char* what);
 
 }  // namespace stonewalk::gait

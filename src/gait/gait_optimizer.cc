@@ -24,11 +24,12 @@ double Seconds(Clock::time_point since) {
 class GaitTnlp : public Ipopt::TNLP {
  public:
   GaitTnlp(GaitProblem* problem, std::function<bool(const IterationInfo&)> progress,
-           Clock::time_point start, double max_wall_time)
+           Clock::time_point start, double max_wall_time, const WarmStart* warm_start)
       : problem_(problem),
         progress_(std::move(progress)),
         start_(start),
-        max_wall_time_(max_wall_time) {}
+        max_wall_time_(max_wall_time),
+        warm_start_(warm_start) {}
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
                     IndexStyleEnum& style) override {
@@ -54,9 +55,21 @@ class GaitTnlp : public Ipopt::TNLP {
     return true;
   }
 
-  bool get_starting_point(Ipopt::Index n, bool, Ipopt::Number* x, bool, Ipopt::Number*, Ipopt::Number*,
-                          Ipopt::Index, bool, Ipopt::Number*) override {
+  bool get_starting_point(Ipopt::Index n, bool, Ipopt::Number* x, bool init_z, Ipopt::Number* z_lower,
+                          Ipopt::Number* z_upper, Ipopt::Index m, bool init_lambda, Ipopt::Number* lambda) override {
     Eigen::Map<Vec>(x, n) = problem_->initial_guess().cwiseQuotient(problem_->scale());
+    if (init_z) {
+      if (!warm_start_ || warm_start_->bound_lower_multipliers.size() != n ||
+          warm_start_->bound_upper_multipliers.size() != n) {
+        return false;
+      }
+      Eigen::Map<Vec>(z_lower, n) = warm_start_->bound_lower_multipliers;
+      Eigen::Map<Vec>(z_upper, n) = warm_start_->bound_upper_multipliers;
+    }
+    if (init_lambda) {
+      if (!warm_start_ || warm_start_->constraint_multipliers.size() != m) return false;
+      Eigen::Map<Vec>(lambda, m) = warm_start_->constraint_multipliers;
+    }
     return true;
   }
 
@@ -112,12 +125,20 @@ class GaitTnlp : public Ipopt::TNLP {
     return !progress_ || progress_({iter, obj, infeasibility, inf_du, elapsed});
   }
 
-  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* z, const Ipopt::Number*,
-                         const Ipopt::Number*, Ipopt::Index, const Ipopt::Number*, const Ipopt::Number*,
-                         Ipopt::Number obj, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* z, const Ipopt::Number* z_lower,
+                         const Ipopt::Number* z_upper, Ipopt::Index m, const Ipopt::Number*,
+                         const Ipopt::Number* lambda, Ipopt::Number obj, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
     solution_ = Physical(n, z);
+    bound_lower_multipliers_ = Eigen::Map<const Vec>(z_lower, n);
+    bound_upper_multipliers_ = Eigen::Map<const Vec>(z_upper, n);
+    constraint_multipliers_ = Eigen::Map<const Vec>(lambda, m);
     objective_ = obj;
   }
+
+  const Vec& bound_lower_multipliers() const { return bound_lower_multipliers_; }
+  const Vec& bound_upper_multipliers() const { return bound_upper_multipliers_; }
+  const Vec& constraint_multipliers() const { return constraint_multipliers_; }
 
   const Vec& solution() const { return solution_; }
   double objective() const { return objective_; }
@@ -135,12 +156,15 @@ class GaitTnlp : public Ipopt::TNLP {
   Clock::time_point start_;
   double max_wall_time_;
   bool wall_time_exceeded_ = false;
-  Vec solution_;
+  const WarmStart* warm_start_;
+  Vec solution_, bound_lower_multipliers_, bound_upper_multipliers_, constraint_multipliers_;
   double objective_ = 0.0;
   int iterations_ = 0;
 };
 
 nlohmann::json ToJson(const Vec& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+
+}  // namespace
 
 nlohmann::json SettingsJson(const GaitConfig& c) {
   nlohmann::json settings = {{"model", c.model},
@@ -184,6 +208,8 @@ nlohmann::json SettingsJson(const GaitConfig& c) {
   if (c.cost.acceleration_smoothing > 0.0) settings["cost"]["acceleration_smoothing"] = c.cost.acceleration_smoothing;
   return settings;
 }
+
+namespace {
 
 nlohmann::json GaitJson(GaitProblem& problem, const Vec& x, const mjModel* model) {
   const GaitConfig& config = problem.config();
@@ -275,12 +301,21 @@ std::string IpoptStatusName(int status) {
   }
 }
 
-GaitResult OptimizeGait(const GaitConfig& config, const std::function<bool(const IterationInfo&)>& progress) {
+GaitResult OptimizeGait(const GaitConfig& config, const std::function<bool(const IterationInfo&)>& progress,
+                        const WarmStart* warm_start) {
   const Clock::time_point start = Clock::now();
   const ModelPtr model = LoadGaitModel(config.model.empty() ? DefaultModelPath() : config.model);
   GaitProblem problem(model.get(), config);
+  if (warm_start) {
+    if (warm_start->solved_config) {
+      const GaitProblem solved(model.get(), *warm_start->solved_config);
+      problem.SetInitialGuess(warm_start->x + problem.initial_guess() - solved.initial_guess());
+    } else {
+      problem.SetInitialGuess(warm_start->x);
+    }
+  }
   Ipopt::SmartPtr<GaitTnlp> nlp =
-      new GaitTnlp(&problem, progress, start, config.solver.max_wall_time);
+      new GaitTnlp(&problem, progress, start, config.solver.max_wall_time, warm_start);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   auto& options = *app->Options();
   options.SetIntegerValue("print_level", 0);
@@ -305,6 +340,18 @@ GaitResult OptimizeGait(const GaitConfig& config, const std::function<bool(const
   options.SetNumericValue("tol", config.solver.tolerance);
   options.SetNumericValue("constr_viol_tol", config.solver.constraint_tolerance);
   options.SetIntegerValue("limited_memory_max_history", config.solver.lbfgs_history);
+  if (warm_start) {
+    options.SetNumericValue("mu_init", warm_start->barrier);
+    if (warm_start->constraint_multipliers.size() > 0) {
+      // Start from the neighbour's primal-dual point, pushed only slightly off its bounds.
+      options.SetStringValue("warm_start_init_point", "yes");
+      options.SetNumericValue("warm_start_bound_push", 1e-6);
+      options.SetNumericValue("warm_start_bound_frac", 1e-6);
+      options.SetNumericValue("warm_start_slack_bound_push", 1e-6);
+      options.SetNumericValue("warm_start_slack_bound_frac", 1e-6);
+      options.SetNumericValue("warm_start_mult_bound_push", 1e-6);
+    }
+  }
   GaitResult result;
   Ipopt::ApplicationReturnStatus status = app->Initialize();
   if (status == Ipopt::Solve_Succeeded) status = app->OptimizeTNLP(nlp);
@@ -318,6 +365,10 @@ GaitResult OptimizeGait(const GaitConfig& config, const std::function<bool(const
   result.constraint_violation = problem.MaxViolation(x);
   result.worst_constraint = problem.WorstConstraint(x);
   result.wall_time = Seconds(start);
+  result.solution = x;
+  result.bound_lower_multipliers = nlp->bound_lower_multipliers();
+  result.bound_upper_multipliers = nlp->bound_upper_multipliers();
+  result.constraint_multipliers = nlp->constraint_multipliers();
   result.gait = GaitJson(problem, x, model.get());
   result.gait["optimizer"]["result"] = {{"status", result.status},
                                         {"iterations", result.iterations},

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <limits>
 #include <random>
+#include <stdexcept>
 #include <thread>
 
 #include "control/bezier.h"
@@ -452,6 +453,14 @@ NodeValues GaitProblem::Node(const Eigen::VectorXd& x, Domain domain, int k) con
   v.torque = x.segment(node + DomainLayout::kTorque, model_->nu);
   v.force = x.segment(node + DomainLayout::kForce, d.contacts);
   return v;
+}
+
+void GaitProblem::SetInitialGuess(const Vec& x) {
+  if (x.size() != num_variables()) {
+    throw std::invalid_argument("warm start has " + std::to_string(x.size()) + " variables, the problem " +
+                                std::to_string(num_variables()));
+  }
+  guess_ = x.cwiseMax(lower_).cwiseMin(upper_);
 }
 
 void GaitProblem::BuildGuess() {

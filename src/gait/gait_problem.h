@@ -88,6 +88,9 @@ class GaitProblem {
   const Eigen::VectorXd& constraint_upper() const { return g_upper_; }
   const Eigen::VectorXd& scale() const { return scale_; }  // x = scale ⊙ z
   const Eigen::VectorXd& initial_guess() const { return guess_; }
+  // Replaces the walking-pattern guess by x, clipped into the variable bounds;
+  // std::invalid_argument for a size other than num_variables().
+  void SetInitialGuess(const Eigen::VectorXd& x);
   const std::vector<int>& jacobian_rows() const { return jac_rows_; }
   const std::vector<int>& jacobian_cols() const { return jac_cols_; }
 

@@ -154,6 +154,7 @@ void ClfQpController::Tick(const mjData* d, const StepContext& context, TickReco
   record.delta = result.delta;
   record.delta_gamma = barriers != nullptr ? result.delta_gamma : kNotApplicable;
   record.h = result.h;
+  record.barriers_active = barriers != nullptr ? result.barriers_active : 0;
   record.B = result.B;
   record.qp_status = ToString(result.status);
 }

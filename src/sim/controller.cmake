@@ -3,4 +3,5 @@
 # reference = "gait" (src/sim/gait_file.*); included by src/sim/CMakeLists.txt.
 target_sources(stonewalk_sim PRIVATE ${CMAKE_CURRENT_LIST_DIR}/clf_qp_controller.cc
                                      ${CMAKE_CURRENT_LIST_DIR}/walking_controller.cc
-                                     ${CMAKE_CURRENT_LIST_DIR}/gait_file.cc)
+                                     ${CMAKE_CURRENT_LIST_DIR}/gait_file.cc
+                                     ${CMAKE_CURRENT_LIST_DIR}/gait_library.cc)

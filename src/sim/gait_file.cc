@@ -114,11 +114,15 @@ void ScaleSwingFootRows(const SoleSize& sole, Eigen::MatrixXd* alpha) {
 }
 
 GaitFile ReadGaitFile(const std::string& path, const SoleSize& sole, int nq, int nv) {
+  return ParseGait(ReadJson(path), path, "", sole, nq, nv);
+}
+
+GaitFile ParseGait(const nlohmann::json& j, const std::string& path, const std::string& key,
+                   const SoleSize& sole, int nq, int nv) {
   if (!(sole.half_length > 0.0 && sole.half_width > 0.0)) {
-    throw std::invalid_argument("ReadGaitFile: sole size must be positive");
+    throw std::invalid_argument("ParseGait: sole size must be positive");
   }
-  const nlohmann::json j = ReadJson(path);
-  const Node root(j, "", path);
+  const Node root(j, key, path);
   if (root["format"].String() != "stonewalk-gait-1") root["format"].Fail("expected stonewalk-gait-1");
   if (root["bezier_order"].Number() != 7.0) root["bezier_order"].Fail("expected 7");
   if (root["stance"].String() != "left") root["stance"].Fail("expected left");
@@ -147,7 +151,7 @@ GaitFile ReadGaitFile(const std::string& path, const SoleSize& sole, int nq, int
   try {
     ValidateGaitReference(gait.reference);
   } catch (const std::invalid_argument& e) {
-    throw InputError(path, 0, "domains", e.what());
+    throw InputError(path, 0, key.empty() ? "domains" : key + ".domains", e.what());
   }
   return gait;
 }

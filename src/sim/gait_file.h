@@ -13,6 +13,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 #include <array>
 #include <string>
 #include <vector>
@@ -58,6 +59,11 @@ void ScaleSwingFootRows(const SoleSize& sole, Eigen::MatrixXd* single_support_al
 // format other than stonewalk-gait-1, a Bézier order other than 7, a stance other than
 // left, or outputs not in the controller's order; nq, nv size the node states.
 GaitFile ReadGaitFile(const std::string& path, const SoleSize& sole, int nq, int nv);
+
+// The same for a gait already parsed from `path`, at `key` inside it ("" for the whole
+// file, e.g. "gaits[3]" in a gait library); errors name path and key.key.
+GaitFile ParseGait(const nlohmann::json& gait, const std::string& path, const std::string& key,
+                   const SoleSize& sole, int nq, int nv);
 
 // Sets each domain's hip_velocity (control/virtual_constraints.h) to the least-squares
 // 7th-order Bézier through δṗ_hip at the nodes against their τ: the optimiser holds the

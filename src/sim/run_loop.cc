@@ -195,6 +195,14 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
   std::vector<double> tick_times;  // the controller's Tick, wall [µs]
   long tick_allocations = 0;
   int qp_failures = 0, ticks = 0;
+  // Single-support ticks, those with an ECBF row active, and ticks with δγ ≠ 0.
+  int single_support_ticks = 0, barrier_active_ticks = 0, delta_gamma_ticks = 0;
+  // Effort while walking (start to the last touchdown): Σ‖u‖ over ticks and the
+  // mechanical work ∫ Σ|u_i q̇_i| dt of the motors (gear 1), for the cost of transport.
+  double torque_norm_sum = 0.0, motor_work = 0.0;
+  int effort_ticks = 0;
+  const double start_x = d->xpos[3 * pelvis];
+  double walked_x = 0.0;
   std::array<double, 4> h_min;
   h_min.fill(std::numeric_limits<double>::infinity());
   double next_progress = 0.0;
@@ -316,6 +324,21 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
     for (size_t i = 0; i < 4; ++i) {
       if (std::isfinite(record.h[i])) h_min[i] = std::min(h_min[i], record.h[i]);
     }
+    if (!context.course_done) {
+      torque_norm_sum += record.ctrl.norm();
+      for (int i = 0; i < m->nu; ++i) {
+        const int joint = m->actuator_trnid[2 * i];
+        motor_work += std::abs(record.ctrl[i] * d->qvel[m->jnt_dofadr[joint]]) * settings.control_period;
+      }
+      ++effort_ticks;
+      walked_x = d->xpos[3 * pelvis] - start_x;
+    }
+    if (context.domain == Domain::kSingleSupport) {
+      ++single_support_ticks;
+      barrier_active_ticks += record.barriers_active > 0;
+    }
+    // δγ leaves 0 only when γd cannot be kept (eq. (24)); below 1e-9 is round-off.
+    delta_gamma_ticks += std::isfinite(record.delta_gamma) && std::abs(record.delta_gamma) > 1e-9;
     // Scripted pushes ([[push]] in the scenario): a world-frame force at the pelvis.
     mjtNum* pelvis_force = d->xfrc_applied + 6 * pelvis;
     std::fill(pelvis_force, pelvis_force + 3, 0.0);
@@ -365,6 +388,12 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
   j["scenario_source"] = scenario.source;
   j["seed"] = scenario.terrain.seed;
   j["controller"] = controller->name();
+  j["reference"] = scenario.controller.reference == ReferenceKind::kLibrary ? "library"
+                   : scenario.controller.reference == ReferenceKind::kGait  ? "gait"
+                                                                            : "planned";
+  j["barriers"] = scenario.controller.barriers;
+  j["additions"] = {{"dcm_feedback", scenario.controller.dcm_feedback},
+                    {"swing_placement", scenario.controller.swing_placement}};
   j["vd"] = scenario.walk.speed;
   j["steps"] = scenario.walk.steps;
   j["render"] = {{"width", scenario.render.width},
@@ -376,6 +405,17 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
                  {"on_stone", on_stone},
                  {"ticks", ticks}};
   j["barrier_min"] = barrier_min;
+  // Cost of transport: motor work over weight times distance (the pelvis's forward travel).
+  const double weight = mj_getTotalmass(m) * -m->opt.gravity[2];
+  j["effort"] = {{"mean_torque_norm", effort_ticks > 0 ? torque_norm_sum / effort_ticks : 0.0},
+                 {"motor_work_j", motor_work},
+                 {"distance_m", walked_x},
+                 {"cost_of_transport", walked_x > 0.05 ? motor_work / (weight * walked_x) : 0.0}};
+  j["barrier_activity"] = {
+      {"single_support_ticks", single_support_ticks},
+      {"active_ticks", barrier_active_ticks},
+      {"active_fraction", single_support_ticks > 0 ? static_cast<double>(barrier_active_ticks) / single_support_ticks : 0.0},
+      {"delta_gamma_nonzero_ticks", delta_gamma_ticks}};
   // Max-abs change of the touchdown pose [m, rad] and velocity [m/s, rad/s] from the same
   // foot's last touchdown (ReadTouchdownState): per touchdown from the third, and the
   // largest of the last ten.

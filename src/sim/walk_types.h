@@ -44,6 +44,7 @@ struct TickRecord {
   double V = kNotApplicable;                    // RES-CLF value, eq. (7)
   double delta = kNotApplicable;                // CLF relaxation δ, eq. (9)
   double delta_gamma = kNotApplicable;          // δγ of the time-varying γ, eq. (24)
+  int barriers_active = 0;                      // ECBF rows holding with equality in the QP
   const char* qp_status = "none";               // ok, infeasible, max_iter, fallback, none
   double qp_us = 0.0;                           // QP solve time [µs]
   double tick_us = 0.0;                         // whole controller tick, set by the run loop [µs]

@@ -199,33 +199,69 @@ void WalkingController::LoadGait() {
   const int foot = mj_name2id(m, mjOBJ_GEOM, "left_foot");
   if (foot < 0) throw InputError("", 0, "left_foot", "the model has no left_foot geom");
   const SoleSize sole{m->geom_size[3 * foot], m->geom_size[3 * foot + 1]};
-  gait_ = ReadGaitFile(settings_.gait_path.empty() ? DefaultGaitPath() : settings_.gait_path, sole,
-                       m->nq, m->nv);
-  if (settings_.gait_hip_velocity) FitHipVelocity(constraints_.joint_map(), &*gait_);
-  DomainReference& ss = gait_->reference.domains[static_cast<size_t>(SupportDomain::kSingle)];
-  ss.overrun = settings_.swing_overrun;  // a late touchdown finds the sole still descending
-  for (DomainReference& domain : gait_->reference.domains) domain.underrun = settings_.gait_underrun;
+  GaitBalance balance;
+  double mean_height = 0.0;
+  if (settings_.reference == ReferenceSource::kLibrary) {
+    library_ = ReadGaitLibrary(settings_.library_path.empty() ? DefaultGaitLibraryPath() : settings_.library_path,
+                               sole, m->nq, m->nv);
+    for (GaitFile& gait : library_->gaits) {
+      for (DomainReference& domain : gait.reference.domains) domain.underrun = settings_.gait_underrun;
+      gait.reference.domains[static_cast<size_t>(SupportDomain::kSingle)].overrun = settings_.swing_overrun;
+      library_balance_.emplace_back();
+      MeasureGaitBalance(gait, &library_balance_.back(), &mean_height);
+    }
+    // Until the first gait step: the library's gait for the paper's nominal step.
+    library_step_ = {0.366, 0.233};
+    const GaitBlend blend = BlendFor(*library_, library_step_.x(), library_step_.y());
+    gait_ = library_->gaits.front();
+    InterpolateGait(*library_, blend, &*gait_);
+  } else {
+    gait_ = ReadGaitFile(settings_.gait_path.empty() ? DefaultGaitPath() : settings_.gait_path, sole, m->nq, m->nv);
+    if (settings_.gait_hip_velocity) FitHipVelocity(constraints_.joint_map(), &*gait_);
+    DomainReference& ss = gait_->reference.domains[static_cast<size_t>(SupportDomain::kSingle)];
+    ss.overrun = settings_.swing_overrun;  // a late touchdown finds the sole still descending
+    for (DomainReference& domain : gait_->reference.domains) domain.underrun = settings_.gait_underrun;
+  }
+  MeasureGaitBalance(*gait_, &balance, &mean_height);
+  gait_balance_ = balance.domains;
+  gait_step_ = balance.step;
+  gait_omega_ = std::sqrt(-m->opt.gravity[2] / mean_height);
+  // The planned steps before the handover carry the pelvis at the gait's post-impact
+  // height and lean the torso on the waist as it does, so that the gait's first domain
+  // starts near its own orbit.
+  const JointMap& map = constraints_.joint_map();
+  const mjData* s = scratch_.get();
+  const GaitNodes& ds = gait_->nodes[static_cast<size_t>(SupportDomain::kDouble)];
+  double unused = 0.0;
+  MeasureCom(ds.qpos.front().data(), ds.qvel.front().data(), &unused);
+  settings_.pelvis_height = s->xpos[3 * map.pelvis_body + 2] -
+                            s->site_xpos[3 * map.sole_site[static_cast<size_t>(Side::kLeft)] + 2];
+  settings_.waist_pitch = ds.qpos.front()(map.qpos[kWaistPitch]);
+  gait_placed_ = gait_->reference;
+}
 
+void WalkingController::MeasureGaitBalance(const GaitFile& gait, GaitBalance* balance, double* mean_height) {
   // The centre of mass and the centre of pressure (from the contact wrenches) at every
   // node, relative to the stance (left, front) sole centre; then ξ = c + ċ/ω.
+  const mjModel* m = model_;
   const JointMap& map = constraints_.joint_map();
   const mjData* s = scratch_.get();
   std::array<std::vector<ComState>, 2> com;
   double height_sum = 0.0;
   int count = 0;
+  const auto sole_at = [&](Side side) {
+    return Eigen::Vector3d(Eigen::Map<const Eigen::Vector3d>(s->site_xpos + 3 * map.sole_site[static_cast<size_t>(side)]));
+  };
   for (SupportDomain domain : {SupportDomain::kDouble, SupportDomain::kSingle}) {
     const size_t i = static_cast<size_t>(domain);
-    const GaitNodes& nodes = gait_->nodes[i];
-    const DomainReference& ref = gait_->reference.domains[i];
-    NominalBalance& b = gait_balance_[i];
+    const GaitNodes& nodes = gait.nodes[i];
+    const DomainReference& ref = gait.reference.domains[i];
+    NominalBalance& b = balance->domains[i];
+    b = NominalBalance{};
     for (size_t k = 0; k < nodes.t.size(); ++k) {
       double height = 0.0;
       com[i].push_back(MeasureCom(nodes.qpos[k].data(), nodes.qvel[k].data(), &height));
       // MeasureCom left the node's kinematics in scratch_.
-      const auto sole_at = [&](Side side) {
-        return Eigen::Vector3d(Eigen::Map<const Eigen::Vector3d>(
-            s->site_xpos + 3 * map.sole_site[static_cast<size_t>(side)]));
-      };
       const Eigen::Vector3d stance = sole_at(Side::kLeft);
       com[i].back().position -= stance.head<2>();
       height_sum += height - stance.z();
@@ -245,30 +281,45 @@ void WalkingController::LoadGait() {
     }
     FitCopTrend(b.tau, &b.cop);
   }
-  gait_omega_ = std::sqrt(-m->opt.gravity[2] / (height_sum / count));
-  // The planned steps before the handover carry the pelvis at the gait's post-impact
-  // height and lean the torso on the waist as it does, so that the gait's first domain
-  // starts near its own orbit.
-  {
-    const GaitNodes& ds = gait_->nodes[static_cast<size_t>(SupportDomain::kDouble)];
-    double unused = 0.0;
-    MeasureCom(ds.qpos.front().data(), ds.qvel.front().data(), &unused);
-    settings_.pelvis_height = s->xpos[3 * map.pelvis_body + 2] -
-                              s->site_xpos[3 * map.sole_site[static_cast<size_t>(Side::kLeft)] + 2];
-    settings_.waist_pitch = ds.qpos.front()(map.qpos[kWaistPitch]);
-    // The gait's own step: the swing (right) sole from the stance one at ss τ = 1.
-    const GaitNodes& swing = gait_->nodes[static_cast<size_t>(SupportDomain::kSingle)];
-    MeasureCom(swing.qpos.back().data(), swing.qvel.back().data(), &unused);
-    const auto sole_xy = [&](Side side) {
-      return Eigen::Vector2d(s->site_xpos[3 * map.sole_site[static_cast<size_t>(side)]],
-                             s->site_xpos[3 * map.sole_site[static_cast<size_t>(side)] + 1]);
-    };
-    gait_step_ = sole_xy(Side::kRight) - sole_xy(Side::kLeft);
-  }
+  *mean_height = height_sum / count;
+  const double omega = std::sqrt(-m->opt.gravity[2] / *mean_height);
   for (size_t i = 0; i < 2; ++i) {
-    for (const ComState& c : com[i]) gait_balance_[i].dcm.push_back(c.position + c.velocity / gait_omega_);
+    for (const ComState& c : com[i]) balance->domains[i].dcm.push_back(c.position + c.velocity / omega);
   }
-  gait_placed_ = gait_->reference;
+  // The gait's own step: the swing (right) sole from the stance one at ss τ = 1.
+  const GaitNodes& swing = gait.nodes[static_cast<size_t>(SupportDomain::kSingle)];
+  double unused = 0.0;
+  MeasureCom(swing.qpos.back().data(), swing.qvel.back().data(), &unused);
+  balance->step = (sole_at(Side::kRight) - sole_at(Side::kLeft)).head<2>();
+}
+
+void WalkingController::SelectStepGait(Side stance, const StepContext& context) {
+  const double mirror = stance == Side::kLeft ? 1.0 : -1.0;
+  const Eigen::Vector2d step = context.target - gait_origin_;
+  const double length = std::clamp(step.x(), library_->step_lengths.front(), library_->step_lengths.back());
+  const double width = std::clamp(-mirror * step.y(), library_->step_widths.front(), library_->step_widths.back());
+  library_step_ = {length, width};
+  const GaitBlend blend = BlendFor(*library_, length, width);
+  InterpolateGait(*library_, blend, &*gait_);
+  // The balance tables blended with the gait's weights (same node counts; no allocation).
+  gait_step_.setZero();
+  for (size_t d = 0; d < 2; ++d) {
+    NominalBalance& b = gait_balance_[d];
+    for (size_t k = 0; k < b.tau.size(); ++k) {
+      b.tau[k] = 0.0;
+      b.dcm[k].setZero();
+      b.cop[k].setZero();
+      for (size_t c = 0; c < 4; ++c) {
+        const NominalBalance& corner = library_balance_[blend.gait[c]].domains[d];
+        b.tau[k] += blend.weight[c] * corner.tau[k];
+        b.dcm[k] += blend.weight[c] * corner.dcm[k];
+        b.cop[k] += blend.weight[c] * corner.cop[k];
+      }
+    }
+  }
+  for (size_t c = 0; c < 4; ++c) gait_step_ += blend.weight[c] * library_balance_[blend.gait[c]].step;
+  gait_placed_.domains = gait_->reference.domains;
+  gait_placed_.vd = gait_->reference.vd;
 }
 
 double WalkingController::HipPosition(const double* qpos, Side stance) const {
@@ -345,6 +396,7 @@ void WalkingController::Tick(const mjData* d, const StepContext& context, TickRe
       const SoleKinematics& sole = stance == Side::kLeft ? state_.left_sole : state_.right_sole;
       gait_origin_ = sole.position.head<2>();
       gait_settled_ = context.domain == Domain::kSingleSupport || settings_.gait_impact_settle <= 0.0;
+      if (library_ && context.domain == Domain::kDoubleSupport) SelectStepGait(stance, context);
       controller_.SetReference(gait_->reference);
     } else if (context.domain == Domain::kSingleSupport) {
       phase_ = Phase::kSwing;
@@ -392,7 +444,9 @@ void WalkingController::Tick(const mjData* d, const StepContext& context, TickRe
       : balancing    ? std::optional<Eigen::Vector2d>(BalanceCop(d))
       : loading      ? std::optional<Eigen::Vector2d>(LoadBalanceCop(d))
                      : std::nullopt);
-  if (gait_balancing && support == SupportDomain::kSingle) PlaceGaitSwing(stance, context);
+  if (phase_ == Phase::kGait && settings_.gait_swing_placement && support == SupportDomain::kSingle) {
+    PlaceGaitSwing(stance, context);
+  }
   controller_.Tick(d, inner, record);
 }
 
@@ -890,6 +944,34 @@ ControllerFactory WalkingControllerFactory(const Scenario& scenario,
       throw InputError(scenario.source, 0, "walk.speed",
                        "the gait " + path + " walks at vd = " + std::to_string(gait.reference.vd) +
                            " m/s, not " + std::to_string(scenario.walk.speed));
+    }
+  }
+  if (settings.reference == ReferenceSource::kLibrary) {
+    const std::string path = settings.library_path.empty() ? DefaultGaitLibraryPath() : settings.library_path;
+    const GaitLibrary library = ReadGaitLibrary(path, SoleSize{0.1, 0.05}, 7 + kJointCount, 6 + kJointCount);
+    if (std::abs(library.vd - scenario.walk.speed) > 1e-6) {
+      throw InputError(scenario.source, 0, "walk.speed",
+                       "the gait library " + path + " walks at vd = " + std::to_string(library.vd) +
+                           " m/s, not " + std::to_string(scenario.walk.speed));
+    }
+    // Every step the course asks for must lie inside the library's grid.
+    const auto refuse = [&](const char* key, double lo, double hi, const std::vector<double>& grid) {
+      if (lo < grid.front() - 1e-9 || hi > grid.back() + 1e-9) {
+        throw InputError(scenario.source, 0, key,
+                         "steps of " + std::to_string(lo) + " to " + std::to_string(hi) +
+                             " m are outside the gait library's " + std::to_string(grid.front()) + " to " +
+                             std::to_string(grid.back()) + " m (" + path + ")");
+      }
+    };
+    const TerrainSettings& t = scenario.terrain;
+    if (t.targets.empty()) {
+      refuse("terrain.length", t.length.min, t.length.max, library.step_lengths);
+      refuse("terrain.width", t.width.min, t.width.max, library.step_widths);
+    } else {
+      for (const auto& target : t.targets) {
+        refuse("terrain.targets", target[0], target[0], library.step_lengths);
+        refuse("terrain.targets", target[1], target[1], library.step_widths);
+      }
     }
   }
   return [settings](const mjModel* m, const terrain::Course&) -> std::unique_ptr<Controller> {

@@ -81,6 +81,7 @@
 #include "model/model.h"
 #include "sim/clf_qp_controller.h"
 #include "sim/gait_file.h"
+#include "sim/gait_library.h"
 #include "sim/mujoco_adapter.h"
 #include "sim/run_loop.h"
 
@@ -97,12 +98,19 @@ struct DoubleSupportTiming {
 };
 
 // The reference the steps track (see the header comment).
-enum class ReferenceSource { kPlanned, kGait };
+// kLibrary: as kGait, but at the start of every gait step (the double support after a
+// touchdown) the gait is interpolated from the gait library (sim/gait_library.h) for the
+// step from the stance sole to the step's target.
+enum class ReferenceSource { kPlanned, kGait, kLibrary };
 
 struct WalkingControllerSettings {
   ClfQpControllerSettings controller;
   ReferenceSource reference = ReferenceSource::kPlanned;
   std::string gait_path;        // kGait: the gait file; empty: DefaultGaitPath()
+  std::string library_path;     // kLibrary: the gait library; empty: DefaultGaitLibraryPath()
+  // kGait, kLibrary: the swing landing is moved onto the stone (PlaceGaitSwing); off, the
+  // sole lands where the gait's own step takes it.
+  bool gait_swing_placement = true;
   // kGait: planned steps from standing before the gait [≥ 1].
   int gait_entry_steps = 2;
   // kGait: the rate k [1/s] of the ξ feedback on the centre of pressure about the gait's
@@ -236,8 +244,17 @@ class WalkingController : public Controller {
   // kGait, single support: the gait's ss curves with the swing slope and leg roll moved
   // so that the sole lands at the target plus the ξ share (settings); to the QP controller.
   void PlaceGaitSwing(Side stance, const StepContext& context);
-  // kGait: reads the gait file and the nominal balance of its nodes (constructor).
+  // kGait, kLibrary: reads the gait file or library and the nominal balance of its nodes
+  // (constructor).
   void LoadGait();
+  // The nominal balance (ξ, centre of pressure and τ at the nodes) and the gait's own step
+  // (swing sole from the stance sole at ss τ = 1, left stance) of `gait`; also the mean
+  // centre-of-mass height above the stance sole [m].
+  struct GaitBalance;
+  void MeasureGaitBalance(const GaitFile& gait, GaitBalance* balance, double* mean_height);
+  // kLibrary: at the start of a gait step, the gait and its balance for the step from
+  // the stance sole to the target (clamped into the library's grid).
+  void SelectStepGait(Side stance, const StepContext& context);
   // δp_hip of qpos on `stance` (BRIEF §2), linear in the joint angles.
   double HipPosition(const double* qpos, Side stance) const;
   // kGait: whether the domain being entered tracks the gait.
@@ -342,7 +359,7 @@ class WalkingController : public Controller {
   // The landing correction (a left foot's frame) and the target of the step in progress.
   Eigen::Vector2d landing_correction_ = Eigen::Vector2d::Zero();
   std::optional<Eigen::Vector2d> aimed_target_;
-  // kGait: the gait file, and per SupportDomain the nominal ξ and centre of pressure
+  // kGait, kLibrary: the gait file (the step's interpolated gait), and per SupportDomain the nominal ξ and centre of pressure
   // (relative to the stance sole centre, left stance) at the nodes' τ, for GaitBalanceCop.
   std::optional<GaitFile> gait_;
   struct NominalBalance {
@@ -350,6 +367,14 @@ class WalkingController : public Controller {
     std::vector<Eigen::Vector2d> dcm, cop;
   };
   std::array<NominalBalance, 2> gait_balance_;
+  struct GaitBalance {
+    std::array<NominalBalance, 2> domains;
+    Eigen::Vector2d step = Eigen::Vector2d::Zero();
+  };
+  // kLibrary: the library, each grid gait's balance, and the last step requested of it.
+  std::optional<GaitLibrary> library_;
+  std::vector<GaitBalance> library_balance_;
+  Eigen::Vector2d library_step_ = Eigen::Vector2d::Zero();  // (length, width) [m]
   double gait_omega_ = 0.0;  // √(g/z0), z0 the nodes' mean centre-of-mass height [1/s]
   Eigen::Vector2d gait_origin_ = Eigen::Vector2d::Zero();  // stance sole centre at entry
   bool gait_settled_ = false;  // the entry blend was taken again after the impact

@@ -28,3 +28,12 @@ stonewalk_test(stepping_stones_tests
 stonewalk_test(gait_walk_tests
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/gait_walk_test.cc
   LIBS stonewalk_sim stonewalk_control stonewalk_model stonewalk_core)
+
+# The shipped gait library and its per-step interpolation (gait_library_tests), and the
+# walking controller on it in closed loop (library_walk_tests).
+stonewalk_test(gait_library_tests
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/gait_library_test.cc
+  LIBS stonewalk_sim stonewalk_control stonewalk_model stonewalk_core)
+stonewalk_test(library_walk_tests
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/library_walk_test.cc
+  LIBS stonewalk_sim stonewalk_control stonewalk_model stonewalk_core)
