@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 
 #include <cstdio>
 #include <filesystem>
@@ -155,7 +156,8 @@ class LibraryBuild {
           warm->solved_config = nodes_[static_cast<size_t>(from)].config;
           node.from = nodes_[static_cast<size_t>(from)].key;
         }
-        if (!config_.continuation) node.from = "the walking pattern";
+        node.neighbour = node.from;
+        if (!config_.continuation && !node.from_neighbour) node.from = "the walking pattern";
         std::fprintf(stderr, "gait library: gait %d of %zu, %s m, from %s\n", k + 1, nodes_.size(), node.key.c_str(),
                      node.from.c_str());
         std::fflush(stderr);
@@ -176,6 +178,13 @@ class LibraryBuild {
       const int k = child->second;
       children.erase(child);
       Collect(k, WIFEXITED(status) ? WEXITSTATUS(status) : -1);
+      // Progress over the grid: this run's wall time per finished node (solves overlap).
+      ++finished_;
+      const auto pending = std::count_if(nodes_.begin(), nodes_.end(), [](const Node& n) {
+        return n.state == State::kPending || n.state == State::kRunning;
+      });
+      std::fprintf(stderr, "gait library: %zu of %zu grid nodes done, ETA %.0f s\n", nodes_.size() - pending,
+                   nodes_.size(), Seconds(start_) / finished_ * static_cast<double>(pending));
     }
     ThrowIfInterrupted();
     int accepted = 0;
@@ -203,6 +212,9 @@ class LibraryBuild {
     nlohmann::json gait;                    // kSolved
     std::optional<gait::WarmStart> solution;  // kSolved, when known
     std::string reason, from;                 // kRejected: why; the start used
+    std::string neighbour;                    // the solved neighbour offered as a start
+    // Without continuation: the walking pattern's start failed, so try a neighbour's.
+    bool from_neighbour = false;
   };
 
   static double Seconds(std::chrono::steady_clock::time_point since) {
@@ -219,9 +231,26 @@ class LibraryBuild {
       const nlohmann::json old = ReadJson(options_.out);
       for (const auto& g : old.value("gaits", nlohmann::json::array())) {
         for (Node& n : nodes_) {
-          if (g["optimizer"]["settings"] == gait::SettingsJson(n.config)) {
+          const nlohmann::json& settings = g["optimizer"]["result"].contains("node_settings")
+                                               ? g["optimizer"]["result"]["node_settings"]
+                                               : g["optimizer"]["settings"];
+          if (settings == gait::SettingsJson(n.config)) {
             n.state = State::kSolved;
             n.gait = g;
+          }
+        }
+      }
+    }
+    const auto kept = std::count_if(nodes_.begin(), nodes_.end(), [](const Node& n) { return n.state == State::kSolved; });
+    if (kept > 0) std::fprintf(stderr, "gait library: resuming: %zd of %zu gaits kept from %s\n", static_cast<ssize_t>(kept), nodes_.size(), options_.out.c_str());
+    if (std::filesystem::exists(options_.out)) {
+      const nlohmann::json old = ReadJson(options_.out);
+      for (const auto& r : old.value("rejected", nlohmann::json::array())) {
+        for (Node& n : nodes_) {
+          if (n.state == State::kPending && r.value("warm_start", std::string()) == "the walking pattern" &&
+              std::abs(r.value("step_length", 0.0) - n.config.target.step_length) < 1e-9 &&
+              std::abs(r.value("step_width", 0.0) - n.config.target.step_width) < 1e-9) {
+            n.from_neighbour = true;
           }
         }
       }
@@ -258,7 +287,9 @@ class LibraryBuild {
       }
       // The first node starts from the pattern; so does one whose neighbours all failed
       // (or were kept without their solutions).
-      if (k == 0 || !waiting || !config_.continuation) return {static_cast<int>(k), -1};
+      if (k == 0 || !waiting || (!config_.continuation && !nodes_[k].from_neighbour)) {
+        return {static_cast<int>(k), -1};
+      }
     }
     return {-1, -1};
   }
@@ -284,24 +315,51 @@ class LibraryBuild {
       };
       // With continuation: from the neighbour. Without: from the walking pattern, and from
       // the neighbour where the pattern's inverse kinematics cannot reach the step.
-      std::string start = warm && config_.continuation ? node.from : "the walking pattern";
+      const bool continue_from_neighbour = warm && (config_.continuation || node.from_neighbour);
+      std::string start = continue_from_neighbour ? node.from : "the walking pattern";
       gait::GaitResult result;
-      if (warm && config_.continuation) {
+      if (continue_from_neighbour) {
         result = gait::OptimizeGait(node.config, progress, warm);
       } else {
         try {
           result = gait::OptimizeGait(node.config, progress, nullptr);
         } catch (const std::runtime_error& e) {
           if (!warm) throw;
-          std::fprintf(stderr, "gait library: gait %d: %s; starting from %s instead\n", k + 1, e.what(), node.from.c_str());
+          std::fprintf(stderr, "gait library: gait %d: %s; starting from %s instead\n", k + 1, e.what(),
+                       node.neighbour.c_str());
           gait::WarmStart neighbour = *warm;
           neighbour.solved_config.reset();  // the prediction needs the pattern too
           result = gait::OptimizeGait(node.config, progress, &neighbour);
-          start = node.from;
+          start = node.neighbour;
         }
       }
       if (InterruptRequested()) return 2;
-      const gait::GaitPosture posture = gait::MeasurePosture(result.gait, node.config.model);
+      gait::GaitPosture posture = gait::MeasurePosture(result.gait, node.config.model);
+      // A converged gait whose torso leans past the limit (the pelvis and waist bounds
+      // add up to about the limit in pitch alone) is solved once more from its own
+      // solution with both bounds 10 % tighter.
+      if (result.converged && posture.max_torso_lean > config_.max_torso_lean) {
+        gait::GaitConfig tighter = node.config;
+        tighter.bounds.torso_angle *= 0.9;
+        if (std::isfinite(tighter.bounds.waist_angle)) tighter.bounds.waist_angle *= 0.9;
+        std::fprintf(stderr, "gait library: gait %d leans %.4f rad; again with torso bounds %.4f and %.4f rad\n", k + 1,
+                     posture.max_torso_lean, tighter.bounds.torso_angle, tighter.bounds.waist_angle);
+        gait::WarmStart own;
+        own.x = result.solution;
+        own.bound_lower_multipliers = result.bound_lower_multipliers;
+        own.bound_upper_multipliers = result.bound_upper_multipliers;
+        own.constraint_multipliers = result.constraint_multipliers;
+        own.barrier = config_.warm_start_barrier;
+        gait::GaitResult again = gait::OptimizeGait(tighter, progress, &own);
+        if (InterruptRequested()) return 2;
+        again.wall_time += result.wall_time;
+        again.iterations += result.iterations;
+        again.gait["optimizer"]["result"]["wall_time_s"] = again.wall_time;
+        again.gait["optimizer"]["result"]["iterations"] = again.iterations;
+        result = std::move(again);
+        posture = gait::MeasurePosture(result.gait, node.config.model);
+        start += ", then again from its own solution with tighter torso bounds";
+      }
       const auto list = [](const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
       const nlohmann::json out = {{"gait", result.gait},
                                   {"start", start},
@@ -373,12 +431,19 @@ class LibraryBuild {
       node.gait["optimizer"]["result"]["warm_start"] = node.from;
       node.gait["optimizer"]["result"]["max_torso_lean"] = posture.max_torso_lean;
       node.gait["optimizer"]["result"]["min_knee"] = posture.min_knee;
+      // The grid node's settings (optimizer.settings holds those of the last solve).
+      node.gait["optimizer"]["result"]["node_settings"] = gait::SettingsJson(node.config);
       gait::WarmStart solution;
       solution.x = vector(r["x"]);
       solution.bound_lower_multipliers = vector(r["bound_lower_multipliers"]);
       solution.bound_upper_multipliers = vector(r["bound_upper_multipliers"]);
       solution.constraint_multipliers = vector(r["constraint_multipliers"]);
       node.solution = solution;
+    } else if (!config_.continuation && !node.from_neighbour && node.from == "the walking pattern") {
+      // Solved again from a converged neighbour (when one is, or becomes, available).
+      node.state = State::kPending;
+      node.from_neighbour = true;
+      node.reason = reason;
     } else {
       node.state = State::kRejected;
       node.reason = reason;
@@ -419,6 +484,7 @@ class LibraryBuild {
   std::string sidecar_;
   std::vector<Node> nodes_;
   pid_t parent_pid_ = getpid();
+  int finished_ = 0;  // solves collected in this run
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 

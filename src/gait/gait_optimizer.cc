@@ -305,14 +305,13 @@ GaitResult OptimizeGait(const GaitConfig& config, const std::function<bool(const
                         const WarmStart* warm_start) {
   const Clock::time_point start = Clock::now();
   const ModelPtr model = LoadGaitModel(config.model.empty() ? DefaultModelPath() : config.model);
-  GaitProblem problem(model.get(), config);
-  if (warm_start) {
-    if (warm_start->solved_config) {
-      const GaitProblem solved(model.get(), *warm_start->solved_config);
-      problem.SetInitialGuess(warm_start->x + problem.initial_guess() - solved.initial_guess());
-    } else {
-      problem.SetInitialGuess(warm_start->x);
-    }
+  // A warm start without a prediction never builds the walking pattern (whose inverse
+  // kinematics may not reach the step).
+  const bool plain_warm_start = warm_start && !warm_start->solved_config;
+  GaitProblem problem(model.get(), config, plain_warm_start ? &warm_start->x : nullptr);
+  if (warm_start && warm_start->solved_config) {
+    const GaitProblem solved(model.get(), *warm_start->solved_config);
+    problem.SetInitialGuess(warm_start->x + problem.initial_guess() - solved.initial_guess());
   }
   Ipopt::SmartPtr<GaitTnlp> nlp =
       new GaitTnlp(&problem, progress, start, config.solver.max_wall_time, warm_start);

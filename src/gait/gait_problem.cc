@@ -89,7 +89,7 @@ struct GaitProblem::Block {
   int first_nonzero = 0;
 };
 
-GaitProblem::GaitProblem(const mjModel* model, const GaitConfig& config)
+GaitProblem::GaitProblem(const mjModel* model, const GaitConfig& config, const Vec* start)
     : model_(model), config_(config), map_(MakeJointMap(model)), leg_(ReadLegGeometry(model)) {
   mass_ = mj_getTotalmass(model);
   for (int t = 0; t < std::max(1, config.solver.threads); ++t) {
@@ -128,7 +128,11 @@ GaitProblem::GaitProblem(const mjModel* model, const GaitConfig& config)
   BuildBlocks();
   g_lower_ = Eigen::Map<Vec>(g_lower_list_.data(), num_rows_);
   g_upper_ = Eigen::Map<Vec>(g_upper_list_.data(), num_rows_);
-  BuildGuess();
+  if (start) {
+    SetInitialGuess(*start);
+  } else {
+    BuildGuess();
+  }
   FindSparsity();
 }
 

@@ -75,8 +75,10 @@ struct NodeValues {
 
 class GaitProblem {
  public:
-  // `model` comes from LoadGaitModel and must outlive the problem.
-  GaitProblem(const mjModel* model, const GaitConfig& config);
+  // `model` comes from LoadGaitModel and must outlive the problem. The initial guess is the
+  // config's walking pattern (std::runtime_error where its inverse kinematics cannot reach
+  // the step), or `start` clipped into the bounds when given (SetInitialGuess).
+  GaitProblem(const mjModel* model, const GaitConfig& config, const Eigen::VectorXd* start = nullptr);
   ~GaitProblem();
 
   int num_variables() const { return static_cast<int>(lower_.size()); }

@@ -85,11 +85,12 @@ class GaitLibraryTest : public ::testing::Test {
   GaitLibrary library_;
 };
 
-TEST_F(GaitLibraryTest, CoversAtLeastTheRangesTheCasesAskFor) {
-  EXPECT_LE(library_.step_lengths.front(), 0.15 + 1e-9);
-  EXPECT_GE(library_.step_lengths.back(), 0.60 - 1e-9);
-  EXPECT_LE(library_.step_widths.front(), 0.08 + 1e-9);
-  EXPECT_GE(library_.step_widths.back(), 0.40 - 1e-9);
+TEST_F(GaitLibraryTest, CoversThePapersRanges) {
+  // Paper cases 1-3 (BRIEF §1): lengths 22-50 cm, widths 12-33 cm.
+  EXPECT_LE(library_.step_lengths.front(), 0.22 + 1e-9);
+  EXPECT_GE(library_.step_lengths.back(), 0.50 - 1e-9);
+  EXPECT_LE(library_.step_widths.front(), 0.12 + 1e-9);
+  EXPECT_GE(library_.step_widths.back(), 0.33 - 1e-9);
   EXPECT_NEAR(library_.vd, 0.6, 1e-12);
   EXPECT_EQ(library_.gaits.size(), library_.step_lengths.size() * library_.step_widths.size());
 }
@@ -121,6 +122,39 @@ TEST_F(GaitLibraryTest, EveryGridGaitIsPeriodicThroughTheImpact) {
     const auto [position, velocity] = PeriodicityError(gait);
     EXPECT_LT(position, 1e-6) << gait.step_length << " x " << gait.step_width;
     EXPECT_LT(velocity, 1e-5) << gait.step_length << " x " << gait.step_width;
+  }
+}
+
+TEST_F(GaitLibraryTest, EveryGridGaitKeepsItsSolesFlatAndLandsItsGridStep) {
+  // Left stance at the origin in both domains, the trailing right sole of ds one step
+  // behind, both flat; at the end of ss the swing sole is down at (L, −W).
+  const auto sole = [&](const Eigen::VectorXd& qpos, int foot, Eigen::Matrix3d* rotation) {
+    Eigen::Map<Eigen::VectorXd>(data_->qpos, model_->nq) = qpos;
+    mj_kinematics(model_.get(), data_.get());
+    const int site = map_.sole_site[static_cast<size_t>(foot)];
+    *rotation = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(data_->site_xmat + 9 * site);
+    return Eigen::Vector3d(Eigen::Map<const Eigen::Vector3d>(data_->site_xpos + 3 * site));
+  };
+  for (size_t i = 0; i < library_.step_lengths.size(); ++i) {
+    for (size_t j = 0; j < library_.step_widths.size(); ++j) {
+      const GaitFile& gait = library_.at(i, j);
+      const Eigen::Vector3d trailing(-library_.step_lengths[i], -library_.step_widths[j], 0.0);
+      Eigen::Matrix3d rotation;
+      for (size_t d = 0; d < 2; ++d) {
+        for (const Eigen::VectorXd& qpos : gait.nodes[d].qpos) {
+          EXPECT_LT(sole(qpos, 0, &rotation).norm(), 1e-6);
+          EXPECT_LT((rotation - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-6);
+          if (d == 0) {
+            EXPECT_LT((sole(qpos, 1, &rotation) - trailing).norm(), 1e-6);
+          }
+        }
+      }
+      const Eigen::Vector3d landed = sole(gait.nodes[1].qpos.back(), 1, &rotation);
+      EXPECT_NEAR(landed.x(), library_.step_lengths[i], 1e-6);
+      EXPECT_NEAR(-landed.y(), library_.step_widths[j], 1e-6);
+      EXPECT_NEAR(landed.z(), 0.0, 1e-6);
+      EXPECT_NEAR(gait.step_length / gait.step_time, library_.vd, 1e-3);
+    }
   }
 }
 
