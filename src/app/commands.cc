@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <charconv>
+#include <cstdlib>
 #include <limits>
 #include <cstdio>
 #include <filesystem>

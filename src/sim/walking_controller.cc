@@ -188,7 +188,7 @@ WalkingController::WalkingController(const mjModel* m, const WalkingControllerSe
       reference_(ZeroReference()) {
   const int spring = mj_name2id(m, mjOBJ_JOINT, kJointNames[kLeftSpring]);
   full_load_compression_ = mj_getTotalmass(m) * -m->opt.gravity[2] / m->jnt_stiffness[spring];
-  if (settings.reference == ReferenceSource::kGait) LoadGait();
+  if (settings.reference == ReferenceSource::kGait || settings.reference == ReferenceSource::kLibrary) LoadGait();
 }
 
 void WalkingController::LoadGait() {

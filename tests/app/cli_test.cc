@@ -144,5 +144,43 @@ TEST(Cli, RunWritesTheWholeRunDirectory) {
   EXPECT_EQ(static_cast<int>(trace.rows.size()), run["counts"]["ticks"].get<int>());
 }
 
+TEST(Cli, LibraryModeRefusesStepsOutsideTheLibrary) {
+  // The shipped library spans 22-50 cm of step length; 15-60 cm is outside it.
+  const fs::path scenario = WriteFile("outside_library.toml",
+                                      "[walk]\nsteps = 5\n[terrain]\nlength = { min = 0.15, max = 0.60 }\n"
+                                      "[controller]\nreference = \"library\"\n");
+  const fs::path out = Fresh("outside_library_run");
+  const Result r = Stonewalk("run " + scenario.string() + " --no-video --no-report --out " + out.string());
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find(scenario.string()), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("terrain.length"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("outside the gait library"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Cli, MalformedGaitLibraryIsExitTwoNamingFileAndKey) {
+  const fs::path library = WriteFile("broken_library.json", R"({"format": "stonewalk-gait-library-1",
+    "step_lengths": [0.3, 0.4], "step_widths": [0.2, 0.3], "gaits": [{"format": "stonewalk-gait-1"}]})");
+  const fs::path scenario = WriteFile("broken_library.toml", "[walk]\nsteps = 5\n[controller]\nreference = \"library\"\n"
+                                                             "library = \"" + library.string() + "\"\n");
+  const fs::path out = Fresh("broken_library_run");
+  const Result r = Stonewalk("run " + scenario.string() + " --no-video --no-report --out " + out.string());
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find(library.string()), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("gaits[0]"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Cli, GaitLibraryConfigErrorsNameFileLineAndKey) {
+  const fs::path config = WriteFile("bad_library.toml", "[library]\nstep_lengths = [0.3, 0.2]\nstep_widths = [0.2, 0.3]\n");
+  const fs::path out = Scratch("bad_library.json");
+  fs::remove(out);
+  const Result r = Stonewalk("gait library --config " + config.string() + " --out " + out.string());
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find(config.string() + ":2"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("library.step_lengths"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 }  // namespace
 }  // namespace stonewalk

@@ -159,10 +159,12 @@ TEST_F(GaitLibraryTest, EveryGridGaitKeepsItsSolesFlatAndLandsItsGridStep) {
 }
 
 TEST_F(GaitLibraryTest, MidpointGaitIsSmoothAndNearlyPeriodic) {
-  // Halfway between grid nodes on both axes: a blend of four orbits. Its step-to-step
-  // mismatch stays within 2 cm / 0.02 rad in position and 0.3 m/s in velocity (what the
-  // CLF takes up at a touchdown; the grid's own orbits close to 1e-6), and every output
-  // is continuous from the end of ds into the start of ss as on the grid.
+  // Halfway between grid nodes on both axes: a blend of four orbits. Positions blend and
+  // relabel linearly, so the relabelled pre-impact pose is the first node's (to the
+  // quaternion's renormalisation); the impact map is not linear, and the post-impact
+  // velocities miss the first node's by up to 0.05 m/s or rad/s (measured 0.010-0.027 on
+  // the shipped library; the grid's own orbits close to 1e-5). Every output is continuous
+  // from the end of ds into the start of ss, as on the grid.
   const SupportDomain ds = SupportDomain::kDouble, ss = SupportDomain::kSingle;
   for (size_t i = 0; i + 1 < library_.step_lengths.size(); ++i) {
     for (size_t j = 0; j + 1 < library_.step_widths.size(); ++j) {
@@ -172,14 +174,14 @@ TEST_F(GaitLibraryTest, MidpointGaitIsSmoothAndNearlyPeriodic) {
       EXPECT_NEAR(gait.step_length, length, 1e-3);
       EXPECT_NEAR(gait.step_width, width, 1e-3);
       const auto [position, velocity] = PeriodicityError(gait);
-      EXPECT_LT(position, 0.02) << length << " x " << width;
-      EXPECT_LT(velocity, 0.3) << length << " x " << width;
+      EXPECT_LT(position, 1e-4) << length << " x " << width;
+      EXPECT_LT(velocity, 0.05) << length << " x " << width;
       const Bezier ds_curve(gait.reference.domains[static_cast<size_t>(ds)].alpha);
       const Bezier ss_curve(gait.reference.domains[static_cast<size_t>(ss)].alpha);
       const Eigen::VectorXd ds_end = ds_curve.Evaluate(1.0).value;
       const Eigen::VectorXd ss_start = ss_curve.Evaluate(0.0).value;
       // The ds outputs are the first rows of the ss ones (control/virtual_constraints.h).
-      EXPECT_LT((ds_end - ss_start.head(ds_end.size())).cwiseAbs().maxCoeff(), 0.02) << length << " x " << width;
+      EXPECT_LT((ds_end - ss_start.head(ds_end.size())).cwiseAbs().maxCoeff(), 1e-6) << length << " x " << width;
     }
   }
 }
