@@ -137,6 +137,9 @@ class ClfEcbfQp {
   // Solves the CAREs for both domains (throws what ResClf throws) and sizes everything.
   ClfEcbfQp(int nu, const ClfEcbfQpSettings& settings = ClfEcbfQpSettings());
 
+  // β, γd, γmax of the ECBF rows (eqs. (15), (24)) from the next Solve on.
+  void SetEcbfParams(const EcbfParams& ecbf) { settings_.ecbf = ecbf; }
+
   // barriers and swing are both null (no step barriers) or both set (single support).
   // λ's first 6·contacts.feet entries are the feet's wrenches; any further rows (other
   // constraints of the dynamics) get no contact rows. joint_limits: null for none.

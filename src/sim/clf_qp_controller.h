@@ -74,6 +74,12 @@ class ClfQpController : public Controller {
 
   // Whether the single-support domains entered from now on have the step barriers.
   void SetStepBarriers(bool on) { settings_.step_barriers = on; }
+  // The ECBF poles and the barriers' geometry; the geometry applies from the next
+  // single support on (its barriers are built when it begins).
+  void SetBarrierTuning(const EcbfParams& ecbf, const StepBarrierParams& geometry) {
+    qp_.SetEcbfParams(ecbf);
+    settings_.barrier_params = geometry;
+  }
 
   // Fills ctrl (finite, within ±torque_limit), tau, h, B, V, delta, delta_gamma,
   // qp_status ("ok", or the failure word of the full QP when the fallback of

@@ -422,6 +422,13 @@ void WalkingController::Tick(const mjData* d, const StepContext& context, TickRe
   }
   controller_.SetStepBarriers(settings_.controller.step_barriers &&
                               (phase_ != Phase::kGait || settings_.gait_step_barriers));
+  if (phase_ == Phase::kGait) {
+    StepBarrierParams geometry = settings_.controller.barrier_params;
+    geometry.start_margin = settings_.gait_barrier_start_margin;
+    controller_.SetBarrierTuning(settings_.gait_ecbf, geometry);
+  } else {
+    controller_.SetBarrierTuning(settings_.controller.qp.ecbf, settings_.controller.barrier_params);
+  }
   started_ = true;
   last_domain_ = context.domain;
   last_stance_ = context.stance;

@@ -131,6 +131,12 @@ struct WalkingControllerSettings {
   // rows then slowed every step and raised V (from the gait's own fixed point the shipped
   // gait walked 50 steps without them and fell with them).
   bool gait_step_barriers = false;
+  // kGait, kLibrary: the ECBF poles β, γd (eqs. (15), (24)) and the barriers' lift-off
+  // margin on the gait steps. An optimised swing approaches the barriers faster than a
+  // planned one; with the planned steps' β = γd = 20/s the rows held 40 % of the gait
+  // steps' ticks and slowed every swing (docs/gait_library.md).
+  EcbfParams gait_ecbf{40.0, 40.0};
+  double gait_barrier_start_margin = 0.03;  // [m], StepBarrierParams::start_margin
   // kGait: DomainReference::underrun of both gait domains. After a planned step the hip
   // can still be behind the gait's τ = 0 when a domain begins (an early lift-off); held
   // at τ = 0, the desired rates then jumped when τ left 0. 50 flat steps, seeds 1–50:
