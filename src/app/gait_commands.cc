@@ -177,7 +177,7 @@ class LibraryBuild {
       if (child == children.end()) continue;
       const int k = child->second;
       children.erase(child);
-      Collect(k, WIFEXITED(status) ? WEXITSTATUS(status) : -1);
+      if (!Collect(k, WIFEXITED(status) ? WEXITSTATUS(status) : -1)) continue;  // interrupted
       // Progress over the grid: this run's wall time per finished node (solves overlap).
       ++finished_;
       const auto pending = std::count_if(nodes_.begin(), nodes_.end(), [](const Node& n) {
@@ -385,14 +385,15 @@ class LibraryBuild {
     }
   }
 
-  // In the parent: take node k's result from its child (exit status `code`).
-  void Collect(int k, int code) {
+  // In the parent: take node k's result from its child (exit status `code`); false when
+  // the child was interrupted (the node is pending again).
+  bool Collect(int k, int code) {
     Node& node = nodes_[static_cast<size_t>(k)];
     const std::string path = ChildResultPath(k);
     if (code != 0 || !std::filesystem::exists(path)) {
       std::filesystem::remove(path);
       node.state = State::kPending;
-      if (code == 2 || InterruptRequested()) return;  // interrupted: a rerun solves it
+      if (code == 2 || InterruptRequested()) return false;  // interrupted: a rerun solves it
       throw std::runtime_error("gait library: the solve of " + node.key + " m failed (exit " + std::to_string(code) + ")");
     }
     const nlohmann::json r = ReadJson(path);
@@ -403,7 +404,7 @@ class LibraryBuild {
       std::fprintf(stderr, "gait library: gait %d of %zu, %s m: left out: %s\n", k + 1, nodes_.size(), node.key.c_str(),
                    node.reason.c_str());
       Write();
-      return;
+      return true;
     }
     node.from = r["start"].get<std::string>();
     const auto vector = [](const nlohmann::json& j) {
@@ -449,6 +450,7 @@ class LibraryBuild {
       node.reason = reason;
     }
     Write();
+    return true;
   }
 
   // Both files, each replaced whole. Called with the lock held.
@@ -514,7 +516,8 @@ void AddGaitCommands(CLI::App& app, CommandAction* selected) {
   auto library_options = std::make_shared<GaitLibraryOptions>();
   CLI::App* library = gait_cmd->add_subcommand(
       "library",
-      "HZD gaits over a grid of step length x width (continuation from neighbours); progress on stderr; "
+      "HZD gaits over a grid of step length x width, each from its walking pattern or a converged neighbour; "
+      "progress on stderr; "
       "rerun with the same --out to resume; exit 1 if a grid node was left out");
   library->add_option("--config", library_options->config, "gait library config TOML (models/durus/gait_library.toml)")
       ->required();
