@@ -79,12 +79,40 @@ TEST(Scenario, ControllerReferenceIsPlannedUnlessGaitIsChosen) {
     EXPECT_EQ(e.line(), 2) << text;
   }
   EXPECT_EQ(ErrorOf("[controller]\nrefrence = \"gait\"\n").key(), "controller.refrence");
-  // `flat` walks on the optimised gait; the stepping-stone cases on the planned reference.
+  EXPECT_EQ(ParseScenario("[controller]\nreference = \"library\"\n", "a.toml").controller.reference,
+            ReferenceKind::kLibrary);
+  // `flat` walks on the gait library without barriers; the stepping-stone cases on the
+  // planned reference with them.
   for (const std::string& name : BuiltinScenarioNames()) {
-    EXPECT_EQ(LoadScenario(name).controller.reference,
-              name == "flat" ? ReferenceKind::kGait : ReferenceKind::kPlanned)
+    const Scenario scenario = LoadScenario(name);
+    EXPECT_EQ(scenario.controller.reference, name == "flat" ? ReferenceKind::kLibrary : ReferenceKind::kPlanned)
         << name;
+    EXPECT_EQ(scenario.controller.barriers, name != "flat") << name;
   }
+}
+
+TEST(Scenario, ControllerSwitchesAreBooleansAndTheLibraryNeedsItsReference) {
+  const Scenario defaults = ParseScenario("[walk]\nsteps = 3\n", "a.toml");
+  EXPECT_TRUE(defaults.controller.barriers);
+  EXPECT_TRUE(defaults.controller.dcm_feedback);
+  EXPECT_TRUE(defaults.controller.swing_placement);
+  const Scenario off = ParseScenario(
+      "[controller]\nbarriers = false\ndcm_feedback = false\nswing_placement = false\n", "a.toml");
+  EXPECT_FALSE(off.controller.barriers);
+  EXPECT_FALSE(off.controller.dcm_feedback);
+  EXPECT_FALSE(off.controller.swing_placement);
+  for (const char* key : {"barriers", "dcm_feedback", "swing_placement"}) {
+    const std::string text = std::string("[controller]\n") + key + " = \"no\"\n";
+    const InputError e = ErrorOf(text.c_str());
+    EXPECT_EQ(e.key(), std::string("controller.") + key);
+    EXPECT_EQ(e.line(), 2);
+  }
+  EXPECT_EQ(ParseScenario("[controller]\nreference = \"library\"\nlibrary = \"l.json\"\n", "dir/a.toml")
+                .controller.library,
+            "dir/l.json");
+  const InputError e = ErrorOf("[controller]\nreference = \"gait\"\nlibrary = \"l.json\"\n");
+  EXPECT_EQ(e.key(), "controller.library");
+  EXPECT_EQ(e.line(), 3);
 }
 
 TEST(Scenario, ControllerGaitFileIsReadFromTheScenarioDirectory) {
