@@ -273,5 +273,25 @@ TEST(WalkingController, GaitModeTicksAfterTheFirstDoNotAllocate) {
       << " ticks allocated, the first at t = " << counts.first_allocating_time << " s";
 }
 
+TEST(WalkingController, LibraryModeTicksAfterTheFirstDoNotAllocate) {
+  // reference = kLibrary: at every gait step's touchdown the gait and its balance tables
+  // are interpolated from the library into buffers sized at construction.
+  WalkingControllerSettings settings = DefaultWalkingControllerSettings();
+  settings.reference = ReferenceSource::kLibrary;
+  settings.controller.step_barriers = false;
+  TickAllocations counts;
+  const ControllerFactory counted = [&counts, settings](const mjModel* m, const terrain::Course&) {
+    return std::unique_ptr<Controller>(std::make_unique<AllocationCountingController>(
+        std::make_unique<WalkingController>(m, settings), &counts));
+  };
+  const FlatRun run = RunFlat(5, "walk_library_allocations", counted);
+  const CsvTable steps = ReadCsv(run.dir + "/steps.csv");
+  ASSERT_GE(steps.rows.size(), 4u) << run.outcome.summary.dump();  // two library steps landed
+  EXPECT_GT(counts.ticks, 3000);
+  EXPECT_EQ(counts.later_ticks, 0)
+      << counts.allocating_ticks
+      << " ticks allocated, the first at t = " << counts.first_allocating_time << " s";
+}
+
 }  // namespace
 }  // namespace stonewalk
