@@ -1,7 +1,7 @@
 // Overlays for run videos: extra abstract geoms appended to a mjvScene after
 // mjv_updateScene (the model is not touched) and a 2-D text head-up display drawn on
 // the finished image. Geoms: the ±tolerance foothold window of a stone, drawn as a
-// thin translucent square on its top (BRIEF eq. (37): the window the barriers h1..h4
+// thin translucent square on its top (paper eq. (37): the window the barriers h1..h4
 // keep the swing foot in), and the swing foot's path as a chain of thin capsules.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Rendering a finished run from its files alone (BRIEF §7): the video with its
+// Rendering a finished run from its files alone (docs/method.md §7): the video with its
 // overlays (video.mp4), the side-view strip of the robot at every touchdown
 // (strip.png, as the paper's Figs. 14-16), snapshots at chosen times, and the visual
 // regression check of snapshots against golden images. Each function takes a loaded

@@ -1,4 +1,4 @@
-// What the renderer reads from a run directory (BRIEF §7): the simulated MJCF
+// What the renderer reads from a run directory (docs/method.md §7): the simulated MJCF
 // (scene.xml), the joint trajectory (trace.csv qpos and barrier columns), the stones'
 // foothold windows (stones.json) and the touchdowns (steps.csv); run.json is optional
 // and gives the video's title (scenario, seed) and format (its "render" object).

@@ -1,5 +1,5 @@
 // The media `stonewalk run` and `stonewalk render` write into a run directory
-// (BRIEF §7): video.mp4 (chase camera, overlays, title "<scenario>  seed <seed>", at
+// (docs/method.md §7): video.mp4 (chase camera, overlays, title "<scenario>  seed <seed>", at
 // the run's recorded [render] size and fps, real time) and strip.png (the robot at
 // every touchdown, side view, as the paper's Figs. 14-16). Both read only the run's
 // files (scene.xml, trace.csv, stones.json, steps.csv, run.json), so they work on a

@@ -1,4 +1,4 @@
-// The run's video (video.mp4, BRIEF §7) rendered as its trace grows: each frame is
+// The run's video (video.mp4, docs/method.md §7) rendered as its trace grows: each frame is
 // rendered as soon as the trace covers its time, and encoded on a second thread.
 // RenderVideo (replay.h) uses it on a finished run, and the run command beside a running
 // simulation (live_media.h); both give the same bytes because a frame needs only the

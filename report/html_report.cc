@@ -211,7 +211,7 @@ struct PaperCase {
   const char* result;
 };
 
-// BRIEF §1: the paper's per-step ranges and outcome.
+// docs/method.md §1: the paper's per-step ranges and outcome.
 PaperCase PaperCaseFor(const std::string& scenario) {
   if (scenario == "flat") {
     return {"nominal: l<sub>d</sub> 36.6 cm, w<sub>d</sub> 23.3 cm, 0.6 m/s", "periodic walking"};

@@ -16,7 +16,7 @@ namespace stonewalk {
 void WriteRunReport(const std::string& run_dir);
 
 // Writes out_dir/index.html linking each run's report.html, with a summary table
-// next to the paper's ranges and results (BRIEF §1). Run i is the directory
+// next to the paper's ranges and results (docs/method.md §1). Run i is the directory
 // out_dir/run_names[i] (e.g. "flat", "case1"); an absolute name is used as it is.
 // Reads only the runs' files; throws InputError like WriteRunReport for any of them.
 void WriteDemoIndex(const std::string& out_dir, const std::vector<std::string>& run_names);

@@ -46,7 +46,7 @@ struct RunMetrics {
   std::vector<std::pair<std::string, double>> wall_times_s;  // run.json "timings"
 
   // True when the trace holds barrier values at all (a joint-hold controller writes
-  // none), and when every barrier stayed >= 0 over the whole trace (BRIEF §1).
+  // none), and when every barrier stayed >= 0 over the whole trace (docs/method.md §1).
   bool barriers_computed() const;
   bool barriers_satisfied() const;
 };

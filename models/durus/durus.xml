@@ -1,5 +1,5 @@
 <!--
-  DURUS-like humanoid for stonewalk (no public DURUS model exists; see BRIEF section 3).
+  DURUS-like humanoid for stonewalk (no public DURUS model exists; see docs/method.md §3).
   x forward, y left, z up; SI units; angles in radians.
 
   Sources: "published" = Reher et al., ICRA 2016 (total mass 79.5 kg, 250 N.m peak torque,
@@ -26,7 +26,7 @@
   sole normal, positive = compression (springref 0 = unloaded), travel 0..0.035 m; the
   upper joint limit is the bottom-out bumper, with a stiff limit solref.
 
-  Contact (estimates after BRIEF section 8): feet are boxes with priority 1, so their
+  Contact (estimates after docs/method.md §8): feet are boxes with priority 1, so their
   stiff solref (2 ms time constant, critically damped), solimp (0.95..0.99 over 1 mm),
   condim 3 and friction 1.0 (torsional 0.005, rolling 1e-4, unused at condim 3) win
   against any stone or floor geom. Collision bits: world geoms use the default 1/1;

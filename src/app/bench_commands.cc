@@ -1,4 +1,4 @@
-// `stonewalk bench`: the performance figures of BRIEF §7, measured on this machine.
+// `stonewalk bench`: the performance figures of docs/method.md §7, measured on this machine.
 // Each figure comes from real work: a real closed-loop run, real mj_step calls on the
 // run's own scene, and the whole demo in a child process (wall time, peak memory).
 // Timings are medians of many samples because the machine is shared and noisy.

@@ -9,7 +9,7 @@
 
 namespace stonewalk {
 
-// Runs the selected command and returns the process exit status (BRIEF §7).
+// Runs the selected command and returns the process exit status (docs/method.md §7).
 using CommandAction = std::function<int()>;
 
 // Each registers its subcommands on `app`; the one the user picks stores its

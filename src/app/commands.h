@@ -1,4 +1,4 @@
-// The stonewalk commands. Each returns the process exit status (BRIEF §7):
+// The stonewalk commands. Each returns the process exit status (docs/method.md §7):
 // 0 walked the whole course, 1 the run finished but fell, missed a stone or timed
 // out (outputs written), 2 bad input (nothing written), 3 internal error.
 #pragma once

@@ -1,5 +1,5 @@
 // `stonewalk gait optimize [--config FILE] --out FILE.json`: the HZD gait optimisation
-// (BRIEF §4, src/gait/). Progress goes to stderr. Exit 0 and the gait file written
+// (docs/method.md §4, src/gait/). Progress goes to stderr. Exit 0 and the gait file written
 // (through a temporary file renamed into place) when IPOPT reports Solve_Succeeded;
 // exit 1 with IPOPT's status (or the wall-time limit it hit) on stderr, and nothing
 // written, when it does not converge; exit 2 for a bad config or --out.
@@ -240,11 +240,7 @@ class LibraryBuild {
           }
         }
       }
-    }
-    const auto kept = std::count_if(nodes_.begin(), nodes_.end(), [](const Node& n) { return n.state == State::kSolved; });
-    if (kept > 0) std::fprintf(stderr, "gait library: resuming: %zd of %zu gaits kept from %s\n", static_cast<ssize_t>(kept), nodes_.size(), options_.out.c_str());
-    if (std::filesystem::exists(options_.out)) {
-      const nlohmann::json old = ReadJson(options_.out);
+      // Nodes the file left out after a walking-pattern start go straight to a neighbour's.
       for (const auto& r : old.value("rejected", nlohmann::json::array())) {
         for (Node& n : nodes_) {
           if (n.state == State::kPending && r.value("warm_start", std::string()) == "the walking pattern" &&
@@ -254,6 +250,11 @@ class LibraryBuild {
           }
         }
       }
+    }
+    const auto kept = std::count_if(nodes_.begin(), nodes_.end(), [](const Node& n) { return n.state == State::kSolved; });
+    if (kept > 0) {
+      std::fprintf(stderr, "gait library: resuming: %zd of %zu gaits kept from %s\n", static_cast<ssize_t>(kept),
+                   nodes_.size(), options_.out.c_str());
     }
     if (!std::filesystem::exists(sidecar_)) return;
     const nlohmann::json stored = ReadJson(sidecar_);

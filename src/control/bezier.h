@@ -14,7 +14,7 @@
 namespace stonewalk {
 
 // The phase τ(q) clamped to [0, 1], so desired outputs hold their end values when the
-// swing foot is kept in the air past τ = 1 (BRIEF §8).
+// swing foot is kept in the air past τ = 1 (docs/method.md §8).
 double SaturatePhase(double phase);
 
 struct BezierValue {

@@ -72,12 +72,12 @@ struct ClfEcbfQpSettings {
   double clf_state_weight = 1.0;  // Q = clf_state_weight · I in the CARE (6)
   double clf_penalty = 1e4;      // p of eq. (9), on the CLF relaxation δ
   double gamma_penalty = 1e3;    // pγ of eq. (24), on δγ
-  double torque_limit = 250.0;   // u_max [N·m] (BRIEF §3)
+  double torque_limit = 250.0;   // u_max [N·m] (docs/method.md §3)
   double torque_regularisation = 1e-4;  // ρ, per (N·m)²
   // Double support only, where u has directions that leave the outputs unchanged and only
   // redistribute the contact wrench between the feet: weights of each sole's moment
   // (sole frame) and tangential force in the cost. They centre the centres of pressure,
-  // so the weight moves between the feet as normal force (BRIEF §8: feet can tip).
+  // so the weight moves between the feet as normal force (docs/method.md §8: feet can tip).
   double sole_moment_weight = 1e-2;    // per (N·m)²
   double sole_shear_weight = 1e-3;     // per N²
   ContactLimits contact;

@@ -1,4 +1,4 @@
-// Admissibility of a flat-foot contact wrench (BRIEF §2, beyond the paper): the QP
+// Admissibility of a flat-foot contact wrench (docs/method.md §2, beyond the paper): the QP
 // must keep the wrench the ground exerts on a stance sole inside the set a rigid flat
 // contact can really produce, because MuJoCo's feet can tip and slip. In the sole frame
 // (origin at the sole-bottom centre, x to the toe, z along the normal), with force

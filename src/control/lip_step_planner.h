@@ -12,7 +12,7 @@
 // turns the planned centre-of-mass path into joint references by inverse kinematics.
 //
 // This is not the paper's HZD gait (which comes from `stonewalk gait optimize`); it
-// is the reference the controller tracks until it tracks that gait (README, Status).
+// is the reference the controller tracks until it tracks that gait (docs/status.md).
 // Pure Eigen: no MuJoCo.
 #pragma once
 

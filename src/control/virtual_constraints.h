@@ -1,4 +1,4 @@
-// Virtual constraints of the HZD controller (paper §II-C, BRIEF §2): DURUS's output set
+// Virtual constraints of the HZD controller (paper §II-C, docs/method.md §2): DURUS's output set
 // for double support (9 relative-degree-2 outputs) and single support (14), the
 // relative-degree-1 linearised hip velocity y1 = δṗ_hip − vd, the phase τ, the 7th-order
 // Bézier desired outputs of eq. (3), and the output dynamics η = (y1, y2, ẏ2) with
@@ -24,7 +24,7 @@ namespace stonewalk {
 
 enum class SupportDomain { kDouble = 0, kSingle = 1 };
 
-// Row order of the relative-degree-2 outputs (BRIEF §2). Double support uses the
+// Row order of the relative-degree-2 outputs (docs/method.md §2). Double support uses the
 // first 9 rows, single support all 14.
 enum OutputRow : int {
   kStanceKnee,        // θsk
@@ -49,7 +49,7 @@ constexpr int OutputCount(SupportDomain domain) {
   return domain == SupportDomain::kDouble ? 9 : kOutputRowCount;
 }
 
-// Segment lengths of δp_hip = La·θsa + (La+Lc)·θsk + (La+Lc+Lt)·θsh (BRIEF §2) and of
+// Segment lengths of δp_hip = La·θsa + (La+Lc)·θsk + (La+Lc+Lt)·θsh (docs/method.md §2) and of
 // the swing slope; defaults are the model's (models/durus/durus.xml).
 struct LegLengths {
   double ankle = 0.10;  // La: ankle pitch axis to sole [m]
@@ -57,7 +57,7 @@ struct LegLengths {
   double thigh = 0.44;  // Lt: hip to knee [m]
 };
 
-// δp_hip = La·θa + (La+Lc)·θk + (La+Lc+Lt)·θh (BRIEF §2) from the stance leg's ankle,
+// δp_hip = La·θa + (La+Lc)·θk + (La+Lc+Lt)·θh (docs/method.md §2) from the stance leg's ankle,
 // knee and hip pitch; of their rates it is δṗ_hip.
 double LinearHipPosition(const LegLengths& legs, double ankle_pitch, double knee_pitch, double hip_pitch);
 
@@ -120,7 +120,7 @@ struct DomainReference {
   // the desired outputs go back along the curves' start tangents, with their rates
   // b′(0)·τ̇; beyond, or 0, they hold at τ = 0 at rest. Holding makes the desired rates
   // jump by b′(0)·τ̇ when the hip reaches hip_start: after an early lift-off that jump
-  // in the swing outputs' rates spiked V from 0.1 to 90 in 10 ms (README, Status).
+  // in the swing outputs' rates spiked V from 0.1 to 90 in 10 ms (docs/status.md).
   double underrun = 0.0;
   // PhaseSource::kTime only, optional: 8 Bézier coefficients of δp_hip^d(τ). Empty: the
   // smoothstep from hip_start to hip_end of GaitReference::hip_position_gain's comment.
@@ -192,7 +192,7 @@ struct OutputDynamics {
 // steers the centre of pressure instead (QpContacts::track_cop) leaves them free.
 void ReleaseCentreOfMassOutputs(const OutputDynamics& in, OutputDynamics* out);
 
-// Desired outputs in τ, the decaying entry offset (BRIEF §8: after a domain switch the
+// Desired outputs in τ, the decaying entry offset (docs/method.md §8: after a domain switch the
 // desired outputs start at the actual ones and blend into the Bézier curves), and the
 // assembly of η, A and L²f from the constrained dynamics q̈ = a_q + B_q u.
 class OutputTracker {

@@ -1,5 +1,5 @@
 // A scenario: what the robot walks over, how fast, and how the run is rendered.
-// Filled from a TOML file (BRIEF §7 keys) or from a built-in name; every field has a
+// Filled from a TOML file (docs/method.md §7 keys) or from a built-in name; every field has a
 // default, unknown keys and out-of-range values are InputErrors naming file:line:key.
 #pragma once
 

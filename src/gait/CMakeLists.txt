@@ -1,4 +1,4 @@
-# stonewalk_gait: HZD gait optimisation by direct collocation with IPOPT (BRIEF §4).
+# stonewalk_gait: HZD gait optimisation by direct collocation with IPOPT (docs/method.md §4).
 add_library(stonewalk_gait STATIC
   collocation.cc
   coordinates.cc

@@ -4,7 +4,7 @@
 // uses c = [x, y, z, roll, pitch, yaw, 17 joints] (23 numbers, the base orientation
 // R = Rz(yaw) Ry(pitch) Rx(roll)) with rates ċ and c̈, and converts them to MuJoCo's
 // qpos, qvel, qacc for every model evaluation. Also the left/right relabelling of the
-// gait (BRIEF §2): model/symmetry.h's mirror plus the shift to the new stance foot.
+// gait (docs/method.md §2): model/symmetry.h's mirror plus the shift to the new stance foot.
 #pragma once
 
 #include <Eigen/Core>

@@ -1,4 +1,4 @@
-// Settings of the HZD gait optimisation (BRIEF §4), one struct per TOML table of
+// Settings of the HZD gait optimisation (docs/method.md §4), one struct per TOML table of
 // models/durus/gait_config.toml. Every field has the shipped default; LoadGaitConfig
 // reads a file, rejecting unknown keys and out-of-range values with an InputError that
 // names file:line:key.

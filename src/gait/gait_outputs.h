@@ -1,4 +1,4 @@
-// The virtual-constraint outputs the gait is designed on (BRIEF §2, Hereid et al.
+// The virtual-constraint outputs the gait is designed on (docs/method.md §2, Hereid et al.
 // T-RO 2018): y1 = linearised hip velocity δṗ_hip (relative degree 1) and the relative
 // degree 2 outputs y2 of each domain, 9 in double support and 14 in single support,
 // written for a step with `stance` as the stance leg (the front foot in double support,
@@ -41,7 +41,7 @@ struct LegGeometry {
 // Reads the lengths from the left leg's body offsets and the left_foot box.
 LegGeometry ReadLegGeometry(const mjModel* model);
 
-// δp_hip(q) (BRIEF §2); positive when the hip is ahead of the stance foot.
+// δp_hip(q) (docs/method.md §2); positive when the hip is ahead of the stance foot.
 double HipPosition(const LegGeometry& leg, Side stance, const Coordinates& q);
 // δṗ_hip, the relative degree 1 output y1 before subtracting vd.
 double HipVelocity(const LegGeometry& leg, Side stance, const Coordinates& qdot);

@@ -112,7 +112,7 @@ GaitProblem::GaitProblem(const mjModel* model, const GaitConfig& config, const V
     d.alpha = add(d.outputs * kBezierCoefficients, -3.0, 3.0, 1.0);
     d.phase = add(2, -2.0, 2.0, 0.1);
   }
-  // The swing sole's roll, pitch and yaw outputs have desired value 0 (BRIEF §2).
+  // The swing sole's roll, pitch and yaw outputs have desired value 0 (docs/method.md §2).
   const DomainLayout& ss = domains_[1];
   for (int i = kFirstSwingFootOutput; i < ss.outputs; ++i) {
     for (int k = 0; k < kBezierCoefficients; ++k) {

@@ -1,4 +1,4 @@
-// The HZD gait optimisation as a nonlinear program (BRIEF §4; Hereid et al., T-RO 2018):
+// The HZD gait optimisation as a nonlinear program (docs/method.md §4; Hereid et al., T-RO 2018):
 // two domains, ds then ss, of Hermite–Simpson nodes that each carry q, q̇, q̈, u and λ
 // (gait/coordinates.h's coordinates), plus each domain's Bézier coefficients α and the
 // δp_hip values at its boundaries, and the post-impact velocity and impulses.

@@ -1,4 +1,4 @@
-// Tracks the hybrid domain from measured contact (BRIEF §8): double support ends
+// Tracks the hybrid domain from measured contact (docs/method.md §8): double support ends
 // when the trailing sole's normal force stays below a lift-off threshold for a short
 // debounce (the paper's ds→ss guard), single support ends when the swing sole's
 // force crosses a touchdown threshold (ss→ds, followed by stance relabelling).

@@ -1,4 +1,4 @@
-// Writes trace.csv (one row per control tick, BRIEF §7 columns), timing.csv (the
+// Writes trace.csv (one row per control tick, docs/method.md §7 columns), timing.csv (the
 // measured QP solve time of each tick) and steps.csv (one row per simulated touchdown).
 // Measured times differ from run to run, so trace.csv keeps its qp_us column but
 // writes nan there: trace.csv is then byte-identical for the same scenario and seed,

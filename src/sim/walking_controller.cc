@@ -92,7 +92,7 @@ void FitCopTrend(const std::vector<double>& tau, std::vector<Eigen::Vector2d>* c
 
 WalkingControllerSettings DefaultWalkingControllerSettings() {
   WalkingControllerSettings settings;
-  // Measured on the built-in courses (README, Status): a faster output convergence than the
+  // Measured on the built-in courses (docs/status.md): a faster output convergence than the
   // QP controller's default (ε 0.1), and a lower O2 dome (d2 0.6 m, top ≈ 2.5 cm) that the
   // planned swing clears by a margin instead of pressing against its barrier. With ε 0.07
   // the torso pitched 3–6° off its reference in the swing after a 50 cm step and no
@@ -126,12 +126,12 @@ WalkingControllerSettings DefaultWalkingControllerSettings() {
   // The QP itself keeps the swing leg's joints inside their ranges (ClfEcbfQp's joint-limit
   // rows): mid-swing the torso pitches a few degrees off its reference and the world-flat
   // sole then asks the ankle for more than its −0.8 rad stop, whose impulse the QP's
-  // dynamics do not predict. Measured in README, Status.
+  // dynamics do not predict. Measured: docs/status.md.
   settings.controller.joint_limit_inset = 0.0;
   // Those rows cannot keep the ankle off its stop when the pose itself needs it there:
   // early in the swing, knee bent and hip still back, a world-flat sole asks the ankle
   // for −0.8 rad. A toe-down swing sole (0.1 rad at 35 % of single support, flat from
-  // 70 %) took the stops during 80 runs of 30 steps from 77 to 3. Measured in README, Status.
+  // 70 %) took the stops during 80 runs of 30 steps from 77 to 3. Measured: docs/status.md.
   settings.swing_pitch = 0.1;
   return settings;
 }
@@ -422,12 +422,16 @@ void WalkingController::Tick(const mjData* d, const StepContext& context, TickRe
   }
   controller_.SetStepBarriers(settings_.controller.step_barriers &&
                               (phase_ != Phase::kGait || settings_.gait_step_barriers));
-  if (phase_ == Phase::kGait) {
-    StepBarrierParams geometry = settings_.controller.barrier_params;
-    geometry.start_margin = settings_.gait_barrier_start_margin;
-    controller_.SetBarrierTuning(settings_.gait_ecbf, geometry);
-  } else {
-    controller_.SetBarrierTuning(settings_.controller.qp.ecbf, settings_.controller.barrier_params);
+  // The gait steps' barrier tuning, set only when a tick moves into or out of them.
+  if ((phase_ == Phase::kGait) != gait_barrier_tuning_) {
+    gait_barrier_tuning_ = phase_ == Phase::kGait;
+    if (gait_barrier_tuning_) {
+      StepBarrierParams geometry = settings_.controller.barrier_params;
+      geometry.start_margin = settings_.gait_barrier_start_margin;
+      controller_.SetBarrierTuning(settings_.gait_ecbf, geometry);
+    } else {
+      controller_.SetBarrierTuning(settings_.controller.qp.ecbf, settings_.controller.barrier_params);
+    }
   }
   started_ = true;
   last_domain_ = context.domain;

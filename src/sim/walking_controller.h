@@ -261,7 +261,7 @@ class WalkingController : public Controller {
   // kLibrary: at the start of a gait step, the gait and its balance for the step from
   // the stance sole to the target (clamped into the library's grid).
   void SelectStepGait(Side stance, const StepContext& context);
-  // δp_hip of qpos on `stance` (BRIEF §2), linear in the joint angles.
+  // δp_hip of qpos on `stance` (docs/method.md §2), linear in the joint angles.
   double HipPosition(const double* qpos, Side stance) const;
   // kGait: whether the domain being entered tracks the gait.
   bool GaitTakesOver(const StepContext& context) const;
@@ -387,6 +387,7 @@ class WalkingController : public Controller {
   Eigen::Vector2d gait_step_ = Eigen::Vector2d::Zero();       // swing sole at ss τ = 1, left stance
   Eigen::Vector2d gait_dcm_error_ = Eigen::Vector2d::Zero();  // measured − nominal ξ (world)
   GaitReference gait_placed_;  // the gait with PlaceGaitSwing's swing curves
+  bool gait_barrier_tuning_ = false;  // the QP controller has the gait steps' barrier tuning
   double phase_start_ = 0.0;
   double load_duration_ = 0.0;  // of the load reference in progress [s]
   bool started_ = false;

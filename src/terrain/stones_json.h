@@ -1,4 +1,4 @@
-// stones.json (BRIEF §7): the course as written into every run directory, so the
+// stones.json (docs/method.md §7): the course as written into every run directory, so the
 // report, the renderer and the checks can read the stones without regenerating them.
 // Numbers are rounded to 1e-6 and keys are sorted, so equal courses give equal bytes.
 #pragma once

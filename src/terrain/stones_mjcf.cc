@@ -6,7 +6,7 @@
 namespace stonewalk::terrain {
 namespace {
 
-// Contact on stone tops: stiff and critically damped (BRIEF §8), friction 1.
+// Contact on stone tops: stiff and critically damped (docs/method.md §8), friction 1.
 constexpr const char* kContact =
     R"(solref="0.002 1" solimp="0.95 0.99 0.001" friction="1 0.005 0.0001")";
 

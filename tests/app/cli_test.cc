@@ -1,5 +1,5 @@
 // End-to-end tests of the command line: exit statuses, messages, and that bad input
-// writes nothing (BRIEF §7).
+// writes nothing (docs/method.md §7).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>

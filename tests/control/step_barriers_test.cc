@@ -15,7 +15,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kTolerance = 0.025;  // the ±2.5 cm window of eq. (37)
 
-// A step of the paper's case 3 ranges (BRIEF §1, widened to cover cases 1 and 2): the
+// A step of the paper's case 3 ranges (docs/method.md §1, widened to cover cases 1 and 2): the
 // window around (ld, wd), lift-off at minus the previous step's length and its width.
 struct RandomStep {
   StepWindow window;

@@ -1,5 +1,5 @@
 // libFuzzer target: ParseScenario on arbitrary bytes. An accepted scenario must
-// satisfy the ranges the parser promises (scenario.h, BRIEF §7).
+// satisfy the ranges the parser promises (scenario.h, docs/method.md §7).
 #include <cmath>
 #include <cstddef>
 #include <cstdint>

@@ -147,7 +147,7 @@ TEST_F(GaitFile, TrailingSpringIsAtRestWhenItsSoleLiftsOff) {
 }
 
 TEST_F(GaitFile, LandedSoleIsTheTargetStepFromTheStanceSole) {
-  // The paper's nominal step (BRIEF §1), measured sole to sole at touchdown; the speed is
+  // The paper's nominal step (docs/method.md §1), measured sole to sole at touchdown; the speed is
   // one step length per step time.
   const Eigen::VectorXd q_minus = Vector(gait_["pre_impact"]["qpos"]);
   const Eigen::Vector3d step = SolePosition(q_minus, 1) - SolePosition(q_minus, 0);

@@ -1,4 +1,4 @@
-// Facts about models/durus/durus.xml (BRIEF §3, §7): dimensions, joint order,
+// Facts about models/durus/durus.xml (docs/method.md §3, §7): dimensions, joint order,
 // actuator limits, masses and inertias, names, left/right symmetry, contact settings.
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
@@ -113,8 +113,8 @@ TEST_F(DurusModel, ArmatureDampingAndSprings) {
     EXPECT_LT(m->jnt_range[2 * j], m->jnt_range[2 * j + 1]);
     EXPECT_GT(m->dof_damping[dof], 0.0);
     if (m->jnt_type[j] == mjJNT_HINGE) {
-      EXPECT_NEAR(m->dof_armature[dof], 0.2, 1e-12);  // BRIEF §3 estimate
-      EXPECT_NEAR(m->dof_damping[dof], 1.0, 1e-12);   // BRIEF §3 estimate
+      EXPECT_NEAR(m->dof_armature[dof], 0.2, 1e-12);  // docs/method.md §3 estimate
+      EXPECT_NEAR(m->dof_damping[dof], 1.0, 1e-12);   // docs/method.md §3 estimate
       EXPECT_EQ(m->jnt_stiffness[j], 0.0);            // only the springs are elastic
     }
   }
@@ -233,7 +233,7 @@ TEST_F(DurusModel, LeftRightSymmetry) {
   }
 }
 
-// Segment lengths and overall size of BRIEF §3 measured on the compiled kinematics.
+// Segment lengths and overall size of docs/method.md §3 measured on the compiled kinematics.
 TEST_F(DurusModel, LengthsMatchTheBrief) {
   DataPtr data = MakeData(m);
   mjData* d = data.get();
@@ -279,7 +279,7 @@ TEST_F(DurusModel, EveryInertialIsCommentedAsPublishedOrEstimated) {
   EXPECT_EQ(inertials, m->nbody - 1);
 }
 
-// Flat-foot contact (BRIEF §8): stiff, critically damped, μ ≈ 1, with the foot's
+// Flat-foot contact (docs/method.md §8): stiff, critically damped, μ ≈ 1, with the foot's
 // parameters winning every contact, and a model that enables multi-point convex
 // collision so a box sole on a mesh stone gets several contact points.
 TEST_F(DurusModel, ContactParametersSuitFlatFootWalking) {

@@ -122,7 +122,7 @@ TEST_F(Faults, TorquesStayFiniteAndWithinTheirLimitsThroughTheFaults) {
 }
 
 TEST_F(Faults, UnpushedStartHasNoFaultBeforeTheFirstLiftOff) {
-  ASSERT_EQ(calm_status_, 0);  // two steps on flat complete (README, Status)
+  ASSERT_EQ(calm_status_, 0);  // two steps on flat complete (docs/status.md)
   const nlohmann::json run = ReadJson(root_ + "/calm/run.json");
   for (const auto& e : run["faults"]["events"]) {
     EXPECT_GT(e["t"].get<double>(), 1.0) << e.dump();

@@ -108,7 +108,7 @@ TEST(DemoIndex, LinksEveryRunWithThePapersRanges) {
   const std::string html = ReadText(index.string());
   EXPECT_NE(html.find("href=\"flat/report.html\""), std::string::npos);
   EXPECT_NE(html.find("href=\"case3/report.html\""), std::string::npos);
-  // BRIEF §1: case 3 draws ld from 24-47 cm and wd from 20-33 cm.
+  // docs/method.md §1: case 3 draws ld from 24-47 cm and wd from 20-33 cm.
   EXPECT_NE(html.find("24&ndash;47 cm"), std::string::npos);
   EXPECT_NE(html.find("20&ndash;33 cm"), std::string::npos);
   fs::remove_all(out);

@@ -1,6 +1,6 @@
 // A run directory written by the test itself, with known values, so the report's
 // numbers and figures can be checked against the trace they came from. The files
-// follow BRIEF §7 exactly (trace.csv, steps.csv, stones.json, run.json).
+// follow docs/method.md §7 exactly (trace.csv, steps.csv, stones.json, run.json).
 #pragma once
 
 #include <array>

@@ -86,7 +86,7 @@ class GaitLibraryTest : public ::testing::Test {
 };
 
 TEST_F(GaitLibraryTest, CoversThePapersRanges) {
-  // Paper cases 1-3 (BRIEF §1): lengths 22-50 cm, widths 12-33 cm.
+  // Paper cases 1-3 (docs/method.md §1): lengths 22-50 cm, widths 12-33 cm.
   EXPECT_LE(library_.step_lengths.front(), 0.22 + 1e-9);
   EXPECT_GE(library_.step_lengths.back(), 0.50 - 1e-9);
   EXPECT_LE(library_.step_widths.front(), 0.12 + 1e-9);

@@ -94,7 +94,7 @@ TEST(GaitWalk, HandsOverToTheGaitsStateBasedPhaseAfterTheEntrySteps) {
 // own step (36.6 × 23.3 cm ± 1.5 cm, means over the gait's steps; measured 36.58 × 22.5)
 // and speed (0.6 ± 0.03 m/s, from the touchdowns; measured 0.60), and the touchdown pose
 // repeats from step to step (run.json limit_cycle; measured 0.004 m/rad over the last 10).
-// The same settings complete 50 steps on seeds 1–50 (README Status).
+// The same settings complete 50 steps on seeds 1–50 (docs/status.md).
 TEST(GaitWalk, WalksFlatStepsAtTheGaitsLengthWidthAndSpeed) {
   const WalkingControllerSettings settings = GaitModeSettings();
   std::filesystem::path dir;

@@ -3,7 +3,7 @@
 // (both), and explicit courses alternating the extremes of the width (12 ↔ 33 cm), the
 // length (22 ↔ 50 cm) and both together every step. Each must land every touchdown on its stone and inside its ±2.5 cm window, with
 // no QP failure, no torque past its limit and every barrier h ≥ −1e-3 m over the run.
-// The random cases take fewer steps than the 30 to keep CI short (README "Status"
+// The random cases take fewer steps than the 30 to keep CI short (docs/status.md
 // has the 30-step figures); the length alternations take all 30, since with the output
 // convergence of earlier sessions (ε 0.07) the 22 ↔ 50 cm one first missed at step 15.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// The paper's four step distributions (BRIEF §1) as course specs for the terrain tests.
+// The paper's four step distributions (docs/method.md §1) as course specs for the terrain tests.
 #pragma once
 
 #include <array>

@@ -1,4 +1,4 @@
-// stones.json (BRIEF §7): the schema, byte-identical output for equal inputs, a
+// stones.json (docs/method.md §7): the schema, byte-identical output for equal inputs, a
 // lossless round trip, and errors that name the offending key.
 #include "terrain/stones_json.h"
 
