@@ -83,6 +83,9 @@ ControllerFactory DefaultController(const Scenario& scenario) {
   settings.gait_step_barriers = scenario.controller.barriers;
   if (!scenario.controller.dcm_feedback) settings.gait_dcm_feedback_rate = 0.0;
   settings.gait_swing_placement = scenario.controller.swing_placement;
+  settings.gait_phase_from_entry = scenario.controller.phase_from_entry;
+  settings.gait_early_unload = scenario.controller.early_unload;
+  settings.gait_transition_blend = scenario.controller.transition_blend;
   return WalkingControllerFactory(scenario, settings);
 }
 

@@ -368,7 +368,8 @@ Scenario ParseScenario(const std::string& toml_text, const std::string& file) {
   }
   if (const toml::node* controller = top.find("controller")) {
     TableReader r(*controller->as_table(), "controller.", file,
-                  {"reference", "gait", "library", "barriers", "dcm_feedback", "swing_placement"});
+                  {"reference", "gait", "library", "barriers", "dcm_feedback", "swing_placement",
+                   "phase_from_entry", "early_unload", "transition_blend"});
     if (const toml::node* reference = r.find("reference")) {
       const std::string value = reference->value_or(std::string());
       if (!reference->is_string() || (value != "planned" && value != "gait" && value != "library")) {
@@ -402,6 +403,9 @@ Scenario ParseScenario(const std::string& toml_text, const std::string& file) {
     read_bool("barriers", &s.controller.barriers);
     read_bool("dcm_feedback", &s.controller.dcm_feedback);
     read_bool("swing_placement", &s.controller.swing_placement);
+    read_bool("phase_from_entry", &s.controller.phase_from_entry);
+    read_bool("early_unload", &s.controller.early_unload);
+    read_bool("transition_blend", &s.controller.transition_blend);
   }
   if (const toml::node* push = top.find("push")) s.pushes = ReadPushes(*push, file);
   if (const toml::node* inject = top.find("inject")) s.injections = ReadInjections(*inject, file);

@@ -88,6 +88,13 @@ void FitCopTrend(const std::vector<double>& tau, std::vector<Eigen::Vector2d>* c
   for (Eigen::Index k = 0; k < n; ++k) (*cop)[static_cast<size_t>(k)] = trend.Evaluate(phase(k)).value;
 }
 
+// The Bernstein polynomial C(n, j) t^j (1 − t)^(n − j).
+double BernsteinBasis(int n, int j, double t) {
+  double binomial = 1.0;
+  for (int i = 1; i <= j; ++i) binomial = binomial * (n - j + i) / i;
+  return binomial * std::pow(t, j) * std::pow(1.0 - t, n - j);
+}
+
 }  // namespace
 
 WalkingControllerSettings DefaultWalkingControllerSettings() {
@@ -215,6 +222,7 @@ void WalkingController::LoadGait() {
     const GaitBlend blend = BlendFor(*library_, library_step_.x(), library_step_.y());
     gait_ = library_->gaits.front();
     InterpolateGait(*library_, blend, &*gait_);
+    gait_last_ = gait_;
   } else {
     gait_ = ReadGaitFile(settings_.gait_path.empty() ? DefaultGaitPath() : settings_.gait_path, sole, m->nq, m->nv);
     if (settings_.gait_hip_velocity) FitHipVelocity(constraints_.joint_map(), &*gait_);
@@ -224,11 +232,17 @@ void WalkingController::LoadGait() {
   }
   MeasureGaitBalance(*gait_, &balance, &mean_height);
   gait_balance_ = balance.domains;
+  balance_last_ = balance.domains;
   gait_step_ = balance.step;
   gait_omega_ = std::sqrt(-m->opt.gravity[2] / mean_height);
-  // The planned steps before the handover carry the pelvis at the gait's post-impact
-  // height and lean the torso on the waist as it does, so that the gait's first domain
-  // starts near its own orbit.
+  gait_placed_ = gait_->reference;
+  // kGait: the planned steps before the handover carry the pelvis at the gait's
+  // post-impact height and lean the torso on the waist as it does, so that the gait's
+  // first domain starts near its own orbit. kLibrary keeps the planned posture: the
+  // library's gaits carry the pelvis 5.5 cm higher (1.005 m above the sole against
+  // 0.95), and planned steps in that posture missed the first stones (case1, seeds 1-10:
+  // 3 of 10 runs missed step 0 or 1; docs/gait_library.md).
+  if (settings_.reference == ReferenceSource::kLibrary) return;
   const JointMap& map = constraints_.joint_map();
   const mjData* s = scratch_.get();
   const GaitNodes& ds = gait_->nodes[static_cast<size_t>(SupportDomain::kDouble)];
@@ -237,7 +251,6 @@ void WalkingController::LoadGait() {
   settings_.pelvis_height = s->xpos[3 * map.pelvis_body + 2] -
                             s->site_xpos[3 * map.sole_site[static_cast<size_t>(Side::kLeft)] + 2];
   settings_.waist_pitch = ds.qpos.front()(map.qpos[kWaistPitch]);
-  gait_placed_ = gait_->reference;
 }
 
 void WalkingController::MeasureGaitBalance(const GaitFile& gait, GaitBalance* balance, double* mean_height) {
@@ -293,18 +306,11 @@ void WalkingController::MeasureGaitBalance(const GaitFile& gait, GaitBalance* ba
   balance->step = (sole_at(Side::kRight) - sole_at(Side::kLeft)).head<2>();
 }
 
-void WalkingController::SelectStepGait(Side stance, const StepContext& context) {
-  const double mirror = stance == Side::kLeft ? 1.0 : -1.0;
-  const Eigen::Vector2d step = context.target - gait_origin_;
-  const double length = std::clamp(step.x(), library_->step_lengths.front(), library_->step_lengths.back());
-  const double width = std::clamp(-mirror * step.y(), library_->step_widths.front(), library_->step_widths.back());
-  library_step_ = {length, width};
-  const GaitBlend blend = BlendFor(*library_, length, width);
-  InterpolateGait(*library_, blend, &*gait_);
-  // The balance tables blended with the gait's weights (same node counts; no allocation).
-  gait_step_.setZero();
+Eigen::Vector2d WalkingController::BlendBalance(const GaitBlend& blend,
+                                                std::array<NominalBalance, 2>* balance) const {
+  Eigen::Vector2d step = Eigen::Vector2d::Zero();
   for (size_t d = 0; d < 2; ++d) {
-    NominalBalance& b = gait_balance_[d];
+    NominalBalance& b = (*balance)[d];
     for (size_t k = 0; k < b.tau.size(); ++k) {
       b.tau[k] = 0.0;
       b.dcm[k].setZero();
@@ -317,7 +323,60 @@ void WalkingController::SelectStepGait(Side stance, const StepContext& context) 
       }
     }
   }
-  for (size_t c = 0; c < 4; ++c) gait_step_ += blend.weight[c] * library_balance_[blend.gait[c]].step;
+  for (size_t c = 0; c < 4; ++c) step += blend.weight[c] * library_balance_[blend.gait[c]].step;
+  return step;
+}
+
+void WalkingController::SelectStepGait(Side stance, const StepContext& context) {
+  const double mirror = stance == Side::kLeft ? 1.0 : -1.0;
+  const auto clamped = [&](const Eigen::Vector2d& step) {
+    return Eigen::Vector2d(
+        std::clamp(step.x(), library_->step_lengths.front(), library_->step_lengths.back()),
+        std::clamp(-mirror * step.y(), library_->step_widths.front(), library_->step_widths.back()));
+  };
+  // The step just made, from the rear sole to the new stance sole (its width is toward the
+  // new stance side: the y mirror of a step from this stance).
+  const SoleKinematics& sole = stance == Side::kLeft ? state_.left_sole : state_.right_sole;
+  const SoleKinematics& rear = stance == Side::kLeft ? state_.right_sole : state_.left_sole;
+  const Eigen::Vector2d made_step = sole.position.head<2>() - rear.position.head<2>();
+  const Eigen::Vector2d made = clamped(Eigen::Vector2d(made_step.x(), -made_step.y()));
+  const Eigen::Vector2d ahead = clamped(context.target - gait_origin_);
+  library_step_ = ahead;
+  const GaitBlend blend = BlendFor(*library_, ahead.x(), ahead.y());
+  InterpolateGait(*library_, blend, &*gait_);
+  gait_step_ = BlendBalance(blend, &gait_balance_);
+  if (settings_.gait_transition_blend) {
+    const GaitBlend last = BlendFor(*library_, made.x(), made.y());
+    InterpolateGait(*library_, last, &*gait_last_);
+    BlendBalance(last, &balance_last_);
+    // Double support: the last step's gait. Single support: coefficient j from the step
+    // ahead's by w_j, the hip's range from the last step's start to the next one's end.
+    constexpr std::array<double, 8> kShare{0.0, 0.0, 0.2, 0.4, 0.6, 0.8, 1.0, 1.0};
+    const size_t ds = static_cast<size_t>(SupportDomain::kDouble);
+    const size_t ss = static_cast<size_t>(SupportDomain::kSingle);
+    std::array<DomainReference, 2>& domains = gait_->reference.domains;
+    const std::array<DomainReference, 2>& from = gait_last_->reference.domains;
+    domains[ds] = from[ds];
+    for (int j = 0; j < static_cast<int>(kShare.size()); ++j) {
+      const double w = kShare[static_cast<size_t>(j)];
+      domains[ss].alpha.col(j) = (1.0 - w) * from[ss].alpha.col(j) + w * domains[ss].alpha.col(j);
+    }
+    domains[ss].hip_start = from[ss].hip_start;
+    gait_balance_[ds] = balance_last_[ds];
+    // The nominal balance of single support moves from the last step's to the next one's
+    // the way the curves do (the share's Bernstein sum at each node's τ).
+    NominalBalance& b = gait_balance_[ss];
+    const NominalBalance& a = balance_last_[ss];
+    for (size_t k = 0; k < b.tau.size(); ++k) {
+      const double t = std::clamp(b.tau[k], 0.0, 1.0);
+      double w = 0.0;
+      for (int j = 0; j < 8; ++j) {
+        w += kShare[static_cast<size_t>(j)] * BernsteinBasis(7, j, t);
+      }
+      b.dcm[k] = (1.0 - w) * a.dcm[k] + w * b.dcm[k];
+      b.cop[k] = (1.0 - w) * a.cop[k] + w * b.cop[k];
+    }
+  }
   gait_placed_.domains = gait_->reference.domains;
   gait_placed_.vd = gait_->reference.vd;
 }
@@ -354,6 +413,21 @@ Eigen::Vector2d WalkingController::GaitBalanceCop(const mjData* d, SupportDomain
   return DcmFeedbackCop(cop, measured, dcm, settings_.gait_dcm_feedback_rate, gait_omega_);
 }
 
+void WalkingController::StartGaitDomain(SupportDomain domain, Side stance) {
+  const size_t i = static_cast<size_t>(domain);
+  const DomainReference& gait = gait_->reference.domains[i];
+  DomainReference& placed = gait_placed_.domains[i];
+  placed = gait;
+  if (settings_.gait_phase_from_entry) {
+    // τ from where the hip is, keeping at least a quarter of the gait's own span (a hip
+    // already that near the end keeps the gait's start: the domain is almost over).
+    const double span = gait.hip_end - gait.hip_start;
+    const double hip = HipPosition(state_.qpos.data(), stance);
+    placed.hip_start = std::min(hip, gait.hip_end - 0.25 * span);
+  }
+  controller_.SetReference(gait_placed_);
+}
+
 void WalkingController::PlaceGaitSwing(Side stance, const StepContext& context) {
   // The landing's move (world): the stone's miss and the ξ share; then in the left-stance
   // frame of the curves.
@@ -385,7 +459,9 @@ void WalkingController::Tick(const mjData* d, const StepContext& context, TickRe
                         context.stance != last_stance_ ||
                         context.domain_start_time != last_domain_start_;
   const Side stance = ToSide(context.stance);
-  if (entering && !(phase_ == Phase::kUnload && context.domain == Domain::kSingleSupport)) {
+  const bool unloaded = (phase_ == Phase::kUnload || (phase_ == Phase::kGait && gait_unloading_)) &&
+                        context.domain == Domain::kSingleSupport;
+  if (entering && !unloaded) {
     adapter_.Update(d, &state_);
     phase_start_ = d->time;
     if (!started_) {
@@ -396,8 +472,10 @@ void WalkingController::Tick(const mjData* d, const StepContext& context, TickRe
       const SoleKinematics& sole = stance == Side::kLeft ? state_.left_sole : state_.right_sole;
       gait_origin_ = sole.position.head<2>();
       gait_settled_ = context.domain == Domain::kSingleSupport || settings_.gait_impact_settle <= 0.0;
+      gait_unloading_ = false;
       if (library_ && context.domain == Domain::kDoubleSupport) SelectStepGait(stance, context);
-      controller_.SetReference(gait_->reference);
+      StartGaitDomain(context.domain == Domain::kSingleSupport ? SupportDomain::kSingle : SupportDomain::kDouble,
+                      stance);
     } else if (context.domain == Domain::kSingleSupport) {
       phase_ = Phase::kSwing;
       controller_.SetReference(SwingReference(stance, context));
@@ -413,6 +491,16 @@ void WalkingController::Tick(const mjData* d, const StepContext& context, TickRe
     phase_ = Phase::kUnload;
     phase_start_ = d->time;
     controller_.SetReference(SwingReference(stance, context));
+  } else if (phase_ == Phase::kGait && settings_.gait_early_unload && !gait_unloading_ &&
+             context.domain == Domain::kDoubleSupport && !context.course_done &&
+             HipPosition(d->qpos, stance) >=
+                 gait_->reference.domains[static_cast<size_t>(SupportDomain::kDouble)].hip_end) {
+    // The hip has passed the double support's end: the swing begins (its τ from here).
+    adapter_.Update(d, &state_);
+    gait_unloading_ = true;
+    gait_settled_ = true;
+    phase_start_ = d->time;
+    StartGaitDomain(SupportDomain::kSingle, stance);
   } else if (phase_ == Phase::kGait && !gait_settled_ &&
              d->time - phase_start_ >= settings_.gait_impact_settle - 1e-9) {
     // The impact has settled: a new domain start for the QP controller re-takes the entry
@@ -441,7 +529,9 @@ void WalkingController::Tick(const mjData* d, const StepContext& context, TickRe
   // The controller sees each part as a domain of its own (its τ and entry blend restart).
   StepContext inner = context;
   inner.domain_start_time = phase_start_;
-  if (phase_ == Phase::kUnload) inner.domain = Domain::kSingleSupport;
+  if (phase_ == Phase::kUnload || (phase_ == Phase::kGait && gait_unloading_)) {
+    inner.domain = Domain::kSingleSupport;
+  }
   const bool balancing = settings_.dcm_feedback_rate > 0.0 && swing_plan_.valid &&
                          (phase_ == Phase::kSwing || phase_ == Phase::kUnload) &&
                          inner.domain == Domain::kSingleSupport;
