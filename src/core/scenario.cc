@@ -403,6 +403,12 @@ Scenario ParseScenario(const std::string& toml_text, const std::string& file) {
     read_bool("barriers", &s.controller.barriers);
     read_bool("dcm_feedback", &s.controller.dcm_feedback);
     read_bool("swing_placement", &s.controller.swing_placement);
+    // The library's additions are read only with its reference.
+    for (const char* key : {"phase_from_entry", "early_unload", "transition_blend"}) {
+      if (const toml::node* node = r.find(key); node && s.controller.reference != ReferenceKind::kLibrary) {
+        r.fail(*node, key, "read only with reference = \"library\"");
+      }
+    }
     read_bool("phase_from_entry", &s.controller.phase_from_entry);
     read_bool("early_unload", &s.controller.early_unload);
     read_bool("transition_blend", &s.controller.transition_blend);

@@ -49,10 +49,10 @@ struct ControllerChoice {
   // ablation. dcm_feedback: the ξ feedback on the stance centre of pressure (y1 and the
   // stance ankle roll leave the CLF); swing_placement: the swing landing moved onto the
   // stone (and by a share of the ξ error) through the swing slope and leg roll.
-  // phase_from_entry: each gait domain's τ runs from the δp_hip measured when it begins;
-  // early_unload: the swing begins once the hip has passed the double support's end;
-  // transition_blend ("library"): each swing goes from the gait of the step just made to
-  // the gait of the step ahead.
+  // "library" only (an error with another reference): phase_from_entry: each gait
+  // domain's τ runs from the δp_hip measured when it begins; early_unload: the swing
+  // begins once the hip has passed the double support's end; transition_blend: each swing
+  // goes from the gait of the step just made to the gait of the step ahead.
   bool dcm_feedback = true;
   bool swing_placement = true;
   bool phase_from_entry = true;

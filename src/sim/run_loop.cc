@@ -393,10 +393,12 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
                                                                             : "planned";
   j["barriers"] = scenario.controller.barriers;
   j["additions"] = {{"dcm_feedback", scenario.controller.dcm_feedback},
-                    {"swing_placement", scenario.controller.swing_placement},
-                    {"phase_from_entry", scenario.controller.phase_from_entry},
-                    {"early_unload", scenario.controller.early_unload},
-                    {"transition_blend", scenario.controller.transition_blend}};
+                    {"swing_placement", scenario.controller.swing_placement}};
+  if (scenario.controller.reference == ReferenceKind::kLibrary) {
+    j["additions"]["phase_from_entry"] = scenario.controller.phase_from_entry;
+    j["additions"]["early_unload"] = scenario.controller.early_unload;
+    j["additions"]["transition_blend"] = scenario.controller.transition_blend;
+  }
   j["vd"] = scenario.walk.speed;
   j["steps"] = scenario.walk.steps;
   j["render"] = {{"width", scenario.render.width},

@@ -418,7 +418,7 @@ void WalkingController::StartGaitDomain(SupportDomain domain, Side stance) {
   const DomainReference& gait = gait_->reference.domains[i];
   DomainReference& placed = gait_placed_.domains[i];
   placed = gait;
-  if (settings_.gait_phase_from_entry) {
+  if (library_ && settings_.gait_phase_from_entry) {
     // τ from where the hip is, keeping at least a quarter of the gait's own span (a hip
     // already that near the end keeps the gait's start: the domain is almost over).
     const double span = gait.hip_end - gait.hip_start;
@@ -491,7 +491,7 @@ void WalkingController::Tick(const mjData* d, const StepContext& context, TickRe
     phase_ = Phase::kUnload;
     phase_start_ = d->time;
     controller_.SetReference(SwingReference(stance, context));
-  } else if (phase_ == Phase::kGait && settings_.gait_early_unload && !gait_unloading_ &&
+  } else if (phase_ == Phase::kGait && library_ && settings_.gait_early_unload && !gait_unloading_ &&
              context.domain == Domain::kDoubleSupport && !context.course_done &&
              HipPosition(d->qpos, stance) >=
                  gait_->reference.domains[static_cast<size_t>(SupportDomain::kDouble)].hip_end) {

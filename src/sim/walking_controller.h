@@ -149,11 +149,12 @@ struct WalkingControllerSettings {
   // inside its window; without the ξ share 49 complete; without any placement all 50
   // complete but 24 of 2500 touchdowns land outside their windows.
   Eigen::Vector2d gait_placement_gain{0.2, 0.15};
-  // kGait, kLibrary: each gait domain's τ runs from the δp_hip measured when it begins
-  // (not the gait's own hip_start) to the gait's hip_end. After a step of another length
-  // the hip enters the next gait's domains ahead of or behind their start: a short step
-  // before a long one put the hip past the long gait's whole double support (τ held at 1)
-  // and 0.56 of the way into its swing at lift-off.
+  // kLibrary: each gait domain's τ runs from the δp_hip measured when it begins (not the
+  // gait's own hip_start) to the gait's hip_end. After a step of another length the hip
+  // enters the next gait's domains ahead of or behind their start: a short step before a
+  // long one put the hip past the long gait's whole double support (τ held at 1) and 0.56
+  // of the way into its swing at lift-off. (kGait keeps the paper's τ: on its own orbit
+  // there is no such jump, and flat, seeds 1-10, lost one run of 10 with it.)
   bool gait_phase_from_entry = true;
   // kLibrary: each step's single-support curves go from the gait of the step just made
   // (measured, sole to sole) to the gait of the step ahead: Bézier coefficient j takes
@@ -161,8 +162,8 @@ struct WalkingControllerSettings {
   // from the last step's gait, the landing and its tangent from the next one's); double
   // support is the last step's. Off: the whole step on the gait of the step ahead.
   bool gait_transition_blend = true;
-  // kGait, kLibrary: once the hip has passed the double-support domain's hip_end, the
-  // swing curves are tracked (the rear sole is lifted) without waiting for the ds→ss guard.
+  // kLibrary: once the hip has passed the double-support domain's hip_end, the swing
+  // curves are tracked (the rear sole is lifted) without waiting for the ds→ss guard.
   bool gait_early_unload = true;
   double initiation_shift = 0.5;   // gait initiation: ZMP to its via point [s]
   double initiation_settle = 0.5;  // then onto the stance sole [s]
@@ -262,9 +263,9 @@ class WalkingController : public Controller {
   // in double support) that steers the measured ξ to the gait's nominal ξ at this τ.
   // Also keeps the measured ξ's error from the nominal one in gait_dcm_error_.
   Eigen::Vector2d GaitBalanceCop(const mjData* d, SupportDomain domain, Side stance);
-  // kGait: the reference of a gait domain starting now (stance `stance`): the step's gait
-  // with this domain's hip_start at the measured δp_hip (gait_phase_from_entry), into
-  // gait_placed_ and to the QP controller.
+  // kGait, kLibrary: the reference of a gait domain starting now (stance `stance`): the
+  // step's gait (kLibrary, gait_phase_from_entry: with this domain's hip_start at the
+  // measured δp_hip), into gait_placed_ and to the QP controller.
   void StartGaitDomain(SupportDomain domain, Side stance);
   // kGait, single support: the gait's ss curves with the swing slope and leg roll moved
   // so that the sole lands at the target plus the ξ share (settings); to the QP controller.
@@ -408,8 +409,7 @@ class WalkingController : public Controller {
   double gait_omega_ = 0.0;  // √(g/z0), z0 the nodes' mean centre-of-mass height [1/s]
   Eigen::Vector2d gait_origin_ = Eigen::Vector2d::Zero();  // stance sole centre at entry
   bool gait_settled_ = false;  // the entry blend was taken again after the impact
-  bool gait_unloading_ = false;
-  std::array<double, 2> gait_posture_{0.95, 0.0};  // double support tracking the swing curves (gait_early_unload)
+  bool gait_unloading_ = false;  // double support tracking the swing curves (gait_early_unload)
   Eigen::Vector2d gait_step_ = Eigen::Vector2d::Zero();       // swing sole at ss τ = 1, left stance
   Eigen::Vector2d gait_dcm_error_ = Eigen::Vector2d::Zero();  // measured − nominal ξ (world)
   GaitReference gait_placed_;  // the gait with PlaceGaitSwing's swing curves

@@ -115,6 +115,26 @@ TEST(Scenario, ControllerSwitchesAreBooleansAndTheLibraryNeedsItsReference) {
   EXPECT_EQ(e.line(), 3);
 }
 
+// The library's additions default on, switch off one by one, and are refused with
+// another reference (they would do nothing there).
+TEST(Scenario, LibraryAdditionsAreReadOnlyWithTheLibrary) {
+  const Scenario on = ParseScenario("[controller]\nreference = \"library\"\n", "a.toml");
+  EXPECT_TRUE(on.controller.phase_from_entry);
+  EXPECT_TRUE(on.controller.early_unload);
+  EXPECT_TRUE(on.controller.transition_blend);
+  for (const char* key : {"phase_from_entry", "early_unload", "transition_blend"}) {
+    const std::string library = std::string("[controller]\nreference = \"library\"\n") + key + " = false\n";
+    const Scenario off = ParseScenario(library, "a.toml");
+    EXPECT_EQ(off.controller.phase_from_entry, std::string(key) != "phase_from_entry");
+    EXPECT_EQ(off.controller.early_unload, std::string(key) != "early_unload");
+    EXPECT_EQ(off.controller.transition_blend, std::string(key) != "transition_blend");
+    const std::string gait = std::string("[controller]\nreference = \"gait\"\n") + key + " = false\n";
+    const InputError e = ErrorOf(gait.c_str());
+    EXPECT_EQ(e.key(), std::string("controller.") + key);
+    EXPECT_EQ(e.line(), 3);
+  }
+}
+
 TEST(Scenario, ControllerGaitFileIsReadFromTheScenarioDirectory) {
   EXPECT_EQ(ParseScenario("[walk]\nsteps = 3\n", "dir/a.toml").controller.gait, "");
   const char* gait = "[controller]\nreference = \"gait\"\n";

@@ -62,5 +62,56 @@ TEST(LibraryWalk, FlatWithoutBarriersLandsEveryStepInItsWindow) {
   EXPECT_NEAR(distance / time, 0.6, 0.1);
 }
 
+// On case-1 steps (22-50 cm, barriers off, a tuning seed) every gait swing starts at its
+// own τ = 0 (gait_phase_from_entry: the hip where it is when the swing begins), whether it
+// begins at the lift-off or earlier, once the hip has passed double support's end
+// (gait_early_unload), when the lift-off then continues it. Before both, a short step
+// followed by a long one began its swing at τ = 0.56 and the robot missed the next stone.
+TEST(LibraryWalk, EverySwingStartsAtItsOwnPhaseZeroOnVaryingSteps) {
+  Scenario scenario = LoadScenario("flat");
+  scenario.controller.reference = ReferenceKind::kLibrary;
+  scenario.controller.barriers = false;
+  scenario.terrain.seed = 5;  // a tuning seed (1-100)
+  scenario.terrain.length = {0.22, 0.50};
+  scenario.walk.steps = 12;
+  WalkingControllerSettings settings = DefaultWalkingControllerSettings();
+  settings.reference = ReferenceSource::kLibrary;
+  settings.controller.step_barriers = false;
+  RunSettings run_settings;
+  run_settings.robot_xml = DefaultModelPath();
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "stonewalk_library_phase";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const RunOutcome outcome =
+      SimulateRun(scenario, run_settings, WalkingControllerFactory(scenario, settings), dir.string());
+  EXPECT_EQ(outcome.summary["status"], "completed") << outcome.summary.dump();
+
+  const CsvTable steps = ReadCsv((dir / "steps.csv").string());
+  const double handover = steps.number(static_cast<size_t>(settings.gait_entry_steps) - 1, steps.column("t"));
+  const CsvTable trace = ReadCsv((dir / "trace.csv").string());
+  const int t_column = trace.column("t"), tau_column = trace.column("tau"), domain = trace.column("domain");
+  int fresh = 0, continued = 0;
+  for (size_t i = 1; i < trace.rows.size(); ++i) {
+    const double t = trace.number(i, t_column);
+    if (t <= handover + 1e-9) continue;
+    const double before = trace.number(i - 1, tau_column), now = trace.number(i, tau_column);
+    const bool lift_off = trace.rows[i - 1][domain] == "ds" && trace.rows[i][domain] == "ss";
+    if (now < before - 0.2) {  // a domain began on a new curve
+      EXPECT_LE(now, 0.05) << "t = " << t;
+      ++fresh;
+    } else if (lift_off) {
+      // A swing the early unload began goes on; otherwise the swing begins at the lift-off.
+      if (std::abs(now - before) <= 0.02) {
+        ++continued;
+      } else {
+        EXPECT_LE(now, 0.05) << "t = " << t << ", τ before " << before;
+        ++fresh;
+      }
+    }
+  }
+  EXPECT_GT(fresh, 10);
+  EXPECT_GT(continued, 0);  // the early unload happened
+}
+
 }  // namespace
 }  // namespace stonewalk
