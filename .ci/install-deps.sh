@@ -21,6 +21,8 @@ packages=(
   libalglib-dev                       # QP oracle in tests
   ffmpeg                              # ffprobe in video tests
   chromium                            # headless screenshot of report.html
+  parallel                            # GNU parallel: the README's sharded suite, and its test
+  python3 python3-yaml                # the docs/ci workflow files' YAML test
 )
 
 missing=()
