@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <charconv>
+#include <chrono>
 #include <cstdlib>
 #include <limits>
 #include <cstdio>
@@ -119,7 +120,7 @@ int RunCommand(const RunCommandOptions& options) {
 
   RunSettings settings;
   settings.robot_xml = DefaultModelPath();
-  settings.progress = ProgressPrinter("run " + scenario.name);
+  if (!options.quiet) settings.progress = ProgressPrinter("run " + scenario.name);
   settings.interrupted = InterruptRequested;
   const std::string dir = staged.path();
   std::unique_lock<std::mutex> video_turn;
@@ -138,67 +139,89 @@ int RunCommand(const RunCommandOptions& options) {
   if (settings.progress) std::fputc('\n', stderr);
   ThrowIfInterrupted();
   if (media) {
-    std::fprintf(stderr, "%s: finishing video.mp4 and strip.png\n", scenario.name.c_str());
+    if (!options.quiet) {
+      std::fprintf(stderr, "%s: finishing video.mp4 and strip.png\n", scenario.name.c_str());
+    }
     media->Finish();
   } else if (options.video) {
     video_turn = TakeVideoTurn(options.video_turn);
     ThrowIfInterrupted();  // the run holding the turn before may have stopped on a signal
-    WriteRunVideo(dir, dir + "/video.mp4", StderrFrameProgress(scenario.name + " video"));
+    WriteRunVideo(dir, dir + "/video.mp4",
+                  options.quiet ? nullptr : StderrFrameProgress(scenario.name + " video"));
     WriteStrip(dir, dir + "/strip.png");
   }
   if (options.video) ReturnFreedMemory();
   if (video_turn.owns_lock()) video_turn.unlock();
   if (options.report) {
-    std::fprintf(stderr, "%s: writing figures and report.html\n", scenario.name.c_str());
+    if (!options.quiet) {
+      std::fprintf(stderr, "%s: writing figures and report.html\n", scenario.name.c_str());
+    }
     WriteRunReport(staged.path());
     ReturnFreedMemory();
   }
   staged.Commit();
   const auto& counts = outcome.summary["counts"];
-  std::printf("%s: %s, %d/%d touchdowns on their stones -> %s\n", scenario.name.c_str(),
-              ToString(outcome.status), counts["on_stone"].get<int>(),
-              counts["steps_planned"].get<int>(), staged.final_path().c_str());
+  if (!options.quiet) {
+    std::printf("%s: %s, %d/%d touchdowns on their stones -> %s\n", scenario.name.c_str(),
+                ToString(outcome.status), counts["on_stone"].get<int>(),
+                counts["steps_planned"].get<int>(), staged.final_path().c_str());
+  }
   return ExitStatusFor(outcome.status);
+}
+
+std::vector<RunResult> RunAll(std::vector<RunCommandOptions> runs, unsigned jobs,
+                              const std::function<void(size_t, const RunResult&)>& on_done) {
+  // The runs are independent: the workers take them in order. Each run owns its model,
+  // data and files, so the files are those of a serial run. A run renders its video
+  // after its simulation, one video at a time: a video's renderer and H.264 encoder hold
+  // about 380 MB, and two at once took the demo to 1.05 GB, over its 1 GB budget.
+  // Meanwhile another worker simulates its next run or writes a report.
+  std::mutex video_turn;
+  std::vector<RunResult> results(runs.size());
+  std::atomic<size_t> next{0};
+  const auto worker = [&] {
+    for (size_t i = next++; i < runs.size(); i = next++) {
+      RunCommandOptions& options = runs[i];
+      options.render_beside = false;
+      options.video_turn = &video_turn;
+      const auto start = std::chrono::steady_clock::now();
+      RunResult& result = results[i];
+      try {
+        result.status = InterruptRequested() ? 130 : RunCommand(options);
+      } catch (const Interrupted&) {
+        result.status = 130;
+      } catch (const std::exception& e) {
+        result.status = 3;
+        result.error = e.what();
+      }
+      result.wall_s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (on_done) on_done(i, result);
+    }
+  };
+  std::vector<std::thread> workers;
+  const size_t count = std::min<size_t>(std::max(1u, jobs), runs.size());
+  for (size_t w = 0; w < count; ++w) workers.emplace_back(worker);
+  for (auto& t : workers) t.join();
+  return results;
 }
 
 int DemoCommand(const std::string& out_dir) {
   std::filesystem::create_directories(out_dir);
   const std::vector<std::string> names = BuiltinScenarioNames();
-  // The four runs are independent: two workers (this machine's two cores) take them in
-  // order. Each run owns its model, data and files, so the files are those of a serial run.
-  // A run renders its video after its simulation, one video at a time: a video's renderer
-  // and H.264 encoder hold about 380 MB, and two at once took the demo to 1.05 GB, over its
-  // 1 GB budget. Meanwhile the other worker simulates its next run or writes a report.
-  std::mutex video_turn;
-  std::vector<int> status(names.size(), 0);
-  std::vector<std::string> errors(names.size());
-  std::atomic<size_t> next{0};
-  const auto worker = [&] {
-    for (size_t i = next++; i < names.size(); i = next++) {
-      RunCommandOptions options;
-      options.scenario = names[i];
-      options.out = (std::filesystem::path(out_dir) / names[i]).string();
-      options.render_beside = false;
-      options.video_turn = &video_turn;
-      try {
-        status[i] = RunCommand(options);
-      } catch (const Interrupted&) {
-        status[i] = 130;
-      } catch (const std::exception& e) {
-        status[i] = 3;
-        errors[i] = e.what();
-      }
-    }
-  };
-  std::vector<std::thread> workers;
-  for (unsigned w = 0; w < std::min<size_t>(2, names.size()); ++w) workers.emplace_back(worker);
-  for (auto& t : workers) t.join();
+  std::vector<RunCommandOptions> runs(names.size());
+  for (size_t i = 0; i < names.size(); ++i) {
+    runs[i].scenario = names[i];
+    runs[i].out = (std::filesystem::path(out_dir) / names[i]).string();
+  }
+  // Two workers: this machine's two cores.
+  const std::vector<RunResult> results = RunAll(runs, 2);
   ThrowIfInterrupted();
   int worst = 0;
   for (size_t i = 0; i < names.size(); ++i) {
-    if (!errors[i].empty()) std::fprintf(stderr, "stonewalk: %s: %s\n", names[i].c_str(),
-                                         errors[i].c_str());
-    worst = std::max(worst, status[i]);
+    if (!results[i].error.empty()) std::fprintf(stderr, "stonewalk: %s: %s\n", names[i].c_str(),
+                                                results[i].error.c_str());
+    worst = std::max(worst, results[i].status);
   }
   if (worst > 1) return worst;  // a run is missing: no index that links to nothing
   WriteDemoIndex(out_dir, names);

@@ -4,9 +4,11 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/scenario.h"
 #include "sim/run_loop.h"
@@ -26,6 +28,17 @@ struct RunCommandOptions {
   // When set, held while this run renders video.mp4 and strip.png (with render_beside,
   // from before the simulation): runs sharing it render one video at a time.
   std::mutex* video_turn = nullptr;
+  // No progress or phase lines on stderr and no result line on stdout (a suite reports
+  // its runs itself).
+  bool quiet = false;
+};
+
+// How one of RunAll's runs ended: RunCommand's exit status (3 with the message of an
+// error it threw, 130 when interrupted) and its wall time.
+struct RunResult {
+  int status = 0;
+  std::string error;
+  double wall_s = 0.0;
 };
 
 // The controller `run` and `demo` use: the CLF-ECBF-QP walking controller with its
@@ -34,5 +47,11 @@ ControllerFactory DefaultController(const Scenario& scenario);
 
 int RunCommand(const RunCommandOptions& options);
 int DemoCommand(const std::string& out_dir);
+
+// Runs every run with `jobs` worker threads taking them in order, one video at a time
+// (the runs share one video turn). on_done, when set, is called from the worker that
+// finished run i, as soon as it has (calls may overlap).
+std::vector<RunResult> RunAll(std::vector<RunCommandOptions> runs, unsigned jobs,
+                              const std::function<void(size_t, const RunResult&)>& on_done = {});
 
 }  // namespace stonewalk
