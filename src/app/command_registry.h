@@ -19,5 +19,6 @@ void AddRenderCommands(CLI::App& app, CommandAction* selected);   // render, sna
 void AddReportCommands(CLI::App& app, CommandAction* selected);   // report
 void AddGaitCommands(CLI::App& app, CommandAction* selected);     // gait optimize
 void AddBenchCommands(CLI::App& app, CommandAction* selected);    // bench
+void AddSuiteCommands(CLI::App& app, CommandAction* selected);    // suite, suite merge
 
 }  // namespace stonewalk

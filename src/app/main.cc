@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   AddReportCommands(app, &selected);
   AddGaitCommands(app, &selected);
   AddBenchCommands(app, &selected);
+  AddSuiteCommands(app, &selected);
 
   InstallInterruptHandlers();
   InstallMujocoMessageHandlers();

@@ -1,0 +1,205 @@
+#include "suite/suite_summary.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+
+#include "core/csv.h"
+#include "core/error.h"
+#include "core/json_file.h"
+#include "suite/run_verdict.h"
+
+namespace stonewalk {
+namespace {
+
+namespace fs = std::filesystem;
+
+nlohmann::json NumberOrNull(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+}
+
+nlohmann::json BaseEntry(const SuiteRun& run, double wall_s) {
+  return {{"index", run.index},       {"name", run.name},
+          {"scenario", run.scenario_name}, {"scenario_source", run.scenario_key},
+          {"seed", run.seed},         {"steps", run.steps ? nlohmann::json(*run.steps) : nullptr},
+          {"tolerance", run.tolerance}, {"wall_s", wall_s}};
+}
+
+bool IsFile(const fs::path& path) {
+  std::error_code ec;
+  return fs::is_regular_file(path, ec);
+}
+
+}  // namespace
+
+nlohmann::json RunEntry(const SuiteRun& run, const std::string& run_dir, double wall_s) {
+  const fs::path dir(run_dir);
+  const nlohmann::json summary = ReadJson((dir / "run.json").string());
+  const RunVerdict verdict = JudgeRunDirectory(run_dir);
+  const CsvTable steps = ReadCsv((dir / "steps.csv").string());
+  const int length_error = steps.column("length_error"), width_error = steps.column("width_error");
+  double length_max = NAN, width_max = NAN;
+  for (size_t row = 0; row < steps.rows.size(); ++row) {
+    const double l = std::abs(steps.number(row, length_error));
+    const double w = std::abs(steps.number(row, width_error));
+    length_max = std::isnan(length_max) ? l : std::max(length_max, l);
+    width_max = std::isnan(width_max) ? w : std::max(width_max, w);
+  }
+  double barrier_min = NAN;
+  for (const auto& [name, value] : summary["barrier_min"].items()) {
+    if (value.is_number()) barrier_min = std::fmin(barrier_min, value.get<double>());
+  }
+  const nlohmann::json& counts = summary["counts"];
+  nlohmann::json entry = BaseEntry(run, wall_s);
+  entry["status"] = summary.value("status", "");
+  entry["passed"] = verdict.passed;
+  entry["steps_planned"] = counts.value("steps_planned", 0);
+  entry["touchdowns"] = counts.value("touchdowns", 0);
+  entry["on_stone"] = counts.value("on_stone", 0);
+  entry["within_tolerance"] = counts.value("within_tolerance", 0);
+  entry["qp_failures"] = summary["qp"].value("failures", 0);
+  entry["barrier_min"] = NumberOrNull(barrier_min);
+  entry["placement_error_max"] = {{"length", NumberOrNull(length_max)},
+                                  {"width", NumberOrNull(width_max)}};
+  entry["simulated_time_s"] = summary.value("simulated_time_s", 0.0);
+  entry["failure"] = verdict.passed
+                         ? nlohmann::json(nullptr)
+                         : nlohmann::json{{"reason", verdict.reason},
+                                          {"step", verdict.step ? nlohmann::json(*verdict.step)
+                                                                : nlohmann::json(nullptr)},
+                                          {"t", verdict.t ? NumberOrNull(*verdict.t)
+                                                          : nlohmann::json(nullptr)}};
+  entry["files"] = {{"report", IsFile(dir / "report.html")},
+                    {"video", IsFile(dir / "video.mp4")},
+                    {"strip", IsFile(dir / "strip.png")}};
+  return entry;
+}
+
+nlohmann::json ErrorEntry(const SuiteRun& run, const std::string& error, double wall_s) {
+  nlohmann::json entry = BaseEntry(run, wall_s);
+  entry["status"] = "error";
+  entry["passed"] = false;
+  entry["steps_planned"] = 0;
+  entry["touchdowns"] = 0;
+  entry["on_stone"] = 0;
+  entry["within_tolerance"] = 0;
+  entry["qp_failures"] = 0;
+  entry["barrier_min"] = nullptr;
+  entry["placement_error_max"] = {{"length", nullptr}, {"width", nullptr}};
+  entry["simulated_time_s"] = 0.0;
+  entry["failure"] = {{"reason", "internal error: " + error}, {"step", nullptr}, {"t", nullptr}};
+  entry["files"] = {{"report", false}, {"video", false}, {"strip", false}};
+  return entry;
+}
+
+nlohmann::json SuiteSummary(const Suite& suite, const std::optional<Shard>& shard,
+                            nlohmann::json entries) {
+  std::sort(entries.begin(), entries.end(), [](const nlohmann::json& a, const nlohmann::json& b) {
+    return a["index"].get<int>() < b["index"].get<int>();
+  });
+  int passed = 0, errors = 0;
+  long touchdowns = 0, within = 0;
+  double wall = 0.0;
+  std::map<std::string, std::pair<int, int>> per_scenario;  // runs, passed
+  for (const nlohmann::json& e : entries) {
+    const bool ok = e["passed"].get<bool>();
+    passed += ok;
+    errors += e["status"] == "error";
+    touchdowns += e["touchdowns"].get<long>();
+    within += e["within_tolerance"].get<long>();
+    wall += e["wall_s"].get<double>();
+    auto& [runs, scenario_passed] = per_scenario[e["scenario"].get<std::string>()];
+    ++runs;
+    scenario_passed += ok;
+  }
+  nlohmann::json scenarios = nlohmann::json::object();
+  for (const auto& [name, counts] : per_scenario) {
+    scenarios[name] = {{"runs", counts.first}, {"passed", counts.second}};
+  }
+  const int runs = static_cast<int>(entries.size());
+  return {{"format", kSuiteSummaryFormat},
+          {"suite", suite.name},
+          {"suite_file", suite.file},
+          {"suite_runs", suite.runs.size()},
+          {"shard", shard ? nlohmann::json{{"index", shard->index}, {"count", shard->count}}
+                          : nlohmann::json(nullptr)},
+          {"runs", entries},
+          {"totals",
+           {{"runs", runs},
+            {"passed", passed},
+            {"failed", runs - passed},
+            {"errors", errors},
+            {"pass_rate", runs > 0 ? static_cast<double>(passed) / runs : 0.0},
+            {"touchdowns", touchdowns},
+            {"within_tolerance", within},
+            {"wall_s", wall},
+            {"scenarios", scenarios}}}};
+}
+
+nlohmann::json MergeSummaries(const std::vector<nlohmann::json>& shards,
+                              const std::vector<std::string>& files) {
+  if (shards.empty()) throw InputError("<command line>", 0, "SHARD_DIR", "no shard directories");
+  Suite suite;
+  int count = 0;
+  std::vector<bool> seen_shard;
+  std::vector<bool> seen_run;
+  nlohmann::json entries = nlohmann::json::array();
+  for (size_t i = 0; i < shards.size(); ++i) {
+    const nlohmann::json& s = shards[i];
+    const auto fail = [&](const std::string& key, const std::string& what) {
+      throw InputError(files[i], 0, key, what);
+    };
+    if (!s.is_object() || s.value("format", "") != kSuiteSummaryFormat) {
+      fail("format", std::string("not a suite summary (expected \"") + kSuiteSummaryFormat + "\")");
+    }
+    if (!s["shard"].is_object()) fail("shard", "not a shard's summary (run with --shard K/N)");
+    const int k = s["shard"].value("index", 0), n = s["shard"].value("count", 0);
+    if (i == 0) {
+      suite.name = s.value("suite", "");
+      suite.file = s.value("suite_file", "");
+      suite.runs.resize(s.value("suite_runs", size_t{0}));
+      count = n;
+      seen_shard.assign(static_cast<size_t>(std::max(n, 0)) + 1, false);
+      seen_run.assign(suite.runs.size(), false);
+    }
+    if (s.value("suite", "") != suite.name || s.value("suite_file", "") != suite.file ||
+        s.value("suite_runs", size_t{0}) != suite.runs.size()) {
+      fail("suite", "a shard of another suite than " + files[0]);
+    }
+    if (n != count || k < 1 || k > n) fail("shard", "not one of " + std::to_string(count) + " shards");
+    if (seen_shard[static_cast<size_t>(k)]) fail("shard", "shard " + std::to_string(k) + " twice");
+    seen_shard[static_cast<size_t>(k)] = true;
+    for (const nlohmann::json& e : s["runs"]) {
+      const int index = e.value("index", -1);
+      if (index < 0 || static_cast<size_t>(index) >= seen_run.size() ||
+          seen_run[static_cast<size_t>(index)]) {
+        fail("runs", "run " + e.value("name", std::string("?")) + " is not this suite's or twice");
+      }
+      seen_run[static_cast<size_t>(index)] = true;
+      entries.push_back(e);
+    }
+  }
+  for (int k = 1; k <= count; ++k) {
+    if (!seen_shard[static_cast<size_t>(k)]) {
+      throw InputError("<command line>", 0, "SHARD_DIR",
+                       "shard " + std::to_string(k) + "/" + std::to_string(count) + " is missing");
+    }
+  }
+  for (size_t index = 0; index < seen_run.size(); ++index) {
+    if (!seen_run[index]) {
+      throw InputError("<command line>", 0, "SHARD_DIR",
+                       "the shards hold " + std::to_string(entries.size()) + " of the suite's " +
+                           std::to_string(seen_run.size()) + " runs");
+    }
+  }
+  return SuiteSummary(suite, std::nullopt, entries);
+}
+
+int SuiteExitStatus(const nlohmann::json& summary) {
+  const nlohmann::json& totals = summary["totals"];
+  if (totals["errors"].get<int>() > 0) return 3;
+  return totals["failed"].get<int>() > 0 ? 1 : 0;
+}
+
+}  // namespace stonewalk
