@@ -192,7 +192,21 @@ std::string RunReportHtml(const RunMetrics& m, bool has_strip, bool has_video) {
   }
   html << "<h2>Video</h2>\n";
   if (has_video) {
-    html << "<video src=\"video.mp4\" controls></video>\n";
+    // The strip is the poster; the page records the video's duration once its metadata
+    // has loaded (data-video-duration, read back by the headless-browser test).
+    html << "<video id=\"run-video\" src=\"video.mp4\"" << (has_strip ? " poster=\"strip.png\"" : "")
+         << " controls preload=\"metadata\"></video>\n"
+            "<script>\n"
+            "(function () {\n"
+            "  var video = document.getElementById('run-video');\n"
+            "  video.addEventListener('loadedmetadata', function () {\n"
+            "    document.body.setAttribute('data-video-duration', String(video.duration));\n"
+            "  });\n"
+            "  video.addEventListener('error', function () {\n"
+            "    document.body.setAttribute('data-video-error', String(video.error && video.error.code));\n"
+            "  });\n"
+            "})();\n"
+            "</script>\n";
   } else {
     html << "<p>No video.mp4 in this run (run without <code>--no-video</code> to get "
             "one).</p>\n";
