@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <utility>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -230,7 +231,8 @@ std::vector<GoldenImage> LoadGoldenImages(const std::string& golden_dir) {
 
 SnapshotComparison CompareSnapshots(const RunFiles& run, const std::vector<GoldenImage>& goldens,
                                     const std::string& out_dir,
-                                    const CompareThresholds& thresholds) {
+                                    const CompareThresholds& thresholds,
+                                    std::vector<cv::Mat>* rendered_frames) {
   if (!out_dir.empty()) fs::create_directories(out_dir);
   // Render the frames of each golden size with one renderer.
   std::vector<cv::Mat> actual(goldens.size());
@@ -267,6 +269,7 @@ SnapshotComparison CompareSnapshots(const RunFiles& run, const std::vector<Golde
     comparison.frames.push_back(frame);
   }
   if (!out_dir.empty()) WriteComparisonIndex(comparison, out_dir);
+  if (rendered_frames) *rendered_frames = std::move(actual);
   return comparison;
 }
 

@@ -119,9 +119,12 @@ std::vector<GoldenImage> LoadGoldenImages(const std::string& golden_dir);
 
 // Renders the run at each golden image's time and size and compares the frames
 // (image_compare.h). When out_dir is not empty, writes into it the diff image and
-// the side-by-side HTML page of each mismatch, and index.html over all frames.
+// the side-by-side HTML page of each mismatch, and index.html over all frames. When
+// `rendered` is set, it receives the frame rendered for each golden (empty for a golden
+// whose name encodes no time), so a caller can replace the goldens that differ.
 SnapshotComparison CompareSnapshots(const RunFiles& run, const std::vector<GoldenImage>& goldens,
                                     const std::string& out_dir,
-                                    const CompareThresholds& thresholds = {});
+                                    const CompareThresholds& thresholds = {},
+                                    std::vector<cv::Mat>* rendered = nullptr);
 
 }  // namespace stonewalk

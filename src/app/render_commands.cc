@@ -1,6 +1,8 @@
 // `stonewalk render` and `stonewalk snapshot`: rendering a run directory again.
 // Every input file is read (and rejected with InputError, exit 2) before any output
 // exists; outputs are written into a staging directory and renamed into place.
+#include <unistd.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -32,6 +34,7 @@ struct SnapshotCommandOptions {
   int width = 0;
   int height = 0;
   CompareThresholds thresholds;
+  bool update = false;  // with --compare: rewrite the goldens that differ
 };
 
 // Writes video.mp4 and strip.png into the run directory, each replacing the old file
@@ -102,12 +105,57 @@ int CompareSnapshotsCommand(const SnapshotCommandOptions& options, const RunFile
   return comparison.passed ? 0 : 1;
 }
 
+// Rewrites each golden that differs with the frame rendered now (each file replaced
+// only once its new PNG is complete) and leaves the matching ones as they were.
+int UpdateGoldensCommand(const SnapshotCommandOptions& options, const RunFiles& run,
+                         const std::vector<GoldenImage>& goldens) {
+  std::vector<cv::Mat> rendered;
+  const SnapshotComparison comparison =
+      CompareSnapshots(run, goldens, "", options.thresholds, &rendered);
+  int changed = 0, kept = 0, stuck = 0;
+  for (size_t i = 0; i < goldens.size(); ++i) {
+    const FrameComparison& frame = comparison.frames[i];
+    if (frame.passed) {
+      ++kept;
+      continue;
+    }
+    if (rendered[i].empty()) {
+      std::printf("%s: SSIM %.4f, differs but its name gives no time: left as it was\n",
+                  frame.name.c_str(), frame.ssim);
+      ++stuck;
+      continue;
+    }
+    const fs::path golden(goldens[i].path);
+    const fs::path staging = golden.parent_path() / ("." + golden.stem().string() + ".partial-" +
+                                                     std::to_string(getpid()) + ".png");
+    if (!cv::imwrite(staging.string(), rendered[i])) {
+      throw std::runtime_error("cannot write " + staging.string());
+    }
+    fs::rename(staging, golden);
+    std::printf("%s: SSIM %.4f, %.3f%% pixels differ: updated\n", frame.name.c_str(), frame.ssim,
+                100.0 * frame.mismatch_fraction);
+    ++changed;
+  }
+  std::printf("%s: %d golden%s updated, %d unchanged%s\n", options.compare.c_str(), changed,
+              changed == 1 ? "" : "s", kept,
+              stuck > 0 ? (", " + std::to_string(stuck) + " differ and cannot be updated").c_str()
+                        : "");
+  return stuck > 0 ? 1 : 0;
+}
+
 int SnapshotCommand(const SnapshotCommandOptions& options) {
   if (options.compare.empty() && options.out.empty()) {
     throw InputError("<command line>", 0, "--out", "give --out DIR or --compare GOLDEN_DIR");
   }
+  if (options.update && options.compare.empty()) {
+    throw InputError("<command line>", 0, "--update", "needs --compare GOLDEN_DIR");
+  }
+  if (options.update && !options.out.empty()) {
+    throw InputError("<command line>", 0, "--update", "writes no report: drop --out");
+  }
   if (options.compare.empty()) return WriteSnapshotsCommand(options, LoadRun(options.run_dir));
   const std::vector<GoldenImage> goldens = LoadGoldenImages(options.compare);
+  if (options.update) return UpdateGoldensCommand(options, LoadRun(options.run_dir), goldens);
   return CompareSnapshotsCommand(options, LoadRun(options.run_dir), goldens);
 }
 
@@ -138,6 +186,9 @@ void AddRenderCommands(CLI::App& app, CommandAction* selected) {
                            "smallest SSIM that matches (default 0.99)");
   snapshot_cmd->add_option("--pixel-tolerance", snapshot->thresholds.pixel_tolerance,
                            "per-channel difference that makes a pixel differ (default 32)");
+  snapshot_cmd->add_flag("--update", snapshot->update,
+                         "with --compare: rewrite the goldens that differ with the frames "
+                         "rendered now, print them with their SSIM, exit 0");
   snapshot_cmd->callback([=] { *selected = [snapshot] { return SnapshotCommand(*snapshot); }; });
 }
 
