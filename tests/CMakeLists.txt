@@ -12,7 +12,7 @@ function(stonewalk_test name)
                        PROPERTIES ENVIRONMENT "STONEWALK_BIN=${CMAKE_BINARY_DIR}/stonewalk")
 endfunction()
 
-foreach(dir core model terrain control gait sim app render report suite reliability fuzz)
+foreach(dir core model terrain control gait sim app render report suite ci reliability fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
