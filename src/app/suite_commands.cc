@@ -211,10 +211,13 @@ void AddSuiteCommands(CLI::App& app, CommandAction* selected) {
   auto no_video = std::make_shared<bool>(false);
   auto no_report = std::make_shared<bool>(false);
   CLI::App* suite_cmd = app.add_subcommand(
-      "suite",
-      "Run every (scenario, seed) of a suite file into DIR/<scenario>-s<seed>/ and write\n"
-      "DIR/summary.json, summary.csv, junit.xml and index.html. Exit 0 when every run passed,\n"
-      "1 when one failed, 2 for a bad suite file (nothing written)");
+      "suite", "Run every (scenario, seed) of a suite file, with a summary, junit.xml and index");
+  suite_cmd->footer(
+      "Each run goes into DIR/<scenario>-s<seed>/; DIR gets summary.json, summary.csv,\n"
+      "junit.xml and index.html. Exit 0 when every run passed, 1 when one failed, 2 for a\n"
+      "bad suite file (nothing written), 3 when a run stopped with an internal error.\n"
+      "Suite file: [suite] name; [[run]] scenario, seeds = [..] or {from, to}, steps\n"
+      "(docs/suites.md).");
   suite_cmd->add_option("FILE", suite->file,
                         "suite .toml file, or a built-in suite: paper (case1-3, seeds "
                         "1001-1020, 30 steps), demo");
