@@ -192,7 +192,7 @@ TEST(SuiteCli, TwoShardsThroughGnuParallelMergeIntoTheUnshardedSummary) {
   const Command whole = Stonewalk("suite " + suite.string() + " --out " + (dir / "whole").string() + common);
   ASSERT_EQ(whole.status, 1) << whole.out << whole.err;
   // The README's form: one shard per job, then the merge.
-  const Command sharded = Shell("cd " + dir.string() + " && parallel --halt never " + Bin() +
+  const Command sharded = Shell("cd " + dir.string() + " && parallel " + Bin() +
                                 " suite mixed.toml --out shard{} --shard {}/2" + common +
                                 " ::: 1 2");
   ASSERT_EQ(sharded.status, 1) << sharded.out << sharded.err;  // one shard has the failure
