@@ -3,6 +3,9 @@
 # Copy to .github/workflows/stonewalk.yml to use it.
 name: stonewalk suite
 on: [push, pull_request]
+permissions:
+  contents: read
+  checks: write   # the junit.xml report
 
 jobs:
   suite:
