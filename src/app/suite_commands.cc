@@ -21,6 +21,7 @@
 #include "core/error.h"
 #include "core/interrupt.h"
 #include "core/json_file.h"
+#include "core/run_directory.h"
 #include "suite/suite_file.h"
 #include "suite/suite_pages.h"
 #include "suite/suite_summary.h"
@@ -185,20 +186,37 @@ int MergeCommand(const MergeCommandOptions& options) {
       }
     }
   }
+  const bool created = !fs::exists(options.out);
   CreateOutDirectory(options.out);
   // The run directories come along, so the merged index links as an unsharded one does.
-  for (size_t i = 0; i < shards.size(); ++i) {
-    for (const nlohmann::json& run : shards[i]["runs"]) {
-      const std::string name = run["name"].get<std::string>();
-      const fs::path from = fs::path(options.shard_dirs[i]) / name;
-      const fs::path to = fs::path(options.out) / name;
-      std::error_code ec;
-      if (!fs::is_directory(from, ec) || fs::equivalent(from, to, ec)) continue;
-      ThrowIfInterrupted();
-      fs::remove_all(to);
-      fs::copy(from, to, fs::copy_options::recursive);
+  // Each is staged first (StagedDirectory refuses to replace a directory stonewalk did
+  // not write), so a refusal leaves nothing behind; then copied and renamed into place.
+  std::vector<std::unique_ptr<StagedDirectory>> staged;
+  std::vector<fs::path> sources;
+  try {
+    for (size_t i = 0; i < shards.size(); ++i) {
+      for (const nlohmann::json& run : shards[i]["runs"]) {
+        const std::string name = run["name"].get<std::string>();
+        const fs::path from = fs::path(options.shard_dirs[i]) / name;
+        const fs::path to = fs::path(options.out) / name;
+        std::error_code ec;
+        if (!fs::is_directory(from, ec) || fs::equivalent(from, to, ec)) continue;
+        staged.push_back(std::make_unique<StagedDirectory>(to.string()));
+        sources.push_back(from);
+      }
     }
+  } catch (...) {
+    staged.clear();
+    std::error_code ec;
+    if (created) fs::remove(options.out, ec);  // only when still empty
+    throw;
   }
+  for (size_t i = 0; i < staged.size(); ++i) {
+    ThrowIfInterrupted();
+    fs::copy(sources[i], staged[i]->path(),
+             fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+  }
+  for (const auto& run : staged) run->Commit();
   WriteSuitePages(options.out, merged);
   PrintTotals(merged, options.out);
   return SuiteExitStatus(merged);

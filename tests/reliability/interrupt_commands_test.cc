@@ -1,4 +1,4 @@
-// `render`, `report`, `snapshot` and `bench` stop within a second of SIGINT/SIGTERM
+// `render`, `report`, `snapshot`, `bench` and `suite` stop within a second of SIGINT/SIGTERM
 // with a message and status 130, leave their earlier outputs byte-identical and leave
 // nothing half-written (no staging directory or file) behind, like an interrupted
 // `run` (interrupt_test.cc). Each command is signalled once it is visibly working
@@ -176,6 +176,26 @@ TEST_F(InterruptCommands, BenchStopsItsDemoChild) {
   ASSERT_GT(demo_pid, 0);
   EXPECT_EQ(kill(demo_pid, 0), -1) << "the demo child still runs";
   EXPECT_EQ(errno, ESRCH);
+}
+
+// A suite stops its running runs (their staging directories go) and writes no summary:
+// the earlier summary.json in its --out stays as it was.
+TEST_F(InterruptCommands, SuiteStopsItsRunsAndKeepsTheEarlierSummary) {
+  const std::string out = root_ + "/suite";
+  fs::create_directories(out);
+  FILE* f = std::fopen((out + "/summary.json").c_str(), "w");
+  ASSERT_NE(f, nullptr);
+  std::fputs("{\"earlier\": true}\n", f);
+  std::fclose(f);
+  for (const int signal : {SIGINT, SIGTERM}) {
+    SCOPED_TRACE(signal);
+    InterruptWhenWorking(
+        {"suite", "demo", "--out", out, "--jobs", "2", "--no-video", "--no-report"},
+        [&](const Child& child) {
+          return fs::exists(out + "/flat-s1.partial-" + std::to_string(child.pid) + "/trace.csv");
+        },
+        0.2, signal, out);
+  }
 }
 
 }  // namespace

@@ -220,6 +220,16 @@ TEST(SuiteCli, TwoShardsThroughGnuParallelMergeIntoTheUnshardedSummary) {
     EXPECT_NE(bad.err.find("shard"), std::string::npos) << bad.err;
     EXPECT_FALSE(fs::exists(dir / "bad"));
   }
+  // A merge never replaces a directory stonewalk did not write.
+  const fs::path foreign = dir / "foreign";
+  fs::create_directories(foreign / "walk-s1002");
+  std::ofstream(foreign / "walk-s1002" / "notes.txt") << "mine\n";
+  const Command refused = Stonewalk("suite merge " + (dir / "shard1").string() + " " +
+                                    (dir / "shard2").string() + " --out " + foreign.string());
+  EXPECT_EQ(refused.status, 2) << refused.err;
+  EXPECT_NE(refused.err.find("not written by stonewalk"), std::string::npos) << refused.err;
+  EXPECT_EQ(ReadText(foreign / "walk-s1002" / "notes.txt"), "mine\n");
+  EXPECT_EQ(std::distance(fs::directory_iterator(foreign), fs::directory_iterator()), 1);
   fs::remove_all(dir);
 }
 
