@@ -61,7 +61,9 @@ std::string Clock(double seconds) {
 class SuiteProgress {
  public:
   SuiteProgress(std::string label, size_t total)
-      : label_(std::move(label)), total_(total), terminal_(isatty(STDERR_FILENO) == 1),
+      : label_(std::move(label)),
+        total_(total),
+        terminal_(isatty(STDERR_FILENO) == 1),
         start_(std::chrono::steady_clock::now()) {
     Show();
   }
@@ -91,10 +93,11 @@ class SuiteProgress {
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     const std::string eta =
-        done_ > 0 ? Clock(elapsed / static_cast<double>(done_) * static_cast<double>(total_ - done_))
-                  : "?";
-    std::fprintf(stderr, "\r\033[K%s: %zu/%zu runs done, %zu failed, ETA %s", label_.c_str(),
-                 done_, total_, failed_, eta.c_str());
+        done_ > 0
+            ? Clock(elapsed / static_cast<double>(done_) * static_cast<double>(total_ - done_))
+            : "?";
+    std::fprintf(stderr, "\r\033[K%s: %zu/%zu runs done, %zu failed, ETA %s", label_.c_str(), done_,
+                 total_, failed_, eta.c_str());
     std::fflush(stderr);
   }
 
@@ -144,8 +147,8 @@ int SuiteCommand(const SuiteCommandOptions& options) {
     command.quiet = true;
     commands.push_back(command);
   }
-  const unsigned jobs = options.jobs > 0 ? options.jobs
-                                         : std::max(1u, std::thread::hardware_concurrency());
+  const unsigned jobs =
+      options.jobs > 0 ? options.jobs : std::max(1u, std::thread::hardware_concurrency());
   std::string label = "suite " + suite.name;
   if (shard) label += " shard " + options.shard;
   SuiteProgress progress(label, runs.size());

@@ -77,9 +77,9 @@ RunVerdict JudgeRun(const nlohmann::json& run, const std::vector<TouchdownCheck>
   }
   const int planned = run["counts"].value("steps_planned", 0);
   if (static_cast<int>(touchdowns.size()) < planned) {
-    return Fail(std::to_string(touchdowns.size()) + " of " + std::to_string(planned) +
-                    " touchdowns",
-                static_cast<int>(touchdowns.size()), std::nullopt);
+    return Fail(
+        std::to_string(touchdowns.size()) + " of " + std::to_string(planned) + " touchdowns",
+        static_cast<int>(touchdowns.size()), std::nullopt);
   }
   const int qp_failures = run["qp"].value("failures", 0);
   if (qp_failures > 0) {
@@ -98,8 +98,8 @@ RunVerdict JudgeRun(const nlohmann::json& run, const std::vector<TouchdownCheck>
     if (!value.is_number() || value.get<double>() >= kBarrierFloor) continue;
     const std::string reason = "barrier " + name + " minimum " + Millimetres(value.get<double>()) +
                                " below " + Millimetres(kBarrierFloor);
-    const double t = first_barrier_breach ? first_barrier_breach()
-                                          : std::numeric_limits<double>::quiet_NaN();
+    const double t =
+        first_barrier_breach ? first_barrier_breach() : std::numeric_limits<double>::quiet_NaN();
     if (!std::isfinite(t)) return Fail(reason, std::nullopt, std::nullopt);
     return Fail(reason, StepAt(touchdowns, t), t);
   }
@@ -128,7 +128,8 @@ RunVerdict JudgeRunDirectory(const std::string& run_dir) {
   const fs::path dir(run_dir);
   const nlohmann::json run = ReadJson((dir / "run.json").string());
   const std::vector<TouchdownCheck> touchdowns = ReadTouchdownChecks((dir / "steps.csv").string());
-  return JudgeRun(run, touchdowns, [&] { return FirstBarrierBreach((dir / "trace.csv").string()); });
+  return JudgeRun(run, touchdowns,
+                  [&] { return FirstBarrierBreach((dir / "trace.csv").string()); });
 }
 
 }  // namespace stonewalk

@@ -25,9 +25,9 @@ struct TouchdownCheck {
 
 struct RunVerdict {
   bool passed = false;
-  std::string reason;         // empty when passed
-  std::optional<int> step;    // the step the run failed at, when known
-  std::optional<double> t;    // its simulated time [s], when known
+  std::string reason;       // empty when passed
+  std::optional<int> step;  // the step the run failed at, when known
+  std::optional<double> t;  // its simulated time [s], when known
 };
 
 // Judges a run from its run.json and steps.csv rows. `first_barrier_breach` is asked,

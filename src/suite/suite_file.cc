@@ -1,11 +1,12 @@
 #include "suite/suite_file.h"
 
+#include <toml++/toml.h>
+
 #include <charconv>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <set>
-#include <toml++/toml.h>
 
 #include "core/builtin_scenarios.h"
 #include "core/error.h"
@@ -80,8 +81,9 @@ class Reader {
     if (!node.is_integer()) Fail(node, key, "expected an integer");
     const std::int64_t value = *node.value<std::int64_t>();
     if (value < lo || value > hi) {
-      Fail(node, key, "expected an integer in [" + std::to_string(lo) + ", " +
-                          std::to_string(hi) + "], found " + std::to_string(value));
+      Fail(node, key,
+           "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+               "], found " + std::to_string(value));
     }
     return value;
   }

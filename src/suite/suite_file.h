@@ -20,11 +20,11 @@
 namespace stonewalk {
 
 struct SuiteRun {
-  int index = 0;             // position in the suite, from 0
-  std::string name;          // "<scenario>-s<seed>": its directory under the suite's --out
-  std::string scenario;      // built-in name or the scenario file's path
-  std::string scenario_key;  // the suite file's `scenario` value, as written
-  std::string scenario_name; // the scenario's name (built-in name or file stem)
+  int index = 0;              // position in the suite, from 0
+  std::string name;           // "<scenario>-s<seed>": its directory under the suite's --out
+  std::string scenario;       // built-in name or the scenario file's path
+  std::string scenario_key;   // the suite file's `scenario` value, as written
+  std::string scenario_name;  // the scenario's name (built-in name or file stem)
   std::uint64_t seed = 0;
   std::optional<int> steps;  // overrides [walk] steps
   double tolerance = 0.0;    // the scenario's foothold half-window [m]

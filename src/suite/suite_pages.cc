@@ -23,11 +23,21 @@ std::string Escape(const std::string& text) {
   std::string out;
   for (const char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
       default:
         // XML 1.0 allows no control characters but tab, newline and carriage return.
         if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' && c != '\r') {
@@ -134,9 +144,11 @@ std::string PlacementErrorSvg(const nlohmann::json& runs) {
       << "\" y2=\"" << top + plot_h << "\" stroke=\"#444\"/>\n"
       << "<text x=\"" << left - 4 << "\" y=\"" << y_of(largest / 1.1) + 4
       << "\" text-anchor=\"end\">" << Number(largest / 1.1 * 100.0, "%.1f") << "</text>\n"
-      << "<text x=\"" << left - 4 << "\" y=\"" << top + plot_h + 4 << "\" text-anchor=\"end\">0</text>\n"
+      << "<text x=\"" << left - 4 << "\" y=\"" << top + plot_h + 4
+      << "\" text-anchor=\"end\">0</text>\n"
       << "<text x=\"" << left << "\" y=\"" << height - 8
-      << "\">max |error| per run [cm]: forward (blue), lateral (orange); dashed: tolerance</text>\n";
+      << "\">max |error| per run [cm]: forward (blue), lateral (orange); dashed: "
+         "tolerance</text>\n";
   for (int i = 0; i < count; ++i) {
     const nlohmann::json& r = runs[static_cast<size_t>(i)];
     const int x = left + i * slot;
@@ -147,8 +159,9 @@ std::string PlacementErrorSvg(const nlohmann::json& runs) {
       if (v.is_number()) {
         const int y = y_of(v.get<double>());
         svg << "<rect x=\"" << x + 1 + k * bar << "\" y=\"" << y << "\" width=\"" << bar
-            << "\" height=\"" << top + plot_h - y << "\" fill=\"" << (k == 0 ? "#3465a4" : "#e8802a")
-            << "\"><title>" << Escape(r["name"].get<std::string>()) << " " << axis << " "
+            << "\" height=\"" << top + plot_h - y << "\" fill=\""
+            << (k == 0 ? "#3465a4" : "#e8802a") << "\"><title>"
+            << Escape(r["name"].get<std::string>()) << " " << axis << " "
             << Number(v.get<double>() * 100.0, "%.2f") << " cm</title></rect>\n";
       }
       ++k;
@@ -190,11 +203,12 @@ std::string SummaryCsv(const nlohmann::json& summary) {
   for (const nlohmann::json& r : summary["runs"]) {
     const nlohmann::json& failure = r["failure"];
     const bool failed = failure.is_object();
-    csv << CsvField(r["name"].get<std::string>()) << "," << CsvField(r["scenario"].get<std::string>())
-        << "," << Text(r["seed"]) << "," << Text(r["status"]) << "," << Text(r["passed"]) << ","
-        << Text(r["steps_planned"]) << "," << Text(r["touchdowns"]) << "," << Text(r["on_stone"])
-        << "," << Text(r["within_tolerance"]) << "," << Text(r["qp_failures"]) << ","
-        << Number(r["barrier_min"]) << "," << Number(r["placement_error_max"]["length"]) << ","
+    csv << CsvField(r["name"].get<std::string>()) << ","
+        << CsvField(r["scenario"].get<std::string>()) << "," << Text(r["seed"]) << ","
+        << Text(r["status"]) << "," << Text(r["passed"]) << "," << Text(r["steps_planned"]) << ","
+        << Text(r["touchdowns"]) << "," << Text(r["on_stone"]) << "," << Text(r["within_tolerance"])
+        << "," << Text(r["qp_failures"]) << "," << Number(r["barrier_min"]) << ","
+        << Number(r["placement_error_max"]["length"]) << ","
         << Number(r["placement_error_max"]["width"]) << ","
         << (failed ? CsvField(failure.value("reason", "")) : "") << ","
         << (failed ? Text(failure["step"]) : "") << "," << (failed ? Number(failure["t"]) : "")
@@ -212,9 +226,9 @@ std::string JunitXml(const nlohmann::json& summary) {
   xml << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"stonewalk\" tests=\""
       << totals["runs"].get<int>() << "\" failures=\"" << failures << "\" errors=\"" << errors
       << "\" time=\"" << Number(totals["wall_s"], "%.3f") << "\">\n  <testsuite name=\""
-      << Escape(suite) << "\" tests=\"" << totals["runs"].get<int>() << "\" failures=\""
-      << failures << "\" errors=\"" << errors << "\" skipped=\"0\" time=\""
-      << Number(totals["wall_s"], "%.3f") << "\">\n";
+      << Escape(suite) << "\" tests=\"" << totals["runs"].get<int>() << "\" failures=\"" << failures
+      << "\" errors=\"" << errors << "\" skipped=\"0\" time=\"" << Number(totals["wall_s"], "%.3f")
+      << "\">\n";
   for (const nlohmann::json& r : summary["runs"]) {
     xml << "    <testcase classname=\"" << Escape(suite + "." + r["scenario"].get<std::string>())
         << "\" name=\"" << Escape(r["name"].get<std::string>()) << "\" time=\""
@@ -239,34 +253,36 @@ std::string SuiteIndexHtml(const nlohmann::json& summary) {
   const nlohmann::json& totals = summary["totals"];
   const std::string suite = summary["suite"].get<std::string>();
   std::ostringstream html;
-  html << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>stonewalk "
-          "suite: "
-       << Escape(suite)
-       << "</title>\n<style>\n"
-          "body{font-family:sans-serif;max-width:1240px;margin:1em auto;padding:0 1em;color:#222}\n"
-          "table{border-collapse:collapse;margin:0.5em 0 1.5em}\n"
-          "th,td{border:1px solid #bbb;padding:0.25em 0.6em;text-align:left;vertical-align:middle}\n"
-          "th{background:#eee}\n.pass{color:#05792b;font-weight:bold}"
-          ".fail{color:#b00020;font-weight:bold}\n"
-          "img.thumb{max-width:320px;max-height:90px;border:1px solid #ddd}\n"
-          "svg{max-width:100%;height:auto}\n"
-          "</style>\n<script>\n"
-          "window.addEventListener('load', function () {\n"
-          "  var failed = 0;\n"
-          "  for (var i = 0; i < document.images.length; i++) {\n"
-          "    var img = document.images[i];\n"
-          "    var ok = img.complete && img.naturalWidth > 0;\n"
-          "    img.setAttribute('data-loaded', ok ? 'yes' : 'no');\n"
-          "    if (!ok) failed++;\n"
-          "  }\n"
-          "  document.body.setAttribute('data-images', String(document.images.length));\n"
-          "  document.body.setAttribute('data-images-failed', String(failed));\n"
-          "});\n"
-          "</script>\n</head>\n<body>\n";
+  html
+      << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>stonewalk "
+         "suite: "
+      << Escape(suite)
+      << "</title>\n<style>\n"
+         "body{font-family:sans-serif;max-width:1240px;margin:1em auto;padding:0 1em;color:#222}\n"
+         "table{border-collapse:collapse;margin:0.5em 0 1.5em}\n"
+         "th,td{border:1px solid #bbb;padding:0.25em 0.6em;text-align:left;vertical-align:middle}\n"
+         "th{background:#eee}\n.pass{color:#05792b;font-weight:bold}"
+         ".fail{color:#b00020;font-weight:bold}\n"
+         "img.thumb{max-width:320px;max-height:90px;border:1px solid #ddd}\n"
+         "svg{max-width:100%;height:auto}\n"
+         "</style>\n<script>\n"
+         "window.addEventListener('load', function () {\n"
+         "  var failed = 0;\n"
+         "  for (var i = 0; i < document.images.length; i++) {\n"
+         "    var img = document.images[i];\n"
+         "    var ok = img.complete && img.naturalWidth > 0;\n"
+         "    img.setAttribute('data-loaded', ok ? 'yes' : 'no');\n"
+         "    if (!ok) failed++;\n"
+         "  }\n"
+         "  document.body.setAttribute('data-images', String(document.images.length));\n"
+         "  document.body.setAttribute('data-images-failed', String(failed));\n"
+         "});\n"
+         "</script>\n</head>\n<body>\n";
   const int runs = totals["runs"].get<int>(), passed = totals["passed"].get<int>();
   html << "<h1>stonewalk suite: " << Escape(suite) << "</h1>\n<p id=\"totals\"><b>" << passed
-       << " of " << runs << " runs passed</b> (" << Number(totals["pass_rate"].get<double>() * 100.0, "%.0f")
-       << " %); " << Text(totals["within_tolerance"]) << " of " << Text(totals["touchdowns"])
+       << " of " << runs << " runs passed</b> ("
+       << Number(totals["pass_rate"].get<double>() * 100.0, "%.0f") << " %); "
+       << Text(totals["within_tolerance"]) << " of " << Text(totals["touchdowns"])
        << " touchdowns within tolerance. A run passes when it completes, every touchdown is on "
           "its stone and within tolerance, no QP fails and every barrier minimum is at least "
        << Number(kBarrierFloor * 1000.0, "%.0f") << " mm.</p>\n";

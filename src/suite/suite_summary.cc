@@ -20,10 +20,14 @@ nlohmann::json NumberOrNull(double value) {
 }
 
 nlohmann::json BaseEntry(const SuiteRun& run, double wall_s) {
-  return {{"index", run.index},       {"name", run.name},
-          {"scenario", run.scenario_name}, {"scenario_source", run.scenario_key},
-          {"seed", run.seed},         {"steps", run.steps ? nlohmann::json(*run.steps) : nullptr},
-          {"tolerance", run.tolerance}, {"wall_s", wall_s}};
+  return {{"index", run.index},
+          {"name", run.name},
+          {"scenario", run.scenario_name},
+          {"scenario_source", run.scenario_key},
+          {"seed", run.seed},
+          {"steps", run.steps ? nlohmann::json(*run.steps) : nullptr},
+          {"tolerance", run.tolerance},
+          {"wall_s", wall_s}};
 }
 
 bool IsFile(const fs::path& path) {
@@ -63,13 +67,13 @@ nlohmann::json RunEntry(const SuiteRun& run, const std::string& run_dir, double 
   entry["placement_error_max"] = {{"length", NumberOrNull(length_max)},
                                   {"width", NumberOrNull(width_max)}};
   entry["simulated_time_s"] = summary.value("simulated_time_s", 0.0);
-  entry["failure"] = verdict.passed
-                         ? nlohmann::json(nullptr)
-                         : nlohmann::json{{"reason", verdict.reason},
-                                          {"step", verdict.step ? nlohmann::json(*verdict.step)
-                                                                : nlohmann::json(nullptr)},
-                                          {"t", verdict.t ? NumberOrNull(*verdict.t)
-                                                          : nlohmann::json(nullptr)}};
+  entry["failure"] =
+      verdict.passed
+          ? nlohmann::json(nullptr)
+          : nlohmann::json{
+                {"reason", verdict.reason},
+                {"step", verdict.step ? nlohmann::json(*verdict.step) : nlohmann::json(nullptr)},
+                {"t", verdict.t ? NumberOrNull(*verdict.t) : nlohmann::json(nullptr)}};
   entry["files"] = {{"report", IsFile(dir / "report.html")},
                     {"video", IsFile(dir / "video.mp4")},
                     {"strip", IsFile(dir / "strip.png")}};
@@ -167,7 +171,8 @@ nlohmann::json MergeSummaries(const std::vector<nlohmann::json>& shards,
         s.value("suite_runs", size_t{0}) != suite.runs.size()) {
       fail("suite", "a shard of another suite than " + files[0]);
     }
-    if (n != count || k < 1 || k > n) fail("shard", "not one of " + std::to_string(count) + " shards");
+    if (n != count || k < 1 || k > n)
+      fail("shard", "not one of " + std::to_string(count) + " shards");
     if (seen_shard[static_cast<size_t>(k)]) fail("shard", "shard " + std::to_string(k) + " twice");
     seen_shard[static_cast<size_t>(k)] = true;
     for (const nlohmann::json& e : s["runs"]) {

@@ -60,7 +60,8 @@ fs::path ShortRun(const fs::path& dir, const std::string& flags) {
                                        "length = { min = 0.22, max = 0.50 }\n"
                                        "[render]\nwidth = 320\nheight = 180\nfps = 10\n";
   const fs::path run = dir / "run";
-  const Command c = Stonewalk("run " + (dir / "short.toml").string() + " --out " + run.string() + flags);
+  const Command c =
+      Stonewalk("run " + (dir / "short.toml").string() + " --out " + run.string() + flags);
   EXPECT_LE(c.status, 1) << c.err;
   return run;
 }
@@ -77,8 +78,9 @@ TEST(MediaCli, ReportVideoLoadsInChromiumWithTheRunsDuration) {
       std::string("timeout 90 ") + kChromium +
       " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run"
       " --disable-background-networking --disable-component-update --disable-sync --mute-audio"
-      " --user-data-dir=" + (dir / "profile").string() +
-      " --virtual-time-budget=10000 --dump-dom 'file://" + (run / "report.html").string() + "'");
+      " --user-data-dir=" +
+      (dir / "profile").string() + " --virtual-time-budget=10000 --dump-dom 'file://" +
+      (run / "report.html").string() + "'");
   ASSERT_EQ(dom.status, 0) << dom.err;
   std::smatch match;
   ASSERT_TRUE(std::regex_search(dom.out, match, std::regex("data-video-duration=\"([0-9.]+)\"")))
@@ -101,7 +103,9 @@ TEST(MediaCli, SnapshotUpdateRewritesOnlyTheGoldensThatDiffer) {
   const fs::path run = ShortRun(dir, " --no-video --no-report");
   const fs::path goldens = dir / "goldens";
   ASSERT_EQ(Stonewalk("snapshot " + run.string() + " --out " + goldens.string() +
-                      " --width 320 --height 180 --times 0.2,0.6,1.0").status, 0);
+                      " --width 320 --height 180 --times 0.2,0.6,1.0")
+                .status,
+            0);
   // Spoil one golden; the others must come through byte for byte.
   const fs::path spoiled = goldens / "snapshot_000600ms.png";
   cv::Mat image = cv::imread(spoiled.string(), cv::IMREAD_COLOR);
@@ -115,7 +119,8 @@ TEST(MediaCli, SnapshotUpdateRewritesOnlyTheGoldensThatDiffer) {
   const Command update =
       Stonewalk("snapshot " + run.string() + " --compare " + goldens.string() + " --update");
   EXPECT_EQ(update.status, 0) << update.out << update.err;
-  EXPECT_TRUE(std::regex_search(update.out, std::regex("snapshot_000600ms: SSIM 0\\.[0-9]+.*updated")))
+  EXPECT_TRUE(
+      std::regex_search(update.out, std::regex("snapshot_000600ms: SSIM 0\\.[0-9]+.*updated")))
       << update.out;
   EXPECT_EQ(update.out.find("snapshot_000200ms"), std::string::npos) << update.out;
   EXPECT_NE(update.out.find("1 golden updated, 2 unchanged"), std::string::npos) << update.out;
@@ -132,7 +137,9 @@ TEST(MediaCli, SnapshotUpdateRewritesOnlyTheGoldensThatDiffer) {
   EXPECT_EQ(compare.status, 0) << compare.out;
   EXPECT_NE(compare.out.find("all frames match"), std::string::npos) << compare.out;
   // --update needs --compare.
-  EXPECT_EQ(Stonewalk("snapshot " + run.string() + " --out " + (dir / "x").string() + " --update").status, 2);
+  EXPECT_EQ(
+      Stonewalk("snapshot " + run.string() + " --out " + (dir / "x").string() + " --update").status,
+      2);
   EXPECT_FALSE(fs::exists(dir / "x"));
   fs::remove_all(dir);
 }

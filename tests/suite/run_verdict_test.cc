@@ -1,8 +1,8 @@
 // The pass verdict: the README's four conditions, each on its own, with the step and
 // time a failing run broke it at.
-#include <gtest/gtest.h>
-
 #include "suite/run_verdict.h"
+
+#include <gtest/gtest.h>
 
 namespace stonewalk {
 namespace {
@@ -16,7 +16,9 @@ nlohmann::json PassingRun() {
           {"faults", {{"events", nlohmann::json::array()}}}};
 }
 
-std::vector<TouchdownCheck> TwoGoodTouchdowns() { return {{0, 0.9, true, true}, {1, 1.5, true, true}}; }
+std::vector<TouchdownCheck> TwoGoodTouchdowns() {
+  return {{0, 0.9, true, true}, {1, 1.5, true, true}};
+}
 
 TEST(RunVerdict, PassesACompleteRunWithinEveryLimit) {
   const RunVerdict v = JudgeRun(PassingRun(), TwoGoodTouchdowns());

@@ -79,12 +79,14 @@ nlohmann::json WithoutTimings(nlohmann::json summary) {
   return summary;
 }
 
-std::string ChromiumCommand(const fs::path& profile, const std::string& flags, const fs::path& page) {
+std::string ChromiumCommand(const fs::path& profile, const std::string& flags,
+                            const fs::path& page) {
   return std::string("timeout 90 ") + kChromium +
          " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run"
          " --disable-background-networking --disable-component-update --disable-sync"
-         " --hide-scrollbars --mute-audio --user-data-dir=" + profile.string() +
-         " --virtual-time-budget=10000 " + flags + " 'file://" + fs::absolute(page).string() + "'";
+         " --hide-scrollbars --mute-audio --user-data-dir=" +
+         profile.string() + " --virtual-time-budget=10000 " + flags + " 'file://" +
+         fs::absolute(page).string() + "'";
 }
 
 int Attribute(const std::string& dom, const std::string& name) {
@@ -171,8 +173,8 @@ TEST(SuiteCli, OneToppledRunFailsTheSuiteAndEveryOutputSaysWhere) {
   EXPECT_EQ(Attribute(dom.out, "data-images-failed"), 0);
   const fs::path shot = fs::absolute("suite_index_screenshot.png");
   fs::remove(shot);
-  const Command screenshot =
-      Shell(ChromiumCommand(profile, "--window-size=1280,1600 --screenshot=" + shot.string(), page));
+  const Command screenshot = Shell(
+      ChromiumCommand(profile, "--window-size=1280,1600 --screenshot=" + shot.string(), page));
   ASSERT_EQ(screenshot.status, 0) << screenshot.err;
   const cv::Mat image = cv::imread(shot.string(), cv::IMREAD_COLOR);
   ASSERT_FALSE(image.empty());
@@ -189,15 +191,17 @@ TEST(SuiteCli, TwoShardsThroughGnuParallelMergeIntoTheUnshardedSummary) {
   fs::remove_all(dir);
   const fs::path suite = WriteMixedSuite(dir);
   const std::string common = " --no-video --no-report --jobs 1";
-  const Command whole = Stonewalk("suite " + suite.string() + " --out " + (dir / "whole").string() + common);
+  const Command whole =
+      Stonewalk("suite " + suite.string() + " --out " + (dir / "whole").string() + common);
   ASSERT_EQ(whole.status, 1) << whole.out << whole.err;
   // The README's form: one shard per job, then the merge.
-  const Command sharded = Shell("cd " + dir.string() + " && parallel " + Bin() +
-                                " suite mixed.toml --out shard{} --shard {}/2" + common +
-                                " ::: 1 2");
+  const Command sharded =
+      Shell("cd " + dir.string() + " && parallel " + Bin() +
+            " suite mixed.toml --out shard{} --shard {}/2" + common + " ::: 1 2");
   ASSERT_EQ(sharded.status, 1) << sharded.out << sharded.err;  // one shard has the failure
-  const Command merged = Stonewalk("suite merge " + (dir / "shard1").string() + " " +
-                                   (dir / "shard2").string() + " --out " + (dir / "merged").string());
+  const Command merged =
+      Stonewalk("suite merge " + (dir / "shard1").string() + " " + (dir / "shard2").string() +
+                " --out " + (dir / "merged").string());
   ASSERT_EQ(merged.status, 1) << merged.out << merged.err;
   const nlohmann::json one = ReadJson((dir / "whole" / "summary.json").string());
   const nlohmann::json two = ReadJson((dir / "merged" / "summary.json").string());
@@ -213,8 +217,8 @@ TEST(SuiteCli, TwoShardsThroughGnuParallelMergeIntoTheUnshardedSummary) {
             std::regex_replace(ReadText(dir / "merged" / "junit.xml"), times, ""));
 
   // A merge missing a shard, or given one twice, is exit 2 and writes nothing.
-  for (const std::string& shards : {(dir / "shard1").string(),
-                                    (dir / "shard2").string() + " " + (dir / "shard2").string()}) {
+  for (const std::string& shards :
+       {(dir / "shard1").string(), (dir / "shard2").string() + " " + (dir / "shard2").string()}) {
     const Command bad = Stonewalk("suite merge " + shards + " --out " + (dir / "bad").string());
     EXPECT_EQ(bad.status, 2) << bad.err;
     EXPECT_NE(bad.err.find("shard"), std::string::npos) << bad.err;
@@ -242,10 +246,12 @@ TEST(SuiteCli, BadSuiteFilesExitTwoAndWriteNothing) {
     std::string message;
   };
   const Case cases[] = {
-      {"[suite]\nname = \"x\"\n[[run]]\nscenario = \"flat\"\nrepeat = 2\n", "bad.toml:5: run[0].repeat: unknown key"},
+      {"[suite]\nname = \"x\"\n[[run]]\nscenario = \"flat\"\nrepeat = 2\n",
+       "bad.toml:5: run[0].repeat: unknown key"},
       {"[[run]]\nscenario = \"missing.toml\"\n", "bad.toml:2: run[0].scenario"},
       {"[[run]]\nseeds = [1]\n", "bad.toml:1: run[0].scenario: missing"},
-      {"[[run]]\nscenario = \"flat\"\nseeds = { from = 20, to = 10 }\n", "bad.toml:3: run[0].seeds"},
+      {"[[run]]\nscenario = \"flat\"\nseeds = { from = 20, to = 10 }\n",
+       "bad.toml:3: run[0].seeds"},
       {"[[run]]\nscenario = \"flat\"\nseeds = { from = 1 }\n", "bad.toml:3: run[0].seeds"},
       {"[[run]]\nscenario = \"flat\"\nseeds = [\"one\"]\n", "bad.toml:3: run[0].seeds[0]"},
       {"[[run]\nscenario = \"flat\"\n", "bad.toml:1"},

@@ -1,11 +1,12 @@
 // The suite file: runs in file order, seed lists and ranges, built-in suites, shards
 // that partition the runs, and errors that name file, line and key.
+#include "suite/suite_file.h"
+
 #include <gtest/gtest.h>
 
 #include <set>
 
 #include "core/error.h"
-#include "suite/suite_file.h"
 
 namespace stonewalk {
 namespace {
@@ -26,7 +27,8 @@ scenario = "flat"
                                  "/tmp/regression.toml");
   EXPECT_EQ(suite.name, "regression");
   ASSERT_EQ(suite.runs.size(), 6u);
-  const char* names[] = {"case1-s1001", "case1-s1002", "case3-s7", "case3-s8", "case3-s9", "flat-s1"};
+  const char* names[] = {"case1-s1001", "case1-s1002", "case3-s7",
+                         "case3-s8",    "case3-s9",    "flat-s1"};
   for (size_t i = 0; i < suite.runs.size(); ++i) {
     EXPECT_EQ(suite.runs[i].name, names[i]);
     EXPECT_EQ(suite.runs[i].index, static_cast<int>(i));
