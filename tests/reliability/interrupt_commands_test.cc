@@ -180,8 +180,9 @@ TEST_F(InterruptCommands, BenchStopsItsDemoChild) {
 
 // A suite stops its running runs (their staging directories go) and writes no summary:
 // the earlier summary.json in its --out stays as it was.
-TEST_F(InterruptCommands, SuiteStopsItsRunsAndKeepsTheEarlierSummary) {
-  const std::string out = root_ + "/suite";
+// (Not an InterruptCommands test: it needs none of the fixture's run.)
+TEST(InterruptSuite, StopsItsRunsAndKeepsTheEarlierSummary) {
+  const std::string out = ScratchDir("interrupt_suite");
   fs::create_directories(out);
   FILE* f = std::fopen((out + "/summary.json").c_str(), "w");
   ASSERT_NE(f, nullptr);
@@ -196,6 +197,7 @@ TEST_F(InterruptCommands, SuiteStopsItsRunsAndKeepsTheEarlierSummary) {
         },
         0.2, signal, out);
   }
+  fs::remove_all(out);
 }
 
 }  // namespace

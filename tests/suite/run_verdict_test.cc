@@ -3,9 +3,15 @@
 #include "suite/run_verdict.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
 
 namespace stonewalk {
 namespace {
+
+namespace fs = std::filesystem;
 
 nlohmann::json PassingRun() {
   return {{"status", "completed"},
@@ -74,6 +80,28 @@ TEST(RunVerdict, ATimeoutFails) {
   const RunVerdict v = JudgeRun(run, {{0, 0.9, true, true}});
   EXPECT_FALSE(v.passed);
   EXPECT_EQ(v.step, 1);
+}
+
+TEST(RunVerdict, ARunDirectorysBarrierBreachIsFoundInItsTrace) {
+  const fs::path dir = fs::temp_directory_path() /
+                       ("stonewalk_verdict_" + std::to_string(static_cast<long>(getpid())));
+  fs::create_directories(dir);
+  nlohmann::json run = PassingRun();
+  run["barrier_min"]["h2"] = -0.0015;
+  std::ofstream(dir / "run.json") << run.dump();
+  std::ofstream(dir / "steps.csv")
+      << "step,foot,t,target_length,target_width,length,width,length_error,width_error,"
+         "within_tolerance,on_stone\n0,left,0.9,0.3,0.2,0.3,0.2,0,0,1,1\n"
+         "1,right,1.5,0.3,0.2,0.3,0.2,0,0,1,1\n";
+  // h2 goes below -1 mm first at t = 1.2 s, in step 1.
+  std::ofstream(dir / "trace.csv") << "t,h1,h2,h3,h4\n1.0,0.01,0,nan,0.01\n1.1,0.01,-0.0009,nan,0\n"
+                                      "1.2,0.01,-0.0015,nan,0\n1.3,0.01,-0.0012,nan,0\n";
+  const RunVerdict v = JudgeRunDirectory(dir.string());
+  EXPECT_FALSE(v.passed);
+  EXPECT_NE(v.reason.find("h2 minimum -1.50 mm"), std::string::npos) << v.reason;
+  EXPECT_EQ(v.step, 1);
+  EXPECT_DOUBLE_EQ(*v.t, 1.2);
+  fs::remove_all(dir);
 }
 
 }  // namespace

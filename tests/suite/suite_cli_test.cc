@@ -237,6 +237,49 @@ TEST(SuiteCli, TwoShardsThroughGnuParallelMergeIntoTheUnshardedSummary) {
   fs::remove_all(dir);
 }
 
+TEST(SuiteCli, ProgressOnATerminalAndARunThatCannotBeWrittenIsAnError) {
+  if (std::system("command -v script >/dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "script (util-linux) is not installed: no terminal to test with";
+  }
+  const fs::path dir = Scratch("terminal");
+  fs::remove_all(dir);
+  const fs::path suite = WriteMixedSuite(dir);
+  // A directory stonewalk did not write stands where one run goes: that run cannot be
+  // written, the others can.
+  const fs::path out = dir / "out";
+  fs::create_directories(out / "walk-s1002");
+  std::ofstream(out / "walk-s1002" / "notes.txt") << "mine\n";
+  const fs::path typescript = dir / "typescript";
+  const Command c =
+      Shell("script -qfec '" + Bin() + " suite " + suite.string() + " --out " + out.string() +
+            " --no-video --no-report --jobs 1' " + typescript.string());
+  EXPECT_EQ(c.status, 3) << c.out << c.err;
+  const std::string terminal = ReadText(typescript);
+  EXPECT_NE(terminal.find("suite mixed: 0/3 runs done, 0 failed, ETA ?"), std::string::npos)
+      << terminal;
+  EXPECT_TRUE(
+      std::regex_search(terminal, std::regex("1/3 runs done, 0 failed, ETA [0-9]+:[0-9]{2}")))
+      << terminal;
+  EXPECT_NE(terminal.find("3/3 runs done, 2 failed"), std::string::npos) << terminal;
+
+  const nlohmann::json summary = ReadJson((out / "summary.json").string());
+  EXPECT_EQ(summary["totals"]["errors"], 1);
+  EXPECT_EQ(summary["totals"]["failed"], 2);
+  const nlohmann::json& error = summary["runs"][1];
+  EXPECT_EQ(error["status"], "error");
+  EXPECT_NE(error["failure"]["reason"].get<std::string>().find("not written by stonewalk"),
+            std::string::npos)
+      << error.dump();
+  EXPECT_EQ(ReadText(out / "walk-s1002" / "notes.txt"), "mine\n");
+  tinyxml2::XMLDocument junit;
+  ASSERT_EQ(junit.LoadFile((out / "junit.xml").c_str()), tinyxml2::XML_SUCCESS);
+  const tinyxml2::XMLElement* testsuite =
+      junit.FirstChildElement("testsuites")->FirstChildElement("testsuite");
+  EXPECT_EQ(testsuite->IntAttribute("errors"), 1);
+  EXPECT_EQ(testsuite->IntAttribute("failures"), 1);
+  fs::remove_all(dir);
+}
+
 TEST(SuiteCli, BadSuiteFilesExitTwoAndWriteNothing) {
   const fs::path dir = Scratch("bad");
   fs::remove_all(dir);
