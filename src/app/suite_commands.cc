@@ -118,9 +118,14 @@ void PrintTotals(const nlohmann::json& summary, const std::string& out_dir) {
               (fs::path(out_dir) / "index.html").c_str());
 }
 
+// --out may exist; else its parent must (as for `run`: a typo makes no directory tree).
 void CreateOutDirectory(const std::string& out) {
   std::error_code ec;
-  fs::create_directories(out, ec);
+  const fs::path parent = fs::absolute(out).parent_path();
+  if (!fs::is_directory(out, ec) && !fs::is_directory(parent, ec)) {
+    throw InputError(out, 0, "--out", "parent directory does not exist");
+  }
+  fs::create_directory(out, ec);
   if (ec || !fs::is_directory(out)) {
     throw InputError(out, 0, "--out", "cannot create the directory: " + ec.message());
   }

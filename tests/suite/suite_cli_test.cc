@@ -308,6 +308,12 @@ TEST(SuiteCli, BadSuiteFilesExitTwoAndWriteNothing) {
     EXPECT_FALSE(fs::exists(out)) << c.text;
   }
   std::ofstream(dir / "good.toml") << "[[run]]\nscenario = \"flat\"\n";
+  const Command no_parent = Stonewalk("suite " + (dir / "good.toml").string() + " --out " +
+                                      (dir / "no" / "such" / "out").string());
+  EXPECT_EQ(no_parent.status, 2) << no_parent.err;
+  EXPECT_NE(no_parent.err.find("--out: parent directory does not exist"), std::string::npos)
+      << no_parent.err;
+  EXPECT_FALSE(fs::exists(dir / "no"));
   for (const std::string args : {"--shard 3/2", "--shard x", "--jobs 0"}) {
     const Command r = Stonewalk("suite " + (dir / "good.toml").string() + " --out " +
                                 (dir / "out").string() + " " + args);
