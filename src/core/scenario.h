@@ -55,7 +55,7 @@ struct ControllerChoice {
   // goes from the gait of the step just made to the gait of the step ahead.
   bool dcm_feedback = true;
   bool swing_placement = true;
-  bool phase_from_entry = true;
+  bool phase_from_entry = false;
   bool early_unload = true;
   bool transition_blend = true;
 };

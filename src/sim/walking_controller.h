@@ -153,9 +153,11 @@ struct WalkingControllerSettings {
   // gait's own hip_start) to the gait's hip_end. After a step of another length the hip
   // enters the next gait's domains ahead of or behind their start: a short step before a
   // long one put the hip past the long gait's whole double support (τ held at 1) and 0.56
-  // of the way into its swing at lift-off. (kGait keeps the paper's τ: on its own orbit
-  // there is no such jump, and flat, seeds 1-10, lost one run of 10 with it.)
-  bool gait_phase_from_entry = true;
+  // of the way into its swing at lift-off. Off by default: with early_unload and
+  // transition_blend that no longer happens, and on tuning seeds 11-30 the library with
+  // barriers passed case 1 3/20 without it, 0/20 with it (docs/gait_library.md). (kGait
+  // keeps the paper's τ: flat, seeds 1-10, lost one run of 10 with it.)
+  bool gait_phase_from_entry = false;
   // kLibrary: each step's single-support curves go from the gait of the step just made
   // (measured, sole to sole) to the gait of the step ahead: Bézier coefficient j takes
   // the share w_j of the step ahead's (w = 0, 0, 0.2, …, 1, 1: the start and its tangent

@@ -115,19 +115,22 @@ TEST(Scenario, ControllerSwitchesAreBooleansAndTheLibraryNeedsItsReference) {
   EXPECT_EQ(e.line(), 3);
 }
 
-// The library's additions default on, switch off one by one, and are refused with
-// another reference (they would do nothing there).
+// The library's additions have their defaults (phase_from_entry off, the others on),
+// switch one by one, and are refused with another reference (they do nothing there).
 TEST(Scenario, LibraryAdditionsAreReadOnlyWithTheLibrary) {
   const Scenario on = ParseScenario("[controller]\nreference = \"library\"\n", "a.toml");
-  EXPECT_TRUE(on.controller.phase_from_entry);
+  EXPECT_FALSE(on.controller.phase_from_entry);
   EXPECT_TRUE(on.controller.early_unload);
   EXPECT_TRUE(on.controller.transition_blend);
   for (const char* key : {"phase_from_entry", "early_unload", "transition_blend"}) {
-    const std::string library = std::string("[controller]\nreference = \"library\"\n") + key + " = false\n";
-    const Scenario off = ParseScenario(library, "a.toml");
-    EXPECT_EQ(off.controller.phase_from_entry, std::string(key) != "phase_from_entry");
-    EXPECT_EQ(off.controller.early_unload, std::string(key) != "early_unload");
-    EXPECT_EQ(off.controller.transition_blend, std::string(key) != "transition_blend");
+    // Each key flips its default.
+    const bool value = std::string(key) != "phase_from_entry" ? false : true;
+    const std::string library = std::string("[controller]\nreference = \"library\"\n") + key + " = " +
+                                (value ? "true" : "false") + "\n";
+    const Scenario flipped = ParseScenario(library, "a.toml");
+    EXPECT_EQ(flipped.controller.phase_from_entry, std::string(key) == "phase_from_entry");
+    EXPECT_EQ(flipped.controller.early_unload, std::string(key) != "early_unload");
+    EXPECT_EQ(flipped.controller.transition_blend, std::string(key) != "transition_blend");
     const std::string gait = std::string("[controller]\nreference = \"gait\"\n") + key + " = false\n";
     const InputError e = ErrorOf(gait.c_str());
     EXPECT_EQ(e.key(), std::string("controller.") + key);

@@ -62,8 +62,8 @@ TEST(LibraryWalk, FlatWithoutBarriersLandsEveryStepInItsWindow) {
   EXPECT_NEAR(distance / time, 0.6, 0.1);
 }
 
-// On case-1 steps (22-50 cm, barriers off, a tuning seed) every gait swing starts at its
-// own τ = 0 (gait_phase_from_entry: the hip where it is when the swing begins), whether it
+// On case-1 steps (22-50 cm, barriers off, a tuning seed) with gait_phase_from_entry every
+// gait swing starts at its own τ = 0 (the hip where it is when the swing begins), whether it
 // begins at the lift-off or earlier, once the hip has passed double support's end
 // (gait_early_unload), when the lift-off then continues it. Before both, a short step
 // followed by a long one began its swing at τ = 0.56 and the robot missed the next stone.
@@ -77,6 +77,7 @@ TEST(LibraryWalk, EverySwingStartsAtItsOwnPhaseZeroOnVaryingSteps) {
   WalkingControllerSettings settings = DefaultWalkingControllerSettings();
   settings.reference = ReferenceSource::kLibrary;
   settings.controller.step_barriers = false;
+  settings.gait_phase_from_entry = true;
   RunSettings run_settings;
   run_settings.robot_xml = DefaultModelPath();
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "stonewalk_library_phase";
