@@ -1,5 +1,6 @@
 #include "sim/fault_monitor.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -71,22 +72,26 @@ void FaultMonitor::Check(const mjModel* m, const mjData* d, const ContactSummary
     }
   }
 
-  // Slip and tip of loaded feet: the sole's linear velocity and its tilt from vertical
-  // (stones and platform are flat-topped, so a flat sole has its z axis vertical).
+  // Slip and tip of loaded feet: how far the sole centre has moved horizontally since its
+  // load began, and its tilt from vertical (stones and platform are flat-topped, so a flat
+  // sole has its z axis vertical).
   for (size_t f = 0; f < 2; ++f) {
-    if (contacts.feet[f].normal_force < settings_.loaded_force) continue;
-    const int site = sole_site_[f];
-    mjtNum velocity[6];  // [angular; linear] in the site frame
-    mj_objectVelocity(m, d, mjOBJ_SITE, site, velocity, 0);
-    const mjtNum* rot = d->site_xmat + 9 * site;
-    // World-frame linear velocity = R * v_local.
-    double vx = 0, vy = 0;
-    for (int k = 0; k < 3; ++k) {
-      vx += rot[k] * velocity[3 + k];
-      vy += rot[3 + k] * velocity[3 + k];
+    if (contacts.feet[f].normal_force < settings_.loaded_force) {
+      load_anchor_[f].reset();
+      continue;
     }
+    const int site = sole_site_[f];
+    const mjtNum* position = d->site_xpos + 3 * site;
+    if (!load_anchor_[f]) load_anchor_[f] = std::array<double, 2>{position[0], position[1]};
+    const double slide = std::hypot(position[0] - (*load_anchor_[f])[0], position[1] - (*load_anchor_[f])[1]);
+    max_slide_[f] = std::max(max_slide_[f], slide);
     const char* foot = ToString(static_cast<Foot>(f));
-    if (std::hypot(vx, vy) > settings_.slip_speed) Report("foot_slip", foot, t, step);
+    if (slide > settings_.slip_distance) {
+      char detail[64];
+      std::snprintf(detail, sizeof(detail), "%s sole slid %.1f mm", foot, 1000.0 * slide);
+      Report("foot_slip", detail, t, step);
+    }
+    const mjtNum* rot = d->site_xmat + 9 * site;
     const double tilt = std::acos(std::min(1.0, std::max(-1.0, rot[8])));  // z_site · z_world
     if (tilt > settings_.tip_angle) Report("foot_tip", foot, t, step);
   }
@@ -134,7 +139,9 @@ nlohmann::json FaultMonitor::ToJson() const {
   }
   nlohmann::json ticks = nlohmann::json::object();
   for (const auto& [kind, count] : tick_counts_) ticks[kind] = count;
-  return {{"events", events}, {"ticks", ticks}};
+  return {{"events", events},
+          {"ticks", ticks},
+          {"max_stance_slide_m", {{"left", max_slide_[0]}, {"right", max_slide_[1]}}}};
 }
 
 }  // namespace stonewalk

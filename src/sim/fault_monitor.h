@@ -11,6 +11,7 @@
 
 #include <array>
 #include <map>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -22,7 +23,11 @@ namespace stonewalk {
 
 struct FaultSettings {
   double joint_limit_margin = 1e-3;  // hinge within this of its range [rad]
-  double slip_speed = 0.05;          // stance sole horizontal speed [m/s]
+  // A loaded sole that slides this far [m] from where it was when its load first reached
+  // loaded_force slips. (A 5 cm/s speed threshold flagged every touchdown: on flat a
+  // landing sole moved at up to 0.36 m/s in its first 3 ms under load, and 0.3 mm in all.
+  // Sole centres moved up to 8 mm on case1-3 where a sole tipped onto its edge.)
+  double slip_distance = 0.01;
   double tip_angle = 0.0873;         // stance sole tilt from its stone's normal, 5° [rad]
   double loaded_force = 50.0;        // a foot carrying this much is a stance foot [N]
 };
@@ -57,7 +62,8 @@ class FaultMonitor {
   void Record(const std::string& kind, const std::string& detail, double t, int step) {
     Report(kind, detail, t, step);
   }
-  // {"events": [...], "ticks": {kind: count}}.
+  // {"events": [...], "ticks": {kind: count}, "max_stance_slide_m": {left, right}}: the
+  // farthest each sole slid while loaded, over the run.
   nlohmann::json ToJson() const;
   const std::vector<FaultEvent>& events() const { return events_; }
 
@@ -66,6 +72,10 @@ class FaultMonitor {
 
   FaultSettings settings_;
   std::array<int, 2> sole_site_{-1, -1};
+  // Per foot: where the sole was when its load began (nullopt while unloaded) and the
+  // farthest it slid from there while loaded.
+  std::array<std::optional<std::array<double, 2>>, 2> load_anchor_;
+  std::array<double, 2> max_slide_{0.0, 0.0};
   std::vector<int> hinge_joints_;  // limited hinges (the motors' joints)
   std::vector<int> spring_joints_;
   std::array<int, 3> bad_state_warnings_{};  // MuJoCo's counts seen so far

@@ -1,6 +1,8 @@
 // The fault monitor's non-finite checks on the DURUS model: a NaN or infinite state is
 // found before anything reads it, MuJoCo's own reset of a diverged state is not
-// mistaken for a fresh start, and a non-finite torque never reaches d->ctrl.
+// mistaken for a fresh start, and a non-finite torque never reaches d->ctrl. Its slip
+// check: a loaded sole that slides more than slip_distance is reported, one that moves
+// less (or moves unloaded) is not.
 #include "sim/fault_monitor.h"
 
 #include <gtest/gtest.h>
@@ -10,6 +12,7 @@
 #include <string>
 
 #include "model/model.h"
+#include "sim/contact_monitor.h"
 
 namespace stonewalk {
 namespace {
@@ -112,6 +115,60 @@ TEST_F(NonFinite, NonFiniteTorqueIsSentAsZeroAndReported) {
   EXPECT_EQ(faults.events()[0].kind, "non_finite_torque");
   EXPECT_EQ(faults.events()[0].detail, mj_id2name(m(), mjOBJ_ACTUATOR, 0));
   EXPECT_EQ(faults.ToJson()["ticks"]["non_finite_torque"], 3);
+}
+
+// The whole robot moved sideways by hand (base x), the left sole loaded throughout: 8 mm
+// from where its load began is no slip, 12 mm is; an unloaded sole moving is none.
+TEST_F(NonFinite, LoadedSoleSlidingPastTheDistanceIsASlip) {
+  FaultMonitor faults(m());
+  ContactSummary contacts;
+  contacts.feet[static_cast<size_t>(Foot::kLeft)].normal_force = 400.0;
+  StepContext context;
+  TickRecord record;
+  record.qp_status = "ok";
+  const double x0 = d()->qpos[0];
+  const auto check_at = [&](double dx) {
+    d()->qpos[0] = x0 + dx;
+    mj_forward(m(), d());
+    faults.Check(m(), d(), contacts, context, record);
+  };
+  check_at(0.0);
+  check_at(0.008);
+  for (const FaultEvent& e : faults.events()) EXPECT_NE(e.kind, "foot_slip") << e.detail;
+  check_at(0.012);
+  ASSERT_FALSE(faults.events().empty());
+  EXPECT_EQ(faults.events().back().kind, "foot_slip");
+  EXPECT_EQ(faults.events().back().detail, "left sole slid 12.0 mm");
+  EXPECT_NEAR(faults.ToJson()["max_stance_slide_m"]["left"].get<double>(), 0.012, 1e-9);
+  // The right sole moved as much, unloaded: not a stance slide.
+  EXPECT_EQ(faults.ToJson()["max_stance_slide_m"]["right"].get<double>(), 0.0);
+}
+
+// Real contact: the standing robot on frictionless soles, pushed sideways with 100 N at
+// the pelvis, slides; the monitor sees the loaded soles go past 1 cm within 0.3 s.
+TEST_F(NonFinite, PushedRobotOnFrictionlessSolesSlips) {
+  for (const char* foot : {"left_foot", "right_foot"}) {
+    const int geom = mj_name2id(m(), mjOBJ_GEOM, foot);
+    ASSERT_GE(geom, 0);
+    model_->geom_friction[3 * geom] = 0.0;
+  }
+  const ContactMonitor contact_monitor(m());
+  FaultMonitor faults(m());
+  StepContext context;
+  TickRecord record;
+  record.qp_status = "ok";
+  const int pelvis = mj_name2id(m(), mjOBJ_BODY, "pelvis");
+  ASSERT_GE(pelvis, 0);
+  while (d()->time < 0.3) {
+    d()->xfrc_applied[6 * pelvis + 1] = 100.0;
+    mj_step(m(), d());
+    faults.Check(m(), d(), contact_monitor.Read(m(), d()), context, record);
+  }
+  bool slipped = false;
+  for (const FaultEvent& e : faults.events()) slipped = slipped || e.kind == "foot_slip";
+  EXPECT_TRUE(slipped) << faults.ToJson().dump();
+  const nlohmann::json slide = faults.ToJson()["max_stance_slide_m"];
+  EXPECT_GT(std::max(slide["left"].get<double>(), slide["right"].get<double>()), 0.01);
 }
 
 }  // namespace
