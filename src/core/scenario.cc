@@ -326,8 +326,9 @@ Scenario ParseScenario(const std::string& toml_text, const std::string& file) {
   Scenario s;
   s.name = StemOf(file);
   s.source = file;
-  TableReader top(root, "", file, {"walk", "terrain", "render", "controller", "push", "inject"});
-  for (const char* section : {"walk", "terrain", "render", "controller"}) {
+  TableReader top(root, "", file,
+                  {"walk", "terrain", "render", "controller", "model", "sensing", "push", "inject"});
+  for (const char* section : {"walk", "terrain", "render", "controller", "model", "sensing"}) {
     const toml::node* node = top.find(section);
     if (node && !node->is_table()) top.fail(*node, section, "expected a table");
   }
@@ -412,6 +413,24 @@ Scenario ParseScenario(const std::string& toml_text, const std::string& file) {
     read_bool("phase_from_entry", &s.controller.phase_from_entry);
     read_bool("early_unload", &s.controller.early_unload);
     read_bool("transition_blend", &s.controller.transition_blend);
+  }
+  if (const toml::node* model = top.find("model")) {
+    TableReader r(*model->as_table(), "model.", file,
+                  {"mass_scale", "friction", "spring_stiffness_scale", "torque_limit_scale"});
+    // Lower bounds just above 0: a massless torso, frictionless soles, springs without
+    // stiffness or motors without torque are not a model mismatch but another robot.
+    ModelMismatch& w = s.model;
+    w.mass_scale = r.number("mass_scale", w.mass_scale, 0.1, 3.0);
+    w.friction = r.number("friction", w.friction, 0.05, 3.0);
+    w.spring_stiffness_scale = r.number("spring_stiffness_scale", w.spring_stiffness_scale, 0.1, 5.0);
+    w.torque_limit_scale = r.number("torque_limit_scale", w.torque_limit_scale, 0.1, 2.0);
+  }
+  if (const toml::node* sensing = top.find("sensing")) {
+    TableReader r(*sensing->as_table(), "sensing.", file, {"latency_ticks", "joint_noise", "imu_noise"});
+    SensingSettings& k = s.sensing;
+    k.latency_ticks = static_cast<int>(r.integer("latency_ticks", k.latency_ticks, 0, 100));
+    k.joint_noise = r.number("joint_noise", k.joint_noise, 0.0, 0.1);
+    k.imu_noise = r.number("imu_noise", k.imu_noise, 0.0, 0.1);
   }
   if (const toml::node* push = top.find("push")) s.pushes = ReadPushes(*push, file);
   if (const toml::node* inject = top.find("inject")) s.injections = ReadInjections(*inject, file);

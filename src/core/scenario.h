@@ -60,6 +60,27 @@ struct ControllerChoice {
   bool transition_blend = true;
 };
 
+// [model]: how the simulated robot differs from the model the controller uses (which
+// stays nominal). Each 1 (friction 1.0, the soles' own) is the nominal model.
+struct ModelMismatch {
+  double mass_scale = 1.0;              // the torso's mass and inertia
+  double friction = 1.0;                // the soles' sliding friction coefficient
+  double spring_stiffness_scale = 1.0;  // both foot springs
+  double torque_limit_scale = 1.0;      // every motor's torque limit (the QP keeps its own)
+  bool nominal() const {
+    return mass_scale == 1.0 && friction == 1.0 && spring_stiffness_scale == 1.0 &&
+           torque_limit_scale == 1.0;
+  }
+};
+
+// [sensing]: what the controller sees of the simulated state.
+struct SensingSettings {
+  int latency_ticks = 0;     // the state the controller reads is this many control ticks old
+  double joint_noise = 0.0;  // σ of Gaussian noise on every hinge angle [rad], seeded
+  double imu_noise = 0.0;    // σ of a random pelvis rotation about each axis [rad], seeded
+  bool exact() const { return latency_ticks == 0 && joint_noise == 0.0 && imu_noise == 0.0; }
+};
+
 struct RenderSettings {
   int width = 1280;   // video and snapshot width [px]
   int height = 720;   // video and snapshot height [px]
@@ -91,6 +112,8 @@ struct Scenario {
   TerrainSettings terrain;
   RenderSettings render;
   ControllerChoice controller;  // [controller]
+  ModelMismatch model;          // [model]
+  SensingSettings sensing;      // [sensing]
   std::vector<Push> pushes;  // [[push]] tables, in time order
   std::vector<Injection> injections;  // [[inject]] tables, in time order
 };

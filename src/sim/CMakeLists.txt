@@ -15,6 +15,7 @@ target_sources(stonewalk_sim PRIVATE
   mujoco_messages.cc
   physics_tick.cc
   run_loop.cc
-  trace_writer.cc)
+  trace_writer.cc
+  world_mismatch.cc)
 target_link_libraries(stonewalk_sim PUBLIC stonewalk_model stonewalk_terrain)
 include(${CMAKE_CURRENT_LIST_DIR}/controller.cmake OPTIONAL)

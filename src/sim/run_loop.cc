@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <optional>
 
 #include "core/error.h"
 #include "core/json_file.h"
@@ -20,6 +21,7 @@
 #include "sim/hybrid_tracker.h"
 #include "sim/physics_tick.h"
 #include "sim/trace_writer.h"
+#include "sim/world_mismatch.h"
 #include "terrain/course_mesh_export.h"
 #include "terrain/polygon.h"
 #include "terrain/stones_json.h"
@@ -135,6 +137,12 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
   terrain::ExportCourseGlb(course, (fs::path(dir) / "course.glb").string());
 
   ModelPtr model = LoadModel(scene_path);
+  // [model]: the world differs from the controller's model, which is loaded apart.
+  ModelPtr controller_model;
+  if (!scenario.model.nominal()) {
+    controller_model = LoadModel(scene_path);
+    ApplyModelMismatch(scenario.model, scenario.source, model.get());
+  }
   const mjModel* m = model.get();
   DataPtr data(mj_makeData(m));
   mjData* d = data.get();
@@ -151,7 +159,13 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
     return Eigen::Vector2d(p[0], p[1]);
   };
 
-  std::unique_ptr<Controller> controller = make_controller(m, course);
+  std::unique_ptr<Controller> controller =
+      make_controller(controller_model ? controller_model.get() : m, course);
+  // [sensing]: the controller reads a delayed, noisy state of its own model.
+  std::optional<SensedState> sensed;
+  if (!scenario.sensing.exact()) {
+    sensed.emplace(controller_model ? controller_model.get() : m, scenario.sensing, scenario.terrain.seed);
+  }
   PhysicsTick physics(m);
   ContactMonitor monitor(m);
   FaultMonitor faults(m);
@@ -305,7 +319,7 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
     record = TickRecord{};
     const long allocations_before = settings.allocation_count ? settings.allocation_count() : 0;
     const auto tick_start = std::chrono::steady_clock::now();
-    controller->Tick(d, context, record);
+    controller->Tick(sensed ? sensed->Sense(d) : d, context, record);
     const auto tick_end = std::chrono::steady_clock::now();
     // Read before tick_times grows: its reallocations are the loop's, not the tick's.
     if (settings.allocation_count) {
@@ -399,6 +413,13 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
     j["additions"]["early_unload"] = scenario.controller.early_unload;
     j["additions"]["transition_blend"] = scenario.controller.transition_blend;
   }
+  j["model"] = {{"mass_scale", scenario.model.mass_scale},
+                {"friction", scenario.model.friction},
+                {"spring_stiffness_scale", scenario.model.spring_stiffness_scale},
+                {"torque_limit_scale", scenario.model.torque_limit_scale}};
+  j["sensing"] = {{"latency_ticks", scenario.sensing.latency_ticks},
+                  {"joint_noise", scenario.sensing.joint_noise},
+                  {"imu_noise", scenario.sensing.imu_noise}};
   j["vd"] = scenario.walk.speed;
   j["steps"] = scenario.walk.steps;
   j["render"] = {{"width", scenario.render.width},

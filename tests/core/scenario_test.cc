@@ -138,6 +138,42 @@ TEST(Scenario, LibraryAdditionsAreReadOnlyWithTheLibrary) {
   }
 }
 
+// [model] and [sensing]: nominal by default, read when given, and values that describe
+// another robot (no friction, a negative mass, a latency of ten seconds) are refused.
+TEST(Scenario, ModelMismatchAndSensingKeys) {
+  const Scenario plain = ParseScenario("[walk]\nsteps = 3\n", "a.toml");
+  EXPECT_TRUE(plain.model.nominal());
+  EXPECT_TRUE(plain.sensing.exact());
+  const Scenario s = ParseScenario(
+      "[model]\nmass_scale = 1.15\nfriction = 0.5\nspring_stiffness_scale = 0.7\n"
+      "torque_limit_scale = 0.8\n[sensing]\nlatency_ticks = 2\njoint_noise = 0.002\nimu_noise = 0.001\n",
+      "a.toml");
+  EXPECT_EQ(s.model.mass_scale, 1.15);
+  EXPECT_EQ(s.model.friction, 0.5);
+  EXPECT_EQ(s.model.spring_stiffness_scale, 0.7);
+  EXPECT_EQ(s.model.torque_limit_scale, 0.8);
+  EXPECT_EQ(s.sensing.latency_ticks, 2);
+  EXPECT_EQ(s.sensing.joint_noise, 0.002);
+  EXPECT_EQ(s.sensing.imu_noise, 0.001);
+  EXPECT_FALSE(s.model.nominal());
+  EXPECT_FALSE(s.sensing.exact());
+  const std::pair<const char*, const char*> bad[] = {
+      {"[model]\nmass_scale = -1\n", "model.mass_scale"},
+      {"[model]\nfriction = 0\n", "model.friction"},
+      {"[model]\nspring_stiffness_scale = 0\n", "model.spring_stiffness_scale"},
+      {"[model]\ntorque_limit_scale = 5\n", "model.torque_limit_scale"},
+      {"[model]\ndensity = 2\n", "model.density"},
+      {"[sensing]\nlatency_ticks = 10000\n", "sensing.latency_ticks"},
+      {"[sensing]\nlatency_ticks = 1.5\n", "sensing.latency_ticks"},
+      {"[sensing]\njoint_noise = -0.1\n", "sensing.joint_noise"},
+  };
+  for (const auto& [text, key] : bad) {
+    const InputError e = ErrorOf(text);
+    EXPECT_EQ(e.key(), key) << text;
+    EXPECT_EQ(e.line(), 2) << text;
+  }
+}
+
 TEST(Scenario, ControllerGaitFileIsReadFromTheScenarioDirectory) {
   EXPECT_EQ(ParseScenario("[walk]\nsteps = 3\n", "dir/a.toml").controller.gait, "");
   const char* gait = "[controller]\nreference = \"gait\"\n";
