@@ -100,7 +100,9 @@ struct DoubleSupportTiming {
 // The reference the steps track (see the header comment).
 // kLibrary: as kGait, but at the start of every gait step (the double support after a
 // touchdown) the gait is interpolated from the gait library (sim/gait_library.h) for the
-// step from the stance sole to the step's target.
+// step from the stance sole to the step's target; its swing starts on the gait of the
+// step just made (gait_transition_blend), begins once the hip has passed double
+// support's end (gait_early_unload), and the entry steps keep the planned posture.
 enum class ReferenceSource { kPlanned, kGait, kLibrary };
 
 struct WalkingControllerSettings {
