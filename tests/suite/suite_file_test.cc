@@ -7,6 +7,7 @@
 #include <set>
 
 #include "core/error.h"
+#include "core/scenario.h"
 
 namespace stonewalk {
 namespace {
@@ -47,6 +48,23 @@ TEST(SuiteFile, BuiltinSuites) {
   const Suite demo = LoadSuite("demo");
   ASSERT_EQ(demo.runs.size(), 4u);
   EXPECT_EQ(demo.runs[0].scenario, "flat");
+}
+
+// The README's comparison table comes from assets/eval/comparison.toml: every course
+// (case1-3) with each of the five controllers on the held-out seeds 1001-1020, 30 steps.
+TEST(SuiteFile, ComparisonSuiteCoversTheReadmeTable) {
+  const Suite suite = LoadSuite(STONEWALK_SOURCE_DIR "/assets/eval/comparison.toml");
+  ASSERT_EQ(suite.runs.size(), 3u * 5u * 20u);
+  std::set<std::string> scenarios;
+  for (const SuiteRun& run : suite.runs) {
+    scenarios.insert(run.scenario_name);
+    EXPECT_GE(run.seed, 1001u);
+    EXPECT_LE(run.seed, 1020u);
+    EXPECT_EQ(LoadScenario(run.scenario).walk.steps, 30) << run.scenario;
+  }
+  EXPECT_EQ(scenarios.size(), 15u);
+  EXPECT_EQ(LoadScenario(STONEWALK_SOURCE_DIR "/assets/eval/case2-library-nobarriers.toml").controller.barriers,
+            false);
 }
 
 TEST(SuiteFile, ShardsPartitionTheRuns) {
