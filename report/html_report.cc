@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/markup.h"
 #include "core/run_directory.h"
 #include "report/figures.h"
 #include "report/metrics.h"
@@ -20,28 +21,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 
 std::string Format(const char* format, double value) {
   if (!std::isfinite(value)) return "&mdash;";
@@ -91,7 +70,7 @@ class StagedFile {
 // or broken (read back by the headless-browser test).
 std::string PageStart(const std::string& title) {
   return "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" +
-         Escape(title) +
+         EscapeMarkup(title) +
          "</title>\n<style>\n"
          "body{font-family:sans-serif;max-width:1240px;margin:1em auto;padding:0 1em;"
          "color:#222}\n"
@@ -136,12 +115,12 @@ std::string MetricsTable(const RunMetrics& m) {
   std::ostringstream html;
   html << "<table id=\"metrics\">\n";
   Row(html, "status",
-      "<span class=\"" + StatusClass(m.status) + "\">" + Escape(m.status) + "</span>");
+      "<span class=\"" + StatusClass(m.status) + "\">" + EscapeMarkup(m.status) + "</span>");
   Row(html, "steps (touchdowns / stones)",
       std::to_string(m.steps) + " / " + std::to_string(m.planned_steps));
   Row(html, "missed stones", std::to_string(m.missed_stones));
   Row(html, "falls", std::to_string(m.falls));
-  if (!m.failure_reason.empty()) Row(html, "stopped because", Escape(m.failure_reason));
+  if (!m.failure_reason.empty()) Row(html, "stopped because", EscapeMarkup(m.failure_reason));
   Row(html, "forward placement error |x &minus; x<sub>target</sub>| max / mean",
       Centimetres(m.length_error_max) + " / " + Centimetres(m.length_error_mean));
   Row(html, "lateral placement error |y &minus; y<sub>target</sub>| max / mean",
@@ -153,7 +132,7 @@ std::string MetricsTable(const RunMetrics& m) {
   Row(html, "barriers h &ge; 0 throughout", BarrierVerdict(m));
   std::string statuses;
   for (const auto& [status, count] : m.qp_status_counts) {
-    statuses += (statuses.empty() ? "" : ", ") + Escape(status) + " " + std::to_string(count);
+    statuses += (statuses.empty() ? "" : ", ") + EscapeMarkup(status) + " " + std::to_string(count);
   }
   Row(html, "QP failures / QP solves / control ticks",
       std::to_string(m.qp_failures) + " / " + std::to_string(m.qp_solves) + " / " +
@@ -162,7 +141,7 @@ std::string MetricsTable(const RunMetrics& m) {
       Microseconds(m.qp_us_median) + " / " + Microseconds(m.qp_us_p99) + " / " +
           Microseconds(m.qp_us_max));
   for (const auto& [phase, seconds] : m.wall_times_s) {
-    Row(html, "wall time: " + Escape(phase), Format("%.2f s", seconds));
+    Row(html, "wall time: " + EscapeMarkup(phase), Format("%.2f s", seconds));
   }
   html << "</table>\n";
   return html.str();
@@ -171,17 +150,17 @@ std::string MetricsTable(const RunMetrics& m) {
 std::string RunReportHtml(const RunMetrics& m, bool has_strip, bool has_video) {
   std::ostringstream html;
   html << PageStart("stonewalk run: " + m.scenario);
-  html << "<h1>stonewalk run: " << Escape(m.scenario) << "</h1>\n";
-  html << "<p>scenario <b>" << Escape(m.scenario) << "</b>, seed <b>" << m.seed
-       << "</b>, status <span class=\"" << StatusClass(m.status) << "\">" << Escape(m.status)
+  html << "<h1>stonewalk run: " << EscapeMarkup(m.scenario) << "</h1>\n";
+  html << "<p>scenario <b>" << EscapeMarkup(m.scenario) << "</b>, seed <b>" << m.seed
+       << "</b>, status <span class=\"" << StatusClass(m.status) << "\">" << EscapeMarkup(m.status)
        << "</span></p>\n";
   html << "<h2>Metrics</h2>\n" << MetricsTable(m);
   html << "<h2>Figures</h2>\n";
   for (const auto& figure : FigureSet()) {
     const std::string name = figure.name;
     html << "<figure id=\"" << name << "\"><a href=\"figures/" << name
-         << ".svg\"><img src=\"figures/" << name << ".png\" alt=\"" << Escape(figure.caption)
-         << "\"></a>\n<figcaption>" << Escape(figure.caption) << " (<a href=\"figures/" << name
+         << ".svg\"><img src=\"figures/" << name << ".png\" alt=\"" << EscapeMarkup(figure.caption)
+         << "\"></a>\n<figcaption>" << EscapeMarkup(figure.caption) << " (<a href=\"figures/" << name
          << ".svg\">SVG</a>)</figcaption></figure>\n";
   }
   html << "<h2>Snapshot strip</h2>\n";
@@ -272,15 +251,15 @@ std::string IndexHtml(const fs::path& out_dir, const std::vector<std::string>& r
     const double min_h = FiniteMin({m.barrier_min.begin(), m.barrier_min.end()});
     html << "<tr><td>";
     if (IsFile(report)) {
-      html << "<a href=\"" << Escape(link) << "\">" << Escape(m.scenario) << "</a>";
+      html << "<a href=\"" << EscapeMarkup(link) << "\">" << EscapeMarkup(m.scenario) << "</a>";
     } else {
-      html << Escape(m.scenario) << " (no report)";
+      html << EscapeMarkup(m.scenario) << " (no report)";
     }
     html << " (seed " << m.seed << ")</td><td>" << paper.range << "</td><td>"
          << CmRange(m.target_length_min, m.target_length_max) << " / "
          << CmRange(m.target_width_min, m.target_width_max) << "</td><td>" << paper.result
          << "</td><td>" << m.steps << " / " << m.planned_steps << "</td><td class=\""
-         << StatusClass(m.status) << "\">" << Escape(m.status) << "</td><td>"
+         << StatusClass(m.status) << "\">" << EscapeMarkup(m.status) << "</td><td>"
          << Format("%.2f", min_h * 100.0) << "</td><td>" << BarrierVerdict(m) << "</td><td>"
          << Centimetres(m.length_error_max) << " / " << Centimetres(m.width_error_max)
          << "</td><td>" << Percent(m.within_tolerance_fraction) << "</td><td>" << m.qp_failures
@@ -293,8 +272,8 @@ std::string IndexHtml(const fs::path& out_dir, const std::vector<std::string>& r
     if (!IsFile(barriers)) continue;
     const std::string src =
         fs::relative(fs::absolute(barriers), fs::absolute(out_dir)).generic_string();
-    html << "<figure><img src=\"" << Escape(src) << "\" alt=\"barriers of "
-         << Escape(metrics[i].scenario) << "\"><figcaption>" << Escape(metrics[i].scenario)
+    html << "<figure><img src=\"" << EscapeMarkup(src) << "\" alt=\"barriers of "
+         << EscapeMarkup(metrics[i].scenario) << "\"><figcaption>" << EscapeMarkup(metrics[i].scenario)
          << ": barriers h<sub>1</sub>..h<sub>4</sub></figcaption></figure>\n";
   }
   html << "</div>\n</body>\n</html>\n";

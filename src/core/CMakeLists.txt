@@ -13,6 +13,7 @@ add_library(stonewalk_core STATIC
   csv.cc
   interrupt.cc
   json_file.cc
+  markup.cc
   run_directory.cc
   scenario.cc
   process_memory.cc

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "core/json_file.h"
+#include "core/markup.h"
 #include "suite/run_verdict.h"
 
 namespace stonewalk {
@@ -18,37 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Escapes text for XML and HTML (element text and attribute values alike).
-std::string Escape(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&apos;";
-        break;
-      default:
-        // XML 1.0 allows no control characters but tab, newline and carriage return.
-        if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' && c != '\r') {
-          out += '?';
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out;
-}
 
 // A CSV field: quoted when it holds a separator, a quote or a line break.
 std::string CsvField(const std::string& text) {
@@ -105,7 +75,7 @@ std::string PassRateSvg(const nlohmann::json& scenarios) {
     const double rate = runs > 0 ? static_cast<double>(passed) / runs : 0.0;
     const int y = top + row * (bar + gap);
     svg << "<text x=\"" << left - 8 << "\" y=\"" << y + bar - 6 << "\" text-anchor=\"end\">"
-        << Escape(name) << "</text>\n<rect x=\"" << left << "\" y=\"" << y << "\" width=\"" << span
+        << EscapeMarkup(name) << "</text>\n<rect x=\"" << left << "\" y=\"" << y << "\" width=\"" << span
         << "\" height=\"" << bar << "\" fill=\"#f3d4d8\"/>\n<rect x=\"" << left << "\" y=\"" << y
         << "\" width=\"" << static_cast<int>(std::lround(rate * span)) << "\" height=\"" << bar
         << "\" fill=\"#2e9d55\"/>\n<text x=\"" << left + span + 6 << "\" y=\"" << y + bar - 6
@@ -161,7 +131,7 @@ std::string PlacementErrorSvg(const nlohmann::json& runs) {
         svg << "<rect x=\"" << x + 1 + k * bar << "\" y=\"" << y << "\" width=\"" << bar
             << "\" height=\"" << top + plot_h - y << "\" fill=\""
             << (k == 0 ? "#3465a4" : "#e8802a") << "\"><title>"
-            << Escape(r["name"].get<std::string>()) << " " << axis << " "
+            << EscapeMarkup(r["name"].get<std::string>()) << " " << axis << " "
             << Number(v.get<double>() * 100.0, "%.2f") << " cm</title></rect>\n";
       }
       ++k;
@@ -226,12 +196,12 @@ std::string JunitXml(const nlohmann::json& summary) {
   xml << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"stonewalk\" tests=\""
       << totals["runs"].get<int>() << "\" failures=\"" << failures << "\" errors=\"" << errors
       << "\" time=\"" << Number(totals["wall_s"], "%.3f") << "\">\n  <testsuite name=\""
-      << Escape(suite) << "\" tests=\"" << totals["runs"].get<int>() << "\" failures=\"" << failures
+      << EscapeMarkup(suite) << "\" tests=\"" << totals["runs"].get<int>() << "\" failures=\"" << failures
       << "\" errors=\"" << errors << "\" skipped=\"0\" time=\"" << Number(totals["wall_s"], "%.3f")
       << "\">\n";
   for (const nlohmann::json& r : summary["runs"]) {
-    xml << "    <testcase classname=\"" << Escape(suite + "." + r["scenario"].get<std::string>())
-        << "\" name=\"" << Escape(r["name"].get<std::string>()) << "\" time=\""
+    xml << "    <testcase classname=\"" << EscapeMarkup(suite + "." + r["scenario"].get<std::string>())
+        << "\" name=\"" << EscapeMarkup(r["name"].get<std::string>()) << "\" time=\""
         << Number(r["wall_s"], "%.3f") << "\"";
     if (r["passed"].get<bool>()) {
       xml << "/>\n";
@@ -239,9 +209,9 @@ std::string JunitXml(const nlohmann::json& summary) {
     }
     const std::string element = r["status"] == "error" ? "error" : "failure";
     const std::string text = FailureText(r["failure"]);
-    xml << ">\n      <" << element << " message=\"" << Escape(text) << "\" type=\""
-        << Escape(Text(r["status"])) << "\">" << Escape(r["name"].get<std::string>()) << ": "
-        << Escape(text) << "; " << Text(r["touchdowns"]) << " of " << Text(r["steps_planned"])
+    xml << ">\n      <" << element << " message=\"" << EscapeMarkup(text) << "\" type=\""
+        << EscapeMarkup(Text(r["status"])) << "\">" << EscapeMarkup(r["name"].get<std::string>()) << ": "
+        << EscapeMarkup(text) << "; " << Text(r["touchdowns"]) << " of " << Text(r["steps_planned"])
         << " touchdowns, " << Text(r["within_tolerance"]) << " within tolerance</" << element
         << ">\n    </testcase>\n";
   }
@@ -256,7 +226,7 @@ std::string SuiteIndexHtml(const nlohmann::json& summary) {
   html
       << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>stonewalk "
          "suite: "
-      << Escape(suite)
+      << EscapeMarkup(suite)
       << "</title>\n<style>\n"
          "body{font-family:sans-serif;max-width:1240px;margin:1em auto;padding:0 1em;color:#222}\n"
          "table{border-collapse:collapse;margin:0.5em 0 1.5em}\n"
@@ -279,7 +249,7 @@ std::string SuiteIndexHtml(const nlohmann::json& summary) {
          "});\n"
          "</script>\n</head>\n<body>\n";
   const int runs = totals["runs"].get<int>(), passed = totals["passed"].get<int>();
-  html << "<h1>stonewalk suite: " << Escape(suite) << "</h1>\n<p id=\"totals\"><b>" << passed
+  html << "<h1>stonewalk suite: " << EscapeMarkup(suite) << "</h1>\n<p id=\"totals\"><b>" << passed
        << " of " << runs << " runs passed</b> ("
        << Number(totals["pass_rate"].get<double>() * 100.0, "%.0f") << " %); "
        << Text(totals["within_tolerance"]) << " of " << Text(totals["touchdowns"])
@@ -298,9 +268,9 @@ std::string SuiteIndexHtml(const nlohmann::json& summary) {
     const bool ok = r["passed"].get<bool>();
     html << "<tr class=\"" << (ok ? "run-pass" : "run-fail") << "\"><td>";
     if (files.value("report", false)) {
-      html << "<a href=\"" << Escape(name) << "/report.html\">" << Escape(name) << "</a>";
+      html << "<a href=\"" << EscapeMarkup(name) << "/report.html\">" << EscapeMarkup(name) << "</a>";
     } else {
-      html << Escape(name);
+      html << EscapeMarkup(name);
     }
     html << "</td><td class=\"" << (ok ? "pass" : "fail") << "\">" << (ok ? "pass" : "FAIL")
          << "</td><td>" << Text(r["on_stone"]) << " / " << Text(r["within_tolerance"]) << " / "
@@ -313,15 +283,15 @@ std::string SuiteIndexHtml(const nlohmann::json& summary) {
       html << (v.is_number() ? Number(v.get<double>() * 100.0, "%.2f") : "&mdash;")
            << (axis[0] == 'l' ? " / " : "");
     }
-    html << "</td><td>" << Escape(FailureText(r["failure"])) << "</td><td>"
+    html << "</td><td>" << EscapeMarkup(FailureText(r["failure"])) << "</td><td>"
          << Number(r["wall_s"], "%.1f") << "</td><td>";
     if (files.value("strip", false)) {
-      html << "<img class=\"thumb\" src=\"" << Escape(name) << "/strip.png\" alt=\"strip of "
-           << Escape(name) << "\">";
+      html << "<img class=\"thumb\" src=\"" << EscapeMarkup(name) << "/strip.png\" alt=\"strip of "
+           << EscapeMarkup(name) << "\">";
     }
     html << "</td><td>";
     if (files.value("video", false)) {
-      html << "<a href=\"" << Escape(name) << "/video.mp4\">video.mp4</a>";
+      html << "<a href=\"" << EscapeMarkup(name) << "/video.mp4\">video.mp4</a>";
     }
     html << "</td></tr>\n";
   }

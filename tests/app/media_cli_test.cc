@@ -15,6 +15,7 @@
 #include <string>
 
 #include "core/json_file.h"
+#include "support/shell_command.h"
 
 namespace stonewalk {
 namespace {
@@ -22,36 +23,12 @@ namespace {
 namespace fs = std::filesystem;
 constexpr const char* kChromium = "/usr/bin/chromium";
 
-struct Command {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
+using test::Command;
+using test::ReadText;
+using test::Scratch;
+using test::Shell;
+using test::Stonewalk;
 
-fs::path Scratch(const std::string& name) {
-  return fs::temp_directory_path() /
-         ("stonewalk_media_" + std::to_string(static_cast<long>(getpid())) + "_" + name);
-}
-
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-Command Shell(const std::string& command) {
-  const fs::path out = Scratch("stdout.txt"), err = Scratch("stderr.txt");
-  const int raw = std::system((command + " >" + out.string() + " 2>" + err.string()).c_str());
-  Command c;
-  c.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  c.out = ReadText(out);
-  c.err = ReadText(err);
-  return c;
-}
-
-Command Stonewalk(const std::string& args) {
-  const char* bin = std::getenv("STONEWALK_BIN");
-  return Shell(std::string(bin ? bin : "stonewalk") + " " + args);
-}
 
 // One step of case1's stones, at a small video size.
 fs::path ShortRun(const fs::path& dir, const std::string& flags) {

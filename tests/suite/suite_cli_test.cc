@@ -16,6 +16,7 @@
 #include <string>
 
 #include "core/json_file.h"
+#include "support/shell_command.h"
 
 namespace stonewalk {
 namespace {
@@ -23,38 +24,12 @@ namespace {
 namespace fs = std::filesystem;
 constexpr const char* kChromium = "/usr/bin/chromium";
 
-struct Command {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
+using test::Command;
+using test::ReadText;
+using test::Scratch;
+using test::Shell;
+using test::Stonewalk;
 
-fs::path Scratch(const std::string& name) {
-  return fs::temp_directory_path() /
-         ("stonewalk_suite_" + std::to_string(static_cast<long>(getpid())) + "_" + name);
-}
-
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-Command Shell(const std::string& command) {
-  const fs::path out = Scratch("stdout.txt"), err = Scratch("stderr.txt");
-  const int raw = std::system((command + " >" + out.string() + " 2>" + err.string()).c_str());
-  Command c;
-  c.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  c.out = ReadText(out);
-  c.err = ReadText(err);
-  return c;
-}
-
-std::string Bin() {
-  const char* bin = std::getenv("STONEWALK_BIN");
-  return bin ? bin : "stonewalk";
-}
-
-Command Stonewalk(const std::string& args) { return Shell(Bin() + " " + args); }
 
 // Short runs: two steps of case1's stones at a small video size, and a run pushed over
 // sideways after its first touchdown.
@@ -196,7 +171,7 @@ TEST(SuiteCli, TwoShardsThroughGnuParallelMergeIntoTheUnshardedSummary) {
   ASSERT_EQ(whole.status, 1) << whole.out << whole.err;
   // The README's form: one shard per job, then the merge.
   const Command sharded =
-      Shell("cd " + dir.string() + " && parallel " + Bin() +
+      Shell("cd " + dir.string() + " && parallel " + test::StonewalkBin() +
             " suite mixed.toml --out shard{} --shard {}/2" + common + " ::: 1 2");
   ASSERT_EQ(sharded.status, 1) << sharded.out << sharded.err;  // one shard has the failure
   const Command merged =
@@ -251,7 +226,7 @@ TEST(SuiteCli, ProgressOnATerminalAndARunThatCannotBeWrittenIsAnError) {
   std::ofstream(out / "walk-s1002" / "notes.txt") << "mine\n";
   const fs::path typescript = dir / "typescript";
   const Command c =
-      Shell("script -qfec '" + Bin() + " suite " + suite.string() + " --out " + out.string() +
+      Shell("script -qfec '" + test::StonewalkBin() + " suite " + suite.string() + " --out " + out.string() +
             " --no-video --no-report --jobs 1' " + typescript.string());
   EXPECT_EQ(c.status, 3) << c.out << c.err;
   const std::string terminal = ReadText(typescript);
