@@ -47,6 +47,19 @@ class Bezier {
   Eigen::MatrixXd coefficients_;
 };
 
+// The coefficients (one column per α_k, one row per output) of the part s ∈ [s0, 1] of
+// a Bézier, reparametrised to [0, 1], in place: de Casteljau's subdivision, whose last
+// entry of each round is a control point of the right part. No heap allocation.
+template <typename Matrix>
+void BezierTail(double s0, Matrix* coefficients) {
+  const Eigen::Index order = coefficients->cols() - 1;
+  for (Eigen::Index round = 1; round <= order; ++round) {
+    for (Eigen::Index k = 0; k + round <= order; ++k) {
+      coefficients->col(k) = (1.0 - s0) * coefficients->col(k) + s0 * coefficients->col(k + 1);
+    }
+  }
+}
+
 // Least-squares Bézier coefficients (rows × (order+1)) through samples: values column i
 // at phase s(i). Needs at least order+1 distinct phases; throws std::invalid_argument
 // otherwise. Samples of a Bézier of that order give its coefficients back exactly.

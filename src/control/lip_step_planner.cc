@@ -146,4 +146,9 @@ Eigen::Vector2d AngularMomentumZmpShift(const Eigen::Vector3d& angular_momentum_
   return Eigen::Vector2d(-angular_momentum_rate.y(), angular_momentum_rate.x()) / (mass * gravity);
 }
 
+Eigen::Vector2d DcmFeedbackZmp(const Eigen::Vector2d& planned_zmp, const Eigen::Vector2d& measured,
+                               const Eigen::Vector2d& planned, double rate, double omega) {
+  return planned_zmp + (1.0 + rate / omega) * (measured - planned);
+}
+
 }  // namespace stonewalk

@@ -128,4 +128,9 @@ void PropagateLipThrough(const LipGait& gait, const ComState& start,
 Eigen::Vector2d AngularMomentumZmpShift(const Eigen::Vector3d& angular_momentum_rate,
                                         double mass, double gravity);
 
+// The ZMP that makes the divergent component's error from its plan decay at `rate` k
+// [1/s]: ξ̇ = ω(ξ − z), so z = z_plan + (1 + k/ω)(ξ − ξ_plan).
+Eigen::Vector2d DcmFeedbackZmp(const Eigen::Vector2d& planned_zmp, const Eigen::Vector2d& measured,
+                               const Eigen::Vector2d& planned, double rate, double omega);
+
 }  // namespace stonewalk
