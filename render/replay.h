@@ -30,6 +30,8 @@ struct VideoOptions {
   std::function<void(int, int)> progress;
   // Frames waiting for the encoder at most.
   size_t queue_capacity = 8;
+  // Called with each rendered BGR frame before it is encoded; may be empty.
+  std::function<void(const cv::Mat&)> frame_rendered;
   ChaseCameraSettings camera;
   FrameSettings render;
 };

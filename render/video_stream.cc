@@ -75,6 +75,7 @@ void VideoStream::RenderCovered(bool complete) {
     }
     const double render_start = Now();
     cv::Mat frame = RenderRunFrame(scene_, renderer_, chase_.camera(), time);
+    if (options_.frame_rendered) options_.frame_rendered(frame);
     summary_.timing.render_s += Now() - render_start;
     encoding_->Push(std::move(frame));
   }

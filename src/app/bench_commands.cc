@@ -100,33 +100,51 @@ int RunShell(const std::string& command) {
   return RunChild("/bin/sh", {"sh", "-c", command}).status;
 }
 
-// Closed loop on the flat course with rendering off, on this thread (one core):
-// simulated seconds per wall second of the run loop (and of all of SimulateRun), and
-// the controller's tick time and heap allocations per tick over that real run.
-nlohmann::json MeasureClosedLoop(const fs::path& run_dir) {
-  Scenario scenario = LoadScenario("flat");
-  scenario.walk.steps = 10;
+// A closed loop with rendering off, on this thread (one core): `name` for `steps` steps
+// (0: the scenario's own) on `seed` (0: its own).
+nlohmann::json SimulateForBench(const std::string& name, int steps, std::uint64_t seed, const fs::path& run_dir) {
+  Scenario scenario = LoadScenario(name);
+  if (steps > 0) scenario.walk.steps = steps;
+  if (seed > 0) scenario.terrain.seed = seed;
   RunSettings settings;
   settings.robot_xml = DefaultModelPath();
   settings.allocation_count = HeapAllocations;  // the closed loop runs alone here
   settings.interrupted = InterruptRequested;
   fs::create_directories(run_dir);
-  const RunOutcome outcome =
-      SimulateRun(scenario, settings, DefaultController(scenario), run_dir);
+  const RunOutcome outcome = SimulateRun(scenario, settings, DefaultController(scenario), run_dir);
   ThrowIfInterrupted();
-  const nlohmann::json& run = outcome.summary;
+  return outcome.summary;
+}
+
+// The closed loop on flat (10 steps) and on case3 (seed 1001, 30 steps): simulated seconds
+// per wall second of the run loop (and of all of SimulateRun on flat), and the controller's
+// tick time, ticks over 1 ms and heap allocations per tick over each whole run.
+nlohmann::json MeasureClosedLoop(const fs::path& flat_dir, const fs::path& case3_dir) {
+  const nlohmann::json run = SimulateForBench("flat", 10, 0, flat_dir);
   const nlohmann::json& tick = run["control_tick"];
   const double simulated = run["simulated_time_s"].get<double>();
-  // The loop alone (physics, controller, trace); setup (course, scene, model compile) apart.
-  return {{"realtime_factor", simulated / run["timings"]["loop_wall_s"].get<double>()},
-          {"realtime_factor_with_setup",
-           simulated / run["timings"]["simulate_wall_s"].get<double>()},
-          {"control_tick_us",
-           {{"median", tick["median_us"]}, {"p99", tick["p99_us"]}, {"max", tick["max_us"]}}},
-          {"allocations_per_tick", tick["allocations_per_tick"]},
-          {"closed_loop_simulated_s", run["simulated_time_s"]},
-          {"closed_loop_status", run["status"]},
-          {"controller", run["controller"]}};
+  nlohmann::json j = {
+      // The loop alone (physics, controller, trace); setup (course, scene, model compile) apart.
+      {"realtime_factor", simulated / run["timings"]["loop_wall_s"].get<double>()},
+      {"realtime_factor_with_setup", simulated / run["timings"]["simulate_wall_s"].get<double>()},
+      {"control_tick_us", {{"median", tick["median_us"]}, {"p99", tick["p99_us"]}, {"max", tick["max_us"]}}},
+      {"ticks_over_1ms", tick["over_1ms"]},
+      {"allocations_per_tick", tick["allocations_per_tick"]},
+      {"closed_loop_simulated_s", run["simulated_time_s"]},
+      {"closed_loop_status", run["status"]},
+      {"controller", run["controller"]}};
+  if (case3_dir.empty()) return j;
+  const nlohmann::json stones = SimulateForBench("case3", 30, 1001, case3_dir);
+  const nlohmann::json& stones_tick = stones["control_tick"];
+  j["realtime_factor_case3"] =
+      stones["simulated_time_s"].get<double>() / stones["timings"]["loop_wall_s"].get<double>();
+  j["case3"] = {{"control_tick_us",
+                 {{"median", stones_tick["median_us"]}, {"p99", stones_tick["p99_us"]}, {"max", stones_tick["max_us"]}}},
+                {"ticks_over_1ms", stones_tick["over_1ms"]},
+                {"allocations_per_tick", stones_tick["allocations_per_tick"]},
+                {"simulated_s", stones["simulated_time_s"]},
+                {"status", stones["status"]}};
+  return j;
 }
 
 // mj_step alone on the run's own scene, from the `stand` keyframe with the motors
@@ -212,6 +230,19 @@ nlohmann::json MeasureRecordSample(const fs::path& run_dir, const fs::path& work
 // gait file it writes (optimizer.result.wall_time_s), so by default it is read from the
 // shipped gait; with --gait it is measured now, with the shipped config and its limits
 // (up to its max_wall_time), and reported with IPOPT's status whether it converged or not.
+// The gait library's build wall time, as `stonewalk gait library` recorded it in the
+// shipped library (build.wall_time_s), with its gait count.
+nlohmann::json MeasureGaitLibrary() {
+  const fs::path library = fs::path(DefaultModelPath()).parent_path() / "gait_library.json";
+  if (!fs::exists(library)) {
+    return {{"gait_library_wall_s", nullptr}, {"gait_library_source", "no " + library.string()}};
+  }
+  const nlohmann::json build = ReadJson(library.string()).value("build", nlohmann::json::object());
+  return {{"gait_library_wall_s", build.value("wall_time_s", nlohmann::json(nullptr))},
+          {"gait_library_gaits", build.value("gaits", nlohmann::json(nullptr))},
+          {"gait_library_source", library.string()}};
+}
+
 nlohmann::json MeasureGait(bool run_now) {
   const fs::path models = fs::path(DefaultModelPath()).parent_path();
   const fs::path gait_file = models / "gait_nominal.json";
@@ -264,13 +295,13 @@ int BenchCommand(const std::string& only, const std::string& json_path, bool wit
   nlohmann::json j;
   const fs::path run_dir = scratch.path / "flat";
   if (only.empty() || only == "physics") {
-    std::fprintf(stderr, "bench: closed loop on flat (rendering off)...\n");
-    j.update(MeasureClosedLoop(run_dir));
+    std::fprintf(stderr, "bench: closed loop on flat and case3 (rendering off)...\n");
+    j.update(MeasureClosedLoop(run_dir, scratch.path / "case3"));
     std::fprintf(stderr, "bench: mj_step on the same scene...\n");
     j["physics_step_us"] = MeasurePhysicsStep(run_dir);
   }
   if (only.empty() || only == "render") {
-    if (!fs::exists(run_dir / "run.json")) MeasureClosedLoop(run_dir);
+    if (!fs::exists(run_dir / "run.json")) MeasureClosedLoop(run_dir, {});
     std::fprintf(stderr, "bench: rendering 1280x720 video, then MuJoCo's record.cc sample...\n");
     j.update(MeasureRender(run_dir, scratch.path));
     j.update(MeasureRecordSample(run_dir, scratch.path));
@@ -282,6 +313,7 @@ int BenchCommand(const std::string& only, const std::string& json_path, bool wit
   if (only.empty() || only == "gait") {
     if (run_gait) std::fprintf(stderr, "bench: the gait optimisation (minutes)...\n");
     j.update(MeasureGait(run_gait));
+    j.update(MeasureGaitLibrary());
   }
   j["versions"] = {{"stonewalk", STONEWALK_VERSION}, {"mujoco", mj_versionString()}};
   const std::string text = j.dump(2);

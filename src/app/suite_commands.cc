@@ -12,6 +12,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -134,6 +135,11 @@ void CreateOutDirectory(const std::string& out) {
 int SuiteCommand(const SuiteCommandOptions& options) {
   // Everything is read and checked before the first file is written.
   const Suite suite = LoadSuite(options.file);
+  // Each scenario's controller too (its [controller.<table>] settings, a gait file).
+  std::set<std::string> checked;
+  for (const SuiteRun& run : suite.runs) {
+    if (checked.insert(run.scenario).second) DefaultController(LoadScenario(run.scenario));
+  }
   const std::optional<Shard> shard =
       options.shard.empty() ? std::nullopt : std::optional<Shard>(ParseShard(options.shard));
   const std::vector<SuiteRun> runs = shard ? ShardRuns(suite.runs, *shard) : suite.runs;

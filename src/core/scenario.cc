@@ -299,6 +299,37 @@ std::string KeyAtLine(const std::string& text, int line) {
   return JoinKey(table, "");
 }
 
+// The values of the [controller.<table>] tables (each a plain value; names are checked
+// later, by the controller's settings).
+std::vector<ControllerSettingValue> ReadControllerSettings(const toml::table& controller,
+                                                           const std::string& file) {
+  std::vector<ControllerSettingValue> values;
+  for (const auto& [table, node] : controller) {
+    if (!node.is_table()) continue;
+    for (const auto& [key, value] : *node.as_table()) {
+      ControllerSettingValue v;
+      v.table = std::string(table.str());
+      v.key = std::string(key.str());
+      v.file = file;
+      v.line = LineOf(value);
+      if (value.is_boolean()) {
+        v.kind = ControllerSettingValue::Kind::kBoolean;
+        v.boolean = *value.value<bool>();
+      } else if (value.is_integer()) {
+        v.kind = ControllerSettingValue::Kind::kInteger;
+        v.number = static_cast<double>(*value.value<int64_t>());
+      } else if (value.is_floating_point()) {
+        v.number = *value.value<double>();
+      } else {
+        throw InputError(file, v.line, "controller." + v.table + "." + v.key,
+                         "expected a number or true/false");
+      }
+      values.push_back(v);
+    }
+  }
+  return values;
+}
+
 }  // namespace
 
 const std::vector<std::string>& BuiltinScenarioNames() {
@@ -368,9 +399,14 @@ Scenario ParseScenario(const std::string& toml_text, const std::string& file) {
     s.render.fps = r.number("fps", s.render.fps, 1.0, 120.0);
   }
   if (const toml::node* controller = top.find("controller")) {
-    TableReader r(*controller->as_table(), "controller.", file,
-                  {"reference", "gait", "library", "barriers", "dcm_feedback", "swing_placement",
-                   "phase_from_entry", "early_unload", "transition_blend"});
+    std::set<std::string> known{"reference",        "gait",         "library",         "barriers",
+                                "dcm_feedback",     "swing_placement", "phase_from_entry",
+                                "early_unload",     "transition_blend"};
+    for (const auto& [name, node] : *controller->as_table()) {
+      if (node.is_table()) known.insert(std::string(name.str()));
+    }
+    TableReader r(*controller->as_table(), "controller.", file, known);
+    s.controller.settings = ReadControllerSettings(*controller->as_table(), file);
     if (const toml::node* reference = r.find("reference")) {
       const std::string value = reference->value_or(std::string());
       if (!reference->is_string() || (value != "planned" && value != "gait" && value != "library")) {

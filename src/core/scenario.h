@@ -33,6 +33,17 @@ struct TerrainSettings {
 // Which reference the walking controller tracks (sim/walking_controller.h).
 enum class ReferenceKind { kPlanned, kGait, kLibrary };
 
+// One value of a [controller.<table>] table, as the scenario file gives it.
+struct ControllerSettingValue {
+  std::string table;  // e.g. "planned"
+  std::string key;    // e.g. "samples"
+  enum class Kind { kNumber, kInteger, kBoolean } kind = Kind::kNumber;
+  double number = 0.0;  // kNumber and kInteger
+  bool boolean = false;
+  std::string file;
+  int line = 0;
+};
+
 struct ControllerChoice {
   // "planned": each step planned by the linear inverted pendulum; "gait": the optimised
   // HZD gait models/durus/gait_nominal.json after the planned first steps; "library": per
@@ -58,6 +69,10 @@ struct ControllerChoice {
   bool phase_from_entry = false;
   bool early_unload = true;
   bool transition_blend = true;
+  // The keys of the [controller.<table>] tables, in file order: each sets one of the
+  // walking controller's settings (docs/controller_settings.md). Their names and ranges
+  // are checked where the settings are made (ApplyControllerSettings), not here.
+  std::vector<ControllerSettingValue> settings;
 };
 
 // [model]: how the simulated robot differs from the model the controller uses (which

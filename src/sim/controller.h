@@ -5,6 +5,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "sim/walk_types.h"
@@ -16,6 +17,8 @@ class Controller {
   virtual ~Controller() = default;
   // Name written to run.json.
   virtual std::string name() const = 0;
+  // Its settings, written to run.json as controller_settings (null: none to report).
+  virtual nlohmann::json settings() const { return nullptr; }
   // Computes the motor command for the current state; must never leave a
   // non-finite value in record.ctrl.
   virtual void Tick(const mjData* d, const StepContext& context, TickRecord& record) = 0;

@@ -84,6 +84,7 @@ void PlannedSteps::SetPosture(double pelvis_height, double waist_pitch) {
 void PlannedSteps::BeginStart(const RobotState& state, Side stance, const StepContext& context) {
   state_ = state;
   context_ = context;
+  work_ = 0;
   stance_ = stance;
   motion_ = Motion::kStart;
   StartMotion& s = start_;
@@ -128,6 +129,7 @@ PoseTarget PlannedSteps::StartTarget(double t) const {
 void PlannedSteps::BeginSwing(const RobotState& state, Side stance, const StepContext& context) {
   state_ = state;
   context_ = context;
+  work_ = 0;
   stance_ = stance;
   motion_ = Motion::kSwing;
   swing_plan_.valid = false;
@@ -233,6 +235,7 @@ void PlannedSteps::PlanSwingTiming() {
 void PlannedSteps::BeginLoad(const RobotState& state, Side front, const StepContext& context) {
   state_ = state;
   context_ = context;
+  work_ = 0;
   stance_ = front;
   const Side rear = Opposite(front);
   const SoleKinematics& front_sole = Sole(front);
@@ -316,13 +319,18 @@ void PlannedSteps::BeginPoses(SupportDomain domain, double duration, bool with_s
 bool PlannedSteps::Advance(int budget) {
   const int n = settings_.samples;
   int left = budget > 0 ? budget : std::numeric_limits<int>::max();
+  const auto spend = [&](int units) {
+    left -= units;
+    work_ += units;
+  };
   while (stage_ == Stage::kPoses || stage_ == Stage::kSwingTiming) {
     if (left <= 0) return false;
     if (stage_ == Stage::kSwingTiming) {
-      // A stage of its own: it starts on a tick with its whole share of the budget.
+      // It cannot be split: it waits for a call with its units left (or a whole budget
+      // smaller than them).
       if (budget > 0 && left < std::min(budget, kSwingTimingUnits)) return false;
       PlanSwingTiming();
-      left -= kSwingTimingUnits;
+      spend(kSwingTimingUnits);
       continue;
     }
     if (!pose_open_) {
@@ -330,10 +338,10 @@ bool PlannedSteps::Advance(int budget) {
       solver_.Begin(stance_, Sole(stance_), Target(phase * duration_));
       pose_open_ = true;
     }
-    left -= solver_.Iterate(left);
+    spend(solver_.Iterate(left));
     if (!solver_.done()) return false;
     PoseOutputs pose = solver_.Finish();
-    left -= kPoseEndUnits;
+    spend(kPoseEndUnits);
     pose_open_ = false;
     if (with_shift_) poses_.col(sample_) = Eigen::Map<const Eigen::VectorXd>(solver_.qpos(), model_->nq);
     SetWaistOutputs(settings_.waist_pitch, &pose.value);
@@ -523,7 +531,7 @@ std::optional<Eigen::Vector2d> PlannedSteps::SwingBalanceCop(const mjData* d, do
 }
 
 std::optional<Eigen::Vector2d> PlannedSteps::LoadBalanceCop(const mjData* d, double elapsed) {
-  if (!load_plan_.valid || !ready() || motion_ != Motion::kLoad) return std::nullopt;
+  if (!load_plan_.valid) return std::nullopt;
   double height = 0.0;
   const ComState com = com_.Measure(d->qpos, d->qvel, &height);
   const LoadPlan& plan = load_plan_;

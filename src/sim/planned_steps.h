@@ -64,6 +64,10 @@ class PlannedSteps {
   // limit). True once the reference is ready.
   bool Advance(int budget);
   bool ready() const { return stage_ == Stage::kReady; }
+  // The work units the plan begun last has taken so far. One call of Advance with a
+  // budget takes at most that budget plus kPoseEndUnits (a pose whose last iteration used
+  // the budget up ends), and at most kSwingTimingUnits with a smaller budget.
+  int work() const { return work_; }
 
   // The ready reference from `elapsed` seconds into its domain on: the curves' part still
   // ahead (de Casteljau), over the time that is left. elapsed 0: the whole plan.
@@ -82,8 +86,8 @@ class PlannedSteps {
   static constexpr int kBezierOrder = 7;
   // Work units of a pose's end (forward dynamics and outputs) and of a swing's timing
   // (angular momentum, PlanStep, placement) in Advance's budget.
-  static constexpr int kPoseEndUnits = 2;
-  static constexpr int kSwingTimingUnits = 20;
+  static constexpr int kPoseEndUnits = 1;
+  static constexpr int kSwingTimingUnits = 10;
 
  private:
   enum class Motion { kStart, kSwing, kLoad, kStop };
@@ -131,6 +135,7 @@ class PlannedSteps {
   bool with_shift_ = false;
   int sample_ = 0;
   bool pose_open_ = false;
+  int work_ = 0;
 
   // What the poses follow, per motion.
   struct StartMotion {

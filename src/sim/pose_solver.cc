@@ -137,10 +137,15 @@ bool PoseSolver::Step() {
 }
 
 PoseOutputs PoseSolver::Finish() {
+  // The outputs at rest need the joint angles and the swing sole's frame only.
   mjData* s = data_.get();
   mju_zero(s->qvel, model_->nv);
-  mj_forward(model_, s);
-  adapter_.Update(s, &state_);
+  mj_kinematics(model_, s);
+  mj_comPos(model_, s);
+  mj_comVel(model_, s);
+  adapter_.ComputeKinematics(s, &state_);
+  mju_copy(state_.qpos.data(), s->qpos, model_->nq);
+  state_.qvel.setZero();
   constraints_.Evaluate(state_, SupportDomain::kSingle, stance_, &outputs_);
   return {outputs_.value, outputs_.hip_position};
 }

@@ -402,6 +402,7 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
   j["scenario_source"] = scenario.source;
   j["seed"] = scenario.terrain.seed;
   j["controller"] = controller->name();
+  j["controller_settings"] = controller->settings();
   j["reference"] = scenario.controller.reference == ReferenceKind::kLibrary ? "library"
                    : scenario.controller.reference == ReferenceKind::kGait  ? "gait"
                                                                             : "planned";
@@ -462,6 +463,7 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
       {"p99_us", tick_p99},
       {"max_us", tick_times.empty() ? 0.0
                                     : *std::max_element(tick_times.begin(), tick_times.end())},
+      {"over_1ms", std::count_if(tick_times.begin(), tick_times.end(), [](double us) { return us > 1000.0; })},
       {"allocations_per_tick",
        settings.allocation_count && ticks > 0
            ? nlohmann::json(static_cast<double>(tick_allocations) / ticks)

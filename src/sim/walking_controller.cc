@@ -25,13 +25,18 @@ WalkingController::WalkingController(const mjModel* m, const WalkingControllerSe
       planned_(m, settings, constraints_) {
   if (settings.reference == ReferenceSource::kGait || settings.reference == ReferenceSource::kLibrary) {
     gait_.emplace(m, settings, constraints_);
-    if (const auto posture = gait_->EntryPosture()) planned_.SetPosture((*posture)[0], (*posture)[1]);
+    if (const auto posture = gait_->EntryPosture()) {
+      settings_.pelvis_height = (*posture)[0];
+      settings_.waist_pitch = (*posture)[1];
+      planned_.SetPosture(settings_.pelvis_height, settings_.waist_pitch);
+    }
   }
 }
 
 void WalkingController::Tick(const mjData* d, const StepContext& context, TickRecord& record) {
   const Side stance = ToSide(context.stance);
   UpdatePhase(d, context);
+  if (planning_) AdvancePlan(d, context);
   UpdateBarriers();
   started_ = true;
   last_domain_ = context.domain;
@@ -42,10 +47,9 @@ void WalkingController::Tick(const mjData* d, const StepContext& context, TickRe
   // from when its reference began.
   StepContext inner = context;
   if (Unloading()) inner.domain = Domain::kSingleSupport;
+  inner.domain_start_time = reference_start_;
   const SupportDomain support =
       inner.domain == Domain::kSingleSupport ? SupportDomain::kSingle : SupportDomain::kDouble;
-  if (planning_) AdvancePlan(d, support, stance);
-  inner.domain_start_time = reference_start_;
   controller_.SetCopTarget(CopTarget(d, support, stance));
   if (phase_ == Phase::kGait && settings_.gait_swing_placement && support == SupportDomain::kSingle) {
     controller_.SetReference(gait_->PlaceSwing(stance, context));
@@ -111,13 +115,17 @@ void WalkingController::EnterPhase(Phase phase, double time, Side stance, const 
   }
 }
 
-void WalkingController::AdvancePlan(const mjData* d, SupportDomain domain, Side stance) {
+void WalkingController::AdvancePlan(const mjData* d, const StepContext& context) {
   if (planned_.Advance(settings_.planning_iterations_per_tick)) {
     planning_ = false;
     reference_start_ = d->time;
     controller_.SetReference(planned_.ReferenceFrom(d->time - phase_start_));
   } else if (plan_fresh_) {
-    controller_.SetReference(planned_.HoldReference(state_, domain, stance));
+    // A domain just began and its plan is not ready: the outputs go on as they are.
+    const SupportDomain domain = Unloading() || context.domain == Domain::kSingleSupport
+                                     ? SupportDomain::kSingle
+                                     : SupportDomain::kDouble;
+    controller_.SetReference(planned_.HoldReference(state_, domain, ToSide(context.stance)));
   }
   plan_fresh_ = false;
 }

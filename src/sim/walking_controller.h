@@ -46,6 +46,7 @@ class WalkingController : public Controller {
                     const WalkingControllerSettings& settings = DefaultWalkingControllerSettings());
 
   std::string name() const override { return controller_.name(); }
+  nlohmann::json settings() const override { return ControllerSettingsJson(settings_); }
   void Tick(const mjData* d, const StepContext& context, TickRecord& record) override;
 
   const ClfQpController& controller() const { return controller_; }
@@ -58,8 +59,8 @@ class WalkingController : public Controller {
   void UpdatePhase(const mjData* d, const StepContext& context);
   // Enters `phase` now; planned phases begin their plan from state_.
   void EnterPhase(Phase phase, double time, Side stance, const StepContext& context);
-  // A plan in progress goes on; the QP tracks the hold until it is ready.
-  void AdvancePlan(const mjData* d, SupportDomain domain, Side stance);
+  // A plan in progress goes on; until it is ready its domain tracks the hold.
+  void AdvancePlan(const mjData* d, const StepContext& context);
   // The step barriers and their tuning for the phase.
   void UpdateBarriers();
   // The centre-of-pressure target of this tick, if any.

@@ -1,146 +1,141 @@
-// The walking controller's settings (sim/walking_controller.h): the reference the steps
-// track, the planned steps' pendulum, timing, swing and pose settings, and the gait
-// references' feedback and placement. DefaultWalkingControllerSettings() holds the values
-// the built-in scenarios run with.
+// The walking controller's settings (sim/walking_controller.h), each with the value the
+// built-in scenarios run with. A scenario sets any of them in a [controller.<table>] table
+// (ApplyControllerSettings; the tables and keys: ControllerSettingTable(), listed with
+// their meaning and the measurements behind each value in docs/controller_settings.md),
+// and run.json records them all (ControllerSettingsJson).
 #pragma once
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "control/lip_step_planner.h"
+#include "core/scenario.h"
 #include "sim/clf_qp_controller.h"
 
 namespace stonewalk {
 
-// The double-support (load) durations LoadDuration chooses between: a touchdown that comes
-// late finds ξ ahead of the plan, and handing the centre of pressure to the front foot
-// sooner takes that back (ξ diverges from a ZMP still near the rear sole).
+// The double-support (load) durations PlannedSteps chooses between after a touchdown.
 struct DoubleSupportTiming {
-  double shortest = 0.10;  // [s]
-  double longest = 0.10;   // [s]
-  int candidates = 1;      // evenly spaced over [shortest, longest]; 1: the nominal only
+  double shortest = 0.04;  // [s]
+  double longest = 0.16;   // [s]
+  int candidates = 13;     // evenly spaced over [shortest, longest]; 1: the nominal only
   double weight = 0.04;    // cost of leaving the nominal duration [m²/s²]
 };
 
-// The reference the steps track (see the header comment).
-// kLibrary: as kGait, but at the start of every gait step (the double support after a
-// touchdown) the gait is interpolated from the gait library (sim/gait_library.h) for the
-// step from the stance sole to the step's target; its swing starts on the gait of the
-// step just made (gait_transition_blend), begins once the hip has passed double
-// support's end (gait_early_unload), and the entry steps keep the planned posture.
+// The reference the steps track (sim/walking_controller.h): the pendulum planner's, the
+// optimised gait's, or the gait library's interpolated per step.
 enum class ReferenceSource { kPlanned, kGait, kLibrary };
 
+// The QP controller's settings under the walking controller: ε 0.045, a lower O2 dome
+// (d2 0.6 m), a 5 mm window margin and the swing leg's joint-limit rows at the model's
+// ranges; the rest as ClfQpControllerSettings.
+ClfQpControllerSettings WalkingQpSettings();
+
 struct WalkingControllerSettings {
-  ClfQpControllerSettings controller;
+  ClfQpControllerSettings controller = WalkingQpSettings();
   ReferenceSource reference = ReferenceSource::kPlanned;
-  std::string gait_path;        // kGait: the gait file; empty: DefaultGaitPath()
-  std::string library_path;     // kLibrary: the gait library; empty: DefaultGaitLibraryPath()
-  // kGait, kLibrary: the swing landing is moved onto the stone (PlaceGaitSwing); off, the
-  // sole lands where the gait's own step takes it.
-  bool gait_swing_placement = true;
-  // kGait: planned steps from standing before the gait [≥ 1].
-  int gait_entry_steps = 2;
-  // kGait: the rate k [1/s] of the ξ feedback on the centre of pressure about the gait's
-  // nominal ξ(τ); 0 tracks every output (pure HZD tracking).
+  std::string gait_path;     // kGait: the gait file; empty: DefaultGaitPath()
+  std::string library_path;  // kLibrary: the gait library; empty: DefaultGaitLibraryPath()
+
+  // The optimised gaits (kGait, kLibrary; sim/gait_steps.h).
+  bool gait_swing_placement = true;  // the swing landing moved onto the stone (PlaceSwing)
+  int gait_entry_steps = 2;          // planned steps from standing before the gait [≥ 1]
+  // The rate k [1/s] of the ξ feedback on the centre of pressure about the gait's nominal
+  // ξ(τ); 0 tracks every output (pure HZD tracking).
   double gait_dcm_feedback_rate = 6.0;
-  // kGait: this long [s] after a touchdown the entry blend takes its offsets again. The
-  // touchdown is detected at the swing sole's first 20 N; MuJoCo's soft impact goes on for
-  // some milliseconds and moves the new stance knee up to 6 rad/s away from the curve
-  // (measured), which an entry blend taken at detection then leaves to the CLF. 0: no.
+  // This long [s] after a touchdown the entry blend takes its offsets again (MuJoCo's soft
+  // impact goes on for some milliseconds after the detection); 0: no.
   double gait_impact_settle = 0.008;
-  // kGait: y1 tracks the gait's own hip velocity δṗ_hip^d(τ) (FitHipVelocity; the shipped
-  // gait's spans 0.42–0.77 m/s) instead of the constant vd. Matters only where y1 is in the
-  // CLF (gait_dcm_feedback_rate 0). Off: from the earlier gait's fixed point, pure tracking
-  // made 5 steps without it and 2 with it.
+  // y1 tracks the gait's own hip velocity δṗ_hip^d(τ) instead of the constant vd (only
+  // where y1 is in the CLF, gait_dcm_feedback_rate 0).
   bool gait_hip_velocity = false;
-  // kGait: the steps on the gait have the step barriers h1..h4 (the planned ones always do).
-  // Off: the optimised swing passes close to O2's dome and inside O4's arc, and the ECBF
-  // rows then slowed every step and raised V (from the gait's own fixed point the shipped
-  // gait walked 50 steps without them and fell with them).
-  bool gait_step_barriers = false;
-  // kGait, kLibrary: the ECBF poles β, γd (eqs. (15), (24)) and the barriers' lift-off
-  // margin on the gait steps. An optimised swing approaches the barriers faster than a
-  // planned one; with the planned steps' β = γd = 20/s the rows held 40 % of the gait
-  // steps' ticks and slowed every swing (docs/gait_library.md).
+  bool gait_step_barriers = false;  // the gait steps have the step barriers h1..h4
+  // The ECBF poles β, γd (eqs. (15), (24)) and the barriers' lift-off margin on the gait
+  // steps (an optimised swing approaches the barriers faster than a planned one).
   EcbfParams gait_ecbf{40.0, 40.0};
   double gait_barrier_start_margin = 0.03;  // [m], StepBarrierParams::start_margin
-  // kGait: DomainReference::underrun of both gait domains. After a planned step the hip
-  // can still be behind the gait's τ = 0 when a domain begins (an early lift-off); held
-  // at τ = 0, the desired rates then jumped when τ left 0. 50 flat steps, seeds 1–50:
-  // 50 complete with 0.3, 34 with 0.
-  double gait_underrun = 0.3;
-  // kGait, single support: the swing sole's landing moves by the stone's miss (its target
-  // less the gait's own step from the stance sole) plus these shares (x, y) of the ξ
-  // error of GaitBalanceCop, through the end coefficients of the swing slope and leg
-  // roll (PlaceGaitSwing). 50 flat steps, seeds 1–50: all complete with every touchdown
-  // inside its window; without the ξ share 49 complete; without any placement all 50
-  // complete but 24 of 2500 touchdowns land outside their windows.
+  double gait_underrun = 0.3;  // DomainReference::underrun of both gait domains
+  // The swing landing moves by the stone's miss plus these shares (x, y) of the ξ error,
+  // through the end coefficients of the swing slope and leg roll (PlaceSwing).
   Eigen::Vector2d gait_placement_gain{0.2, 0.15};
-  // kLibrary: each gait domain's τ runs from the δp_hip measured when it begins (not the
-  // gait's own hip_start) to the gait's hip_end. After a step of another length the hip
-  // enters the next gait's domains ahead of or behind their start: a short step before a
-  // long one put the hip past the long gait's whole double support (τ held at 1) and 0.56
-  // of the way into its swing at lift-off. Off by default: with early_unload and
-  // transition_blend that no longer happens, and on tuning seeds 11-30 the library with
-  // barriers passed case 1 3/20 without it, 0/20 with it (docs/gait_library.md). (kGait
-  // keeps the paper's τ: flat, seeds 1-10, lost one run of 10 with it.)
+  // kLibrary: each gait domain's τ runs from the δp_hip measured when it begins.
   bool gait_phase_from_entry = false;
-  // kLibrary: each step's single-support curves go from the gait of the step just made
-  // (measured, sole to sole) to the gait of the step ahead: Bézier coefficient j takes
-  // the share w_j of the step ahead's (w = 0, 0, 0.2, …, 1, 1: the start and its tangent
-  // from the last step's gait, the landing and its tangent from the next one's); double
-  // support is the last step's. Off: the whole step on the gait of the step ahead.
+  // kLibrary: each swing goes from the gait of the step just made to the gait of the step
+  // ahead (Bézier coefficient j takes the share 0, 0, 0.2, …, 1, 1 of the latter).
   bool gait_transition_blend = true;
-  // kLibrary: once the hip has passed the double-support domain's hip_end, the swing
-  // curves are tracked (the rear sole is lifted) without waiting for the ds→ss guard.
+  // kLibrary: the swing begins once the hip has passed the double support's hip_end.
   bool gait_early_unload = true;
+
+  // The planned steps (kPlanned, and the entry steps and stop of the others;
+  // sim/planned_steps.h).
   double initiation_shift = 0.5;   // gait initiation: ZMP to its via point [s]
   double initiation_settle = 0.5;  // then onto the stance sole [s]
-  LipGait gait;                    // durations, nominal step (its com_height is measured, see below)
+  LipGait gait = PlanningPendulum();  // durations and nominal step (z0 is measured)
+  StepTiming timing{0.40, 0.65, 26, 0.04};  // single-support durations PlanStep may pick
+  DoubleSupportTiming load_timing;          // double-support durations after a touchdown
   double swing_clearance = 0.09;   // sole height at mid-swing [m]
-  // The swing sole pitches toe-down by up to this [rad] in the first `swing_pitch_end` of
-  // single support (θ·sin²(π s / end), flat again well before touchdown): with the knee
-  // bent and the hip still back, a world-flat sole needs the ankle at its −0.8 rad stop.
-  double swing_pitch = 0.0;
+  // Toe-down swing sole: by up to this [rad] in the first `swing_pitch_end` of single
+  // support (θ·sin²(π s / end)), flat again well before touchdown.
+  double swing_pitch = 0.1;
   double swing_pitch_end = 0.7;    // share of single support
   double landing_depth = 0.005;    // end-of-swing sole below the stance sole height [m]
-  double touchdown_speed = 0.0;    // the swing sole's planned descent speed at the end [m/s]
-  // A touchdown later than planned: the swing reference goes on along its end tangent
-  // for this share of the single-support duration (DomainReference::overrun).
-  double swing_overrun = 0.0;
+  double touchdown_speed = 0.2;    // the swing sole's planned descent speed at the end [m/s]
+  // A late touchdown: the swing reference goes on along its end tangent for this share of
+  // the single-support duration (DomainReference::overrun).
+  double swing_overrun = 0.2;
   double pelvis_height = 0.95;     // pelvis origin above the stance sole in the poses [m]
   double waist_pitch = 0.0;        // waist pitch of the poses [rad]
   double stop_time = 1.0;          // after the last stone: centre of mass to mid-feet [s]
-  // Step-to-step correction: the share of each step's divergent-component prediction
-  // error (measured at the next plan) added to the bias every later step plans with.
+  // Step-to-step correction: the share of each step's ξ prediction error (measured at the
+  // next plan) added to the bias every later step plans with.
   double dcm_correction_gain = 0.6;
-  StepTiming timing;               // single-support durations the step planner may pick
-  DoubleSupportTiming load_timing;  // double-support durations after a touchdown
-  // Foot placement inside the stone's window: the foothold moves by up to this [m] per
-  // axis to take up the divergent-component miss that u could not steer, and the aim
-  // (with the landing correction) stays within placement_limit of the target.
-  double placement_range = 0.0;
-  double placement_limit = 0.02;
-  // Step-to-step correction of where the swing sole is aimed: the share of each
-  // touchdown's error from its target (measured at the next plan) added to the offset
-  // every later step aims with, y mirrored per foot. 0: aim at the target.
-  double landing_correction_gain = 0.0;
-  // Single support: the rate k [1/s] at which the stance sole's centre of pressure steers
-  // the measured ξ back to the planned one (BalanceCop); 0 tracks every output instead.
-  double dcm_feedback_rate = 0.0;
-  // The same rate in the load part of double support, on both soles' centre of pressure
-  // (LoadBalanceCop); 0 tracks every output there.
-  double load_feedback_rate = 0.0;
-  double joint_limit_margin = 0.0;  // the poses keep this far inside each joint's range [rad]
-  int samples = 12;                // inverse-kinematics poses per reference
-  int ik_iterations = 200;         // per pose, at most
+  // The foothold moves by up to placement_range [m] per axis to take up the ξ miss u
+  // could not steer; the aim stays within placement_limit of the target.
+  double placement_range = 0.01;
+  double placement_limit = 0.015;
+  // The share of each touchdown's error from its target added to the offset every later
+  // step aims with (y mirrored per foot); 0: aim at the target.
+  double landing_correction_gain = 0.5;
+  // The rate k [1/s] at which the stance sole's centre of pressure steers ξ back to the
+  // plan in single support (SwingBalanceCop) and both soles' in the load part
+  // (LoadBalanceCop); 0 tracks every output instead.
+  double dcm_feedback_rate = 4.0;
+  double load_feedback_rate = 4.0;
+  double joint_limit_margin = 0.05;  // the poses keep this far inside each joint's range [rad]
+  int samples = 12;                  // inverse-kinematics poses per reference [≥ 8]
+  int ik_iterations = 200;           // per pose, at most
   // The planning a domain switch starts is spread over control ticks, at most this many
-  // inverse-kinematics iterations per tick (a pose's end and the step timing count as
-  // a few; PlannedSteps::Advance). Until it is done the outputs go on from where they
-  // are (PlannedSteps::HoldReference). 0: the whole plan in the switch's tick.
-  int planning_iterations_per_tick = 0;
+  // inverse-kinematics iterations per tick (PlannedSteps::Advance); until it is done the
+  // outputs go on from where they are (PlannedSteps::HoldReference). 0: the whole plan
+  // in the switch's tick.
+  int planning_iterations_per_tick = 80;
+
+  // The pendulum's durations and nominal step: a 0.55 s single support.
+  static LipGait PlanningPendulum();
 };
 
+// The settings the built-in scenarios run with (WalkingControllerSettings{}).
 WalkingControllerSettings DefaultWalkingControllerSettings();
+
+// One setting a scenario can give as [controller.<table>] <key> = value.
+struct ControllerSetting {
+  const char* table;
+  const char* key;
+  enum class Kind { kNumber, kInteger, kBoolean } kind;
+  double min, max;  // the accepted range (numbers and integers)
+  const char* meaning;
+  void* (*field)(WalkingControllerSettings&);  // where it lives
+};
+const std::vector<ControllerSetting>& ControllerSettingTable();
+
+// Sets each value in *settings. Throws InputError naming the file, line and key for an
+// unknown table or key, a value of the wrong kind or outside its range.
+void ApplyControllerSettings(const std::vector<ControllerSettingValue>& values,
+                             WalkingControllerSettings* settings);
+
+// Every setting of the table with its value in `settings`, by table and key.
+nlohmann::json ControllerSettingsJson(const WalkingControllerSettings& settings);
 
 }  // namespace stonewalk

@@ -8,6 +8,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "control/virtual_constraints.h"
 #include "core/allocation_counter.h"
 
 namespace stonewalk {
@@ -92,6 +93,35 @@ TEST(BezierTest, InPlaceEvaluationMatches) {
   EXPECT_EQ((value - b.value).norm(), 0.0);
   EXPECT_EQ((first - b.first).norm(), 0.0);
   EXPECT_EQ((second - b.second).norm(), 0.0);
+}
+
+TEST(BezierTest, TailIsThePartOfTheCurveAfterTheSplit) {
+  // The right part of a subdivision at s0, reparametrised: b_tail(u) = b(s0 + u (1 − s0)),
+  // with its derivatives scaled by (1 − s0) and (1 − s0)² (chain rule).
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  Eigen::MatrixXd alpha(3, 8);
+  for (Eigen::Index i = 0; i < alpha.size(); ++i) alpha(i) = uniform(random);
+  for (double s0 : {0.0, 0.013, 0.37, 0.9}) {
+    Eigen::MatrixXd tail = alpha;
+    BezierTail(s0, &tail);
+    const Bezier whole(alpha), part(tail);
+    for (double u : {0.0, 0.2, 0.5, 0.77, 1.0}) {
+      const BezierValue a = whole.Evaluate(s0 + u * (1.0 - s0));
+      const BezierValue b = part.Evaluate(u);
+      for (int r = 0; r < 3; ++r) {
+        EXPECT_NEAR(b.value[r], a.value[r], 1e-13) << "s0 " << s0 << " u " << u;
+        EXPECT_NEAR(b.first[r], (1.0 - s0) * a.first[r], 1e-12);
+        EXPECT_NEAR(b.second[r], (1.0 - s0) * (1.0 - s0) * a.second[r], 1e-11);
+      }
+    }
+  }
+  // A row of inline storage (the hip path's type) takes the same subdivision.
+  BezierRow row = alpha.row(0);
+  BezierTail(0.37, &row);
+  Eigen::MatrixXd first = alpha.topRows(1);
+  BezierTail(0.37, &first);
+  for (int k = 0; k < 8; ++k) EXPECT_EQ(row(k), first(0, k));
 }
 
 TEST(BezierTest, SaturatePhaseClampsToUnitInterval) {

@@ -37,3 +37,15 @@ stonewalk_test(gait_library_tests
 stonewalk_test(library_walk_tests
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/library_walk_test.cc
   LIBS stonewalk_sim stonewalk_control stonewalk_model stonewalk_core)
+
+# The planned references: spread over ticks, their remaining part, the hold
+# (planned_steps_tests).
+stonewalk_test(planned_steps_tests
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/planned_steps_test.cc
+  LIBS stonewalk_sim stonewalk_control stonewalk_model stonewalk_core)
+
+# The walking controller's settings table and docs/controller_settings.md
+# (walking_settings_tests).
+stonewalk_test(walking_settings_tests
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/walking_settings_test.cc
+  LIBS stonewalk_sim stonewalk_core)

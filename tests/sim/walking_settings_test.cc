@@ -1,0 +1,134 @@
+// The walking controller's settings table (sim/walking_settings.h): every key reaches a
+// field of its own, a value round-trips through run.json's form, bad values are refused
+// with the file, line and key, and docs/controller_settings.md lists every key with its
+// default.
+#include "sim/walking_settings.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace stonewalk {
+namespace {
+
+ControllerSettingValue Number(const std::string& table, const std::string& key, double value, int line = 7) {
+  ControllerSettingValue v;
+  v.table = table;
+  v.key = key;
+  v.kind = ControllerSettingValue::Kind::kNumber;
+  v.number = value;
+  v.file = "s.toml";
+  v.line = line;
+  return v;
+}
+
+ControllerSettingValue Integer(const std::string& table, const std::string& key, int value) {
+  ControllerSettingValue v = Number(table, key, value);
+  v.kind = ControllerSettingValue::Kind::kInteger;
+  return v;
+}
+
+// The message InputError gives for applying `value` to the defaults ("" if none).
+std::string ErrorOf(const ControllerSettingValue& value) {
+  WalkingControllerSettings settings;
+  try {
+    ApplyControllerSettings({value}, &settings);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(WalkingSettings, TheDefaultsAreTheStructsOwn) {
+  const nlohmann::json a = ControllerSettingsJson(DefaultWalkingControllerSettings());
+  const nlohmann::json b = ControllerSettingsJson(WalkingControllerSettings{});
+  EXPECT_EQ(a, b);
+  EXPECT_DOUBLE_EQ(a["qp"]["epsilon"].get<double>(), 0.045);
+  EXPECT_DOUBLE_EQ(a["planned"]["single_support"].get<double>(), 0.55);
+}
+
+TEST(WalkingSettings, EveryKeyReachesAFieldOfItsOwnAndRoundTrips) {
+  WalkingControllerSettings settings;
+  std::set<void*> fields;
+  std::set<std::string> names;
+  std::vector<ControllerSettingValue> values;
+  int n = 0;
+  for (const ControllerSetting& s : ControllerSettingTable()) {
+    EXPECT_TRUE(fields.insert(s.field(settings)).second) << s.table << "." << s.key << " shares a field";
+    EXPECT_TRUE(names.insert(std::string(s.table) + "." + s.key).second) << "twice: " << s.key;
+    ++n;
+    if (s.kind == ControllerSetting::Kind::kBoolean) {
+      ControllerSettingValue v = Number(s.table, s.key, 0);
+      v.kind = ControllerSettingValue::Kind::kBoolean;
+      v.boolean = true;
+      values.push_back(v);
+    } else if (s.kind == ControllerSetting::Kind::kInteger) {
+      values.push_back(Integer(s.table, s.key, static_cast<int>(s.min) + n % 3));
+    } else {
+      values.push_back(Number(s.table, s.key, s.min + (s.max - s.min) * (0.1 + 0.01 * (n % 50))));
+    }
+  }
+  ApplyControllerSettings(values, &settings);
+  const nlohmann::json j = ControllerSettingsJson(settings);
+  for (const ControllerSettingValue& v : values) {
+    const nlohmann::json& got = j[v.table][v.key];
+    if (v.kind == ControllerSettingValue::Kind::kBoolean) {
+      EXPECT_EQ(got.get<bool>(), true) << v.key;
+    } else {
+      EXPECT_DOUBLE_EQ(got.get<double>(), v.number) << v.table << "." << v.key;
+    }
+  }
+}
+
+TEST(WalkingSettings, BadValuesNameTheFileLineAndKey) {
+  EXPECT_EQ(ErrorOf(Number("planned", "swing_clearance", 0.07)), "");
+  const std::string range = ErrorOf(Integer("planned", "samples", 3));
+  EXPECT_NE(range.find("s.toml:7"), std::string::npos) << range;
+  EXPECT_NE(range.find("controller.planned.samples"), std::string::npos) << range;
+  EXPECT_NE(range.find("[8, 200]"), std::string::npos) << range;
+  EXPECT_NE(ErrorOf(Number("planned", "samples", 12.5)).find("expected an integer"), std::string::npos);
+  const std::string key = ErrorOf(Number("planned", "swing_clearence", 0.07));
+  EXPECT_NE(key.find("controller.planned.swing_clearence: unknown key (did you mean swing_clearance?)"),
+            std::string::npos)
+      << key;
+  EXPECT_NE(ErrorOf(Number("plannd", "samples", 12)).find("controller.plannd: unknown table"), std::string::npos);
+  ControllerSettingValue flag = Number("gait", "hip_velocity", 1.0);
+  EXPECT_NE(ErrorOf(flag).find("expected true or false"), std::string::npos);
+}
+
+TEST(WalkingSettings, TheDocsListEveryKeyWithItsDefault) {
+  std::ifstream in(STONEWALK_SOURCE_DIR "/docs/controller_settings.md");
+  ASSERT_TRUE(in) << "docs/controller_settings.md";
+  std::map<std::string, std::map<std::string, std::string>> listed;  // table → key → default
+  std::string table;
+  const std::regex heading(R"(^## \[controller\.(\w+)\])"), row(R"(^\| `(\w+)` \| ([^|]+) \|)");
+  for (std::string line; std::getline(in, line);) {
+    std::smatch m;
+    if (std::regex_search(line, m, heading)) table = m[1];
+    if (std::regex_search(line, m, row)) listed[table][m[1]] = m[2];
+  }
+  const nlohmann::json defaults = ControllerSettingsJson(WalkingControllerSettings{});
+  size_t count = 0;
+  for (const ControllerSetting& s : ControllerSettingTable()) {
+    ++count;
+    ASSERT_TRUE(listed[s.table].count(s.key)) << s.table << "." << s.key << " is not in the docs";
+    const std::string text = listed[s.table][s.key];
+    const nlohmann::json& value = defaults[s.table][s.key];
+    if (value.is_boolean()) {
+      EXPECT_EQ(text.substr(0, text.find(' ')), value.get<bool>() ? "true" : "false") << s.key;
+    } else {
+      EXPECT_NEAR(std::stod(text), value.get<double>(), 1e-9 * (1.0 + std::abs(value.get<double>()))) << s.key;
+    }
+  }
+  size_t rows = 0;
+  for (const auto& [t, keys] : listed) rows += keys.size();
+  EXPECT_EQ(rows, count) << "the docs list keys the table does not have";
+}
+
+}  // namespace
+}  // namespace stonewalk
