@@ -4,10 +4,8 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <cstdlib>
 #include <exception>
 #include <memory>
-#include <mutex>
 #include <stdexcept>
 #include <utility>
 
@@ -23,10 +21,6 @@ int Fourcc(const std::string& code) {
 
 VideoEncoder::VideoEncoder(const std::string& path, int width, int height, double fps)
     : width_(width), height_(height) {
-  // x264's options through OpenCV's FFmpeg writer, unless the environment gives its own:
-  // kEncoderOptions (video_writer.h).
-  static std::once_flag options_set;
-  std::call_once(options_set, [] { setenv("OPENCV_FFMPEG_WRITER_OPTIONS", kEncoderOptions, 0); });
   const cv::Size size(width, height);
   for (const std::string code : {"avc1", "mp4v"}) {
     if (writer_.open(path, cv::CAP_FFMPEG, Fourcc(code), fps, size, true)) {

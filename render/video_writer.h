@@ -18,11 +18,6 @@
 
 namespace stonewalk {
 
-// The H.264 encoder's options (OpenCV's OPENCV_FFMPEG_WRITER_OPTIONS, "key;value" pairs
-// joined by "|"), set for the process when the environment has none: a faster x264
-// preset than its default "medium" (docs/performance.md: frames per second and SSIM).
-inline constexpr const char* kEncoderOptions = "preset;veryfast";
-
 class VideoEncoder {
  public:
   // Opens `path` for width x height BGR frames at fps; throws std::runtime_error when

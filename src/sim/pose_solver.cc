@@ -61,6 +61,8 @@ void PoseSolver::Begin(Side stance, const SoleKinematics& stance_sole, const Pos
   upright_ = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   target_ = target;
   iterations_ = 0;
+  last_error_ = 0.0;
+  stalled_iterations_ = 0;
   done_ = max_iterations_ <= 0;
   // The waist and the springs are set, not solved for.
   const JointMap& map = constraints_.joint_map();
@@ -117,7 +119,12 @@ bool PoseSolver::Step() {
   mj_jacBody(m, s, jp.data(), nullptr, map.pelvis_body);
   for (int c = 0; c < n; ++c) jac(17, c) = jp(2, dofs_[static_cast<size_t>(c)]);
   err(17) = stance_position_.z() + target_.pelvis_height - s->xpos[3 * map.pelvis_body + 2];
-  if (err.norm() < 1e-7) return false;
+  // Converged, or stalled: a target the joint ranges keep out of reach leaves the error
+  // where it was (the clamps undo the step), and more iterations change nothing.
+  const double error = err.norm();
+  stalled_iterations_ = iterations_ > 1 && error >= last_error_ * (1.0 - 1e-9) ? stalled_iterations_ + 1 : 0;
+  last_error_ = error;
+  if (error < 1e-7 || stalled_iterations_ >= kStallIterations) return false;
   // Damped least squares, Δ = Jᵀ (J Jᵀ + λ² I)⁻¹ e, with the step capped at 0.1.
   jjt_.noalias() = jac * jac.transpose();
   jjt_ += 1e-4 * Eigen::MatrixXd::Identity(kTaskRows, kTaskRows);

@@ -49,7 +49,8 @@ class PoseSolver {
   // Begins a pose: `stance` stays at stance_sole's position and rotation.
   void Begin(Side stance, const SoleKinematics& stance_sole, const PoseTarget& target);
   // Runs at most `budget` iterations of the pose begun last; returns how many it ran.
-  // done() once the error is below 1e-7 or max_iterations have run.
+  // done() once the error is below 1e-7, has not fallen for kStallIterations iterations
+  // (a target out of the joints' reach), or max_iterations have run.
   int Iterate(int budget);
   bool done() const { return done_; }
   // The outputs of the finished pose (forward dynamics at rest on the scratch data).
@@ -83,6 +84,9 @@ class PoseSolver {
   Eigen::Matrix3d upright_ = Eigen::Matrix3d::Identity();
   PoseTarget target_;
   int iterations_ = 0;
+  double last_error_ = 0.0;     // the task error's norm at the last iteration
+  int stalled_iterations_ = 0;  // iterations in a row that did not lower it
+  static constexpr int kStallIterations = 3;
   bool done_ = true;
   // Site/body Jacobians (3 × nv), the task Jacobian and error, J Jᵀ + λ²I and its
   // factorisation, the step and its qvel-sized form.

@@ -37,6 +37,7 @@ void WalkingController::Tick(const mjData* d, const StepContext& context, TickRe
   const Side stance = ToSide(context.stance);
   UpdatePhase(d, context);
   if (planning_) AdvancePlan(d, context);
+  if (swing_ahead_) StartPlannedSwing(d);
   UpdateBarriers();
   started_ = true;
   last_domain_ = context.domain;
@@ -66,7 +67,10 @@ void WalkingController::UpdatePhase(const mjData* d, const StepContext& context)
   const double in_phase = d->time - phase_start_;
   if (entering && !unloaded) {
     adapter_.Update(d, &state_);
-    if (!started_) {
+    if (swing_ahead_ && single) {
+      // The rear sole lifted before the part's end: the swing planned ahead is this one.
+      BeginPlannedSwing(d);
+    } else if (!started_) {
       EnterPhase(Phase::kStart, d->time, stance, context);
     } else if (gait_ && gait_->TakesOver(context)) {
       gait_settled_ = single || settings_.gait_impact_settle <= 0.0;
@@ -79,10 +83,14 @@ void WalkingController::UpdatePhase(const mjData* d, const StepContext& context)
       EnterPhase(single ? Phase::kSwing : Phase::kLoad, d->time, stance, context);
     }
   } else if ((phase_ == Phase::kStart || phase_ == Phase::kLoad) && !context.course_done && !planning_ &&
-             in_phase >= (phase_ == Phase::kStart ? settings_.initiation_shift + settings_.initiation_settle
-                                                  : planned_.load_duration())) {
+             !swing_ahead_ && in_phase >= PartEnd() - SwingLead()) {
+    // The next swing is planned from now, ahead of the part's end (its time from now).
     adapter_.Update(d, &state_);
-    EnterPhase(Phase::kUnload, d->time, stance, context);
+    planned_.BeginSwing(state_, stance, context);
+    planning_ = true;
+    plan_fresh_ = false;
+    swing_ahead_ = true;
+    swing_origin_ = d->time;
   } else if (phase_ == Phase::kGait && gait_->library() && settings_.gait_early_unload && !gait_unloading_ &&
              !single && !context.course_done &&
              gait_->HipPosition(d->qpos, stance) >= gait_->DoubleSupportHipEnd()) {
@@ -106,6 +114,7 @@ void WalkingController::EnterPhase(Phase phase, double time, Side stance, const 
   reference_start_ = time;
   planning_ = phase != Phase::kGait;
   plan_fresh_ = planning_;
+  swing_ahead_ = false;
   switch (phase) {
     case Phase::kStart: planned_.BeginStart(state_, stance, context); break;
     case Phase::kSwing:
@@ -118,6 +127,7 @@ void WalkingController::EnterPhase(Phase phase, double time, Side stance, const 
 void WalkingController::AdvancePlan(const mjData* d, const StepContext& context) {
   if (planned_.Advance(settings_.planning_iterations_per_tick)) {
     planning_ = false;
+    if (swing_ahead_) return;  // the swing starts when the part before it ends
     reference_start_ = d->time;
     controller_.SetReference(planned_.ReferenceFrom(d->time - phase_start_));
   } else if (plan_fresh_) {
@@ -128,6 +138,33 @@ void WalkingController::AdvancePlan(const mjData* d, const StepContext& context)
     controller_.SetReference(planned_.HoldReference(state_, domain, ToSide(context.stance)));
   }
   plan_fresh_ = false;
+}
+
+double WalkingController::PartEnd() const {
+  return phase_ == Phase::kStart ? settings_.initiation_shift + settings_.initiation_settle
+                                 : planned_.load_duration();
+}
+
+double WalkingController::SwingLead() const {
+  return settings_.planning_iterations_per_tick > 0 ? settings_.swing_plan_lead : 0.0;
+}
+
+void WalkingController::StartPlannedSwing(const mjData* d) {
+  // Once the swing planned ahead is ready and the start or load part is over (a plan not
+  // ready by then: the part goes on until it is).
+  if (!planning_ && d->time - phase_start_ >= PartEnd()) BeginPlannedSwing(d);
+}
+
+void WalkingController::BeginPlannedSwing(const mjData* d) {
+  swing_ahead_ = false;
+  phase_ = Phase::kUnload;
+  phase_start_ = swing_origin_;
+  reference_start_ = d->time;
+  if (planning_) {
+    plan_fresh_ = true;  // not ready yet: AdvancePlan holds the outputs until it is
+    return;
+  }
+  controller_.SetReference(planned_.ReferenceFrom(d->time - swing_origin_));
 }
 
 void WalkingController::UpdateBarriers() {

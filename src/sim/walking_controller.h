@@ -13,10 +13,12 @@
 // (sim/gait_steps.h), and with the library the swing begins once the hip has passed the
 // double support's end (`gait_early_unload`). After the last stone the planned stop.
 //
-// References. Planned ones (sim/planned_steps.h) are made when their domain begins, from
-// the measured state, within `planning_iterations_per_tick` per tick; until one is ready
-// the outputs carry on from where they are (PlannedSteps::HoldReference), and then the
-// part of the plan still ahead is tracked. Gait domains take their curves from the gait.
+// References. Planned ones (sim/planned_steps.h) are made from the measured state within
+// `planning_iterations_per_tick` per tick: a swing after a start or load part (whose end
+// is known) `swing_plan_lead` before that part ends, so that it is ready when the swing
+// begins; one for a domain that began by an event (a touchdown, a lift-off) when it
+// begins, the outputs carrying on from where they are until it is ready
+// (PlannedSteps::HoldReference). Each is tracked from its time on. Gait domains take their curves from the gait.
 // In both, the stance sole's centre of pressure closes the loop on ξ where the settings
 // say so (ClfQpController::SetCopTarget).
 #pragma once
@@ -61,6 +63,12 @@ class WalkingController : public Controller {
   void EnterPhase(Phase phase, double time, Side stance, const StepContext& context);
   // A plan in progress goes on; until it is ready its domain tracks the hold.
   void AdvancePlan(const mjData* d, const StepContext& context);
+  // The swing planned ahead begins (kUnload) once it is ready and the part before is over.
+  void StartPlannedSwing(const mjData* d);
+  // It begins now (the part is over, or the rear sole lifted off before).
+  void BeginPlannedSwing(const mjData* d);
+  double PartEnd() const;    // the start or load part's duration [s]
+  double SwingLead() const;  // how long before it ends the next swing is planned [s]
   // The step barriers and their tuning for the phase.
   void UpdateBarriers();
   // The centre-of-pressure target of this tick, if any.
@@ -80,6 +88,8 @@ class WalkingController : public Controller {
   double reference_start_ = 0.0;  // when the QP's reference began (its domain entry) [s]
   bool planning_ = false;         // a planned reference is not ready yet
   bool plan_fresh_ = false;       // ... and no tick has advanced it
+  bool swing_ahead_ = false;      // the plan is the swing after the start or load part
+  double swing_origin_ = 0.0;     // when that swing plan's state was measured [s]
   bool gait_settled_ = false;     // kGait: the entry blend was taken again after the impact
   bool gait_unloading_ = false;   // kGait: double support tracking the swing curves
   bool gait_barrier_tuning_ = false;  // the QP controller has the gait steps' barrier tuning

@@ -166,6 +166,8 @@ std::vector<ControllerSetting> MakeTable() {
        [](S& s) -> void* { return &s.ik_iterations; }},
       {"planned", "planning_iterations_per_tick", Kind::kInteger, 0, 1000000, "planning work per control tick; 0: all in the switch's tick",
        [](S& s) -> void* { return &s.planning_iterations_per_tick; }},
+      {"planned", "swing_plan_lead", Kind::kNumber, 0.0, 0.1, "with a planning budget: the next swing is planned this long before the part before it ends [s]",
+       [](S& s) -> void* { return &s.swing_plan_lead; }},
       // [controller.gait]: the optimised gaits (sim/gait_steps.h).
       {"gait", "entry_steps", Kind::kInteger, 1, 100, "planned steps from standing before the gait",
        [](S& s) -> void* { return &s.gait_entry_steps; }},

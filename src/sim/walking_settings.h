@@ -111,6 +111,9 @@ struct WalkingControllerSettings {
   // outputs go on from where they are (PlannedSteps::HoldReference). 0: the whole plan
   // in the switch's tick.
   int planning_iterations_per_tick = 80;
+  // With a limited planning budget, the swing after a start or load part is planned this
+  // long [s] before that part ends (from the state then), to be ready when it begins.
+  double swing_plan_lead = 0.005;
 
   // The pendulum's durations and nominal step: a 0.55 s single support.
   static LipGait PlanningPendulum();

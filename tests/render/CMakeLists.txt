@@ -7,7 +7,7 @@ target_link_libraries(stonewalk_render_fixture
   PRIVATE stonewalk_flags)
 
 stonewalk_test(render_tests
-  SOURCES render_test.cc
+  SOURCES render_test.cc video_quality_test.cc
   LIBS stonewalk_render stonewalk_render_fixture)
 add_dependencies(render_tests stonewalk)
 
