@@ -307,7 +307,10 @@ const ClfEcbfQpResult& ClfEcbfQp::Solve(SupportDomain domain, const OutputDynami
     fallback_problem_.b_in(0) = problem_.b_in(0);
     used = &fallback_solver_.Solve(fallback_problem_);
   }
+  result_.torque_excess = 0.0;
   if (used->status == QpStatus::kOptimal && used->x.allFinite()) {
+    result_.torque_excess =
+        std::max(0.0, used->x.head(nu_).cwiseAbs().maxCoeff() - settings_.torque_limit);
     result_.u = used->x.head(nu_).cwiseMax(-settings_.torque_limit)
                     .cwiseMin(settings_.torque_limit);
     result_.delta = used->x(nu_);

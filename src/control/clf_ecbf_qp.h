@@ -129,6 +129,9 @@ struct ClfEcbfQpResult {
   int barriers_active = 0;   // how many ECBF rows (16) hold with equality at the optimum
   QpStatus status = QpStatus::kInvalidInput;  // of the full QP
   bool fallback = false;     // the command is the failure fallback (see above)
+  // How far the solved QP's torques lay outside ±u_max before the clamp to them [N·m]: 0
+  // up to round-off, as u_max bounds the QP; 0 when the previous command is held.
+  double torque_excess = 0.0;
   int iterations = 0;
 };
 

@@ -84,7 +84,8 @@ void ClfQpController::Tick(const mjData* d, const StepContext& context, TickReco
     ComputeSwingKinematics(stance_sole, swing_sole, to_swing, state_.qvel, dynamics, &swing_);
     if (entering) {
       barriers_.reset();
-      if (settings_.step_barriers && !context.course_done) {
+      barrier_rows_ = settings_.step_barriers;
+      if ((barrier_rows_ || settings_.barrier_values_without_rows) && !context.course_done) {
         const Eigen::Vector3d target =
             to_swing * Eigen::Vector3d(context.target.x() - stance_sole.position.x(),
                                        context.target.y() - stance_sole.position.y(), 0.0);
@@ -102,7 +103,7 @@ void ClfQpController::Tick(const mjData* d, const StepContext& context, TickReco
         }
       }
     }
-    if (barriers_) {
+    if (barriers_ && barrier_rows_) {
       barriers = &*barriers_;
       swing = &swing_;
     }
@@ -156,6 +157,11 @@ void ClfQpController::Tick(const mjData* d, const StepContext& context, TickReco
   record.h = result.h;
   record.barriers_active = barriers != nullptr ? result.barriers_active : 0;
   record.B = result.B;
+  record.torque_excess = result.torque_excess;
+  if (single && barriers_ && !barrier_rows_) {
+    const StepBarrierValues values = barriers_->Evaluate(swing_.p);
+    for (size_t i = 0; i < values.size(); ++i) record.h[i] = values[i].value;
+  }
   record.qp_status = ToString(result.status);
 }
 

@@ -38,6 +38,10 @@ struct ClfQpControllerSettings {
   double blend_time = 0.15;            // decay of the domain-entry output offsets [s]
   double stance_min_normal_force = 20.0;  // f_z floor of the stance sole in ss [N]
   bool step_barriers = true;           // h1..h4 toward context.target in ss
+  // For tests: a single support entered without step barriers still builds h1..h4 and
+  // records their values (TickRecord::h, so trace.csv and run.json's barrier_min), but no
+  // ECBF row enters the QP; the robot walks as without barriers.
+  bool barrier_values_without_rows = false;
   StepBarrierParams barrier_params;    // l1, d2, O3/O4 radii (step_barriers.h)
   // The barriers' window is the stone's tolerance less this [m] on each side: h1..h4 hold
   // the sole centre inside the window at zero height, but a sole first touches with its
@@ -105,6 +109,7 @@ class ClfQpController : public Controller {
   ClfEcbfQp qp_;
   SwingKinematics swing_;
   std::optional<StepBarriers> barriers_;
+  bool barrier_rows_ = false;  // barriers_ enter the QP (else only their values are recorded)
   const OutputDynamics* output_dynamics_ = nullptr;
   std::optional<Eigen::Vector2d> cop_target_;
   std::array<OutputDynamics, 2> free_com_outputs_;  // by domain, without the SetCopTarget rows

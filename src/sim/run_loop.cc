@@ -209,6 +209,10 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
   std::vector<double> tick_times;  // the controller's Tick, wall [µs]
   long tick_allocations = 0;
   int qp_failures = 0, ticks = 0;
+  // Ticks whose QP solution lay outside the torque limits before the clamp (more than
+  // round-off), and the largest excess [N·m].
+  int torque_clamped_ticks = 0;
+  double max_torque_excess = 0.0;
   // Single-support ticks, those with an ECBF row active, and ticks with δγ ≠ 0.
   int single_support_ticks = 0, barrier_active_ticks = 0, delta_gamma_ticks = 0;
   // Effort while walking (start to the last touchdown): Σ‖u‖ over ticks and the
@@ -335,6 +339,8 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
     const std::string qp_status = record.qp_status;
     if (qp_status == "ok") qp_times.push_back(record.qp_us);
     if (qp_status != "ok" && qp_status != "none") ++qp_failures;
+    torque_clamped_ticks += record.torque_excess > 1e-6;
+    max_torque_excess = std::max(max_torque_excess, record.torque_excess);
     for (size_t i = 0; i < 4; ++i) {
       if (std::isfinite(record.h[i])) h_min[i] = std::min(h_min[i], record.h[i]);
     }
@@ -453,6 +459,8 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
   j["memory"] = {{"rss_kib_at_touchdown", rss_kib}, {"rss_kib_at_end", ResidentSetKib()}};
   j["qp"] = {{"solves", qp_times.size()},
              {"failures", qp_failures},
+             {"torque_clamped_ticks", torque_clamped_ticks},
+             {"max_torque_excess_nm", max_torque_excess},
              {"median_us", qp_median},
              {"p99_us", qp_p99},
              {"max_us", qp_times.empty() ? 0.0

@@ -45,6 +45,7 @@ struct TickRecord {
   double delta = kNotApplicable;                // CLF relaxation δ, eq. (9)
   double delta_gamma = kNotApplicable;          // δγ of the time-varying γ, eq. (24)
   int barriers_active = 0;                      // ECBF rows holding with equality in the QP
+  double torque_excess = 0.0;                   // the command's excess over its limit before the clamp [N·m]
   const char* qp_status = "none";               // ok, infeasible, max_iter, fallback, none
   double qp_us = 0.0;                           // QP solve time [µs]
   double tick_us = 0.0;                         // whole controller tick, set by the run loop [µs]

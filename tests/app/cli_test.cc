@@ -13,6 +13,7 @@
 #include "core/csv.h"
 #include "core/json_file.h"
 #include "model/model.h"
+#include "support/scratch.h"
 
 namespace stonewalk {
 namespace {
@@ -25,10 +26,7 @@ struct Result {
 
 // A scratch path of this test process: ctest runs the Cli tests in parallel, each in
 // its own process, and they must not share files.
-fs::path Scratch(const std::string& name) {
-  return fs::temp_directory_path() /
-         ("stonewalk_cli_" + std::to_string(static_cast<long>(getpid())) + "_" + name);
-}
+fs::path Scratch(const std::string& name) { return test::ScratchPath("cli-" + name); }
 
 // Runs the stonewalk binary with `args`; captures stderr.
 Result Stonewalk(const std::string& args) {
@@ -94,7 +92,7 @@ TEST(Cli, BadInputExitsTwoAndWritesNothing) {
       {"run flat --seed notanumber", "--seed"},
       {"run /nonexistent/scenario.toml", "cannot open"},
       {"run flat --out /nonexistent/dir/run", "--out"},
-      {"frobnicate", ""},
+      {"frobnicate", "<command line>: A subcommand is required"},
   };
   for (const Case& c : cases) {
     const fs::path out = Fresh("bad_out");
@@ -102,6 +100,7 @@ TEST(Cli, BadInputExitsTwoAndWritesNothing) {
         c.args.find("--out") == std::string::npos ? c.args + " --out " + out.string() : c.args;
     const Result r = Stonewalk(args);
     EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
+    ASSERT_FALSE(c.expected_in_message.empty()) << args;  // "" is found in any message
     EXPECT_NE(r.err.find(c.expected_in_message), std::string::npos) << args << "\n" << r.err;
     EXPECT_FALSE(fs::exists(out)) << args;
   }

@@ -15,12 +15,13 @@
 
 #include "core/error.h"
 #include "core/json_file.h"
+#include "support/scratch.h"
 
 namespace stonewalk {
 namespace {
 
 std::string TempFile(const std::string& name, const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() / ("stonewalk_core_" + name);
+  const auto path = test::ScratchPath("core-" + name);
   std::ofstream(path) << text;
   return path.string();
 }

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "core/error.h"
+#include "support/scratch.h"
 
 namespace stonewalk {
 namespace {
@@ -17,8 +18,7 @@ std::string Slurp(const fs::path& p) {
 }
 
 TEST(StagedDirectory, ReplacesOnlyOnCommit) {
-  const fs::path root = fs::temp_directory_path() / "stonewalk_staged";
-  fs::remove_all(root);
+  const fs::path root = test::FreshScratchDir("staged");
   fs::create_directories(root / "run");
   std::ofstream(root / "run" / "run.json") << "old";
   {

@@ -27,6 +27,7 @@
 #include "model/symmetry.h"
 #include "sim/gait_file.h"
 #include "sim/mujoco_adapter.h"
+#include "support/scratch.h"
 
 namespace stonewalk {
 namespace {
@@ -189,7 +190,7 @@ void ExpectBadGait(const SoleSize& sole, int nq, int nv, const std::string& key,
                    const std::function<void(nlohmann::json&)>& edit) {
   nlohmann::json j = ReadJson(DefaultGaitPath());
   edit(j);
-  const auto path = std::filesystem::temp_directory_path() / "stonewalk_bad_gait.json";
+  const auto path = test::ScratchPath("bad-gait.json");
   std::ofstream(path) << j.dump();
   try {
     ReadGaitFile(path.string(), sole, nq, nv);

@@ -13,6 +13,8 @@
 #include <string>
 #include <utility>
 
+#include "support/scratch.h"
+
 namespace stonewalk {
 namespace {
 
@@ -48,9 +50,7 @@ TEST(DurusMeshes, ShellsAreClosedAndOutwardFacing) {
 }
 
 TEST(DurusMeshes, CheckedInAssetsAreTheGeneratorOutput) {
-  const fs::path dir = fs::temp_directory_path() / "stonewalk_durus_meshes_test";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = test::FreshScratchDir("durus-meshes");
   for (const LinkMesh& link : DurusLinkMeshes()) {
     SCOPED_TRACE(link.name);
     const fs::path written = dir / (link.name + ".stl");

@@ -108,17 +108,15 @@ TEST_F(Faults, JointLimitAndTippingAreEachReportedOnce) {
   }
 }
 
+// trace.csv's torques are what MuJoCo got, after FaultMonitor::SendTorque replaced a
+// non-finite one by 0 and the QP's clamp to the limits: the controller's own torques are
+// judged by the non_finite_torque fault and the count of clamped ticks.
 TEST_F(Faults, TorquesStayFiniteAndWithinTheirLimitsThroughTheFaults) {
-  const CsvTable trace = ReadCsv(root_ + "/pushed/trace.csv");
-  ASSERT_GT(trace.rows.size(), 100u);
-  for (int i = 0; i < 15; ++i) {
-    const int col = trace.column("ctrl" + std::to_string(i));
-    for (size_t r = 0; r < trace.rows.size(); ++r) {
-      const double u = trace.number(r, col);
-      ASSERT_TRUE(std::isfinite(u)) << "ctrl" << i << " at row " << r;
-      ASSERT_LE(std::abs(u), 250.0 + 1e-9) << "ctrl" << i << " at row " << r;
-    }
-  }
+  const nlohmann::json run = ReadJson(root_ + "/pushed/run.json");
+  ASSERT_GT(run["counts"]["ticks"].get<int>(), 100);
+  EXPECT_FALSE(run["faults"]["ticks"].contains("non_finite_torque")) << run["faults"].dump();
+  EXPECT_TRUE(FirstEvent(run, "non_finite_torque").is_null()) << run["faults"].dump();
+  EXPECT_EQ(run["qp"]["torque_clamped_ticks"], 0) << run["qp"].dump();
 }
 
 TEST_F(Faults, UnpushedStartHasNoFaultBeforeTheFirstLiftOff) {

@@ -16,6 +16,8 @@
 #include <sstream>
 #include <thread>
 
+#include "support/scratch.h"
+
 namespace stonewalk::reliability {
 namespace fs = std::filesystem;
 
@@ -54,7 +56,8 @@ Child Spawn(const std::vector<std::string>& args, const std::string& cwd) {
   return child;
 }
 
-Finished Wait(const Child& child, double timeout_s) {
+Finished Wait(const Child& child, double idle_timeout_s) {
+  const double timeout_s = idle_timeout_s * TimeScale();
   Finished result;
   const auto start = std::chrono::steady_clock::now();
   int raw = 0;
@@ -82,6 +85,16 @@ Finished Wait(const Child& child, double timeout_s) {
   std::error_code ec;
   fs::remove(child.err_path, ec);
   return result;
+}
+
+bool WaitUntil(const std::function<bool()>& done, double idle_timeout_s) {
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::duration<double>(idle_timeout_s * TimeScale());
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
 }
 
 Finished RunStonewalk(const std::vector<std::string>& args, double timeout_s,
@@ -117,11 +130,7 @@ std::vector<std::string> Fingerprint(const std::string& dir) {
 }
 
 std::string ScratchDir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() /
-                     ("stonewalk_reliab_" + name + "_" + std::to_string(getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p.string();
+  return test::FreshScratchDir("reliability-" + name).string();
 }
 
 std::vector<std::string> Entries(const std::string& dir) {
@@ -131,15 +140,6 @@ std::vector<std::string> Entries(const std::string& dir) {
   }
   std::sort(names.begin(), names.end());
   return names;
-}
-
-double TimeScale() {
-  const char* scale = std::getenv("STONEWALK_TEST_TIME_SCALE");
-  const double factor = std::max(1.0, scale ? std::atof(scale) : 1.0);
-  double load = 0.0;
-  const unsigned cores = std::thread::hardware_concurrency();
-  const double share = getloadavg(&load, 1) == 1 && cores > 0 ? load / cores : 1.0;
-  return factor * std::max(1.0, share);
 }
 
 int CountLines(const std::string& text) {

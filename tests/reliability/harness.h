@@ -3,8 +3,11 @@
 // byte-exact fingerprint of a directory tree.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
+
+#include "support/time_scale.h"
 
 namespace stonewalk::reliability {
 
@@ -27,8 +30,13 @@ struct Finished {
   double seconds = 0;   // from the call of Wait to the child's end
 };
 
-// Waits for the child; kills it (SIGKILL) after `timeout_s` and reports status -1.
+// Waits for the child; kills it (SIGKILL) after `timeout_s` times TimeScale() and
+// reports status -1. `timeout_s` is the bound on an idle machine.
 Finished Wait(const Child& child, double timeout_s);
+
+// Polls `done` every 5 ms until it holds or `idle_timeout_s` times TimeScale() have
+// passed; returns its last value.
+bool WaitUntil(const std::function<bool()>& done, double idle_timeout_s);
 
 // Spawn and Wait.
 Finished RunStonewalk(const std::vector<std::string>& args, double timeout_s = 120,
@@ -41,7 +49,8 @@ std::vector<std::string> Fingerprint(const std::string& dir);
 // FNV-1a (64 bit) of a file's bytes, as 16 hex digits.
 std::string HashFile(const std::string& path);
 
-// A fresh, empty scratch directory under the system's temporary directory.
+// A fresh, empty scratch directory under the system's temporary directory, unique to
+// this process (test::FreshScratchDir).
 std::string ScratchDir(const std::string& name);
 
 // Names in `dir` (not recursive), sorted.
@@ -50,10 +59,7 @@ std::vector<std::string> Entries(const std::string& dir);
 // Lines of `text` (a last line without '\n' counts).
 int CountLines(const std::string& text);
 
-// The factor wall-clock bounds are multiplied by: $STONEWALK_TEST_TIME_SCALE (1 when
-// unset; .ci/sanitize.sh sets it, as sanitized code runs several times slower and
-// LeakSanitizer scans the heap at exit) times the machine's one-minute load average per
-// core when that exceeds 1 (a shared machine gives each process only that share).
-double TimeScale();
+// test::TimeScale() (support/time_scale.h): the factor wall-clock bounds are multiplied by.
+inline double TimeScale() { return test::TimeScale(); }
 
 }  // namespace stonewalk::reliability

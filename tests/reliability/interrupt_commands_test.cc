@@ -52,14 +52,9 @@ void InterruptWhenWorking(const std::vector<std::string>& args,
                           int signal, const std::string& keep) {
   const std::vector<std::string> before = Fingerprint(keep);
   const Child child = Spawn(args);
-  const auto start = std::chrono::steady_clock::now();
-  bool started = false;
-  while (!(started = working(child)) &&
-         std::chrono::steady_clock::now() - start < std::chrono::seconds(60)) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
+  const bool started = WaitUntil([&] { return working(child); }, 60.0);
   EXPECT_TRUE(started) << "the command never got to work";
-  std::this_thread::sleep_for(std::chrono::duration<double>(delay_s));
+  std::this_thread::sleep_for(std::chrono::duration<double>(delay_s * TimeScale()));
   ASSERT_EQ(kill(child.pid, signal), 0);
   const Finished r = Wait(child, 30.0);
   std::printf("%s, signal %d: exit %d after %.3f s (bound %.2f s): %s", args[0].c_str(), signal,

@@ -33,16 +33,10 @@ void InterruptAndCheck(int signal_number, const std::string& name) {
   const Child child =
       Spawn({"run", "flat", "--steps", "200", "--no-video", "--no-report", "--out", out});
   const fs::path trace = out + ".partial-" + std::to_string(child.pid) + "/trace.csv";
-  const auto start = std::chrono::steady_clock::now();
-  const auto elapsed = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  };
-  while (!fs::exists(trace) && elapsed() < 10.0 * TimeScale()) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
+  WaitUntil([&] { return fs::exists(trace); }, 10.0);
   EXPECT_TRUE(fs::exists(trace)) << "the run never started simulating";
-  // Half a second into the simulation.
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  // Half a second (times TimeScale()) into the simulation.
+  std::this_thread::sleep_for(std::chrono::duration<double>(0.5 * TimeScale()));
   ASSERT_EQ(kill(child.pid, signal_number), 0);
   const Finished r = Wait(child, 10.0);
   std::printf("signal %d: exit %d after %.3f s: %s", signal_number, r.status, r.seconds,
@@ -74,9 +68,7 @@ TEST(Interrupt, SigkillLeavesTheEarlierRunAndTheNextRunCleansUp) {
   const Child child =
       Spawn({"run", "flat", "--steps", "200", "--no-video", "--no-report", "--out", out});
   const fs::path staging = out + ".partial-" + std::to_string(child.pid);
-  for (int i = 0; i < 2000 * TimeScale() && !fs::exists(staging / "trace.csv"); ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
+  WaitUntil([&] { return fs::exists(staging / "trace.csv"); }, 10.0);
   ASSERT_EQ(kill(child.pid, SIGKILL), 0);
   EXPECT_EQ(Wait(child, 10.0).signal, SIGKILL);
   EXPECT_EQ(Fingerprint(out), before);

@@ -1,6 +1,6 @@
 // A non-finite state is a controller fault (non_finite_state) reported in run.json
 // with its time and step, and the run then ends cleanly: status fell, exit 1, every
-// output written, and no non-finite torque ever sent to MuJoCo. The state is corrupted
+// output written, and no non-finite torque from the controller. The state is corrupted
 // through the scenario's documented fault injection ([[inject]]) in the real binary:
 // a NaN velocity, found before the controller reads it, and a huge one (1e12), which
 // the controller does read and on which MuJoCo's mj_step gives up and resets the data
@@ -56,14 +56,11 @@ nlohmann::json FirstEvent(const nlohmann::json& run, const std::string& kind) {
   return nullptr;
 }
 
-// Every torque the run sent to MuJoCo (trace.csv's ctrl columns are d->ctrl) is finite.
-void ExpectFiniteTorques(const CsvTable& trace) {
-  for (int i = 0; i < 15; ++i) {
-    const int col = trace.column("ctrl" + std::to_string(i));
-    for (size_t r = 0; r < trace.rows.size(); ++r) {
-      ASSERT_TRUE(std::isfinite(trace.number(r, col))) << "ctrl" << i << " at row " << r;
-    }
-  }
+// The controller gave no non-finite torque: FaultMonitor::SendTorque would have sent 0
+// instead (so trace.csv's ctrl, MuJoCo's d->ctrl, is finite anyway) and recorded the fault.
+void ExpectFiniteTorques(const nlohmann::json& run) {
+  EXPECT_FALSE(run["faults"]["ticks"].contains("non_finite_torque")) << run["faults"].dump();
+  EXPECT_TRUE(FirstEvent(run, "non_finite_torque").is_null()) << run["faults"].dump();
 }
 
 // The run's non_finite_state fault: its detail, at step 0, within a tick and a half of
@@ -105,7 +102,7 @@ TEST_F(NonFiniteState, NanVelocityEndsTheRunWithItsTimeAndStep) {
     }
   }
   EXPECT_LT(trace.numbers("t").back(), fault["t"].get<double>());
-  ExpectFiniteTorques(trace);
+  ExpectFiniteTorques(run);
   // The run ended cleanly: all its outputs are there.
   for (const char* file : {"scene.xml", "stones.json", "steps.csv", "video.mp4", "strip.png",
                            "report.html", "figures"}) {
@@ -128,7 +125,7 @@ TEST_F(NonFiniteState, MujocoResetOfAHugeVelocityIsCaughtNotContinued) {
   // the controller could read it: the last row is the tick before.
   EXPECT_NEAR(t.back(), fault["t"].get<double>() - kControlPeriod, 1e-9);
   EXPECT_LT(std::abs(trace.numbers("qvel6").back()), 100.0);
-  ExpectFiniteTorques(trace);
+  ExpectFiniteTorques(run);
   // MuJoCo's warning went to stderr, not to a MUJOCO_LOG.TXT in the working directory.
   EXPECT_NE(huge_.err.find("stonewalk: MuJoCo warning: Nan, Inf or huge value in QVEL"),
             std::string::npos)

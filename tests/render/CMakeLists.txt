@@ -19,6 +19,7 @@ find_package(benchmark REQUIRED CONFIG)
 add_executable(render_benchmark render_benchmark.cc)
 target_link_libraries(render_benchmark
   PRIVATE stonewalk_render stonewalk_render_fixture benchmark::benchmark stonewalk_flags)
+target_include_directories(render_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # support/
 
 # `cmake --build . --target record_sample_benchmark`: compiles MuJoCo's record.cc with
 # -DMJ_OSMESA and times it beside render_benchmark on the same scene at 1280 x 720.

@@ -14,6 +14,7 @@
 #include "render/replay.h"
 #include "render/run_files.h"
 #include "tests/render/render_fixture.h"
+#include "support/scratch.h"
 
 namespace stonewalk {
 namespace {
@@ -26,7 +27,7 @@ const RunFiles& BenchmarkRun() {
     const char* given = std::getenv("STONEWALK_BENCH_RUN");
     std::string dir = given ? given : "";
     if (dir.empty()) {
-      dir = (fs::temp_directory_path() / "stonewalk_render_benchmark_run").string();
+      dir = test::ScratchPath("render-benchmark-run").string();
       // 4 s, like the record.cc run of record_sample_benchmark.sh.
       testing::FixtureSpec spec;
       spec.duration = 4.0;
@@ -100,7 +101,7 @@ void BM_RenderSampleCamera1280x720(benchmark::State& state) {
 
 void BM_RenderEncode1280x720(benchmark::State& state) {
   const RunFiles& run = BenchmarkRun();
-  const std::string path = (fs::temp_directory_path() / "stonewalk_render_benchmark.mp4").string();
+  const std::string path = test::ScratchPath("render-benchmark.mp4").string();
   VideoOptions options;
   options.width = 1280;
   options.height = 720;

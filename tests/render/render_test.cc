@@ -221,11 +221,27 @@ TEST_F(RenderTest, EqualInputsGiveEqualPixels) {
   options.height = 90;
   const std::vector<cv::Mat> a = RenderSnapshots(run, {0.5, 1.2}, options);
   const std::vector<cv::Mat> b = RenderSnapshots(run, {0.5, 1.2}, options);
+  ASSERT_EQ(a.size(), 2u);
+  ASSERT_EQ(b.size(), 2u);
   for (size_t i = 0; i < a.size(); ++i) {
+    SCOPED_TRACE("snapshot " + std::to_string(i));
+    ASSERT_EQ(a[i].size(), cv::Size(160, 90));
+    ASSERT_EQ(b[i].size(), a[i].size());
+    ASSERT_EQ(b[i].type(), a[i].type());
+    // A picture, not a blank frame: its pixels are not all of one colour.
+    cv::Mat grey;
+    cv::cvtColor(a[i], grey, cv::COLOR_BGR2GRAY);
+    double lo = 0.0, hi = 0.0;
+    cv::minMaxLoc(grey, &lo, &hi);
+    EXPECT_GT(hi - lo, 50.0);
     cv::Mat diff;
     cv::absdiff(a[i], b[i], diff);
     EXPECT_EQ(cv::countNonZero(diff.reshape(1)), 0);
   }
+  // Two different times give different pictures (the robot moved).
+  cv::Mat moved;
+  cv::absdiff(a[0], a[1], moved);
+  EXPECT_GT(cv::countNonZero(moved.reshape(1)), 0);
 }
 
 TEST_F(RenderTest, VideoDecodesWithTheExpectedFramesSizeAndRate) {

@@ -18,10 +18,15 @@ stonewalk_test(closed_loop_walk_tests
   LIBS stonewalk_sim stonewalk_control stonewalk_model stonewalk_core
        stonewalk_allocation_counter)
 
-# The walking controller on the paper's stepping-stone courses (stepping_stones_tests).
+# The walking controller on the paper's stepping-stone courses (stepping_stones_tests), and
+# their full 30 steps on seeds 21-30 (stepping_stones_long_tests, label `long`).
 stonewalk_test(stepping_stones_tests
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/stepping_stones_test.cc
   LIBS stonewalk_sim stonewalk_control stonewalk_model stonewalk_core)
+stonewalk_test(stepping_stones_long_tests
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/stepping_stones_long_test.cc
+  LIBS stonewalk_sim stonewalk_control stonewalk_model stonewalk_core
+  LABELS long)
 
 # The walking controller's hand-over to the optimised HZD gait on flat ground
 # (gait_walk_tests).

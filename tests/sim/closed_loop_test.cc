@@ -68,7 +68,7 @@ TEST(ClosedLoop, StandsShiftsWeightAndLiftsAFootWithClfQp) {
   const double end_time = 5.0;
 
   int failures = 0, ticks = 0, touchdowns = 0;
-  double max_torque = 0.0, v_start = -1.0, v_peak = 0.0, v_end = 0.0, time_up = 0.0;
+  double max_torque = 0.0, max_torque_excess = 0.0, v_start = -1.0, v_peak = 0.0, v_end = 0.0, time_up = 0.0;
   double min_pelvis = 1e9, max_left_tilt = 0.0, max_left_slip = 0.0, liftoff_time = -1.0;
   double late_v_max = 0.0;  // largest V over the last second
   bool up = true;
@@ -81,6 +81,7 @@ TEST(ClosedLoop, StandsShiftsWeightAndLiftsAFootWithClfQp) {
     if (std::string(record.qp_status) != "ok") ++failures;
     ASSERT_TRUE(record.ctrl.allFinite());
     max_torque = std::max(max_torque, record.ctrl.cwiseAbs().maxCoeff());
+    max_torque_excess = std::max(max_torque_excess, record.torque_excess);
     if (v_start < 0.0) v_start = record.V;
     v_peak = std::max(v_peak, record.V);
     if (d->time > end_time - 1.0) late_v_max = std::max(late_v_max, record.V);
@@ -115,7 +116,8 @@ TEST(ClosedLoop, StandsShiftsWeightAndLiftsAFootWithClfQp) {
   ASSERT_TRUE(up) << "fell at t = " << d->time;
   EXPECT_GE(time_up, end_time - 2 * testing::WeightShiftLoop::kControlPeriod);
   EXPECT_EQ(failures, 0);
-  EXPECT_LE(max_torque, loop.settings().qp.torque_limit + 1e-9);
+  // The QP's own torques, before the clamp to the limits, were inside them.
+  EXPECT_LE(max_torque_excess, 1e-6);
   // The trailing foot unloaded during the weight shift (the ds→ss guard fired) and never
   // came down again; it is in the air by a few cm and carries no load.
   EXPECT_GT(liftoff_time, 0.5);
@@ -214,7 +216,7 @@ TEST(ClfEcbfQp, BarrierClfAndContactRowsHoldAtTheQpSolution) {
   ASSERT_EQ(result.status, QpStatus::kOptimal);
   ASSERT_FALSE(result.fallback);
   const Eigen::VectorXd& u = result.u;
-  EXPECT_LE(u.cwiseAbs().maxCoeff(), settings.torque_limit + 1e-9);
+  EXPECT_LE(result.torque_excess, 1e-6);  // the solution itself, before the clamp
 
   // ECBF rows, from p̈ = drift + input·u.
   const Eigen::Vector3d p_ddot = swing.p_ddot_drift + swing.p_ddot_input * u;
@@ -249,6 +251,74 @@ TEST(ClfEcbfQp, BarrierClfAndContactRowsHoldAtTheQpSolution) {
   EXPECT_LE(std::abs(moment.y()), c.cop_half_length * f.z() + 1e-6);
   EXPECT_LE(std::abs(moment.x()), c.cop_half_width * f.z() + 1e-6);
   EXPECT_LE(std::abs(moment.z()), c.yaw_moment_arm * f.z() + 1e-6);
+}
+
+// The ECBF rows bind on the same state: the swing sole placed 2 cm inside the window's
+// wmax wall (h3 = 2 cm, eq. (36)) and moving toward it at 0.35 m/s (the rows read the
+// swing kinematics they are given), so B3 = ḣ3 + βh3 = 0.05 m/s and Ḃ3 + γd·B3 ≥ 0 needs
+// the sole to brake at ḧ3 ≥ 6 m/s², which the solution without the barrier rows does not
+// do. With them every Ḃ + γB ≥ 0 holds at γ = γd − δγ, δγ inside its bounds (γmax = 2γd
+// here, so δγ cannot take the whole correction), and a barrier row is active.
+TEST(ClfEcbfQp, EcbfRowsBrakeASwingSoleHeadingForItsWindowEdge) {
+  const SingleSupportState ss;
+  ASSERT_TRUE(ss.dynamics.ok);
+  const mjModel* m = ss.m;
+  const RobotState& state = ss.state;
+  SwingKinematics swing(m->nu);
+  ComputeSwingKinematics(state.left_sole, state.right_sole, SwingCoordinateMatrix(0.0, false),
+                         state.qvel, ss.dynamics, &swing);
+  const StepBarriers barriers(StepWindow{}, SwingStart{swing.p.x(), swing.p.y()});
+
+  // 2 cm inside O3 toward the window's middle length, 2 cm up, moving out along ∇h3.
+  const double h3 = 0.02, speed = 0.35;
+  const BarrierCircle& o3 = barriers.circle(2);
+  const double lf = 0.5 * (barriers.window().length_min + barriers.window().length_max);
+  const double reach = o3.radius - h3;
+  swing.p = Eigen::Vector3d(lf, o3.center.y() + std::sqrt(reach * reach - std::pow(lf - o3.center.x(), 2)),
+                            0.02);
+  const StepBarrierValues at = barriers.Evaluate(swing.p);
+  ASSERT_NEAR(at[2].value, h3, 1e-9);
+  swing.p_dot = -speed * at[2].gradient.normalized();
+  for (size_t i = 0; i < 4; ++i) ASSERT_GT(at[i].value, 0.0) << "h" << i + 1;
+
+  ClfEcbfQpSettings settings;
+  settings.ecbf.gamma_max = 2.0 * settings.ecbf.gamma;
+  const EcbfParams& ecbf = settings.ecbf;
+  ClfEcbfQp qp(m->nu, settings);
+  QpContacts contacts;
+  contacts.feet = 1;
+  contacts.rotation[0] = state.left_sole.rotation;
+  contacts.position[0] = state.left_sole.position;
+  contacts.min_normal_force[0] = 20.0;
+  // Ḃ + γB of barrier i under torques u, from p̈ = drift + input·u (eqs. (15), (16)).
+  const auto condition = [&](size_t i, const Eigen::VectorXd& u, double gamma) {
+    const BarrierValue& h = at[i];
+    const Eigen::Vector3d p_ddot = swing.p_ddot_drift + swing.p_ddot_input * u;
+    const double h_dot = h.gradient.dot(swing.p_dot);
+    const double h_ddot = h.gradient.dot(p_ddot) + swing.p_dot.dot(h.hessian * swing.p_dot);
+    return h_ddot + ecbf.beta * h_dot + gamma * (h_dot + ecbf.beta * h.value);
+  };
+
+  const Eigen::VectorXd free_u =
+      qp.Solve(SupportDomain::kSingle, ss.outputs, ss.dynamics, contacts, nullptr, nullptr).u;
+  ASSERT_LT(condition(2, free_u, ecbf.gamma), -1.0) << "the state does not need the rows";
+
+  const ClfEcbfQpResult& kept =
+      qp.Solve(SupportDomain::kSingle, ss.outputs, ss.dynamics, contacts, &barriers, &swing);
+  ASSERT_EQ(kept.status, QpStatus::kOptimal);
+  ASSERT_FALSE(kept.fallback);
+  EXPECT_GE(kept.delta_gamma, ecbf.gamma - ecbf.gamma_max - 1e-9);
+  EXPECT_LE(kept.delta_gamma, ecbf.gamma + 1e-9);
+  const double gamma = ecbf.gamma - kept.delta_gamma;
+  std::printf("h3 = %.3f m, B3 = %.3f m/s: Ḃ3 + γB3 = %.2f m/s² without the rows, %.2g with"
+              " them (δγ = %.2f /s, %d active)\n",
+              at[2].value, at[2].gradient.dot(swing.p_dot) + ecbf.beta * at[2].value, condition(2, free_u, ecbf.gamma),
+              condition(2, kept.u, gamma), kept.delta_gamma, kept.barriers_active);
+  for (size_t i = 0; i < 4; ++i) {
+    EXPECT_GE(condition(i, kept.u, gamma), -1e-6) << "Ḃ + γB of h" << i + 1;
+  }
+  EXPECT_GE(kept.barriers_active, 1);
+  EXPECT_LE(kept.torque_excess, 1e-6);
 }
 
 // The joint-limit rows on the same state: the swing knee given a lower limit 1 cm below

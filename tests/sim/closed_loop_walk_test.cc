@@ -25,16 +25,13 @@
 #include "model/model.h"
 #include "sim/run_loop.h"
 #include "sim/walking_controller.h"
+#include "run_checks.h"
+#include "support/scratch.h"
 
 namespace stonewalk {
 namespace {
 
-std::string FreshDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("stonewalk_" + name);
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir.string();
-}
+std::string FreshDir(const std::string& name) { return test::FreshScratchDir(name).string(); }
 
 // Simulates the built-in `flat` course for `steps` steps into the fresh directory `name`
 // under `make` (the walking controller when empty).
@@ -151,13 +148,8 @@ TEST(WalkingController, WalksTwentyStepsAtTheNominalSpeedLengthAndWidth) {
 
   const nlohmann::json summary = ReadJson(run.dir + "/run.json");
   EXPECT_EQ(summary["qp"]["failures"].get<int>(), 0);
-  const CsvTable trace = ReadCsv(run.dir + "/trace.csv");
-  for (int k = 0; k < 15; ++k) {
-    const int column = trace.column("ctrl" + std::to_string(k));
-    for (size_t i = 0; i < trace.rows.size(); ++i) {
-      ASSERT_LE(std::abs(trace.number(i, column)), 250.0) << "ctrl" << k << " row " << i;
-    }
-  }
+  test::ExpectNoClampedTorque(summary);
+  test::ExpectNoNonFiniteTorque(summary);
   // Settled: the touchdown pose changes by less than 3 cm / 0.03 rad from the same
   // foot's last touchdown over the last five steps, well below the first change.
   const std::vector<double> change =
@@ -170,10 +162,9 @@ TEST(WalkingController, WalksTwentyStepsAtTheNominalSpeedLengthAndWidth) {
 
 TEST(WalkingController, AnInadmissibleContactGivesInfeasibleQpsAndBoundedTorques) {
   // A centre-of-pressure region of negative width admits no wrench with a positive normal
-  // force, so every QP with a loaded sole is infeasible; the fallback must still give
-  // finite torques within their limit, and the run must report the fault.
+  // force, so every QP with a loaded sole is infeasible; the fallback QP must still give
+  // finite torques within their limit before the clamp, and the run must report the fault.
   const WalkingControllerSettings defaults = DefaultWalkingControllerSettings();
-  const double limit = defaults.controller.qp.torque_limit;
   const ControllerFactory broken = [defaults](const mjModel* m, const terrain::Course&) {
     WalkingControllerSettings s = defaults;
     s.controller.qp.contact.cop_half_width = -0.01;
@@ -191,14 +182,9 @@ TEST(WalkingController, AnInadmissibleContactGivesInfeasibleQpsAndBoundedTorques
     }
   }
   EXPECT_TRUE(reported) << outcome.summary["faults"].dump();
-  const CsvTable trace = ReadCsv(dir + "/trace.csv");
-  for (int j = 0; j < 15; ++j) {
-    const int col = trace.column("ctrl" + std::to_string(j));
-    for (size_t i = 0; i < trace.rows.size(); ++i) {
-      const double u = trace.number(i, col);
-      ASSERT_TRUE(std::isfinite(u) && std::abs(u) <= limit + 1e-9) << "ctrl" << j << " row " << i;
-    }
-  }
+  const nlohmann::json written = ReadJson(dir + "/run.json");
+  test::ExpectNoClampedTorque(written);
+  test::ExpectNoNonFiniteTorque(written);
 }
 
 // Heap allocations of a controller's ticks, counted around each Tick as the run loop

@@ -18,6 +18,7 @@
 #include "model/model.h"
 #include "model/symmetry.h"
 #include "sim/gait_library.h"
+#include "support/scratch.h"
 
 namespace stonewalk {
 namespace {
@@ -198,8 +199,7 @@ TEST_F(GaitLibraryTest, StepOutsideTheGridIsRefused) {
 }
 
 TEST(GaitLibraryFile, MalformedFileNamesFileAndKey) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "stonewalk_gait_library_test";
-  std::filesystem::create_directories(dir);
+  const std::filesystem::path dir = test::FreshScratchDir("gait-library");
   nlohmann::json library = ReadJson(DefaultGaitLibraryPath());
   const ModelPtr model = LoadModel(DefaultModelPath());
   const auto expect_error = [&](const nlohmann::json& j, const std::string& key) {

@@ -3,7 +3,8 @@
 // standing land on their stones, and from the last one's touchdown on the phase in
 // trace.csv is the gait's state-based τ(q) = (δp_hip(q) − δp_hip(q⁺)) / (δp_hip(q⁻) −
 // δp_hip(q⁺)) of the gait file (paper §II-C), saturated to [0, 1], computed here from the
-// traced qpos; every QP solves and every |u| is inside the torque limit while it does.
+// traced qpos; every QP solves while it does, and no QP's torques lie outside their
+// limits before the clamp over the whole run (run.json).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -19,6 +20,8 @@
 #include "sim/gait_file.h"
 #include "sim/run_loop.h"
 #include "sim/walking_controller.h"
+#include "run_checks.h"
+#include "support/scratch.h"
 
 namespace stonewalk {
 namespace {
@@ -38,9 +41,7 @@ RunOutcome RunFlat(int steps, const char* name, const WalkingControllerSettings&
   scenario.walk.steps = steps;
   RunSettings run_settings;
   run_settings.robot_xml = DefaultModelPath();
-  *dir = std::filesystem::temp_directory_path() / name;
-  std::filesystem::remove_all(*dir);
-  std::filesystem::create_directories(*dir);
+  *dir = test::FreshScratchDir(name);
   return SimulateRun(scenario, run_settings, WalkingControllerFactory(scenario, settings), dir->string());
 }
 
@@ -64,7 +65,6 @@ TEST(GaitWalk, HandsOverToTheGaitsStateBasedPhaseAfterTheEntrySteps) {
   const int t_column = trace.column("t"), tau_column = trace.column("tau");
   const int domain = trace.column("domain"), stance = trace.column("stance");
   const int status = trace.column("qp_status");
-  const double limit = settings.controller.qp.torque_limit;
   int checked = 0;
   for (size_t i = 0; i < trace.rows.size(); ++i) {
     const double t = trace.number(i, t_column);
@@ -80,12 +80,12 @@ TEST(GaitWalk, HandsOverToTheGaitsStateBasedPhaseAfterTheEntrySteps) {
     // trace.csv holds τ of the tick's state with 9 significant digits.
     ASSERT_NEAR(trace.number(i, tau_column), tau, 1e-6) << "t = " << t;
     ASSERT_EQ(trace.rows[i][status], "ok") << "t = " << t;
-    for (int k = 0; k < 15; ++k) {
-      ASSERT_LE(std::abs(trace.number(i, trace.column("ctrl" + std::to_string(k)))), limit);
-    }
     ++checked;
   }
   EXPECT_GT(checked, 100);
+  const nlohmann::json run = ReadJson((dir / "run.json").string());
+  test::ExpectNoClampedTorque(run);
+  test::ExpectNoNonFiniteTorque(run);
   std::filesystem::remove_all(dir);
 }
 

@@ -15,6 +15,7 @@
 #include "model/model.h"
 #include "sim/run_loop.h"
 #include "sim/walking_controller.h"
+#include "support/scratch.h"
 
 namespace stonewalk {
 namespace {
@@ -30,9 +31,7 @@ TEST(LibraryWalk, FlatWithoutBarriersLandsEveryStepInItsWindow) {
   settings.controller.step_barriers = false;
   RunSettings run_settings;
   run_settings.robot_xml = DefaultModelPath();
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "stonewalk_library_walk";
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
+  const std::filesystem::path dir = test::FreshScratchDir("library-walk");
   const RunOutcome outcome =
       SimulateRun(scenario, run_settings, WalkingControllerFactory(scenario, settings), dir.string());
   const nlohmann::json& run = outcome.summary;
@@ -80,9 +79,7 @@ TEST(LibraryWalk, EverySwingStartsAtItsOwnPhaseZeroOnVaryingSteps) {
   settings.gait_phase_from_entry = true;
   RunSettings run_settings;
   run_settings.robot_xml = DefaultModelPath();
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "stonewalk_library_phase";
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
+  const std::filesystem::path dir = test::FreshScratchDir("library-phase");
   const RunOutcome outcome =
       SimulateRun(scenario, run_settings, WalkingControllerFactory(scenario, settings), dir.string());
   EXPECT_EQ(outcome.summary["status"], "completed") << outcome.summary.dump();

@@ -2,14 +2,18 @@
 // own files: the built-in case1 (length 22–50 cm), case2 (width 12–33 cm) and case3
 // (both), and explicit courses alternating the extremes of the width (12 ↔ 33 cm), the
 // length (22 ↔ 50 cm) and both together every step. Each must land every touchdown on its stone and inside its ±2.5 cm window, with
-// no QP failure, no torque past its limit and every barrier h ≥ −1e-3 m over the run.
-// The random cases take fewer steps than the issue's 30 to keep CI short (docs/status.md
-// has the 30-step figures); the length alternations take all 30, since with the output
-// convergence of earlier sessions (ε 0.07) the 22 ↔ 50 cm one first missed at step 15.
+// no QP failure, no QP torque past its limit and every barrier h ≥ −1e-3 m over the run
+// (run_checks.h). The random cases here take 12 steps on seed 1 (and 4); the
+// full 30 steps on seeds 21–30 are stepping_stones_long_test.cc (ctest label `long`). The
+// length alternations take all 30, since with the output convergence of earlier sessions
+// (ε 0.07) the 22 ↔ 50 cm one first missed at step 15.
 #include <gtest/gtest.h>
 
 #include <array>
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -20,49 +24,64 @@
 #include "model/model.h"
 #include "sim/run_loop.h"
 #include "sim/walking_controller.h"
+#include "run_checks.h"
 
 namespace stonewalk {
 namespace {
 
 constexpr int kSteps = 12;
 constexpr int kIssueSteps = 30;
+constexpr const char* kBarrierCourse = "case2";
+constexpr int kBarrierSeed = 1;
 
-// Simulates `scenario` for `count` steps into a fresh directory and checks the issue's
-// criteria from what the run wrote; with `run_json`, also gives back run.json.
-void ExpectEveryStepOnItsStone(Scenario scenario, const std::string& name, int count = kSteps,
-                               nlohmann::json* run_json = nullptr) {
-  scenario.walk.steps = count;
-  RunSettings settings;
-  settings.robot_xml = DefaultModelPath();
-  const auto dir = std::filesystem::temp_directory_path() / ("stonewalk_stones_" + name);
+void ExpectEveryStepOnItsStone(const Scenario& scenario, const std::string& name,
+                               int count = kSteps, nlohmann::json* run_json = nullptr) {
+  test::ExpectEveryStepOnItsStone(scenario, name, count, run_json);
+}
+
+// run.json of `scenario` under the walking controller with `settings`.
+nlohmann::json RunCourse(const Scenario& scenario, const WalkingControllerSettings& settings,
+                         const std::string& name) {
+  RunSettings run_settings;
+  run_settings.robot_xml = DefaultModelPath();
+  const std::filesystem::path dir = test::FreshScratchDir("stones-" + name);
+  const RunOutcome outcome = SimulateRun(scenario, run_settings,
+                                         WalkingControllerFactory(scenario, settings), dir.string());
   std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  const RunOutcome outcome =
-      SimulateRun(scenario, settings, WalkingControllerFactory(scenario), dir.string());
-  EXPECT_EQ(outcome.status, RunStatus::kCompleted) << outcome.summary["failure"].dump();
+  return outcome.summary;
+}
 
-  const CsvTable steps = ReadCsv((dir / "steps.csv").string());
-  ASSERT_EQ(steps.rows.size(), static_cast<size_t>(count));
-  for (size_t i = 0; i < steps.rows.size(); ++i) {
-    EXPECT_LE(std::abs(steps.number(i, steps.column("length_error"))), 0.025) << "step " << i;
-    EXPECT_LE(std::abs(steps.number(i, steps.column("width_error"))), 0.025) << "step " << i;
-    EXPECT_EQ(steps.number(i, steps.column("on_stone")), 1.0) << "step " << i;
-  }
-  const nlohmann::json run = ReadJson((dir / "run.json").string());
-  EXPECT_EQ(run["qp"]["failures"].get<int>(), 0);
+// The least of h1..h4 over a run (run.json's barrier_min), or +inf when none was recorded.
+double LeastBarrier(const nlohmann::json& run) {
+  double least = std::numeric_limits<double>::infinity();
   for (const char* h : {"h1", "h2", "h3", "h4"}) {
-    ASSERT_TRUE(run["barrier_min"][h].is_number()) << h;
-    EXPECT_GE(run["barrier_min"][h].get<double>(), -1e-3) << h;
+    if (run["barrier_min"][h].is_number()) least = std::min(least, run["barrier_min"][h].get<double>());
   }
-  const CsvTable trace = ReadCsv((dir / "trace.csv").string());
-  for (int k = 0; k < 15; ++k) {
-    const int column = trace.column("ctrl" + std::to_string(k));
-    for (size_t i = 0; i < trace.rows.size(); ++i) {
-      ASSERT_LE(std::abs(trace.number(i, column)), 250.0) << "ctrl" << k << " row " << i;
-    }
-  }
-  std::filesystem::remove_all(dir);
-  if (run_json != nullptr) *run_json = run;
+  return least;
+}
+
+// The barriers at work in closed loop on case2 (seed 1, 12 steps): with them some tick has
+// an active ECBF row and every h stays ≥ −1 mm; without them, their values still recorded
+// but no row in the QP (barrier_values_without_rows), the same course takes the swing sole
+// past wmin (h4 −15 mm when measured).
+TEST(SteppingStones, BarriersKeepTheSwingSoleInsideWhereItLeavesWithoutThem) {
+  Scenario scenario = LoadScenario(kBarrierCourse);
+  scenario.terrain.seed = kBarrierSeed;
+  scenario.walk.steps = kSteps;
+  WalkingControllerSettings settings = DefaultWalkingControllerSettings();
+  const nlohmann::json on = RunCourse(scenario, settings, "barriers-on");
+  EXPECT_GT(on["barrier_activity"]["active_ticks"].get<int>(), 0);
+  EXPECT_GE(LeastBarrier(on), -1e-3);
+  EXPECT_LT(LeastBarrier(on), 1e9) << "no barrier value recorded";
+
+  settings.controller.step_barriers = false;
+  settings.controller.barrier_values_without_rows = true;
+  const nlohmann::json off = RunCourse(scenario, settings, "barriers-off");
+  EXPECT_EQ(off["barrier_activity"]["active_ticks"].get<int>(), 0);
+  EXPECT_LT(LeastBarrier(off), -1e-3) << off["barrier_min"].dump();
+  std::printf("least h: %.1f mm with the barriers (%d active ticks), %.1f mm without\n",
+              1e3 * LeastBarrier(on), on["barrier_activity"]["active_ticks"].get<int>(),
+              1e3 * LeastBarrier(off));
 }
 
 TEST(SteppingStones, Case1LengthVariesFrom22To50Centimetres) {

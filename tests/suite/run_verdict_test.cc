@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "support/scratch.h"
+
 namespace stonewalk {
 namespace {
 
@@ -83,9 +85,7 @@ TEST(RunVerdict, ATimeoutFails) {
 }
 
 TEST(RunVerdict, ARunDirectorysBarrierBreachIsFoundInItsTrace) {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("stonewalk_verdict_" + std::to_string(static_cast<long>(getpid())));
-  fs::create_directories(dir);
+  const fs::path dir = test::FreshScratchDir("verdict");
   nlohmann::json run = PassingRun();
   run["barrier_min"]["h2"] = -0.0015;
   std::ofstream(dir / "run.json") << run.dump();

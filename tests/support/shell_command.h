@@ -12,6 +12,8 @@
 #include <iterator>
 #include <string>
 
+#include "support/scratch.h"
+
 namespace stonewalk::test {
 
 struct Command {
@@ -21,10 +23,7 @@ struct Command {
 };
 
 // A path under the temp directory unique to this process and `name`.
-inline std::filesystem::path Scratch(const std::string& name) {
-  return std::filesystem::temp_directory_path() /
-         ("stonewalk_cli_" + std::to_string(static_cast<long>(getpid())) + "_" + name);
-}
+inline std::filesystem::path Scratch(const std::string& name) { return ScratchPath("cli-" + name); }
 
 inline std::string ReadText(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);

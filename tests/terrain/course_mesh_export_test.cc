@@ -16,6 +16,7 @@
 #include <string>
 
 #include "paper_courses.h"
+#include "support/scratch.h"
 
 namespace stonewalk::terrain {
 namespace {
@@ -31,11 +32,8 @@ std::string ReadBytes(const fs::path& path) {
 class CourseGlb : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir = fs::temp_directory_path() /
-          ("stonewalk_glb_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-           "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    dir = test::FreshScratchDir(std::string("glb-") +
+                                ::testing::UnitTest::GetInstance()->current_test_info()->name());
   }
   void TearDown() override { fs::remove_all(dir); }
   fs::path dir;
