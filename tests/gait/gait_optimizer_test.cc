@@ -25,44 +25,36 @@ GaitConfig CoarseShippedConfig() {
   return config;
 }
 
-class CoarseGait : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    result_ = new GaitResult(OptimizeGait(CoarseShippedConfig(), {}));
-    std::printf("coarse gait: %s after %d iterations, %.1f s wall, violation %.2g\n",
-                result_->status.c_str(), result_->iterations, result_->wall_time,
-                result_->constraint_violation);
+// One test, as ctest runs each test in a process of its own and the solve takes ~30 s
+// (248 iterations when measured).
+TEST(GaitOptimizer, CoarseMeshConvergesToAGaitThatPassesTheShippedFilesChecks) {
+  const GaitResult result = OptimizeGait(CoarseShippedConfig(), {});
+  std::printf("coarse gait: %s after %d iterations, %.1f s wall, violation %.2g\n",
+              result.status.c_str(), result.iterations, result.wall_time,
+              result.constraint_violation);
+  ASSERT_TRUE(result.converged) << result.status << ", worst " << result.worst_constraint;
+  const test::GaitTargets targets;
+  test::GaitChecks checks(result.gait);
+  {
+    SCOPED_TRACE("impact fixed point");
+    checks.ExpectImpactGivesTheFixedPoint(targets);
   }
-  static void TearDownTestSuite() {
-    delete result_;
-    result_ = nullptr;
+  {
+    SCOPED_TRACE("soles in contact");
+    checks.ExpectSolesRestFlatInPlace(targets);
   }
-  void SetUp() override {
-    ASSERT_TRUE(result_->converged) << result_->status << ", worst " << result_->worst_constraint;
+  {
+    SCOPED_TRACE("trailing spring");
+    checks.ExpectTrailingSpringAtRestAtLiftOff();
   }
-  static GaitResult* result_;
-  const test::GaitTargets targets_;
-};
-GaitResult* CoarseGait::result_ = nullptr;
-
-TEST_F(CoarseGait, ImpactOfTheFinalStateRelabelledIsTheInitialState) {
-  test::GaitChecks(result_->gait).ExpectImpactGivesTheFixedPoint(targets_);
-}
-
-TEST_F(CoarseGait, SolesInContactRestFlatAtTheirPlaces) {
-  test::GaitChecks(result_->gait).ExpectSolesRestFlatInPlace(targets_);
-}
-
-TEST_F(CoarseGait, TrailingSpringIsAtRestWhenItsSoleLiftsOff) {
-  test::GaitChecks(result_->gait).ExpectTrailingSpringAtRestAtLiftOff();
-}
-
-TEST_F(CoarseGait, LandedSoleIsTheTargetStepAtTheTargetSpeed) {
-  test::GaitChecks(result_->gait).ExpectLandedStepIsTheTarget(targets_);
-}
-
-TEST_F(CoarseGait, EveryNodeKeepsTheTorqueAndContactBounds) {
-  test::GaitChecks(result_->gait).ExpectNodesInsideTheirBounds(test::GaitBounds{});
+  {
+    SCOPED_TRACE("landed step");
+    checks.ExpectLandedStepIsTheTarget(targets);
+  }
+  {
+    SCOPED_TRACE("node bounds");
+    checks.ExpectNodesInsideTheirBounds(test::GaitBounds{});
+  }
 }
 
 // The limit is passed inside the first iteration's progress report (it sleeps past it),

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
+#include <set>
 #include <sstream>
 
 #include "report/run_data.h"
@@ -150,6 +151,56 @@ bool PngShowsColourNear(const cv::Mat& image, double x, double y, const char* he
   return false;
 }
 
+// The frames of a figure's `count` panels in its SVG (= PNG pixels), top to bottom: the
+// grid's points split at the count − 1 widest vertical gaps (between panels).
+std::vector<cv::Rect2d> PanelFrames(const std::vector<Polyline>& paths, size_t count) {
+  std::vector<cv::Point2d> points;
+  for (const auto& path : WithStroke(paths, kGridColor)) {
+    points.insert(points.end(), path.points.begin(), path.points.end());
+  }
+  std::sort(points.begin(), points.end(), [](const auto& a, const auto& b) { return a.y < b.y; });
+  std::vector<size_t> cuts;  // a panel starts at each
+  for (size_t i = 1; i < points.size(); ++i) cuts.push_back(i);
+  std::sort(cuts.begin(), cuts.end(), [&](size_t a, size_t b) {
+    return points[a].y - points[a - 1].y > points[b].y - points[b - 1].y;
+  });
+  cuts.resize(std::min(cuts.size(), count - 1));
+  cuts.push_back(0);
+  cuts.push_back(points.size());
+  std::sort(cuts.begin(), cuts.end());
+  std::vector<cv::Rect2d> frames;
+  for (size_t k = 0; k + 1 < cuts.size(); ++k) {
+    double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
+    for (size_t i = cuts[k]; i < cuts[k + 1]; ++i) {
+      x0 = std::min(x0, points[i].x), x1 = std::max(x1, points[i].x);
+      y0 = std::min(y0, points[i].y), y1 = std::max(y1, points[i].y);
+    }
+    frames.emplace_back(x0, y0, x1 - x0, y1 - y0);
+  }
+  return frames;
+}
+
+// The rows and columns with dark (text-coloured) pixels in a band across the middle of
+// `frame`: a line of text there covers many of both, a drawn line or curve only a few of
+// one of them.
+cv::Size DarkExtentAtTheMiddle(const cv::Mat& image, const cv::Rect2d& frame) {
+  const cv::Point2d centre = (frame.tl() + frame.br()) * 0.5;
+  const cv::Rect band = cv::Rect(cv::Point(static_cast<int>(centre.x - 0.4 * frame.width),
+                                           static_cast<int>(centre.y - 20)),
+                                 cv::Point(static_cast<int>(centre.x + 0.4 * frame.width),
+                                           static_cast<int>(centre.y + 20))) &
+                        cv::Rect(0, 0, image.cols, image.rows);
+  std::vector<bool> rows(static_cast<size_t>(band.height), false), cols(static_cast<size_t>(band.width), false);
+  for (int r = 0; r < band.height; ++r) {
+    for (int c = 0; c < band.width; ++c) {
+      const cv::Vec3b px = image.at<cv::Vec3b>(band.y + r, band.x + c);
+      if (px[0] < 90 && px[1] < 90 && px[2] < 90) rows[static_cast<size_t>(r)] = cols[static_cast<size_t>(c)] = true;
+    }
+  }
+  return {static_cast<int>(std::count(cols.begin(), cols.end(), true)),
+          static_cast<int>(std::count(rows.begin(), rows.end(), true))};
+}
+
 void ExpectFigureSetValid(const fs::path& figures) {
   for (const auto& figure : FigureSet()) {
     SCOPED_TRACE(figure.name);
@@ -180,13 +231,39 @@ TEST(Figures, WalkingRunFiguresParseAndAreNotBlank) {
   fs::remove_all(dir);
 }
 
+// A standing run has no barrier values, touchdowns, QP solves or V and δ: the panels of
+// those figures carry the "no data in this run" note at their middle, and the panels
+// with data (torques, joints, hip velocity, knee phase) do not.
 TEST(Figures, StandingRunFiguresSayNoData) {
   const fs::path dir = testing::ScratchPath("figures_stand");
   testing::WriteStandingRun(dir.string(), true);
   const fs::path figures = dir / "figures";
   fs::create_directories(figures);
-  WriteFigures(ReadRunData(dir.string()).figures, figures.string());
+  const FigureData data = ReadRunData(dir.string()).figures;
+  WriteFigures(data, figures.string());
   ExpectFigureSetValid(figures);
+  const std::set<std::string> without_data = {"barriers", "placement", "placement_error_hist",
+                                              "qp_times", "clf"};
+  int notes = 0;
+  for (const auto& figure : FigureSet()) {
+    SCOPED_TRACE(figure.name);
+    const std::string stem = (figures / figure.name).string();
+    const size_t panels = figure.plot(data, stem).size();
+    const cv::Mat png = cv::imread(stem + ".png", cv::IMREAD_COLOR);
+    ASSERT_FALSE(png.empty());
+    const std::vector<cv::Rect2d> frames = PanelFrames(ReadPaths(stem + ".svg"), panels);
+    ASSERT_EQ(frames.size(), panels);
+    for (size_t k = 0; k < frames.size(); ++k) {
+      const cv::Size dark = DarkExtentAtTheMiddle(png, frames[k]);
+      // The note is a line of text some 350 px wide and 20 px high.
+      const bool note = dark.width >= 150 && dark.height >= 12;
+      EXPECT_EQ(note, without_data.count(figure.name) == 1)
+          << "panel " << k << ": dark pixels over " << dark.width << " columns, " << dark.height
+          << " rows";
+      notes += note;
+    }
+  }
+  EXPECT_EQ(notes, 8);  // 1 + 2 + 2 + 1 + 2 panels
   fs::remove_all(dir);
 }
 
@@ -267,7 +344,10 @@ TEST(Figures, StandingRunDrawsNoBarrierCurve) {
   PlotBarriers(ReadRunData(dir.string()).figures, stem);
   const std::vector<Polyline> paths = ReadPaths(stem + ".svg");
   for (const char* colour : kBarrierColors) {
-    for (const auto& p : WithStroke(paths, colour)) EXPECT_LE(p.points.size(), 2u) << colour;
+    const std::vector<Polyline> drawn = WithStroke(paths, colour);
+    // The legend's sample line is there, so the series was plotted (and found empty).
+    ASSERT_FALSE(drawn.empty()) << colour << " is not in the figure at all";
+    for (const auto& p : drawn) EXPECT_LE(p.points.size(), 2u) << colour;
   }
   fs::remove_all(dir);
 }
