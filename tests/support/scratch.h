@@ -10,10 +10,11 @@
 
 namespace stonewalk::test {
 
-// <temp>/stonewalk-<name>-<pid>; nothing is created.
+// <temp>/stonewalk-<pid>-<name> (the name last, so a file keeps its extension); nothing
+// is created.
 inline std::filesystem::path ScratchPath(const std::string& name) {
   return std::filesystem::temp_directory_path() /
-         ("stonewalk-" + name + "-" + std::to_string(static_cast<long>(getpid())));
+         ("stonewalk-" + std::to_string(static_cast<long>(getpid())) + "-" + name);
 }
 
 // ScratchPath(name) as a new, empty directory.
