@@ -75,7 +75,10 @@ class GaitChecks {
     EXPECT_LT((q_next - q0).cwiseAbs().maxCoeff(), 1e-6);
     EXPECT_LT((v_next - v0).cwiseAbs().maxCoeff(), 1e-5);
     EXPECT_LT((SoleJacobian(q0) * v0).cwiseAbs().maxCoeff(), 1e-5);
-    // The step begins where the fixed point is: the first double-support node.
+    // The impact is of the step's last state, and the step begins at the fixed point.
+    const nlohmann::json& ss = gait_["domains"]["ss"]["nodes"];
+    EXPECT_LT((Vector(ss["qpos"].back()) - q_minus).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((Vector(ss["qvel"].back()) - v_minus).cwiseAbs().maxCoeff(), 1e-12);
     const Eigen::VectorXd first = Vector(gait_["domains"]["ds"]["nodes"]["qpos"].front());
     EXPECT_LT((first - q0).cwiseAbs().maxCoeff(), 1e-6);
   }
