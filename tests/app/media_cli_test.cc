@@ -16,6 +16,7 @@
 
 #include "core/json_file.h"
 #include "support/shell_command.h"
+#include "support/time_scale.h"
 
 namespace stonewalk {
 namespace {
@@ -52,7 +53,7 @@ TEST(MediaCli, ReportVideoLoadsInChromiumWithTheRunsDuration) {
   EXPECT_NE(html.find("<video id=\"run-video\" src=\"video.mp4\" poster=\"strip.png\""),
             std::string::npos);
   const Command dom = Shell(
-      std::string("timeout 90 ") + kChromium +
+      test::ShellTimeout(90) + kChromium +
       " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run"
       " --disable-background-networking --disable-component-update --disable-sync --mute-audio"
       " --user-data-dir=" +

@@ -108,7 +108,7 @@ TEST(JsonWriter, InvalidUtf8FromAFileNameIsReplacedNotFatal) {
 TEST(ScenarioName, NeverNamesTheParentOrTheOutputFolderItself) {
   // The name is the default --out (output/<name>): "..", "." or "" would replace
   // output/ itself or its parent.
-  for (const char* file : {"/tmp/...toml", "/tmp/..toml", "/tmp/.toml", "dir/"}) {
+  for (const char* file : {"/srv/...toml", "/srv/..toml", "/srv/.toml", "dir/"}) {
     const Scenario s = ParseScenario("[walk]\nsteps = 2\n", file);
     EXPECT_NE(s.name, "..") << file;
     EXPECT_NE(s.name, ".") << file;

@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "core/scenario.h"
 #include "harness.h"
+#include "support/scratch.h"
 
 namespace stonewalk::reliability {
 namespace {
@@ -136,7 +137,7 @@ TEST_F(Corpus, MalformedScenariosThroughTheBinaryWriteNothing) {
 }
 
 TEST_F(Corpus, InputsThatAreNotScenarioFiles) {
-  const std::string big = (fs::path(root_).parent_path() / "stonewalk_reliab_big.toml").string();
+  const std::string big = test::ScratchPath("reliability-big.toml").string();
   {
     std::ofstream f(big, std::ios::binary);
     const std::string comment = "# " + std::string(1000, 'x') + "\n";

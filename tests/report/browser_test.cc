@@ -9,6 +9,7 @@
 
 #include "report/figures.h"
 #include "report/html_report.h"
+#include "support/time_scale.h"
 #include "synthetic_run.h"
 #include "test_util.h"
 
@@ -19,7 +20,7 @@ namespace fs = std::filesystem;
 constexpr const char* kChromium = "/usr/bin/chromium";
 
 std::string Chromium(const fs::path& profile, const std::string& flags, const fs::path& page) {
-  return std::string("timeout 90 ") + kChromium +
+  return test::ShellTimeout(90) + kChromium +
          " --headless --no-sandbox --disable-gpu --hide-scrollbars --mute-audio"
          " --no-first-run --user-data-dir=" +
          profile.string() + " --virtual-time-budget=10000 " + flags + " 'file://" +

@@ -17,6 +17,7 @@
 
 #include "core/json_file.h"
 #include "support/shell_command.h"
+#include "support/time_scale.h"
 
 namespace stonewalk {
 namespace {
@@ -56,7 +57,7 @@ nlohmann::json WithoutTimings(nlohmann::json summary) {
 
 std::string ChromiumCommand(const fs::path& profile, const std::string& flags,
                             const fs::path& page) {
-  return std::string("timeout 90 ") + kChromium +
+  return test::ShellTimeout(90) + kChromium +
          " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run"
          " --disable-background-networking --disable-component-update --disable-sync"
          " --hide-scrollbars --mute-audio --user-data-dir=" +

@@ -25,7 +25,7 @@ seeds = { from = 7, to = 9 }
 [[run]]
 scenario = "flat"
 )",
-                                 "/tmp/regression.toml");
+                                 "/srv/suites/regression.toml");
   EXPECT_EQ(suite.name, "regression");
   ASSERT_EQ(suite.runs.size(), 6u);
   const char* names[] = {"case1-s1001", "case1-s1002", "case3-s7",
@@ -112,10 +112,10 @@ TEST(SuiteFile, ErrorsNameLineAndKey) {
   };
   for (const Case& c : cases) {
     try {
-      ParseSuite(c.text, "/tmp/bad_suite.toml");
+      ParseSuite(c.text, "/srv/suites/bad_suite.toml");
       ADD_FAILURE() << c.text;
     } catch (const InputError& e) {
-      EXPECT_EQ(e.file(), "/tmp/bad_suite.toml") << c.text;
+      EXPECT_EQ(e.file(), "/srv/suites/bad_suite.toml") << c.text;
       EXPECT_EQ(e.line(), c.line) << c.text << "\n" << e.what();
       EXPECT_EQ(e.key(), c.key) << c.text << "\n" << e.what();
     }

@@ -4,7 +4,9 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
+#include <string>
 #include <thread>
 
 namespace stonewalk::test {
@@ -20,6 +22,12 @@ inline double TimeScale() {
   const unsigned cores = std::thread::hardware_concurrency();
   const double share = getloadavg(&load, 1) == 1 && cores > 0 ? load / cores : 1.0;
   return factor * std::max(1.0, share);
+}
+
+// "timeout N " to put before a shell command: N is `idle_seconds` times TimeScale(),
+// rounded up to whole seconds.
+inline std::string ShellTimeout(double idle_seconds) {
+  return "timeout " + std::to_string(static_cast<long>(std::ceil(idle_seconds * TimeScale()))) + " ";
 }
 
 }  // namespace stonewalk::test
