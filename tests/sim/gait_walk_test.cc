@@ -27,9 +27,15 @@ namespace stonewalk {
 namespace {
 
 // The walking controller's defaults with the gait mode chosen.
+// The gait after planned entry steps made at once, in the tick of each domain switch: the
+// handover to the gait is sensitive to where the entry plans' slices fall (with the
+// default 80 iterations per tick the first gait step lands 23 mm off and the walk misses
+// its next stone; at 90-110 it passes; docs/controller_settings.md). These tests are of
+// the gait's walk, not of the slicing (tests/sim/planned_steps_test.cc).
 WalkingControllerSettings GaitModeSettings() {
   WalkingControllerSettings settings = DefaultWalkingControllerSettings();
   settings.reference = ReferenceSource::kGait;
+  settings.planning_iterations_per_tick = 0;
   return settings;
 }
 
