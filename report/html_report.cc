@@ -82,20 +82,8 @@ std::string PageStart(const std::string& title) {
          ".ok{color:#05792b;font-weight:bold}.bad{color:#b00020;font-weight:bold}\n"
          "video,.strip{max-width:100%}\n"
          ".thumbs figure{display:inline-block;width:49%;margin:0.5em 0}\n"
-         "</style>\n"
-         "<script>\n"
-         "window.addEventListener('load', function () {\n"
-         "  var failed = 0;\n"
-         "  for (var i = 0; i < document.images.length; i++) {\n"
-         "    var img = document.images[i];\n"
-         "    var ok = img.complete && img.naturalWidth > 0;\n"
-         "    img.setAttribute('data-loaded', ok ? 'yes' : 'no');\n"
-         "    if (!ok) failed++;\n"
-         "  }\n"
-         "  document.body.setAttribute('data-images', String(document.images.length));\n"
-         "  document.body.setAttribute('data-images-failed', String(failed));\n"
-         "});\n"
-         "</script>\n</head>\n<body>\n";
+         "</style>\n" +
+         ImageLoadProbeScript() + "</head>\n<body>\n";
 }
 
 std::string StatusClass(const std::string& status) {

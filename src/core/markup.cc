@@ -18,4 +18,20 @@ std::string EscapeMarkup(const std::string& text) {
   return out;
 }
 
+const char* ImageLoadProbeScript() {
+  return "<script>\n"
+         "window.addEventListener('load', function () {\n"
+         "  var failed = 0;\n"
+         "  for (var i = 0; i < document.images.length; i++) {\n"
+         "    var img = document.images[i];\n"
+         "    var ok = img.complete && img.naturalWidth > 0;\n"
+         "    img.setAttribute('data-loaded', ok ? 'yes' : 'no');\n"
+         "    if (!ok) failed++;\n"
+         "  }\n"
+         "  document.body.setAttribute('data-images', String(document.images.length));\n"
+         "  document.body.setAttribute('data-images-failed', String(failed));\n"
+         "});\n"
+         "</script>\n";
+}
+
 }  // namespace stonewalk

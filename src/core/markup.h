@@ -10,4 +10,9 @@ namespace stonewalk {
 // attribute value alike.
 std::string EscapeMarkup(const std::string& text);
 
+// A <script> element that, once the page has loaded, marks each image data-loaded="yes" or
+// "no" and the body with data-images and data-images-failed (what the headless-browser
+// tests read back).
+const char* ImageLoadProbeScript();
+
 }  // namespace stonewalk

@@ -81,12 +81,16 @@ void PlannedSteps::SetPosture(double pelvis_height, double waist_pitch) {
   settings_.waist_pitch = waist_pitch;
 }
 
-void PlannedSteps::BeginStart(const RobotState& state, Side stance, const StepContext& context) {
+void PlannedSteps::BeginPlan(const RobotState& state, Side stance, const StepContext& context, Motion motion) {
   state_ = state;
   context_ = context;
   work_ = 0;
   stance_ = stance;
-  motion_ = Motion::kStart;
+  motion_ = motion;
+}
+
+void PlannedSteps::BeginStart(const RobotState& state, Side stance, const StepContext& context) {
+  BeginPlan(state, stance, context, Motion::kStart);
   StartMotion& s = start_;
   const SoleKinematics& stance_sole = Sole(stance);
   const SoleKinematics& swing_sole = Sole(Opposite(stance));
@@ -127,11 +131,7 @@ PoseTarget PlannedSteps::StartTarget(double t) const {
 }
 
 void PlannedSteps::BeginSwing(const RobotState& state, Side stance, const StepContext& context) {
-  state_ = state;
-  context_ = context;
-  work_ = 0;
-  stance_ = stance;
-  motion_ = Motion::kSwing;
+  BeginPlan(state, stance, context, Motion::kSwing);
   swing_plan_.valid = false;
   SwingMotion& s = swing_;
   const SoleKinematics& stance_sole = Sole(stance);
@@ -233,10 +233,7 @@ void PlannedSteps::PlanSwingTiming() {
 }
 
 void PlannedSteps::BeginLoad(const RobotState& state, Side front, const StepContext& context) {
-  state_ = state;
-  context_ = context;
-  work_ = 0;
-  stance_ = front;
+  BeginPlan(state, front, context, context.course_done ? Motion::kStop : Motion::kLoad);
   const Side rear = Opposite(front);
   const SoleKinematics& front_sole = Sole(front);
   const SoleKinematics& rear_sole = Sole(rear);
@@ -250,14 +247,12 @@ void PlannedSteps::BeginLoad(const RobotState& state, Side front, const StepCont
   l.rear_rotation = rear_sole.rotation;
   load_plan_.valid = false;
   if (context.course_done) {  // come to rest with the centre of mass between the feet
-    motion_ = Motion::kStop;
     l.middle = 0.5 * (front_sole.position + rear_sole.position).head<2>();
     BeginPoses(SupportDomain::kDouble, settings_.stop_time, false);
     return;
   }
   // The centre of pressure runs from the last single support's (rear sole + u) to the
   // front sole centre.
-  motion_ = Motion::kLoad;
   l.gait = PlanningGait(height);
   l.zmp_start = rear_sole.position.head<2>() + zmp_offset_;
   l.gait.double_support = LoadDuration(l.gait, l.start, l.zmp_start, front_sole.position.head<2>());

@@ -93,6 +93,8 @@ class PlannedSteps {
   enum class Motion { kStart, kSwing, kLoad, kStop };
   enum class Stage { kIdle, kPoses, kSwingTiming, kReady };
 
+  // The common start of the Begin functions: the state and context copied, the work reset.
+  void BeginPlan(const RobotState& state, Side stance, const StepContext& context, Motion motion);
   // The pose at time t of the motion being planned.
   PoseTarget Target(double t) const;
   PoseTarget StartTarget(double t) const;

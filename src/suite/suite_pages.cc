@@ -235,19 +235,8 @@ std::string SuiteIndexHtml(const nlohmann::json& summary) {
          ".fail{color:#b00020;font-weight:bold}\n"
          "img.thumb{max-width:320px;max-height:90px;border:1px solid #ddd}\n"
          "svg{max-width:100%;height:auto}\n"
-         "</style>\n<script>\n"
-         "window.addEventListener('load', function () {\n"
-         "  var failed = 0;\n"
-         "  for (var i = 0; i < document.images.length; i++) {\n"
-         "    var img = document.images[i];\n"
-         "    var ok = img.complete && img.naturalWidth > 0;\n"
-         "    img.setAttribute('data-loaded', ok ? 'yes' : 'no');\n"
-         "    if (!ok) failed++;\n"
-         "  }\n"
-         "  document.body.setAttribute('data-images', String(document.images.length));\n"
-         "  document.body.setAttribute('data-images-failed', String(failed));\n"
-         "});\n"
-         "</script>\n</head>\n<body>\n";
+         "</style>\n"
+      << ImageLoadProbeScript() << "</head>\n<body>\n";
   const int runs = totals["runs"].get<int>(), passed = totals["passed"].get<int>();
   html << "<h1>stonewalk suite: " << EscapeMarkup(suite) << "</h1>\n<p id=\"totals\"><b>" << passed
        << " of " << runs << " runs passed</b> ("

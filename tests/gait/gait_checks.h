@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "model/joint_map.h"
@@ -38,6 +39,26 @@ struct GaitBounds {
   double min_normal_force = 20.0;  // stance sole [N]
 };
 
+// The state a periodic gait must start from, given the state before its impact: the plastic
+// impact M (q̇⁺ − q̇⁻) = Jᵀ Λ with J q̇⁺ = 0 on both soles (`sole_jacobian` J, 12 × nv, and
+// `mass` M at q_minus), relabelled left <-> right and moved back by one step.
+inline std::pair<Eigen::VectorXd, Eigen::VectorXd> NextStepStart(const JointMap& map, const Eigen::MatrixXd& mass,
+                                                                 const Eigen::MatrixXd& sole_jacobian,
+                                                                 const Eigen::VectorXd& q_minus,
+                                                                 const Eigen::VectorXd& v_minus, double step_length,
+                                                                 double step_width) {
+  const Eigen::Index nv = mass.rows();
+  Eigen::MatrixXd kkt = Eigen::MatrixXd::Zero(nv + 12, nv + 12);
+  kkt << mass, -sole_jacobian.transpose(), sole_jacobian, Eigen::MatrixXd::Zero(12, 12);
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(nv + 12);
+  rhs.head(nv) = mass * v_minus;
+  const Eigen::VectorXd v_plus = kkt.fullPivLu().solve(rhs).head(nv);
+  Eigen::VectorXd q_next = MirrorQpos(map, q_minus);
+  q_next[map.root_qpos] -= step_length;
+  q_next[map.root_qpos + 1] -= step_width;
+  return {q_next, MirrorQvel(map, v_plus)};
+}
+
 class GaitChecks {
  public:
   explicit GaitChecks(nlohmann::json gait)
@@ -60,16 +81,8 @@ class GaitChecks {
     const Eigen::MatrixXd j = SoleJacobian(q_minus);
     Eigen::MatrixXd mass(nv, nv);
     mj_fullM(model_.get(), mass.data(), data_->qM);
-    Eigen::MatrixXd kkt = Eigen::MatrixXd::Zero(nv + 12, nv + 12);
-    kkt << mass, -j.transpose(), j, Eigen::MatrixXd::Zero(12, 12);
-    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(nv + 12);
-    rhs.head(nv) = mass * v_minus;
-    const Eigen::VectorXd v_plus = kkt.fullPivLu().solve(rhs).head(nv);
-
-    Eigen::VectorXd q_next = MirrorQpos(map_, q_minus);
-    q_next[map_.root_qpos] -= target.step_length;
-    q_next[map_.root_qpos + 1] -= target.step_width;
-    const Eigen::VectorXd v_next = MirrorQvel(map_, v_plus);
+    const auto [q_next, v_next] =
+        NextStepStart(map_, mass, j, q_minus, v_minus, target.step_length, target.step_width);
     const Eigen::VectorXd q0 = Vector(gait_["fixed_point"]["qpos"]);
     const Eigen::VectorXd v0 = Vector(gait_["fixed_point"]["qvel"]);
     EXPECT_LT((q_next - q0).cwiseAbs().maxCoeff(), 1e-6);

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "control/bezier.h"
+#include "gait/gait_checks.h"
 #include "core/error.h"
 #include "core/json_file.h"
 #include "model/joint_map.h"
@@ -65,18 +66,10 @@ class GaitLibraryTest : public ::testing::Test {
     const GaitNodes& ds = gait.nodes[static_cast<size_t>(SupportDomain::kDouble)];
     const Eigen::VectorXd& q_minus = ss.qpos.back();
     const Eigen::VectorXd& v_minus = ss.qvel.back();
-    const int nv = model_->nv;
     Eigen::MatrixXd mass;
     const Eigen::MatrixXd j = SoleJacobian(q_minus, &mass);
-    Eigen::MatrixXd kkt = Eigen::MatrixXd::Zero(nv + 12, nv + 12);
-    kkt << mass, -j.transpose(), j, Eigen::MatrixXd::Zero(12, 12);
-    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(nv + 12);
-    rhs.head(nv) = mass * v_minus;
-    const Eigen::VectorXd v_plus = kkt.fullPivLu().solve(rhs).head(nv);
-    Eigen::VectorXd q_next = MirrorQpos(map_, q_minus);
-    q_next[map_.root_qpos] -= gait.step_length;
-    q_next[map_.root_qpos + 1] -= gait.step_width;
-    const Eigen::VectorXd v_next = MirrorQvel(map_, v_plus);
+    const auto [q_next, v_next] =
+        test::NextStepStart(map_, mass, j, q_minus, v_minus, gait.step_length, gait.step_width);
     return {(q_next - ds.qpos.front()).cwiseAbs().maxCoeff(), (v_next - ds.qvel.front()).cwiseAbs().maxCoeff()};
   }
 
