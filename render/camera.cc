@@ -1,4 +1,5 @@
 #include "render/camera.h"
+#include "core/walking_terms.h"
 
 #include <algorithm>
 #include <cmath>
@@ -39,7 +40,6 @@ mjvCamera ChaseCamera::camera() const {
 
 mjvCamera SideCamera(const Vec3& box_min, const Vec3& box_max, double aspect, double fovy_deg,
                      double elevation_deg, double margin) {
-  constexpr double kPi = 3.14159265358979323846;
   const double half_tan = std::tan(0.5 * fovy_deg * kPi / 180.0);
   // Seen from above at elevation e, the box's depth (y) adds |sin e| to its height.
   const double tilt = std::abs(std::sin(elevation_deg * kPi / 180.0));

@@ -75,8 +75,7 @@ std::unique_lock<std::mutex> TakeVideoTurn(std::mutex* turn) {
 
 ControllerFactory DefaultController(const Scenario& scenario) {
   WalkingControllerSettings settings = DefaultWalkingControllerSettings();
-  if (scenario.controller.reference == ReferenceKind::kGait) settings.reference = ReferenceSource::kGait;
-  if (scenario.controller.reference == ReferenceKind::kLibrary) settings.reference = ReferenceSource::kLibrary;
+  settings.reference = scenario.controller.reference;
   settings.gait_path = scenario.controller.gait;
   settings.library_path = scenario.controller.library;
   settings.controller.step_barriers = scenario.controller.barriers;

@@ -12,7 +12,7 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-ResClf MakeClf(SupportDomain domain, const ClfEcbfQpSettings& s) {
+ResClf MakeClf(Domain domain, const ClfEcbfQpSettings& s) {
   const int n2 = OutputCount(domain);
   const int n = 1 + 2 * n2;
   return ResClf(1, n2, s.epsilon, s.clf_state_weight * Eigen::MatrixXd::Identity(n, n));
@@ -56,12 +56,13 @@ void ComputeSwingKinematics(const SoleKinematics& stance, const SoleKinematics& 
 ClfEcbfQp::ClfEcbfQp(int nu, const ClfEcbfQpSettings& settings)
     : nu_(nu),
       settings_(settings),
-      clf_{MakeClf(SupportDomain::kDouble, settings), MakeClf(SupportDomain::kSingle, settings)},
+      clf_{MakeClf(Domain::kDoubleSupport, settings), MakeClf(Domain::kSingleSupport, settings)},
       solver_(nu + 2, 0, kInequalities, settings.solver),
       fallback_solver_(nu + 2, 0, 1, settings.solver),
       empty_input_(3, 0),
       wrench_row_(Eigen::RowVectorXd::Zero(nu)),
-      normal_row_(Eigen::RowVectorXd::Zero(nu)) {
+      normal_row_(Eigen::RowVectorXd::Zero(nu)),
+      sole_contact_(SoleFrameContactConstraint(settings.contact)) {
   if (!(settings.clf_penalty > 0.0 && settings.gamma_penalty > 0.0 &&
         settings.torque_limit > 0.0 && settings.torque_regularisation > 0.0)) {
     throw std::invalid_argument("ClfEcbfQp: penalties, limit and regularisation must be > 0");
@@ -102,25 +103,6 @@ constexpr double kUncontrollableForce = 1.0;
 void ClfEcbfQp::AddContactRows(int foot, const Eigen::Matrix3d& rotation,
                                double min_normal_force,
                                const ConstrainedDynamicsResult& dynamics, int first_row) {
-  const ContactLimits& c = settings_.contact;
-  // Each row: cfᵀ f + cmᵀ m ≥ rhs in the sole frame; λ holds [f; m] in world coordinates.
-  struct SoleRow {
-    Eigen::Vector3d cf, cm;
-    double rhs;
-  };
-  const SoleRow rows[kContactRowsPerFoot] = {
-      {{0, 0, 1}, {0, 0, 0}, min_normal_force},
-      {{-1, 0, c.friction}, {0, 0, 0}, 0.0},
-      {{1, 0, c.friction}, {0, 0, 0}, 0.0},
-      {{0, -1, c.friction}, {0, 0, 0}, 0.0},
-      {{0, 1, c.friction}, {0, 0, 0}, 0.0},
-      {{0, 0, c.cop_half_length}, {0, -1, 0}, 0.0},
-      {{0, 0, c.cop_half_length}, {0, 1, 0}, 0.0},
-      {{0, 0, c.cop_half_width}, {-1, 0, 0}, 0.0},
-      {{0, 0, c.cop_half_width}, {1, 0, 0}, 0.0},
-      {{0, 0, c.yaw_moment_arm}, {0, 0, -1}, 0.0},
-      {{0, 0, c.yaw_moment_arm}, {0, 0, 1}, 0.0},
-  };
   const int block = 6 * foot;
   // A sole held up by its passive spring has a normal force the input cannot change
   // (the spring sets it). When that force is below the floor, no u satisfies these rows;
@@ -135,16 +117,19 @@ void ClfEcbfQp::AddContactRows(int foot, const Eigen::Matrix3d& rotation,
     problem_.b_in.segment(first_row, kContactRowsPerFoot).setConstant(-1.0);
     return;
   }
+  // Each row cᵀ w ≥ d of the sole-frame wrench w = [f; m]; λ holds [f; m] in world
+  // coordinates, so the row on λ is [R c_f; R c_m].
   for (int k = 0; k < kContactRowsPerFoot; ++k) {
+    const Eigen::Matrix<double, 1, 6> sole_row = sole_contact_.rows.row(k);
     Eigen::Matrix<double, 6, 1> world;
-    world.head<3>() = rotation * rows[k].cf;
-    world.tail<3>() = rotation * rows[k].cm;
+    world.head<3>() = rotation * sole_row.head<3>().transpose();
+    world.tail<3>() = rotation * sole_row.tail<3>().transpose();
     problem_.A_in.row(first_row + k).head(nu_).noalias() =
         world.transpose() * dynamics.force_gain.middleRows<6>(block);
     problem_.A_in(first_row + k, nu_) = 0.0;
     problem_.A_in(first_row + k, nu_ + 1) = 0.0;
-    problem_.b_in(first_row + k) =
-        rows[k].rhs - world.dot(dynamics.force_offset.segment<6>(block));
+    const double bound = k == kContactNormal ? min_normal_force : sole_contact_.bounds(k);
+    problem_.b_in(first_row + k) = bound - world.dot(dynamics.force_offset.segment<6>(block));
   }
 }
 
@@ -172,7 +157,7 @@ void ClfEcbfQp::AddJointLimitRows(const JointLimits* joint_limits,
   }
 }
 
-const ClfEcbfQpResult& ClfEcbfQp::Solve(SupportDomain domain, const OutputDynamics& outputs,
+const ClfEcbfQpResult& ClfEcbfQp::Solve(Domain domain, const OutputDynamics& outputs,
                                         const ConstrainedDynamicsResult& dynamics,
                                         const QpContacts& contacts,
                                         const StepBarriers* barriers,

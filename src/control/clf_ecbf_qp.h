@@ -27,20 +27,11 @@
 #include "control/clf.h"
 #include "control/constrained_dynamics.h"
 #include "control/qp.h"
+#include "control/contact_constraints.h"
 #include "control/step_barriers.h"
 #include "control/virtual_constraints.h"
 
 namespace stonewalk {
-
-// Bounds on each sole's contact wrench (sole frame, about the sole centre). The defaults
-// keep a margin inside the model's friction (1.0) and sole (0.24 × 0.10 m).
-struct ContactLimits {
-  double friction = 0.6;            // |f_x|, |f_y| ≤ μ f_z
-  double min_normal_force = 0.0;    // f_z ≥ this [N]; 0 lets a foot unload
-  double cop_half_length = 0.10;    // |m_y| ≤ this · f_z: CoP along the sole [m]
-  double cop_half_width = 0.04;     // |m_x| ≤ this · f_z: CoP across the sole [m]
-  double yaw_moment_arm = 0.02;     // |m_z| ≤ this · f_z [m]
-};
 
 // Joint-limit barriers (beyond the paper). For a joint with range [lower, upper] and the
 // nearer limit's h = q − lower or upper − q, ḧ = ±(a_q + B_q u)_j from the constrained
@@ -146,17 +137,17 @@ class ClfEcbfQp {
   // barriers and swing are both null (no step barriers) or both set (single support).
   // λ's first 6·contacts.feet entries are the feet's wrenches; any further rows (other
   // constraints of the dynamics) get no contact rows. joint_limits: null for none.
-  const ClfEcbfQpResult& Solve(SupportDomain domain, const OutputDynamics& outputs,
+  const ClfEcbfQpResult& Solve(Domain domain, const OutputDynamics& outputs,
                                const ConstrainedDynamicsResult& dynamics,
                                const QpContacts& contacts, const StepBarriers* barriers,
                                const SwingKinematics* swing,
                                const JointLimits* joint_limits = nullptr);
 
-  const ResClf& clf(SupportDomain domain) const { return clf_[static_cast<size_t>(domain)]; }
+  const ResClf& clf(Domain domain) const { return clf_[static_cast<size_t>(domain)]; }
   const ClfEcbfQpResult& result() const { return result_; }
   // Rows of the full QP: 1 CLF, 11 per foot for two feet, 4 step barriers, the joint
   // limits.
-  static constexpr int kContactRowsPerFoot = 11;
+  static constexpr int kContactRowsPerFoot = kContactRowCount;
   static constexpr int kInequalities = 1 + 2 * kContactRowsPerFoot + 4 + kJointLimitRows;
 
  private:
@@ -188,6 +179,7 @@ class ClfEcbfQp {
   Eigen::MatrixXd empty_input_;              // 3 × 0, see Solve
   Eigen::RowVectorXd wrench_row_;            // cᵀB_λ of AddWrenchCost, nu
   Eigen::RowVectorXd normal_row_;            // nᵀ B_λ of AddContactRows, nu
+  ContactConstraint sole_contact_;           // the rows C w ≥ d of settings.contact
 };
 
 }  // namespace stonewalk

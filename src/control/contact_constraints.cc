@@ -12,23 +12,17 @@ constexpr int kMz = 5;
 
 }  // namespace
 
-ContactConstraint SoleFrameContactConstraint(const ContactParams& params) {
-  if (!(params.friction > 0.0 && params.half_length > 0.0 && params.half_width > 0.0 &&
-        params.yaw_moment_coefficient > 0.0 && params.min_normal_force >= 0.0)) {
-    throw std::invalid_argument(
-        "SoleFrameContactConstraint: friction, sole size and yaw coefficient must be positive, "
-        "min_normal_force non-negative");
-  }
-  const double mu = params.friction;
-  const double x = params.half_length;
-  const double y = params.half_width;
-  const double c = params.yaw_moment_coefficient;
+ContactConstraint SoleFrameContactConstraint(const ContactLimits& limits) {
+  const double mu = limits.friction;
+  const double x = limits.cop_half_length;
+  const double y = limits.cop_half_width;
+  const double c = limits.yaw_moment_arm;
   ContactConstraint out;
   ContactRows& C = out.rows;
   C.setZero();
   out.bounds.setZero();
   C(kContactNormal, kFz) = 1.0;
-  out.bounds(kContactNormal) = params.min_normal_force;
+  out.bounds(kContactNormal) = limits.min_normal_force;
   // Friction pyramid: |fx| ≤ μ fz, |fy| ≤ μ fz.
   C.row(kContactFrictionXPositive) << -1.0, 0.0, mu, 0.0, 0.0, 0.0;
   C.row(kContactFrictionXNegative) << 1.0, 0.0, mu, 0.0, 0.0, 0.0;

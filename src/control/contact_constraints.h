@@ -6,7 +6,7 @@
 // polyhedron C w ≥ d of these rows, in this order:
 //   0      fz ≥ fz_min                                  (unilateral normal force)
 //   1..4   μ fz ∓ fx ≥ 0, μ fz ∓ fy ≥ 0                 (friction pyramid)
-//   5..8   X fz ± my ≥ 0, Y fz ∓ mx ≥ 0                 (centre of pressure −my/fz,
+//   5..8   X fz ∓ my ≥ 0, Y fz ∓ mx ≥ 0                 (centre of pressure −my/fz,
 //          mx/fz inside the sole's half-length X and half-width Y)
 //   9..10  c fz ∓ mz ≥ 0                                (bounded yaw moment)
 // The constrained dynamics give λ = [force; moment] in world coordinates, so the rows
@@ -17,20 +17,14 @@
 
 namespace stonewalk {
 
-struct ContactParams {
-  // μ of the friction pyramid; below the model's 1.0 so the QP keeps a margin.
-  double friction = 0.7;
-  // fz_min, N: a small positive floor keeps the stance foot pressed down.
-  double min_normal_force = 10.0;
-  // X, Y: half-length and half-width the centre of pressure must stay within, m. The
-  // DURUS sole is 0.24 × 0.10 m; the defaults keep 1 cm (length) and 0.5 cm (width)
-  // from its edges.
-  double half_length = 0.11;
-  double half_width = 0.045;
-  // c, m: |mz| ≤ c fz. A rectangle under uniform pressure resists
-  // μ (X + Y) fz when nothing else acts (Caron et al., ICRA 2015); the default is
-  // well inside that.
-  double yaw_moment_coefficient = 0.04;
+// Bounds on each sole's contact wrench. The defaults keep a margin inside the model's
+// friction (1.0) and sole (0.24 × 0.10 m).
+struct ContactLimits {
+  double friction = 0.6;          // μ: |f_x|, |f_y| ≤ μ f_z
+  double min_normal_force = 0.0;  // fz_min [N]; 0 lets a foot unload
+  double cop_half_length = 0.10;  // X: |m_y| ≤ X f_z, the CoP along the sole [m]
+  double cop_half_width = 0.04;   // Y: |m_x| ≤ Y f_z, the CoP across the sole [m]
+  double yaw_moment_arm = 0.02;   // c: |m_z| ≤ c f_z [m]
 };
 
 // Row numbers of the rows above, and their count.
@@ -40,8 +34,8 @@ enum ContactRow : int {
   kContactFrictionXNegative = 2,  // μ fz + fx ≥ 0
   kContactFrictionYPositive = 3,  // μ fz − fy ≥ 0
   kContactFrictionYNegative = 4,  // μ fz + fy ≥ 0
-  kContactPressureToe = 5,        // X fz + my ≥ 0 (CoP x = −my/fz ≤ X)
-  kContactPressureHeel = 6,       // X fz − my ≥ 0 (CoP x ≥ −X)
+  kContactPressureHeel = 5,       // X fz − my ≥ 0 (CoP x = −my/fz ≥ −X)
+  kContactPressureToe = 6,        // X fz + my ≥ 0 (CoP x ≤ X)
   kContactPressureLeft = 7,       // Y fz − mx ≥ 0 (CoP y = mx/fz ≤ Y)
   kContactPressureRight = 8,      // Y fz + mx ≥ 0 (CoP y ≥ −Y)
   kContactYawPositive = 9,        // c fz − mz ≥ 0
@@ -53,13 +47,13 @@ using ContactRows = Eigen::Matrix<double, kContactRowCount, 6>;
 using ContactBounds = Eigen::Matrix<double, kContactRowCount, 1>;
 using Wrench = Eigen::Matrix<double, 6, 1>;  // [force; moment]
 
-// C and d for a wrench in the sole frame. Throws std::invalid_argument for a
-// non-positive friction, half-size or yaw coefficient, or a negative fz_min.
+// C and d for a wrench in the sole frame. Any limits give rows; a negative size or
+// friction gives a set with no loaded wrench in it (the settings table bounds user input).
 struct ContactConstraint {
   ContactRows rows;      // C
   ContactBounds bounds;  // d
 };
-ContactConstraint SoleFrameContactConstraint(const ContactParams& params);
+ContactConstraint SoleFrameContactConstraint(const ContactLimits& limits);
 
 // The same rows acting on the world-frame wrench λ of the constrained dynamics:
 // C·diag(Rᵀ, Rᵀ), for the sole rotation R (columns: sole axes in world).

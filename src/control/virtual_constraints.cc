@@ -12,7 +12,7 @@ namespace {
 
 constexpr int kBezierColumns = 8;  // 7th order
 
-int Index(SupportDomain domain) { return static_cast<int>(domain); }
+int Index(Domain domain) { return static_cast<int>(domain); }
 
 // The swing-sole orientation outputs y = sign · e_kᵀ R c (c a sole axis, k a world axis):
 // ẏ = sign · (R c × e_k)ᵀ ω and ÿ at q̈ = 0 is sign · e_kᵀ(α₀ × R c + ω × (ω × R c)).
@@ -38,11 +38,11 @@ VirtualConstraints::VirtualConstraints(const JointMap& map, const LegLengths& le
   if (!(legs.ankle > 0.0 && legs.calf > 0.0 && legs.thigh > 0.0)) {
     throw std::invalid_argument("VirtualConstraints: leg lengths must be positive");
   }
-  for (Side stance : {Side::kLeft, Side::kRight}) {
-    const Side swing = Opposite(stance);
+  for (Foot stance : {Foot::kLeft, Foot::kRight}) {
+    const Foot swing = Other(stance);
     // Relabelling: a right stance foot is the mirror image of a left one, under which
     // roll and yaw angles change sign (model/symmetry.h).
-    const double mirror = stance == Side::kLeft ? 1.0 : -1.0;
+    const double mirror = stance == Foot::kLeft ? 1.0 : -1.0;
     const auto s = [stance](LegJoint j) { return LegJointOf(stance, j); };
     const auto n = [swing](LegJoint j) { return LegJointOf(swing, j); };
     auto& c = linear_[static_cast<int>(stance)];
@@ -78,7 +78,7 @@ double LinearHipPosition(const LegLengths& legs, double ankle_pitch, double knee
          (legs.ankle + legs.calf + legs.thigh) * hip_pitch;
 }
 
-void VirtualConstraints::Evaluate(const RobotState& state, SupportDomain domain, Side stance,
+void VirtualConstraints::Evaluate(const RobotState& state, Domain domain, Foot stance,
                                   ActualOutputs* out) const {
   const int rows = OutputCount(domain);
   const int linear_rows = std::min(rows, static_cast<int>(kLinearOutputRows));
@@ -100,10 +100,10 @@ void VirtualConstraints::Evaluate(const RobotState& state, SupportDomain domain,
     out->hip_position += hip(j) * angle;
     out->hip_jacobian(dof) = hip(j);
   }
-  if (domain == SupportDomain::kDouble) return;
+  if (domain == Domain::kDoubleSupport) return;
 
-  const SoleKinematics& sole = stance == Side::kLeft ? state.right_sole : state.left_sole;
-  const double mirror = stance == Side::kLeft ? 1.0 : -1.0;
+  const SoleKinematics& sole = stance == Foot::kLeft ? state.right_sole : state.left_sole;
+  const double mirror = stance == Foot::kLeft ? 1.0 : -1.0;
   const Eigen::Vector3d omega = sole.jacobian.bottomRows<3>() * state.qvel;
   OrientationRow(sole, omega, 1, 2, mirror, kSwingFootRoll, out);   // (R e_y)_z
   OrientationRow(sole, omega, 0, 2, 1.0, kSwingFootPitch, out);     // (R e_x)_z
@@ -111,9 +111,9 @@ void VirtualConstraints::Evaluate(const RobotState& state, SupportDomain domain,
 }
 
 void ValidateGaitReference(const GaitReference& reference) {
-  for (SupportDomain domain : {SupportDomain::kDouble, SupportDomain::kSingle}) {
+  for (Domain domain : {Domain::kDoubleSupport, Domain::kSingleSupport}) {
     const DomainReference& d = reference.domains[Index(domain)];
-    const std::string_view name = domain == SupportDomain::kDouble ? "ds" : "ss";
+    const std::string_view name = domain == Domain::kDoubleSupport ? "ds" : "ss";
     if (d.alpha.rows() != OutputCount(domain) || d.alpha.cols() != kBezierColumns ||
         !d.alpha.allFinite()) {
       throw std::invalid_argument("GaitReference: " + std::string(name) + " needs " +
@@ -168,16 +168,16 @@ GaitReference WeightShiftReference(const Eigen::Matrix<double, kOutputRowCount, 
   Eigen::Matrix<double, kOutputRowCount, 1> lifted = shifted;
   lifted(kSwingKnee) += spec.knee_lift;
 
-  DomainReference& ds = reference.domains[Index(SupportDomain::kDouble)];
-  ds.alpha.resize(OutputCount(SupportDomain::kDouble), kBezierColumns);
+  DomainReference& ds = reference.domains[Index(Domain::kDoubleSupport)];
+  ds.alpha.resize(OutputCount(Domain::kDoubleSupport), kBezierColumns);
   for (int k = 0; k < kBezierColumns; ++k) {
-    ds.alpha.col(k) = (k < 4 ? start : shifted).head(OutputCount(SupportDomain::kDouble));
+    ds.alpha.col(k) = (k < 4 ? start : shifted).head(OutputCount(Domain::kDoubleSupport));
   }
   ds.hip_start = start_hip;
   ds.hip_end = start_hip;
   ds.duration = spec.shift_time;
 
-  DomainReference& ss = reference.domains[Index(SupportDomain::kSingle)];
+  DomainReference& ss = reference.domains[Index(Domain::kSingleSupport)];
   ss.alpha.resize(kOutputRowCount, kBezierColumns);
   for (int k = 0; k < kBezierColumns; ++k) ss.alpha.col(k) = k < 1 ? shifted : lifted;
   ss.hip_start = start_hip;
@@ -207,8 +207,8 @@ void ReleaseCentreOfMassOutputs(const OutputDynamics& in, OutputDynamics* out) {
 OutputTracker::OutputTracker(const GaitReference& reference, int nv, int nu, double blend_time)
     : reference_(reference),
       blend_time_(blend_time),
-      out_{OutputDynamics(OutputCount(SupportDomain::kDouble), nu),
-           OutputDynamics(OutputCount(SupportDomain::kSingle), nu)},
+      out_{OutputDynamics(OutputCount(Domain::kDoubleSupport), nu),
+           OutputDynamics(OutputCount(Domain::kSingleSupport), nu)},
       offset0_(Eigen::Matrix<double, kOutputRowCount, 1>::Zero()),
       offset_rate0_(Eigen::Matrix<double, kOutputRowCount, 1>::Zero()),
       bez_(Eigen::Matrix<double, kOutputRowCount, 1>::Zero()),
@@ -278,7 +278,7 @@ void OutputTracker::UpdateCurves() {
   if (hip_path_active_) SetRowCurves(reference_.domains, &DomainReference::hip_path, &hip_curves_);
 }
 
-const OutputDynamics& OutputTracker::Update(SupportDomain domain, bool entering, double time,
+const OutputDynamics& OutputTracker::Update(Domain domain, bool entering, double time,
                                             double domain_start, const ActualOutputs& actual,
                                             const Eigen::VectorXd& qvel,
                                             const ConstrainedDynamicsResult& dynamics) {

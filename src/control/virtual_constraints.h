@@ -22,7 +22,6 @@
 
 namespace stonewalk {
 
-enum class SupportDomain { kDouble = 0, kSingle = 1 };
 
 // Row order of the relative-degree-2 outputs (docs/method.md §2). Double support uses the
 // first 9 rows, single support all 14.
@@ -45,8 +44,8 @@ enum OutputRow : int {
 };
 
 constexpr int kLinearOutputRows = kSwingFootRoll;  // rows 0..10 are linear in q
-constexpr int OutputCount(SupportDomain domain) {
-  return domain == SupportDomain::kDouble ? 9 : kOutputRowCount;
+constexpr int OutputCount(Domain domain) {
+  return domain == Domain::kDoubleSupport ? 9 : kOutputRowCount;
 }
 
 // Segment lengths of δp_hip = La·θsa + (La+Lc)·θsk + (La+Lc+Lt)·θsh (docs/method.md §2) and of
@@ -84,7 +83,7 @@ class VirtualConstraints {
 
   // Fills *out for `domain` with `stance` on the ground. Uses state.qpos and the swing
   // sole's rotation, Jacobian and J̇q̇; no heap allocation.
-  void Evaluate(const RobotState& state, SupportDomain domain, Side stance,
+  void Evaluate(const RobotState& state, Domain domain, Foot stance,
                 ActualOutputs* out) const;
 
   const JointMap& joint_map() const { return map_; }
@@ -132,7 +131,7 @@ struct DomainReference {
   BezierRow hip_velocity;
 };
 
-// The gait the controller tracks: per domain (indexed by SupportDomain) the Bézier
+// The gait the controller tracks: per domain (indexed by Domain) the Bézier
 // coefficients and phase range, and the desired hip velocity.
 struct GaitReference {
   std::array<DomainReference, 2> domains;
@@ -210,7 +209,7 @@ class OutputTracker {
 
   // entering: the first tick of this domain (records the blend offsets);
   // time: now; domain_start: when the domain began (for PhaseSource::kTime).
-  const OutputDynamics& Update(SupportDomain domain, bool entering, double time,
+  const OutputDynamics& Update(Domain domain, bool entering, double time,
                                double domain_start, const ActualOutputs& actual,
                                const Eigen::VectorXd& qvel,
                                const ConstrainedDynamicsResult& dynamics);
@@ -220,8 +219,8 @@ class OutputTracker {
   void UpdateCurves();
 
   GaitReference reference_;
-  std::vector<Bezier> curves_;  // by SupportDomain
-  // By SupportDomain when every domain has a hip_path (hip_velocity); the *_active_ flags
+  std::vector<Bezier> curves_;  // by Domain
+  // By Domain when every domain has a hip_path (hip_velocity); the *_active_ flags
   // say whether the reference has them (the curves stay, so switching back and forth does
   // not allocate).
   std::vector<Bezier> hip_curves_;

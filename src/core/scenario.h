@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "core/walking_terms.h"
+
 namespace stonewalk {
 
 struct Range {
@@ -29,9 +31,6 @@ struct TerrainSettings {
   // sets the number of steps.
   std::vector<std::array<double, 2>> targets;
 };
-
-// Which reference the walking controller tracks (sim/walking_controller.h).
-enum class ReferenceKind { kPlanned, kGait, kLibrary };
 
 // One value of a [controller.<table>] table, as the scenario file gives it.
 struct ControllerSettingValue {

@@ -236,13 +236,13 @@ nlohmann::json GaitJson(GaitProblem& problem, const Vec& x, const mjModel* model
       if (v.force.size() > sole_rows) spring_stop.push_back(v.force[sole_rows]);
       max_torque = std::max(max_torque, v.torque.cwiseAbs().maxCoeff());
     }
-    domains[DomainName(domain)] = {
+    domains[ToString(domain)] = {
         {"duration", d.duration},
         {"outputs", names},
         {"alpha", alpha},
         {"hip_position", {{"start", x[d.phase]}, {"end", x[d.phase + 1]}}},
         {"nodes", {{"t", t}, {"qpos", qpos}, {"qvel", qvel}, {"ctrl", ctrl}, {"wrench", wrench}}}};
-    if (!spring_stop.empty()) domains[DomainName(domain)]["nodes"]["swing_spring_stop_force"] = spring_stop;
+    if (!spring_stop.empty()) domains[ToString(domain)]["nodes"]["swing_spring_stop_force"] = spring_stop;
     t0 += d.duration;
   }
   const DomainLayout& ds = problem.layout(Domain::kDoubleSupport);

@@ -25,8 +25,8 @@ double BodyOffset(const mjModel* model, const char* body) {
 
 // Rows of the outputs that are linear in the coordinates: y = L q (kLinearOutputs × 23).
 Eigen::Matrix<double, kLinearOutputs, kCoordinates> LinearOutputs(const LegGeometry& leg,
-                                                                 Side stance) {
-  const Side swing = Opposite(stance);
+                                                                 Foot stance) {
+  const Foot swing = Other(stance);
   auto s = [&](LegJoint j) { return CoordinateOf(LegJointOf(stance, j)); };
   auto ns = [&](LegJoint j) { return CoordinateOf(LegJointOf(swing, j)); };
   Eigen::Matrix<double, kLinearOutputs, kCoordinates> l;
@@ -50,11 +50,6 @@ Eigen::Matrix<double, kLinearOutputs, kCoordinates> LinearOutputs(const LegGeome
 
 }  // namespace
 
-int OutputCount(Domain domain) {
-  return domain == Domain::kDoubleSupport ? kDoubleSupportOutputs : kSingleSupportOutputs;
-}
-
-const char* DomainName(Domain domain) { return domain == Domain::kDoubleSupport ? "ds" : "ss"; }
 
 const char* OutputName(int index) { return kOutputNames.at(static_cast<size_t>(index)); }
 
@@ -70,17 +65,17 @@ LegGeometry ReadLegGeometry(const mjModel* model) {
   return leg;
 }
 
-double HipPosition(const LegGeometry& leg, Side stance, const Coordinates& q) {
+double HipPosition(const LegGeometry& leg, Foot stance, const Coordinates& q) {
   const auto at = [&](LegJoint j) { return q[CoordinateOf(LegJointOf(stance, j))]; };
   return LinearHipPosition(LegLengths{leg.ankle, leg.calf, leg.thigh}, at(kAnklePitch), at(kKneePitch),
                            at(kHipPitch));
 }
 
-double HipVelocity(const LegGeometry& leg, Side stance, const Coordinates& qdot) {
+double HipVelocity(const LegGeometry& leg, Foot stance, const Coordinates& qdot) {
   return HipPosition(leg, stance, qdot);
 }
 
-void ActualOutputs(Domain domain, Side stance, const LegGeometry& leg, const Coordinates& q,
+void ActualOutputs(Domain domain, Foot stance, const LegGeometry& leg, const Coordinates& q,
                    const Coordinates& qdot, const RobotState& state, Eigen::VectorXd* y,
                    Eigen::VectorXd* ydot) {
   const int n = OutputCount(domain);
@@ -94,11 +89,11 @@ void ActualOutputs(Domain domain, Side stance, const LegGeometry& leg, const Coo
   ydot->head(count) = ydl.head(count);
   if (domain == Domain::kDoubleSupport) return;
 
-  const Side swing = Opposite(stance);
-  const SoleKinematics& sole = swing == Side::kLeft ? state.left_sole : state.right_sole;
+  const Foot swing = Other(stance);
+  const SoleKinematics& sole = swing == Foot::kLeft ? state.left_sole : state.right_sole;
   const Eigen::Vector3d omega = sole.jacobian.bottomRows<3>() * state.qvel;
   // Inner is toward the stance foot: +y of a right sole, −y of a left sole.
-  const double inner = swing == Side::kRight ? 1.0 : -1.0;
+  const double inner = swing == Foot::kRight ? 1.0 : -1.0;
   const Eigen::Vector3d across = sole.rotation * Eigen::Vector3d(0, 2 * inner * leg.foot_half_width, 0);
   const Eigen::Vector3d along = sole.rotation * Eigen::Vector3d(2 * leg.foot_half_length, 0, 0);
   const Eigen::Vector3d across_rate = omega.cross(across);

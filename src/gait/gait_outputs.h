@@ -13,19 +13,18 @@
 #include <string>
 
 #include "core/robot_state.h"
+#include "control/virtual_constraints.h"
+#include "core/walking_terms.h"
 #include "gait/coordinates.h"
 
 namespace stonewalk::gait {
 
-enum class Domain { kDoubleSupport = 0, kSingleSupport = 1 };
 
 constexpr int kDoubleSupportOutputs = 9;
 constexpr int kSingleSupportOutputs = 14;
 // Outputs 11, 12, 13 of single support: the swing sole's roll, pitch and yaw.
 constexpr int kFirstSwingFootOutput = 11;
 
-int OutputCount(Domain domain);
-const char* DomainName(Domain domain);  // "ds" / "ss"
 // Output names in order, e.g. "stance_knee_pitch".
 const char* OutputName(int index);
 
@@ -42,13 +41,13 @@ struct LegGeometry {
 LegGeometry ReadLegGeometry(const mjModel* model);
 
 // δp_hip(q) (docs/method.md §2); positive when the hip is ahead of the stance foot.
-double HipPosition(const LegGeometry& leg, Side stance, const Coordinates& q);
+double HipPosition(const LegGeometry& leg, Foot stance, const Coordinates& q);
 // δṗ_hip, the relative degree 1 output y1 before subtracting vd.
-double HipVelocity(const LegGeometry& leg, Side stance, const Coordinates& qdot);
+double HipVelocity(const LegGeometry& leg, Foot stance, const Coordinates& qdot);
 
 // Actual outputs y2^a and their time derivatives (size OutputCount(domain)). `state`
 // must be evaluated at (q, qdot); only the swing sole frame is read from it.
-void ActualOutputs(Domain domain, Side stance, const LegGeometry& leg, const Coordinates& q,
+void ActualOutputs(Domain domain, Foot stance, const LegGeometry& leg, const Coordinates& q,
                    const Coordinates& qdot, const RobotState& state, Eigen::VectorXd* y,
                    Eigen::VectorXd* ydot);
 

@@ -232,14 +232,14 @@ void GaitProblem::BuildBlocks() {
   const LegGeometry leg = leg_;
   const JointMap map = map_;
   const int nv = model_->nv, nu = model_->nu;
-  const Side stance = Side::kLeft;
+  const Foot stance = Foot::kLeft;
   const int swing_spring_dof = map_.dof[kRightSpring];
 
   for (const DomainLayout& d : domains_) {
     const int nc = d.contacts;
     for (int k = 0; k < d.nodes; ++k) {
       const int node = d.Node(k);
-      const std::string where = std::string(DomainName(d.domain)) + " node " + std::to_string(k) + " ";
+      const std::string where = std::string(ToString(d.domain)) + " node " + std::to_string(k) + " ";
       // Dynamics and the holonomic constraints (§II-B). The soles in contact are held at
       // their places at the position level at every node but the domain's first, whose
       // position and velocity are fixed by the previous domain (continuity, or the impact
@@ -363,7 +363,7 @@ void GaitProblem::BuildBlocks() {
     const int state_count = 3 * kCoordinates;
     for (int i = 0; i < d.intervals; ++i) {
       const int rows = 4 * kCoordinates;
-      AddBlock(std::string(DomainName(d.domain)) + " interval " + std::to_string(i) + " defects",
+      AddBlock(std::string(ToString(d.domain)) + " interval " + std::to_string(i) + " defects",
                Join({Range(d.Node(2 * i), state_count), Range(d.Node(2 * i + 1), state_count),
                      Range(d.Node(2 * i + 2), state_count)}),
                rows, Vec::Zero(rows), Vec::Zero(rows), [=](const double* x, double* out, RobotEvaluator&) {
@@ -383,7 +383,7 @@ void GaitProblem::BuildBlocks() {
       Vec lo = Vec::Zero(3), hi = Vec::Zero(3);
       lo[2] = kMinPhaseSpan;
       hi[2] = kInf;
-      AddBlock(std::string(DomainName(d.domain)) + " phase",
+      AddBlock(std::string(ToString(d.domain)) + " phase",
                Join({Range(d.phase, 2), Range(d.Node(0), kCoordinates), Range(d.Node(d.nodes - 1), kCoordinates)}),
                3, lo, hi, [=](const double* x, double* out, RobotEvaluator&) {
                  out[0] = x[0] - HipPosition(leg, stance, CMap(x + 2));
@@ -496,9 +496,9 @@ void GaitProblem::BuildGuess() {
           solution.head(nu).cwiseMax(-config_.bounds.torque).cwiseMin(config_.bounds.torque);
       guess_.segment(node + DomainLayout::kForce, d.contacts) = solution.tail(d.contacts);
       Vec y, ydot;
-      ActualOutputs(d.domain, Side::kLeft, leg_, q, qdot, s, &y, &ydot);
+      ActualOutputs(d.domain, Foot::kLeft, leg_, q, qdot, s, &y, &ydot);
       outputs.row(k) = y.transpose();
-      hip[k] = HipPosition(leg_, Side::kLeft, q);
+      hip[k] = HipPosition(leg_, Foot::kLeft, q);
     }
     const double p0 = hip[0], p1 = hip[d.nodes - 1];
     guess_[d.phase] = p0;
@@ -722,7 +722,7 @@ std::string GaitProblem::VariableName(int index) const {
     const int offset = index - d.first_variable;
     if (offset < 0 || offset >= d.nodes * d.node_size) continue;
     const int k = offset / d.node_size, i = offset % d.node_size;
-    std::string name = std::string(DomainName(d.domain)) + " node " + std::to_string(k) + " ";
+    std::string name = std::string(ToString(d.domain)) + " node " + std::to_string(k) + " ";
     if (i < DomainLayout::kQdot) return name + "q[" + std::to_string(i) + "]";
     if (i < DomainLayout::kQddot)
       return name + "qdot[" + std::to_string(i - DomainLayout::kQdot) + "]";
@@ -736,10 +736,10 @@ std::string GaitProblem::VariableName(int index) const {
   }
   for (const DomainLayout& d : domains_) {
     if (index >= d.alpha && index < d.alpha + d.outputs * kBezierCoefficients) {
-      return std::string(DomainName(d.domain)) + " alpha[" + std::to_string(index - d.alpha) + "]";
+      return std::string(ToString(d.domain)) + " alpha[" + std::to_string(index - d.alpha) + "]";
     }
     if (index >= d.phase && index < d.phase + 2) {
-      return std::string(DomainName(d.domain)) + (index == d.phase ? " phase start" : " phase end");
+      return std::string(ToString(d.domain)) + (index == d.phase ? " phase start" : " phase end");
     }
   }
   if (index >= impact_velocity_ && index < impact_velocity_ + kCoordinates) {

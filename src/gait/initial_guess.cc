@@ -22,14 +22,14 @@ WalkingPattern::WalkingPattern(const mjModel* model, const GaitConfig& config)
       step_time_(config.target.step_length / config.target.speed),
       spring_(StaticSpringCompression(model)) {
   warm_start_.setZero();
-  for (Side side : {Side::kLeft, Side::kRight}) {
+  for (Foot side : {Foot::kLeft, Foot::kRight}) {
     warm_start_[CoordinateOf(LegJointOf(side, kHipPitch))] = -0.2;
     warm_start_[CoordinateOf(LegJointOf(side, kKneePitch))] = 0.4;
     warm_start_[CoordinateOf(LegJointOf(side, kAnklePitch))] = -0.2;
   }
 }
 
-void WalkingPattern::SolveLeg(Side side, const Eigen::Vector3d& target, Coordinates* q) {
+void WalkingPattern::SolveLeg(Foot side, const Eigen::Vector3d& target, Coordinates* q) {
   const int site = map_.sole(side);
   Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor> jp(3, model_->nv), jr(3, model_->nv);
   constexpr int kMaxIterations = 100;
@@ -73,8 +73,8 @@ Coordinates WalkingPattern::Position(double t) {
     swing.x() = -l + 2.0 * l * s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
     swing.z() = 16.0 * config_.guess.swing_height * s * s * (1.0 - s) * (1.0 - s);
   }
-  SolveLeg(Side::kLeft, Eigen::Vector3d::Zero(), &q);
-  SolveLeg(Side::kRight, swing, &q);
+  SolveLeg(Foot::kLeft, Eigen::Vector3d::Zero(), &q);
+  SolveLeg(Foot::kRight, swing, &q);
   warm_start_ = q;
   return q;
 }

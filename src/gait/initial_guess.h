@@ -33,7 +33,7 @@ class WalkingPattern {
 
  private:
   // Solves `side`'s six leg joints so that its sole reaches `target` flat and unyawed.
-  void SolveLeg(Side side, const Eigen::Vector3d& target, Coordinates* q);
+  void SolveLeg(Foot side, const Eigen::Vector3d& target, Coordinates* q);
 
   const mjModel* model_;
   JointMap map_;

@@ -18,7 +18,6 @@ const std::array<Joint, kActuatorCount> kActuatedJoints = {
     kLeftHipPitch,    kLeftKneePitch,    kLeftAnklePitch, kLeftAnkleRoll,  kRightHipYaw,
     kRightHipRoll,    kRightHipPitch,    kRightKneePitch, kRightAnklePitch, kRightAnkleRoll};
 
-const char* SideName(Side side) { return side == Side::kLeft ? "left" : "right"; }
 
 namespace {
 

@@ -8,11 +8,11 @@
 #include <array>
 #include <string>
 
+#include "core/walking_terms.h"
+
 struct mjModel_;
 
 namespace stonewalk {
-
-enum class Side { kLeft = 0, kRight = 1 };
 
 // The 17 non-root joints in model order (qpos 7..23, qvel 6..22).
 enum Joint : int {
@@ -56,14 +56,9 @@ extern const std::array<const char*, kJointCount> kJointNames;
 extern const std::array<Joint, kActuatorCount> kActuatedJoints;
 
 // The model-order joint for `side`'s leg joint.
-constexpr Joint LegJointOf(Side side, LegJoint joint) {
-  return static_cast<Joint>((side == Side::kLeft ? kLeftHipYaw : kRightHipYaw) + joint);
+constexpr Joint LegJointOf(Foot side, LegJoint joint) {
+  return static_cast<Joint>((side == Foot::kLeft ? kLeftHipYaw : kRightHipYaw) + joint);
 }
-
-constexpr Side Opposite(Side side) { return side == Side::kLeft ? Side::kRight : Side::kLeft; }
-
-// "left" / "right".
-const char* SideName(Side side);
 
 struct JointMap {
   int nq = 0;
@@ -74,14 +69,14 @@ struct JointMap {
   std::array<int, kJointCount> qpos{};  // qpos address of each joint
   std::array<int, kJointCount> dof{};   // qvel address of each joint
   std::array<int, kActuatorCount> actuator{};  // actuator id driving kActuatedJoints[i]
-  std::array<int, 2> sole_site{};   // site ids of left_sole, right_sole (index by Side)
+  std::array<int, 2> sole_site{};   // site ids of left_sole, right_sole (index by Foot)
   std::array<int, 2> foot_geom{};   // geom ids of left_foot, right_foot
   std::array<int, 2> foot_body{};   // body ids holding the foot geoms
   int pelvis_body = 0;
   int torso_body = 0;
 
-  int sole(Side side) const { return sole_site[static_cast<int>(side)]; }
-  int foot(Side side) const { return foot_geom[static_cast<int>(side)]; }
+  int sole(Foot side) const { return sole_site[static_cast<int>(side)]; }
+  int foot(Foot side) const { return foot_geom[static_cast<int>(side)]; }
 };
 
 // Looks every name up; throws InputError("", 0, <name>, "missing from the model") when

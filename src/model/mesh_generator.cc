@@ -1,4 +1,5 @@
 #include "model/mesh_generator.h"
+#include "core/walking_terms.h"
 
 #include <assimp/scene.h>
 
@@ -12,7 +13,6 @@
 namespace stonewalk {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // Signed power used by the superellipsoid parametrisation.
 double SignedPow(double value, double exponent) {

@@ -50,7 +50,7 @@ Eigen::VectorXd SolveStandPose(const mjModel* model, const StandPoseOptions& opt
     const Eigen::VectorXd qpos = PoseFor(model, map, options, compression, unknowns);
     Eigen::Map<Eigen::VectorXd>(data->qpos, model->nq) = qpos;
     mj_kinematics(model, data.get());
-    return Eigen::Vector3d(Eigen::Map<const Eigen::Vector3d>(data->site_xpos + 3 * map.sole(Side::kLeft)) -
+    return Eigen::Vector3d(Eigen::Map<const Eigen::Vector3d>(data->site_xpos + 3 * map.sole(Foot::kLeft)) -
                            target);
   };
   Eigen::Vector3d unknowns(0.0, 1.0, 0.0);

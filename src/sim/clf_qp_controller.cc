@@ -5,12 +5,6 @@
 #include <stdexcept>
 
 namespace stonewalk {
-namespace {
-
-Side ToSide(Foot foot) { return foot == Foot::kLeft ? Side::kLeft : Side::kRight; }
-
-}  // namespace
-
 ClfQpController::ClfQpController(const mjModel* m, const GaitReference& reference,
                                  const ClfQpControllerSettings& settings)
     : settings_(settings),
@@ -25,8 +19,8 @@ ClfQpController::ClfQpController(const mjModel* m, const GaitReference& referenc
       single_support_jdot_qdot_(Eigen::VectorXd::Zero(7)),
       qp_(m->nu, settings.qp),
       swing_(m->nu),
-      free_com_outputs_{OutputDynamics(OutputCount(SupportDomain::kDouble), m->nu),
-                        OutputDynamics(OutputCount(SupportDomain::kSingle), m->nu)} {
+      free_com_outputs_{OutputDynamics(OutputCount(Domain::kDoubleSupport), m->nu),
+                        OutputDynamics(OutputCount(Domain::kSingleSupport), m->nu)} {
   for (int j = 0; j < kJointCount; ++j) {
     const int id = mj_name2id(m, mjOBJ_JOINT, kJointNames[static_cast<size_t>(j)]);
     joint_range_[static_cast<size_t>(j)] = {m->jnt_range[2 * id] + settings.joint_limit_inset,
@@ -36,9 +30,9 @@ ClfQpController::ClfQpController(const mjModel* m, const GaitReference& referenc
 
 void ClfQpController::Tick(const mjData* d, const StepContext& context, TickRecord& record) {
   adapter_.Update(d, &state_);
-  const Side stance = ToSide(context.stance);
+  const Foot stance = context.stance;
   const bool single = context.domain == Domain::kSingleSupport;
-  const SupportDomain domain = single ? SupportDomain::kSingle : SupportDomain::kDouble;
+  const Domain domain = single ? Domain::kSingleSupport : Domain::kDoubleSupport;
   const bool entering = !started_ || context.domain != last_domain_ ||
                         context.stance != last_stance_ ||
                         context.domain_start_time != last_domain_start_;
@@ -48,12 +42,12 @@ void ClfQpController::Tick(const mjData* d, const StepContext& context, TickReco
   last_domain_start_ = context.domain_start_time;
 
   const SoleKinematics& stance_sole =
-      stance == Side::kLeft ? state_.left_sole : state_.right_sole;
-  const SoleKinematics& swing_sole = stance == Side::kLeft ? state_.right_sole : state_.left_sole;
+      stance == Foot::kLeft ? state_.left_sole : state_.right_sole;
+  const SoleKinematics& swing_sole = stance == Foot::kLeft ? state_.right_sole : state_.left_sole;
   if (single) {
     single_support_jacobian_.topRows<6>() = stance_sole.jacobian;
     single_support_jacobian_.row(6).setZero();
-    single_support_jacobian_(6, constraints_.joint_map().dof[LegJointOf(Opposite(stance), kSpring)]) =
+    single_support_jacobian_(6, constraints_.joint_map().dof[LegJointOf(Other(stance), kSpring)]) =
         1.0;
     single_support_jdot_qdot_.head<6>() = stance_sole.jdot_qdot;
   }
@@ -80,7 +74,7 @@ void ClfQpController::Tick(const mjData* d, const StepContext& context, TickReco
   const SwingKinematics* swing = nullptr;
   if (single) {
     const double stance_yaw = std::atan2(stance_sole.rotation(1, 0), stance_sole.rotation(0, 0));
-    const Eigen::Matrix3d to_swing = SwingCoordinateMatrix(stance_yaw, stance == Side::kRight);
+    const Eigen::Matrix3d to_swing = SwingCoordinateMatrix(stance_yaw, stance == Foot::kRight);
     ComputeSwingKinematics(stance_sole, swing_sole, to_swing, state_.qvel, dynamics, &swing_);
     if (entering) {
       barriers_.reset();
@@ -136,7 +130,7 @@ void ClfQpController::Tick(const mjData* d, const StepContext& context, TickReco
   if (single && settings_.joint_limit_inset >= 0.0) {
     const JointMap& map = constraints_.joint_map();
     for (LegJoint leg : {kHipYaw, kHipRoll, kHipPitch, kKneePitch, kAnklePitch, kAnkleRoll}) {
-      const Joint joint = LegJointOf(Opposite(stance), leg);
+      const Joint joint = LegJointOf(Other(stance), leg);
       const std::array<double, 2>& range = joint_range_[static_cast<size_t>(joint)];
       joint_limits_.joints[static_cast<size_t>(joint_limits_.count++)] = {
           map.dof[joint], state_.qpos(map.qpos[joint]), state_.qvel(map.dof[joint]), range[0],

@@ -64,7 +64,7 @@ class Node {
   const std::string& file_;
 };
 
-void ReadDomain(const Node& d, SupportDomain domain, int nq, int nv, DomainReference* ref,
+void ReadDomain(const Node& d, Domain domain, int nq, int nv, DomainReference* ref,
                 GaitNodes* nodes) {
   const int rows = OutputCount(domain);
   const Node outputs = d["outputs"];
@@ -96,7 +96,7 @@ void ReadDomain(const Node& d, SupportDomain domain, int nq, int nv, DomainRefer
   nodes->qpos.clear();
   nodes->qvel.clear();
   nodes->wrench.clear();
-  const size_t wrench = domain == SupportDomain::kDouble ? 12 : 6;
+  const size_t wrench = domain == Domain::kDoubleSupport ? 12 : 6;
   for (size_t k = 0; k < count; ++k) {
     nodes->t.push_back(n["t"][k].Number());
     nodes->qpos.push_back(n["qpos"][k].Vector(static_cast<size_t>(nq)));
@@ -137,12 +137,12 @@ GaitFile ParseGait(const nlohmann::json& j, const std::string& path, const std::
   if (!(gait.legs.ankle > 0 && gait.legs.calf > 0 && gait.legs.thigh > 0)) {
     legs.Fail("expected positive lengths");
   }
-  for (SupportDomain domain : {SupportDomain::kDouble, SupportDomain::kSingle}) {
+  for (Domain domain : {Domain::kDoubleSupport, Domain::kSingleSupport}) {
     const size_t i = static_cast<size_t>(domain);
-    ReadDomain(root["domains"][domain == SupportDomain::kDouble ? "ds" : "ss"], domain, nq, nv,
+    ReadDomain(root["domains"][domain == Domain::kDoubleSupport ? "ds" : "ss"], domain, nq, nv,
                &gait.reference.domains[i], &gait.nodes[i]);
   }
-  ScaleSwingFootRows(sole, &gait.reference.domains[static_cast<size_t>(SupportDomain::kSingle)].alpha);
+  ScaleSwingFootRows(sole, &gait.reference.domains[static_cast<size_t>(Domain::kSingleSupport)].alpha);
   gait.step_length = root["achieved"]["step_length"].Number();
   gait.step_width = root["achieved"]["step_width"].Number();
   gait.step_time = root["step_time"].Number();
@@ -160,7 +160,7 @@ void FitHipVelocity(const JointMap& map, GaitFile* gait) {
   const LegLengths& legs = gait->legs;
   const auto hip = [&](const Eigen::VectorXd& v, bool velocity) {
     const auto at = [&](LegJoint j) {
-      const Joint joint = LegJointOf(Side::kLeft, j);
+      const Joint joint = LegJointOf(Foot::kLeft, j);
       return v(velocity ? map.dof[joint] : map.qpos[joint]);
     };
     return LinearHipPosition(legs, at(kAnklePitch), at(kKneePitch), at(kHipPitch));

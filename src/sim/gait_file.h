@@ -46,7 +46,7 @@ struct GaitFile {
   double step_length = 0.0;  // achieved, sole to sole [m]
   double step_width = 0.0;   // [m]
   double step_time = 0.0;    // ds + ss duration [s]
-  std::array<GaitNodes, 2> nodes;  // by SupportDomain
+  std::array<GaitNodes, 2> nodes;  // by Domain
   Eigen::VectorXd fixed_point_qpos, fixed_point_qvel;  // the ds start (post-impact) state
 };
 

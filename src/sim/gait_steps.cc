@@ -48,12 +48,12 @@ GaitSteps::GaitSteps(const mjModel* m, const WalkingControllerSettings& settings
   const SoleSize sole{m->geom_size[3 * foot], m->geom_size[3 * foot + 1]};
   GaitBalance balance;
   double mean_height = 0.0;
-  if (settings_.reference == ReferenceSource::kLibrary) {
+  if (settings_.reference == ReferenceKind::kLibrary) {
     library_ = ReadGaitLibrary(settings_.library_path.empty() ? DefaultGaitLibraryPath() : settings_.library_path,
                                sole, m->nq, m->nv);
     for (GaitFile& gait : library_->gaits) {
       for (DomainReference& domain : gait.reference.domains) domain.underrun = settings_.gait_underrun;
-      gait.reference.domains[static_cast<size_t>(SupportDomain::kSingle)].overrun = settings_.swing_overrun;
+      gait.reference.domains[static_cast<size_t>(Domain::kSingleSupport)].overrun = settings_.swing_overrun;
       library_balance_.emplace_back();
       MeasureGaitBalance(gait, &library_balance_.back(), &mean_height);
     }
@@ -66,7 +66,7 @@ GaitSteps::GaitSteps(const mjModel* m, const WalkingControllerSettings& settings
   } else {
     gait_ = ReadGaitFile(settings_.gait_path.empty() ? DefaultGaitPath() : settings_.gait_path, sole, m->nq, m->nv);
     if (settings_.gait_hip_velocity) FitHipVelocity(constraints_.joint_map(), &*gait_);
-    DomainReference& ss = gait_->reference.domains[static_cast<size_t>(SupportDomain::kSingle)];
+    DomainReference& ss = gait_->reference.domains[static_cast<size_t>(Domain::kSingleSupport)];
     ss.overrun = settings_.swing_overrun;  // a late touchdown finds the sole still descending
     for (DomainReference& domain : gait_->reference.domains) domain.underrun = settings_.gait_underrun;
   }
@@ -77,14 +77,14 @@ GaitSteps::GaitSteps(const mjModel* m, const WalkingControllerSettings& settings
   gait_omega_ = std::sqrt(-m->opt.gravity[2] / mean_height);
   placed_ = gait_->reference;
   // The entry steps' posture (EntryPosture): kGait's first node's.
-  if (settings_.reference == ReferenceSource::kLibrary) return;
+  if (settings_.reference == ReferenceKind::kLibrary) return;
   const JointMap& map = constraints_.joint_map();
   const mjData* s = com_.data();
-  const GaitNodes& ds = gait_->nodes[static_cast<size_t>(SupportDomain::kDouble)];
+  const GaitNodes& ds = gait_->nodes[static_cast<size_t>(Domain::kDoubleSupport)];
   double unused = 0.0;
   com_.Measure(ds.qpos.front().data(), ds.qvel.front().data(), &unused);
   const double pelvis_height = s->xpos[3 * map.pelvis_body + 2] -
-                               s->site_xpos[3 * map.sole_site[static_cast<size_t>(Side::kLeft)] + 2];
+                               s->site_xpos[3 * map.sole_site[static_cast<size_t>(Foot::kLeft)] + 2];
   entry_posture_ = std::array<double, 2>{pelvis_height, ds.qpos.front()(map.qpos[kWaistPitch])};
 }
 
@@ -97,10 +97,10 @@ void GaitSteps::MeasureGaitBalance(const GaitFile& gait, GaitBalance* balance, d
   std::array<std::vector<ComState>, 2> com;
   double height_sum = 0.0;
   int count = 0;
-  const auto sole_at = [&](Side side) {
+  const auto sole_at = [&](Foot side) {
     return Eigen::Vector3d(Eigen::Map<const Eigen::Vector3d>(s->site_xpos + 3 * map.sole_site[static_cast<size_t>(side)]));
   };
-  for (SupportDomain domain : {SupportDomain::kDouble, SupportDomain::kSingle}) {
+  for (Domain domain : {Domain::kDoubleSupport, Domain::kSingleSupport}) {
     const size_t i = static_cast<size_t>(domain);
     const GaitNodes& nodes = gait.nodes[i];
     const DomainReference& ref = gait.reference.domains[i];
@@ -110,17 +110,17 @@ void GaitSteps::MeasureGaitBalance(const GaitFile& gait, GaitBalance* balance, d
       double height = 0.0;
       com[i].push_back(com_.Measure(nodes.qpos[k].data(), nodes.qvel[k].data(), &height));
       // MeasureCom left the node's kinematics in scratch_.
-      const Eigen::Vector3d stance = sole_at(Side::kLeft);
+      const Eigen::Vector3d stance = sole_at(Foot::kLeft);
       com[i].back().position -= stance.head<2>();
       height_sum += height - stance.z();
       ++count;
-      b.tau.push_back((HipPosition(nodes.qpos[k].data(), Side::kLeft) - ref.hip_start) /
+      b.tau.push_back((HipPosition(nodes.qpos[k].data(), Foot::kLeft) - ref.hip_start) /
                       (ref.hip_end - ref.hip_start));
       Eigen::Vector2d moment = Eigen::Vector2d::Zero();
       double force = 0.0;
       const Eigen::VectorXd& w = nodes.wrench[k];
       for (int f = 0; 6 * f < w.size(); ++f) {
-        const Eigen::Vector3d p = sole_at(f == 0 ? Side::kLeft : Side::kRight) - stance;
+        const Eigen::Vector3d p = sole_at(f == 0 ? Foot::kLeft : Foot::kRight) - stance;
         const double fz = w(6 * f + 2);
         moment += fz * p.head<2>() + Eigen::Vector2d(-w(6 * f + 4), w(6 * f + 3));  // p + (−m_y, m_x)/f_z
         force += fz;
@@ -135,10 +135,10 @@ void GaitSteps::MeasureGaitBalance(const GaitFile& gait, GaitBalance* balance, d
     for (const ComState& c : com[i]) balance->domains[i].dcm.push_back(c.position + c.velocity / omega);
   }
   // The gait's own step: the swing (right) sole from the stance one at ss τ = 1.
-  const GaitNodes& swing = gait.nodes[static_cast<size_t>(SupportDomain::kSingle)];
+  const GaitNodes& swing = gait.nodes[static_cast<size_t>(Domain::kSingleSupport)];
   double unused = 0.0;
   com_.Measure(swing.qpos.back().data(), swing.qvel.back().data(), &unused);
-  balance->step = (sole_at(Side::kRight) - sole_at(Side::kLeft)).head<2>();
+  balance->step = (sole_at(Foot::kRight) - sole_at(Foot::kLeft)).head<2>();
 }
 
 Eigen::Vector2d GaitSteps::BlendBalance(const GaitBlend& blend,
@@ -162,8 +162,8 @@ Eigen::Vector2d GaitSteps::BlendBalance(const GaitBlend& blend,
   return step;
 }
 
-void GaitSteps::SelectStepGait(const RobotState& state, Side stance, const StepContext& context) {
-  const double mirror = stance == Side::kLeft ? 1.0 : -1.0;
+void GaitSteps::SelectStepGait(const RobotState& state, Foot stance, const StepContext& context) {
+  const double mirror = stance == Foot::kLeft ? 1.0 : -1.0;
   const auto clamped = [&](const Eigen::Vector2d& step) {
     return Eigen::Vector2d(
         std::clamp(step.x(), library_->step_lengths.front(), library_->step_lengths.back()),
@@ -171,8 +171,8 @@ void GaitSteps::SelectStepGait(const RobotState& state, Side stance, const StepC
   };
   // The step just made, from the rear sole to the new stance sole (its width is toward the
   // new stance side: the y mirror of a step from this stance).
-  const SoleKinematics& sole = stance == Side::kLeft ? state.left_sole : state.right_sole;
-  const SoleKinematics& rear = stance == Side::kLeft ? state.right_sole : state.left_sole;
+  const SoleKinematics& sole = stance == Foot::kLeft ? state.left_sole : state.right_sole;
+  const SoleKinematics& rear = stance == Foot::kLeft ? state.right_sole : state.left_sole;
   const Eigen::Vector2d made_step = sole.position.head<2>() - rear.position.head<2>();
   const Eigen::Vector2d made = clamped(Eigen::Vector2d(made_step.x(), -made_step.y()));
   const Eigen::Vector2d ahead = clamped(context.target - origin_);
@@ -187,8 +187,8 @@ void GaitSteps::SelectStepGait(const RobotState& state, Side stance, const StepC
     // Double support: the last step's gait. Single support: coefficient j from the step
     // ahead's by w_j, the hip's range from the last step's start to the next one's end.
     constexpr std::array<double, 8> kShare{0.0, 0.0, 0.2, 0.4, 0.6, 0.8, 1.0, 1.0};
-    const size_t ds = static_cast<size_t>(SupportDomain::kDouble);
-    const size_t ss = static_cast<size_t>(SupportDomain::kSingle);
+    const size_t ds = static_cast<size_t>(Domain::kDoubleSupport);
+    const size_t ss = static_cast<size_t>(Domain::kSingleSupport);
     std::array<DomainReference, 2>& domains = gait_->reference.domains;
     const std::array<DomainReference, 2>& from = gait_last_->reference.domains;
     domains[ds] = from[ds];
@@ -216,7 +216,7 @@ void GaitSteps::SelectStepGait(const RobotState& state, Side stance, const StepC
   placed_.vd = gait_->reference.vd;
 }
 
-double GaitSteps::HipPosition(const double* qpos, Side stance) const {
+double GaitSteps::HipPosition(const double* qpos, Foot stance) const {
   const LegLengths& legs = settings_.controller.legs;
   const JointMap& map = constraints_.joint_map();
   const auto angle = [&](LegJoint j) { return qpos[map.qpos[LegJointOf(stance, j)]]; };
@@ -227,7 +227,7 @@ bool GaitSteps::TakesOver(const StepContext& context) const {
   return gait_.has_value() && !context.course_done && context.step >= settings_.gait_entry_steps;
 }
 
-Eigen::Vector2d GaitSteps::BalanceCop(const mjData* d, SupportDomain domain, Side stance) {
+Eigen::Vector2d GaitSteps::BalanceCop(const mjData* d, Domain domain, Foot stance) {
   const NominalBalance& b = gait_balance_[static_cast<size_t>(domain)];
   const DomainReference& ref = gait_->reference.domains[static_cast<size_t>(domain)];
   const double tau = std::clamp((HipPosition(d->qpos, stance) - ref.hip_start) /
@@ -237,7 +237,7 @@ Eigen::Vector2d GaitSteps::BalanceCop(const mjData* d, SupportDomain domain, Sid
   size_t k = 0;
   while (k + 2 < b.tau.size() && b.tau[k + 1] < tau) ++k;
   const double w = std::clamp((tau - b.tau[k]) / std::max(b.tau[k + 1] - b.tau[k], 1e-9), 0.0, 1.0);
-  const double mirror = stance == Side::kLeft ? 1.0 : -1.0;  // the nodes are left stance
+  const double mirror = stance == Foot::kLeft ? 1.0 : -1.0;  // the nodes are left stance
   const Eigen::Vector2d flip(1.0, mirror);
   const Eigen::Vector2d dcm = flip.cwiseProduct((1.0 - w) * b.dcm[k] + w * b.dcm[k + 1]);
   const Eigen::Vector2d cop = flip.cwiseProduct((1.0 - w) * b.cop[k] + w * b.cop[k + 1]);
@@ -248,7 +248,7 @@ Eigen::Vector2d GaitSteps::BalanceCop(const mjData* d, SupportDomain domain, Sid
   return DcmFeedbackZmp(cop, measured, dcm, settings_.gait_dcm_feedback_rate, gait_omega_);
 }
 
-const GaitReference& GaitSteps::StartDomain(const RobotState& state, SupportDomain domain, Side stance) {
+const GaitReference& GaitSteps::StartDomain(const RobotState& state, Domain domain, Foot stance) {
   const size_t i = static_cast<size_t>(domain);
   const DomainReference& gait = gait_->reference.domains[i];
   DomainReference& placed = placed_.domains[i];
@@ -263,10 +263,10 @@ const GaitReference& GaitSteps::StartDomain(const RobotState& state, SupportDoma
   return placed_;
 }
 
-const GaitReference& GaitSteps::PlaceSwing(Side stance, const StepContext& context) {
+const GaitReference& GaitSteps::PlaceSwing(Foot stance, const StepContext& context) {
   // The landing's move (world): the stone's miss and the ξ share; then in the left-stance
   // frame of the curves.
-  const double mirror = stance == Side::kLeft ? 1.0 : -1.0;
+  const double mirror = stance == Foot::kLeft ? 1.0 : -1.0;
   const Eigen::Vector2d gait_landing = origin_ + Eigen::Vector2d(gait_step_.x(), mirror * gait_step_.y());
   const Eigen::Vector2d move =
       context.target - gait_landing + settings_.gait_placement_gain.cwiseProduct(dcm_error_);
@@ -278,7 +278,7 @@ const GaitReference& GaitSteps::PlaceSwing(Side stance, const StepContext& conte
   constexpr std::array<double, 8> kRamp{0.0, 0.0, 0.5, 1.0, 1.0, 1.0, 1.0, 1.0};
   const LegLengths& legs = settings_.controller.legs;
   const double leg = legs.calf + legs.thigh;
-  const size_t ss = static_cast<size_t>(SupportDomain::kSingle);
+  const size_t ss = static_cast<size_t>(Domain::kSingleSupport);
   const Eigen::MatrixXd& nominal = gait_->reference.domains[ss].alpha;
   Eigen::MatrixXd& placed = placed_.domains[ss].alpha;
   for (int j = 0; j < static_cast<int>(kRamp.size()); ++j) {
@@ -290,14 +290,14 @@ const GaitReference& GaitSteps::PlaceSwing(Side stance, const StepContext& conte
 }
 
 
-void GaitSteps::BeginStep(const RobotState& state, Side stance, const StepContext& context, SupportDomain domain) {
-  const SoleKinematics& sole = stance == Side::kLeft ? state.left_sole : state.right_sole;
+void GaitSteps::BeginStep(const RobotState& state, Foot stance, const StepContext& context, Domain domain) {
+  const SoleKinematics& sole = stance == Foot::kLeft ? state.left_sole : state.right_sole;
   origin_ = sole.position.head<2>();
-  if (library_ && domain == SupportDomain::kDouble) SelectStepGait(state, stance, context);
+  if (library_ && domain == Domain::kDoubleSupport) SelectStepGait(state, stance, context);
 }
 
 double GaitSteps::DoubleSupportHipEnd() const {
-  return gait_->reference.domains[static_cast<size_t>(SupportDomain::kDouble)].hip_end;
+  return gait_->reference.domains[static_cast<size_t>(Domain::kDoubleSupport)].hip_end;
 }
 
 }  // namespace stonewalk

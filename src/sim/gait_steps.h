@@ -50,19 +50,19 @@ class GaitSteps {
   bool TakesOver(const StepContext& context) const;
   // A gait step's domain begins (state measured now): its stance sole is the origin, and
   // in double support the library's gait for this step is selected.
-  void BeginStep(const RobotState& state, Side stance, const StepContext& context, SupportDomain domain);
+  void BeginStep(const RobotState& state, Foot stance, const StepContext& context, Domain domain);
   // The reference of a gait domain starting now: the step's gait (kLibrary,
   // gait_phase_from_entry: this domain's hip_start at the measured δp_hip).
-  const GaitReference& StartDomain(const RobotState& state, SupportDomain domain, Side stance);
+  const GaitReference& StartDomain(const RobotState& state, Domain domain, Foot stance);
   // Single support: the gait's curves with the swing slope and leg roll moved so that the
   // sole lands at the target plus the ξ share (settings).
-  const GaitReference& PlaceSwing(Side stance, const StepContext& context);
+  const GaitReference& PlaceSwing(Foot stance, const StepContext& context);
   // The stance sole's centre-of-pressure target (from its centre, the front sole in
   // double support) that steers the measured ξ to the gait's nominal ξ at this τ; keeps
   // the measured ξ's error from the nominal one for PlaceSwing.
-  Eigen::Vector2d BalanceCop(const mjData* d, SupportDomain domain, Side stance);
+  Eigen::Vector2d BalanceCop(const mjData* d, Domain domain, Foot stance);
   // δp_hip of qpos on `stance` (docs/method.md §2), linear in the joint angles.
-  double HipPosition(const double* qpos, Side stance) const;
+  double HipPosition(const double* qpos, Foot stance) const;
   // The hip's δp_hip at the end of the step's double support.
   double DoubleSupportHipEnd() const;
 
@@ -83,14 +83,14 @@ class GaitSteps {
   Eigen::Vector2d BlendBalance(const GaitBlend& blend, std::array<NominalBalance, 2>* balance) const;
   // kLibrary: the gait and its balance for the step from the stance sole to the target
   // (clamped into the library's grid).
-  void SelectStepGait(const RobotState& state, Side stance, const StepContext& context);
+  void SelectStepGait(const RobotState& state, Foot stance, const StepContext& context);
 
   const mjModel* model_;
   WalkingControllerSettings settings_;
   VirtualConstraints constraints_;
   CentreOfMass com_;
   std::optional<std::array<double, 2>> entry_posture_;
-  // The gait file (the step's interpolated gait), and per SupportDomain the nominal ξ and
+  // The gait file (the step's interpolated gait), and per Domain the nominal ξ and
   // centre of pressure (relative to the stance sole centre, left stance) at the nodes' τ.
   std::optional<GaitFile> gait_;
   std::array<NominalBalance, 2> gait_balance_;

@@ -7,11 +7,11 @@
 #include <stdexcept>
 
 #include "model/joint_map.h"
+#include "core/walking_terms.h"
 
 namespace stonewalk {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kOrder = PlannedSteps::kBezierOrder;
 
 // The phases of the reference samples, i/(n−1).
@@ -39,7 +39,7 @@ void SetWaistOutputs(double pitch, Eigen::Matrix<double, kOutputRowCount, 1>* y)
 GaitReference ZeroPlannedReference() {
   GaitReference r;
   r.phase = PhaseSource::kTime;
-  for (SupportDomain domain : {SupportDomain::kDouble, SupportDomain::kSingle}) {
+  for (Domain domain : {Domain::kDoubleSupport, Domain::kSingleSupport}) {
     DomainReference& ref = r.domains[static_cast<size_t>(domain)];
     ref.alpha = Eigen::MatrixXd::Zero(OutputCount(domain), kOrder + 1);
     ref.hip_path = Eigen::RowVectorXd::Zero(kOrder + 1);
@@ -55,12 +55,12 @@ PlannedSteps::PlannedSteps(const mjModel* m, const WalkingControllerSettings& se
       solver_(m, constraints, settings.ik_iterations, settings.joint_limit_margin),
       com_(m, constraints.joint_map().pelvis_body),
       state_(m->nq, m->nv, m->nu),
-      fitters_{BezierFitter(SamplePhases(settings.samples), kOrder, OutputCount(SupportDomain::kDouble) + 1),
-               BezierFitter(SamplePhases(settings.samples), kOrder, OutputCount(SupportDomain::kSingle) + 1)},
-      values_{Eigen::MatrixXd::Zero(OutputCount(SupportDomain::kDouble) + 1, settings.samples),
-              Eigen::MatrixXd::Zero(OutputCount(SupportDomain::kSingle) + 1, settings.samples)},
-      fits_{Eigen::MatrixXd::Zero(OutputCount(SupportDomain::kDouble) + 1, kOrder + 1),
-            Eigen::MatrixXd::Zero(OutputCount(SupportDomain::kSingle) + 1, kOrder + 1)},
+      fitters_{BezierFitter(SamplePhases(settings.samples), kOrder, OutputCount(Domain::kDoubleSupport) + 1),
+               BezierFitter(SamplePhases(settings.samples), kOrder, OutputCount(Domain::kSingleSupport) + 1)},
+      values_{Eigen::MatrixXd::Zero(OutputCount(Domain::kDoubleSupport) + 1, settings.samples),
+              Eigen::MatrixXd::Zero(OutputCount(Domain::kSingleSupport) + 1, settings.samples)},
+      fits_{Eigen::MatrixXd::Zero(OutputCount(Domain::kDoubleSupport) + 1, kOrder + 1),
+            Eigen::MatrixXd::Zero(OutputCount(Domain::kSingleSupport) + 1, kOrder + 1)},
       poses_(Eigen::MatrixXd::Zero(m->nq, settings.samples)),
       momentum_(static_cast<size_t>(settings.samples), Eigen::Vector3d::Zero()),
       zmp_shift_(static_cast<size_t>(settings.samples), Eigen::Vector2d::Zero()),
@@ -81,7 +81,7 @@ void PlannedSteps::SetPosture(double pelvis_height, double waist_pitch) {
   settings_.waist_pitch = waist_pitch;
 }
 
-void PlannedSteps::BeginPlan(const RobotState& state, Side stance, const StepContext& context, Motion motion) {
+void PlannedSteps::BeginPlan(const RobotState& state, Foot stance, const StepContext& context, Motion motion) {
   state_ = state;
   context_ = context;
   work_ = 0;
@@ -89,11 +89,11 @@ void PlannedSteps::BeginPlan(const RobotState& state, Side stance, const StepCon
   motion_ = motion;
 }
 
-void PlannedSteps::BeginStart(const RobotState& state, Side stance, const StepContext& context) {
+void PlannedSteps::BeginStart(const RobotState& state, Foot stance, const StepContext& context) {
   BeginPlan(state, stance, context, Motion::kStart);
   StartMotion& s = start_;
   const SoleKinematics& stance_sole = Sole(stance);
-  const SoleKinematics& swing_sole = Sole(Opposite(stance));
+  const SoleKinematics& swing_sole = Sole(Other(stance));
   s.p = stance_sole.position.head<2>();
   s.q = swing_sole.position.head<2>();
   s.first = settings_.initiation_shift;
@@ -107,7 +107,7 @@ void PlannedSteps::BeginStart(const RobotState& state, Side stance, const StepCo
   s.swing_position = swing_sole.position;
   s.swing_rotation = swing_sole.rotation;
   s.start_height = state_.qpos(constraints_.joint_map().root_qpos + 2) - stance_sole.position.z();
-  BeginPoses(SupportDomain::kDouble, s.first + s.second, false);
+  BeginPoses(Domain::kDoubleSupport, s.first + s.second, false);
 }
 
 PoseTarget PlannedSteps::StartTarget(double t) const {
@@ -126,17 +126,17 @@ PoseTarget PlannedSteps::StartTarget(double t) const {
   target.com = com.position + s.p;
   target.pelvis_height = s.start_height + MinimumJerk(t / (first + second)) * (settings_.pelvis_height - s.start_height);
   target.spring[static_cast<size_t>(stance_)] = share * full_load_compression_;
-  target.spring[static_cast<size_t>(Opposite(stance_))] = (1.0 - share) * full_load_compression_;
+  target.spring[static_cast<size_t>(Other(stance_))] = (1.0 - share) * full_load_compression_;
   return target;
 }
 
-void PlannedSteps::BeginSwing(const RobotState& state, Side stance, const StepContext& context) {
+void PlannedSteps::BeginSwing(const RobotState& state, Foot stance, const StepContext& context) {
   BeginPlan(state, stance, context, Motion::kSwing);
   swing_plan_.valid = false;
   SwingMotion& s = swing_;
   const SoleKinematics& stance_sole = Sole(stance);
   s.p = stance_sole.position.head<2>();
-  s.lift = Sole(Opposite(stance)).position;
+  s.lift = Sole(Other(stance)).position;
   s.target = context.course_done ? Eigen::Vector2d(s.lift.head<2>()) : context.target;
   s.aim = s.target - UpdateLandingCorrection(stance, s.p, s.target, context);
   s.land = Eigen::Vector3d(s.aim.x(), s.aim.y(), stance_sole.position.z() - settings_.landing_depth);
@@ -155,7 +155,7 @@ void PlannedSteps::BeginSwing(const RobotState& state, Side stance, const StepCo
   zmp_offset_ = PlanZmpOffset(s.gait, s.start, s.target - s.p);
   for (size_t i = 0; i < zmp_shift_.size(); ++i) zmp_[i] = zmp_offset_ - zmp_shift_[i];
   PropagateLipThrough(s.gait, s.start, zmp_, s.dt, &com_path_);
-  BeginPoses(SupportDomain::kSingle, s.gait.single_support, true);
+  BeginPoses(Domain::kSingleSupport, s.gait.single_support, true);
 }
 
 PoseTarget PlannedSteps::SwingTarget(double t) const {
@@ -177,7 +177,7 @@ PoseTarget PlannedSteps::SwingTarget(double t) const {
   pose.com = m.p + com_path_[static_cast<size_t>(std::lround(t / m.dt))].position;
   pose.pelvis_height = settings_.pelvis_height;
   pose.spring[static_cast<size_t>(stance_)] = full_load_compression_;
-  pose.spring[static_cast<size_t>(Opposite(stance_))] = 0.0;
+  pose.spring[static_cast<size_t>(Other(stance_))] = 0.0;
   return pose;
 }
 
@@ -229,12 +229,12 @@ void PlannedSteps::PlanSwingTiming() {
   }
   com_path(zmp_offset_, &com_path_);
   swing_plan_ = {s.p, s.dt, s.gait.omega(), false};
-  BeginPoses(SupportDomain::kSingle, s.gait.single_support, false);
+  BeginPoses(Domain::kSingleSupport, s.gait.single_support, false);
 }
 
-void PlannedSteps::BeginLoad(const RobotState& state, Side front, const StepContext& context) {
+void PlannedSteps::BeginLoad(const RobotState& state, Foot front, const StepContext& context) {
   BeginPlan(state, front, context, context.course_done ? Motion::kStop : Motion::kLoad);
-  const Side rear = Opposite(front);
+  const Foot rear = Other(front);
   const SoleKinematics& front_sole = Sole(front);
   const SoleKinematics& rear_sole = Sole(rear);
   const JointMap& map = constraints_.joint_map();
@@ -248,7 +248,7 @@ void PlannedSteps::BeginLoad(const RobotState& state, Side front, const StepCont
   load_plan_.valid = false;
   if (context.course_done) {  // come to rest with the centre of mass between the feet
     l.middle = 0.5 * (front_sole.position + rear_sole.position).head<2>();
-    BeginPoses(SupportDomain::kDouble, settings_.stop_time, false);
+    BeginPoses(Domain::kDoubleSupport, settings_.stop_time, false);
     return;
   }
   // The centre of pressure runs from the last single support's (rear sole + u) to the
@@ -259,7 +259,7 @@ void PlannedSteps::BeginLoad(const RobotState& state, Side front, const StepCont
   load_duration_ = l.gait.double_support;
   l.zmp_rate = (front_sole.position.head<2>() - l.zmp_start) / l.gait.double_support;
   load_plan_ = {l.gait, l.start, l.zmp_start, l.zmp_rate, front_sole.position.head<2>(), false};
-  BeginPoses(SupportDomain::kDouble, l.gait.double_support, false);
+  BeginPoses(Domain::kDoubleSupport, l.gait.double_support, false);
 }
 
 PoseTarget PlannedSteps::LoadTarget(double t) const {
@@ -271,7 +271,7 @@ PoseTarget PlannedSteps::LoadTarget(double t) const {
   target.com = PropagateLip(l.gait, l.start, l.zmp_start, l.zmp_rate, t).position;
   target.pelvis_height = settings_.pelvis_height;
   target.spring[static_cast<size_t>(stance_)] = l.front_spring + s * (full_load_compression_ - l.front_spring);
-  target.spring[static_cast<size_t>(Opposite(stance_))] = (1.0 - s) * l.rear_spring;
+  target.spring[static_cast<size_t>(Other(stance_))] = (1.0 - s) * l.rear_spring;
   return target;
 }
 
@@ -285,7 +285,7 @@ PoseTarget PlannedSteps::StopTarget(double t) const {
   target.com = l.start.position + sigma * (l.middle - l.start.position);
   target.pelvis_height = settings_.pelvis_height;
   target.spring[static_cast<size_t>(stance_)] = l.front_spring + sigma * (half - l.front_spring);
-  target.spring[static_cast<size_t>(Opposite(stance_))] = l.rear_spring + sigma * (half - l.rear_spring);
+  target.spring[static_cast<size_t>(Other(stance_))] = l.rear_spring + sigma * (half - l.rear_spring);
   return target;
 }
 
@@ -301,7 +301,7 @@ PoseTarget PlannedSteps::Target(double t) const {
   return target;
 }
 
-void PlannedSteps::BeginPoses(SupportDomain domain, double duration, bool with_shift) {
+void PlannedSteps::BeginPoses(Domain domain, double duration, bool with_shift) {
   domain_ = domain;
   duration_ = duration;
   with_shift_ = with_shift;
@@ -362,7 +362,7 @@ void PlannedSteps::FitReference() {
   GaitReference& r = reference_;
   r.vd = 0.0;
   r.phase = PhaseSource::kTime;
-  for (SupportDomain each : {SupportDomain::kDouble, SupportDomain::kSingle}) {
+  for (Domain each : {Domain::kDoubleSupport, Domain::kSingleSupport}) {
     // The other domain is not tracked before the next plan; it holds the end pose.
     DomainReference& ref = r.domains[static_cast<size_t>(each)];
     const int m = OutputCount(each);
@@ -378,7 +378,7 @@ void PlannedSteps::FitReference() {
     ref.hip_start = fit(rows, 0);
     ref.hip_end = fit(rows, kOrder);
     ref.duration = duration_;
-    ref.overrun = each == SupportDomain::kSingle ? settings_.swing_overrun : 0.0;
+    ref.overrun = each == Domain::kSingleSupport ? settings_.swing_overrun : 0.0;
   }
   if (motion_ == Motion::kSwing) swing_plan_.valid = true;
   if (motion_ == Motion::kLoad) load_plan_.valid = true;
@@ -398,14 +398,14 @@ const GaitReference& PlannedSteps::ReferenceFrom(double elapsed) {
   return tail_;
 }
 
-const GaitReference& PlannedSteps::HoldReference(const RobotState& state, SupportDomain domain, Side stance) {
+const GaitReference& PlannedSteps::HoldReference(const RobotState& state, Domain domain, Foot stance) {
   constexpr double kHorizon = 0.05;  // the curves' duration [s]; they hold after it
   constraints_.Evaluate(state, domain, stance, &hold_outputs_);
   const ActualOutputs& y = hold_outputs_;
   const int rows = OutputCount(domain);
   hold_rates_.noalias() = y.jacobian * state.qvel;
   const double hip_rate = y.hip_jacobian.dot(state.qvel);
-  for (SupportDomain each : {SupportDomain::kDouble, SupportDomain::kSingle}) {
+  for (Domain each : {Domain::kDoubleSupport, Domain::kSingleSupport}) {
     DomainReference& ref = hold_.domains[static_cast<size_t>(each)];
     const int shared = std::min(OutputCount(each), rows);
     ref.alpha.setZero();
@@ -457,7 +457,7 @@ LipGait PlannedSteps::PlanningGait(double com_height) const {
 
 double PlannedSteps::LoadDuration(const LipGait& gait, const ComState& start, const Eigen::Vector2d& zmp_start,
                                   const Eigen::Vector2d& zmp_end) const {
-  const DoubleSupportTiming& timing = settings_.load_timing;
+  const StepTiming& timing = settings_.load_timing;
   if (!predicted_dcm_ || timing.candidates < 2) return gait.double_support;
   double best = gait.double_support, best_cost = std::numeric_limits<double>::infinity();
   for (int i = 0; i < timing.candidates; ++i) {
@@ -474,10 +474,10 @@ double PlannedSteps::LoadDuration(const LipGait& gait, const ComState& start, co
   return best;
 }
 
-Eigen::Vector2d PlannedSteps::UpdateLandingCorrection(Side stance, const Eigen::Vector2d& landed,
+Eigen::Vector2d PlannedSteps::UpdateLandingCorrection(Foot stance, const Eigen::Vector2d& landed,
                                                       const Eigen::Vector2d& target, const StepContext& context) {
   // Errors are kept for a left foot being placed (y mirrored for a right one).
-  const double landed_mirror = stance == Side::kLeft ? 1.0 : -1.0;
+  const double landed_mirror = stance == Foot::kLeft ? 1.0 : -1.0;
   if (aimed_target_) {
     const Eigen::Vector2d error = landed - *aimed_target_;
     landing_correction_ += settings_.landing_correction_gain * Eigen::Vector2d(error.x(), landed_mirror * error.y());
@@ -488,10 +488,10 @@ Eigen::Vector2d PlannedSteps::UpdateLandingCorrection(Side stance, const Eigen::
   return {landing_correction_.x(), -landed_mirror * landing_correction_.y()};
 }
 
-Eigen::Vector2d PlannedSteps::UpdateDcmCorrection(Side stance, const Eigen::Vector2d& dcm, const LipGait& gait) {
+Eigen::Vector2d PlannedSteps::UpdateDcmCorrection(Foot stance, const Eigen::Vector2d& dcm, const LipGait& gait) {
   // The error of the last prediction is in the frame of the step that made it, whose
   // stance was the other foot; a shift b at the end of single support arrives as E_d·b.
-  const double mirror = stance == Side::kLeft ? 1.0 : -1.0;
+  const double mirror = stance == Foot::kLeft ? 1.0 : -1.0;
   if (predicted_dcm_) {
     const Eigen::Vector2d error = dcm - *predicted_dcm_;
     dcm_correction_ += settings_.dcm_correction_gain / std::exp(gait.omega() * gait.double_support) *

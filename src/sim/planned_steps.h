@@ -57,9 +57,9 @@ class PlannedSteps {
   void SetPosture(double pelvis_height, double waist_pitch);
 
   // Begin the plan of a domain starting now, from `state` measured now (copied).
-  void BeginStart(const RobotState& state, Side stance, const StepContext& context);
-  void BeginSwing(const RobotState& state, Side stance, const StepContext& context);
-  void BeginLoad(const RobotState& state, Side front, const StepContext& context);
+  void BeginStart(const RobotState& state, Foot stance, const StepContext& context);
+  void BeginSwing(const RobotState& state, Foot stance, const StepContext& context);
+  void BeginLoad(const RobotState& state, Foot front, const StepContext& context);
   // Plans on for at most `budget` work units (an inverse-kinematics iteration each; 0: no
   // limit). True once the reference is ready.
   bool Advance(int budget);
@@ -74,7 +74,7 @@ class PlannedSteps {
   const GaitReference& ReferenceFrom(double elapsed);
   // A reference for `domain` on `stance` that carries the outputs and δp_hip of `state`
   // on at their present rates (for the ticks before a plan is ready).
-  const GaitReference& HoldReference(const RobotState& state, SupportDomain domain, Side stance);
+  const GaitReference& HoldReference(const RobotState& state, Domain domain, Foot stance);
 
   // The duration of the load part being planned or tracked (set by BeginLoad) [s].
   double load_duration() const { return load_duration_; }
@@ -94,7 +94,7 @@ class PlannedSteps {
   enum class Stage { kIdle, kPoses, kSwingTiming, kReady };
 
   // The common start of the Begin functions: the state and context copied, the work reset.
-  void BeginPlan(const RobotState& state, Side stance, const StepContext& context, Motion motion);
+  void BeginPlan(const RobotState& state, Foot stance, const StepContext& context, Motion motion);
   // The pose at time t of the motion being planned.
   PoseTarget Target(double t) const;
   PoseTarget StartTarget(double t) const;
@@ -102,7 +102,7 @@ class PlannedSteps {
   PoseTarget LoadTarget(double t) const;
   PoseTarget StopTarget(double t) const;
   // Starts the poses of `domain` over `duration` (with_shift: keep them for the ZMP shifts).
-  void BeginPoses(SupportDomain domain, double duration, bool with_shift);
+  void BeginPoses(Domain domain, double duration, bool with_shift);
   // The swing's second pass: ZMP shifts of pass one, step timing, placement.
   void PlanSwingTiming();
   // Fits the sampled poses into reference_.
@@ -111,12 +111,12 @@ class PlannedSteps {
   void AngularMomentumShifts(double dt);
   ComState MeasureCom(double* height);  // of state_, height above the stance sole
   LipGait PlanningGait(double com_height) const;
-  Eigen::Vector2d UpdateDcmCorrection(Side stance, const Eigen::Vector2d& dcm, const LipGait& gait);
+  Eigen::Vector2d UpdateDcmCorrection(Foot stance, const Eigen::Vector2d& dcm, const LipGait& gait);
   double LoadDuration(const LipGait& gait, const ComState& start, const Eigen::Vector2d& zmp_start,
                       const Eigen::Vector2d& zmp_end) const;
-  Eigen::Vector2d UpdateLandingCorrection(Side stance, const Eigen::Vector2d& landed,
+  Eigen::Vector2d UpdateLandingCorrection(Foot stance, const Eigen::Vector2d& landed,
                                           const Eigen::Vector2d& target, const StepContext& context);
-  const SoleKinematics& Sole(Side side) const { return side == Side::kLeft ? state_.left_sole : state_.right_sole; }
+  const SoleKinematics& Sole(Foot side) const { return side == Foot::kLeft ? state_.left_sole : state_.right_sole; }
 
   const mjModel* model_;
   WalkingControllerSettings settings_;
@@ -129,10 +129,10 @@ class PlannedSteps {
   // duration and the next sample.
   RobotState state_;
   StepContext context_;
-  Side stance_ = Side::kLeft;
+  Foot stance_ = Foot::kLeft;
   Motion motion_ = Motion::kStart;
   Stage stage_ = Stage::kIdle;
-  SupportDomain domain_ = SupportDomain::kDouble;
+  Domain domain_ = Domain::kDoubleSupport;
   double duration_ = 0.0;
   bool with_shift_ = false;
   int sample_ = 0;
@@ -167,7 +167,7 @@ class PlannedSteps {
     double front_spring = 0.0, rear_spring = 0.0;
   } load_;
 
-  // Buffers. Per SupportDomain: the fit at the sample phases i/(samples−1), the sampled
+  // Buffers. Per Domain: the fit at the sample phases i/(samples−1), the sampled
   // outputs then δp_hip ((outputs + 1) × samples), and their coefficients.
   std::array<BezierFitter, 2> fitters_;
   std::array<Eigen::MatrixXd, 2> values_;

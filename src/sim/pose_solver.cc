@@ -44,7 +44,7 @@ PoseSolver::PoseSolver(const mjModel* m, const VirtualConstraints& constraints, 
   const JointMap& map = constraints_.joint_map();
   size_t i = 0;
   for (int k = 0; k < 6; ++k) dofs_[i++] = map.root_dof + k;
-  for (Side side : {Side::kLeft, Side::kRight}) {
+  for (Foot side : {Foot::kLeft, Foot::kRight}) {
     for (LegJoint j : {kHipYaw, kHipRoll, kHipPitch, kKneePitch, kAnklePitch, kAnkleRoll}) {
       dofs_[i++] = map.dof[LegJointOf(side, j)];
     }
@@ -53,7 +53,7 @@ PoseSolver::PoseSolver(const mjModel* m, const VirtualConstraints& constraints, 
 
 void PoseSolver::StartFrom(const double* qpos) { mju_copy(data_->qpos, qpos, model_->nq); }
 
-void PoseSolver::Begin(Side stance, const SoleKinematics& stance_sole, const PoseTarget& target) {
+void PoseSolver::Begin(Foot stance, const SoleKinematics& stance_sole, const PoseTarget& target) {
   stance_ = stance;
   stance_position_ = stance_sole.position;
   stance_rotation_ = stance_sole.rotation;
@@ -68,7 +68,7 @@ void PoseSolver::Begin(Side stance, const SoleKinematics& stance_sole, const Pos
   const JointMap& map = constraints_.joint_map();
   for (Joint j : {kWaistYaw, kWaistRoll}) data_->qpos[map.qpos[j]] = 0.0;
   data_->qpos[map.qpos[kWaistPitch]] = target.waist_pitch;
-  for (Side side : {Side::kLeft, Side::kRight}) {
+  for (Foot side : {Foot::kLeft, Foot::kRight}) {
     data_->qpos[map.qpos[LegJointOf(side, kSpring)]] = target.spring[static_cast<size_t>(side)];
   }
 }
@@ -88,7 +88,7 @@ bool PoseSolver::Step() {
   mjData* s = data_.get();
   const JointMap& map = constraints_.joint_map();
   const int stance_site = map.sole_site[static_cast<size_t>(stance_)];
-  const int swing_site = map.sole_site[static_cast<size_t>(Opposite(stance_))];
+  const int swing_site = map.sole_site[static_cast<size_t>(Other(stance_))];
   constexpr int n = kVariables;
   RowMajor3& jp = position_jacobian_;
   RowMajor3& jr = rotation_jacobian_;
@@ -153,7 +153,7 @@ PoseOutputs PoseSolver::Finish() {
   adapter_.ComputeKinematics(s, &state_);
   mju_copy(state_.qpos.data(), s->qpos, model_->nq);
   state_.qvel.setZero();
-  constraints_.Evaluate(state_, SupportDomain::kSingle, stance_, &outputs_);
+  constraints_.Evaluate(state_, Domain::kSingleSupport, stance_, &outputs_);
   return {outputs_.value, outputs_.hip_position};
 }
 

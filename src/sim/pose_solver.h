@@ -28,7 +28,7 @@ struct PoseTarget {
   Eigen::Vector2d com;          // centre of mass, world xy [m]
   double pelvis_height = 0.0;   // pelvis origin above the stance sole [m]
   double waist_pitch = 0.0;     // [rad]
-  std::array<double, 2> spring{};  // each spring's compression, by Side [m]
+  std::array<double, 2> spring{};  // each spring's compression, by Foot [m]
 };
 
 // The outputs of a solved pose: the single-support outputs and δp_hip.
@@ -47,7 +47,7 @@ class PoseSolver {
   // The next pose starts from this configuration (nq values).
   void StartFrom(const double* qpos);
   // Begins a pose: `stance` stays at stance_sole's position and rotation.
-  void Begin(Side stance, const SoleKinematics& stance_sole, const PoseTarget& target);
+  void Begin(Foot stance, const SoleKinematics& stance_sole, const PoseTarget& target);
   // Runs at most `budget` iterations of the pose begun last; returns how many it ran.
   // done() once the error is below 1e-7, has not fallen for kStallIterations iterations
   // (a target out of the joints' reach), or max_iterations have run.
@@ -78,7 +78,7 @@ class PoseSolver {
   double joint_limit_margin_;
   std::array<int, kVariables> dofs_;
   // The pose in progress.
-  Side stance_ = Side::kLeft;
+  Foot stance_ = Foot::kLeft;
   Eigen::Vector3d stance_position_ = Eigen::Vector3d::Zero();
   Eigen::Matrix3d stance_rotation_ = Eigen::Matrix3d::Identity();
   Eigen::Matrix3d upright_ = Eigen::Matrix3d::Identity();

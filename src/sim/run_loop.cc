@@ -32,7 +32,6 @@ namespace {
 
 constexpr const char* kStandKeyframe = "stand";
 
-Foot ToFoot(terrain::Foot f) { return f == terrain::Foot::kLeft ? Foot::kLeft : Foot::kRight; }
 
 // Median and 99th percentile of a sample; zeros when empty.
 std::pair<double, double> MedianP99(const std::vector<double>& v) {
@@ -171,7 +170,7 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
   FaultMonitor faults(m);
   FaultInjector injector(m, scenario.injections, scenario.source);
   // Step 0 is made by the foot of stone 0; the other foot stands.
-  const Foot first_swing = ToFoot(course.stones.front().foot);
+  const Foot first_swing = course.stones.front().foot;
   HybridTracker tracker(Other(first_swing), HybridTrackerSettings{});
   TraceWriter trace((fs::path(dir) / "trace.csv").string(),
                     (fs::path(dir) / "timing.csv").string(), m);
@@ -274,7 +273,7 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
       row.width_error = sole.y() - stone.target.y();
       row.within_tolerance = std::abs(row.length_error) <= stone.tolerance + 1e-9 &&
                              std::abs(row.width_error) <= stone.tolerance + 1e-9;
-      row.on_stone = fc.surface == Surface::kStone && foot == ToFoot(stone.foot) &&
+      row.on_stone = fc.surface == Surface::kStone && foot == stone.foot &&
                      SoleOnPolygon(d, sole_site[static_cast<size_t>(foot)], course.spec,
                                    stone.support_polygon);
       touchdowns.push_back(row);

@@ -8,15 +8,11 @@
 #include <limits>
 #include <string>
 
+#include "core/walking_terms.h"
+
 namespace stonewalk {
 
-enum class Foot { kLeft = 0, kRight = 1 };
-inline Foot Other(Foot f) { return f == Foot::kLeft ? Foot::kRight : Foot::kLeft; }
-inline const char* ToString(Foot f) { return f == Foot::kLeft ? "left" : "right"; }
 
-// Double support (both soles on the ground) or single support (paper §II-B).
-enum class Domain { kDoubleSupport, kSingleSupport };
-inline const char* ToString(Domain d) { return d == Domain::kDoubleSupport ? "ds" : "ss"; }
 
 // What a controller knows about the step in progress.
 struct StepContext {

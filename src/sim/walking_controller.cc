@@ -7,12 +7,6 @@
 #include "model/joint_map.h"
 
 namespace stonewalk {
-namespace {
-
-Side ToSide(Foot foot) { return foot == Foot::kLeft ? Side::kLeft : Side::kRight; }
-
-}  // namespace
-
 WalkingController::WalkingController(const mjModel* m, const WalkingControllerSettings& settings)
     : model_(m),
       settings_(settings),
@@ -23,7 +17,7 @@ WalkingController::WalkingController(const mjModel* m, const WalkingControllerSe
       state_(adapter_.MakeState()),
       constraints_(MakeJointMap(m), settings.controller.legs),
       planned_(m, settings, constraints_) {
-  if (settings.reference == ReferenceSource::kGait || settings.reference == ReferenceSource::kLibrary) {
+  if (settings.reference == ReferenceKind::kGait || settings.reference == ReferenceKind::kLibrary) {
     gait_.emplace(m, settings, constraints_);
     if (const auto posture = gait_->EntryPosture()) {
       settings_.pelvis_height = (*posture)[0];
@@ -34,7 +28,7 @@ WalkingController::WalkingController(const mjModel* m, const WalkingControllerSe
 }
 
 void WalkingController::Tick(const mjData* d, const StepContext& context, TickRecord& record) {
-  const Side stance = ToSide(context.stance);
+  const Foot stance = context.stance;
   UpdatePhase(d, context);
   if (planning_) AdvancePlan(d, context);
   if (swing_ahead_) StartPlannedSwing(d);
@@ -49,17 +43,17 @@ void WalkingController::Tick(const mjData* d, const StepContext& context, TickRe
   StepContext inner = context;
   if (Unloading()) inner.domain = Domain::kSingleSupport;
   inner.domain_start_time = reference_start_;
-  const SupportDomain support =
-      inner.domain == Domain::kSingleSupport ? SupportDomain::kSingle : SupportDomain::kDouble;
+  const Domain support =
+      inner.domain == Domain::kSingleSupport ? Domain::kSingleSupport : Domain::kDoubleSupport;
   controller_.SetCopTarget(CopTarget(d, support, stance));
-  if (phase_ == Phase::kGait && settings_.gait_swing_placement && support == SupportDomain::kSingle) {
+  if (phase_ == Phase::kGait && settings_.gait_swing_placement && support == Domain::kSingleSupport) {
     controller_.SetReference(gait_->PlaceSwing(stance, context));
   }
   controller_.Tick(d, inner, record);
 }
 
 void WalkingController::UpdatePhase(const mjData* d, const StepContext& context) {
-  const Side stance = ToSide(context.stance);
+  const Foot stance = context.stance;
   const bool entering = !started_ || context.domain != last_domain_ || context.stance != last_stance_ ||
                         context.domain_start_time != last_domain_start_;
   const bool single = context.domain == Domain::kSingleSupport;
@@ -75,7 +69,7 @@ void WalkingController::UpdatePhase(const mjData* d, const StepContext& context)
     } else if (gait_ && gait_->TakesOver(context)) {
       gait_settled_ = single || settings_.gait_impact_settle <= 0.0;
       gait_unloading_ = false;
-      const SupportDomain domain = single ? SupportDomain::kSingle : SupportDomain::kDouble;
+      const Domain domain = single ? Domain::kSingleSupport : Domain::kDoubleSupport;
       gait_->BeginStep(state_, stance, context, domain);
       EnterPhase(Phase::kGait, d->time, stance, context);
       controller_.SetReference(gait_->StartDomain(state_, domain, stance));
@@ -99,7 +93,7 @@ void WalkingController::UpdatePhase(const mjData* d, const StepContext& context)
     gait_unloading_ = true;
     gait_settled_ = true;
     EnterPhase(Phase::kGait, d->time, stance, context);
-    controller_.SetReference(gait_->StartDomain(state_, SupportDomain::kSingle, stance));
+    controller_.SetReference(gait_->StartDomain(state_, Domain::kSingleSupport, stance));
   } else if (phase_ == Phase::kGait && !gait_settled_ && in_phase >= settings_.gait_impact_settle - 1e-9) {
     // The impact has settled: a new domain start for the QP controller re-takes the entry
     // blend's offsets (τ is state-based, so it does not restart).
@@ -108,7 +102,7 @@ void WalkingController::UpdatePhase(const mjData* d, const StepContext& context)
   }
 }
 
-void WalkingController::EnterPhase(Phase phase, double time, Side stance, const StepContext& context) {
+void WalkingController::EnterPhase(Phase phase, double time, Foot stance, const StepContext& context) {
   phase_ = phase;
   phase_start_ = time;
   reference_start_ = time;
@@ -132,10 +126,10 @@ void WalkingController::AdvancePlan(const mjData* d, const StepContext& context)
     controller_.SetReference(planned_.ReferenceFrom(d->time - phase_start_));
   } else if (plan_fresh_) {
     // A domain just began and its plan is not ready: the outputs go on as they are.
-    const SupportDomain domain = Unloading() || context.domain == Domain::kSingleSupport
-                                     ? SupportDomain::kSingle
-                                     : SupportDomain::kDouble;
-    controller_.SetReference(planned_.HoldReference(state_, domain, ToSide(context.stance)));
+    const Domain domain = Unloading() || context.domain == Domain::kSingleSupport
+                                     ? Domain::kSingleSupport
+                                     : Domain::kDoubleSupport;
+    controller_.SetReference(planned_.HoldReference(state_, domain, context.stance));
   }
   plan_fresh_ = false;
 }
@@ -182,13 +176,13 @@ void WalkingController::UpdateBarriers() {
   }
 }
 
-std::optional<Eigen::Vector2d> WalkingController::CopTarget(const mjData* d, SupportDomain domain, Side stance) {
+std::optional<Eigen::Vector2d> WalkingController::CopTarget(const mjData* d, Domain domain, Foot stance) {
   const double elapsed = d->time - phase_start_;
   if (phase_ == Phase::kGait) {
     if (settings_.gait_dcm_feedback_rate > 0.0) return gait_->BalanceCop(d, domain, stance);
     return std::nullopt;
   }
-  if ((phase_ == Phase::kSwing || phase_ == Phase::kUnload) && domain == SupportDomain::kSingle &&
+  if ((phase_ == Phase::kSwing || phase_ == Phase::kUnload) && domain == Domain::kSingleSupport &&
       settings_.dcm_feedback_rate > 0.0) {
     return planned_.SwingBalanceCop(d, elapsed);
   }
@@ -198,7 +192,7 @@ std::optional<Eigen::Vector2d> WalkingController::CopTarget(const mjData* d, Sup
 
 ControllerFactory WalkingControllerFactory(const Scenario& scenario,
                                            const WalkingControllerSettings& settings) {
-  if (settings.reference == ReferenceSource::kGait) {
+  if (settings.reference == ReferenceKind::kGait) {
     // Read now, so that a bad file fails before the run (the controller reads it again
     // for its model). The DURUS model: a free joint (7 qpos, 6 dofs) and kJointCount
     // hinges and slides; SoleSize only scales α, which is not used here.
@@ -210,7 +204,7 @@ ControllerFactory WalkingControllerFactory(const Scenario& scenario,
                            " m/s, not " + std::to_string(scenario.walk.speed));
     }
   }
-  if (settings.reference == ReferenceSource::kLibrary) {
+  if (settings.reference == ReferenceKind::kLibrary) {
     const std::string path = settings.library_path.empty() ? DefaultGaitLibraryPath() : settings.library_path;
     const GaitLibrary library = ReadGaitLibrary(path, SoleSize{0.1, 0.05}, 7 + kJointCount, 6 + kJointCount);
     if (std::abs(library.vd - scenario.walk.speed) > 1e-6) {

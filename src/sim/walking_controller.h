@@ -60,7 +60,7 @@ class WalkingController : public Controller {
   // unload or settled impact), with the references they begin.
   void UpdatePhase(const mjData* d, const StepContext& context);
   // Enters `phase` now; planned phases begin their plan from state_.
-  void EnterPhase(Phase phase, double time, Side stance, const StepContext& context);
+  void EnterPhase(Phase phase, double time, Foot stance, const StepContext& context);
   // A plan in progress goes on; until it is ready its domain tracks the hold.
   void AdvancePlan(const mjData* d, const StepContext& context);
   // The swing planned ahead begins (kUnload) once it is ready and the part before is over.
@@ -72,7 +72,7 @@ class WalkingController : public Controller {
   // The step barriers and their tuning for the phase.
   void UpdateBarriers();
   // The centre-of-pressure target of this tick, if any.
-  std::optional<Eigen::Vector2d> CopTarget(const mjData* d, SupportDomain domain, Side stance);
+  std::optional<Eigen::Vector2d> CopTarget(const mjData* d, Domain domain, Foot stance);
   bool Unloading() const { return phase_ == Phase::kUnload || (phase_ == Phase::kGait && gait_unloading_); }
 
   const mjModel* model_;

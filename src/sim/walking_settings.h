@@ -16,18 +16,6 @@
 
 namespace stonewalk {
 
-// The double-support (load) durations PlannedSteps chooses between after a touchdown.
-struct DoubleSupportTiming {
-  double shortest = 0.04;  // [s]
-  double longest = 0.16;   // [s]
-  int candidates = 13;     // evenly spaced over [shortest, longest]; 1: the nominal only
-  double weight = 0.04;    // cost of leaving the nominal duration [m²/s²]
-};
-
-// The reference the steps track (sim/walking_controller.h): the pendulum planner's, the
-// optimised gait's, or the gait library's interpolated per step.
-enum class ReferenceSource { kPlanned, kGait, kLibrary };
-
 // The QP controller's settings under the walking controller: ε 0.045, a lower O2 dome
 // (d2 0.6 m), a 5 mm window margin and the swing leg's joint-limit rows at the model's
 // ranges; the rest as ClfQpControllerSettings.
@@ -35,7 +23,7 @@ ClfQpControllerSettings WalkingQpSettings();
 
 struct WalkingControllerSettings {
   ClfQpControllerSettings controller = WalkingQpSettings();
-  ReferenceSource reference = ReferenceSource::kPlanned;
+  ReferenceKind reference = ReferenceKind::kPlanned;
   std::string gait_path;     // kGait: the gait file; empty: DefaultGaitPath()
   std::string library_path;  // kLibrary: the gait library; empty: DefaultGaitLibraryPath()
 
@@ -74,7 +62,7 @@ struct WalkingControllerSettings {
   double initiation_settle = 0.5;  // then onto the stance sole [s]
   LipGait gait = PlanningPendulum();  // durations and nominal step (z0 is measured)
   StepTiming timing{0.40, 0.65, 26, 0.04};  // single-support durations PlanStep may pick
-  DoubleSupportTiming load_timing;          // double-support durations after a touchdown
+  StepTiming load_timing{0.04, 0.16, 13, 0.04};  // double-support durations after a touchdown
   double swing_clearance = 0.09;   // sole height at mid-swing [m]
   // Toe-down swing sole: by up to this [rad] in the first `swing_pitch_end` of single
   // support (θ·sin²(π s / end)), flat again well before touchdown.

@@ -8,11 +8,11 @@
 #include <random>
 
 #include "core/error.h"
+#include "core/walking_terms.h"
 
 namespace stonewalk::terrain {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kMaxSteps = 10000;
 constexpr double kMaxTolerance = 0.1;  // beyond this no stone-sized top holds the window
 constexpr double kMaxStepLength = 2.0;
@@ -250,7 +250,6 @@ void SetBoundingBox(const Polygon& top, double top_z, double bottom_z, Eigen::Ve
 
 }  // namespace
 
-std::string FootName(Foot foot) { return foot == Foot::kLeft ? "left" : "right"; }
 
 double UnitIntervalFromBits(std::uint64_t bits) {
   return static_cast<double>(bits >> 11) * (1.0 / 9007199254740992.0);  // 2^-53

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "core/walking_terms.h"
 #include "terrain/polygon.h"
 
 namespace stonewalk::terrain {
@@ -32,11 +33,6 @@ struct Range {
   double min;
   double max;
 };
-
-enum class Foot { kLeft, kRight };
-
-// Name of a foot as written in files: "left" or "right".
-std::string FootName(Foot foot);
 
 struct CourseSpec {
   // Seed of the course's random generators (step sizes and stone shapes).

@@ -173,7 +173,7 @@ json StonesToJson(const Course& course) {
   json stones = json::array();
   for (const Stone& stone : course.stones) {
     stones.push_back({{"index", stone.index},
-                      {"foot", FootName(stone.foot)},
+                      {"foot", ToString(stone.foot)},
                       {"target", Point(stone.target)},
                       {"tolerance", Rounded(stone.tolerance)},
                       {"top_z", Rounded(stone.top_z)},

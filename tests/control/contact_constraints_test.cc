@@ -36,7 +36,7 @@ TEST(ContactConstraintTest, WrenchOfForcesInsideTheSoleIsAdmissible) {
   // Pressure (vertical forces) at random points inside the CoP box plus a tangential
   // force within μ/2 of the normal: every row holds, and the CoP the rows imply is the
   // force-weighted mean of the points.
-  const ContactParams params;
+  const ContactLimits params;
   const ContactConstraint c = SoleFrameContactConstraint(params);
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
@@ -46,7 +46,7 @@ TEST(ContactConstraintTest, WrenchOfForcesInsideTheSoleIsAdmissible) {
     Eigen::Vector3d cop = Eigen::Vector3d::Zero();
     double total = 0.0;
     for (int k = 0; k < 4; ++k) {
-      points.emplace_back(0.9 * params.half_length * unit(rng), 0.9 * params.half_width * unit(rng),
+      points.emplace_back(0.9 * params.cop_half_length * unit(rng), 0.9 * params.cop_half_width * unit(rng),
                           0.0);
       forces.emplace_back(0.0, 0.0, weight(rng));
       cop += forces.back().z() * points.back();
@@ -65,7 +65,8 @@ TEST(ContactConstraintTest, WrenchOfForcesInsideTheSoleIsAdmissible) {
 }
 
 TEST(ContactConstraintTest, EachViolationBreaksExactlyItsRow) {
-  const ContactParams params;
+  ContactLimits params;
+  params.min_normal_force = 10.0;  // a floor the light wrench below can fall short of
   const ContactConstraint c = SoleFrameContactConstraint(params);
   const double fz = 400.0;
   const double mu = params.friction;
@@ -85,13 +86,13 @@ TEST(ContactConstraintTest, EachViolationBreaksExactlyItsRow) {
       {1, over * mu * fz, kContactFrictionYPositive},
       {1, -over * mu * fz, kContactFrictionYNegative},
       // CoP at x = −my/fz beyond the toe, then behind the heel.
-      {4, -over * params.half_length * fz, kContactPressureToe},
-      {4, over * params.half_length * fz, kContactPressureHeel},
+      {4, -over * params.cop_half_length * fz, kContactPressureToe},
+      {4, over * params.cop_half_length * fz, kContactPressureHeel},
       // CoP at y = mx/fz beyond the left edge, then the right edge.
-      {3, over * params.half_width * fz, kContactPressureLeft},
-      {3, -over * params.half_width * fz, kContactPressureRight},
-      {5, over * params.yaw_moment_coefficient * fz, kContactYawPositive},
-      {5, -over * params.yaw_moment_coefficient * fz, kContactYawNegative},
+      {3, over * params.cop_half_width * fz, kContactPressureLeft},
+      {3, -over * params.cop_half_width * fz, kContactPressureRight},
+      {5, over * params.yaw_moment_arm * fz, kContactYawPositive},
+      {5, -over * params.yaw_moment_arm * fz, kContactYawNegative},
   }};
   for (const Case& k : cases) {
     Wrench w = base;
@@ -113,12 +114,12 @@ TEST(ContactConstraintTest, EachViolationBreaksExactlyItsRow) {
 }
 
 TEST(ContactConstraintTest, RowsCarryTheParameters) {
-  ContactParams params;
+  ContactLimits params;
   params.friction = 0.5;
   params.min_normal_force = 3.0;
-  params.half_length = 0.1;
-  params.half_width = 0.04;
-  params.yaw_moment_coefficient = 0.02;
+  params.cop_half_length = 0.1;
+  params.cop_half_width = 0.04;
+  params.yaw_moment_arm = 0.02;
   const ContactConstraint c = SoleFrameContactConstraint(params);
   // A wrench exactly on every limit at once has zero slack in the limited rows.
   Wrench w;
@@ -134,7 +135,7 @@ TEST(ContactConstraintTest, RowsCarryTheParameters) {
 }
 
 TEST(ContactConstraintTest, WorldRowsActOnTheRotatedWrench) {
-  const ContactConstraint c = SoleFrameContactConstraint(ContactParams());
+  const ContactConstraint c = SoleFrameContactConstraint(ContactLimits());
   std::mt19937 rng(5);
   std::normal_distribution<double> normal(0.0, 1.0);
   for (int trial = 0; trial < 50; ++trial) {
@@ -154,7 +155,7 @@ TEST(ContactConstraintTest, WorldRowsActOnTheRotatedWrench) {
 TEST(ContactConstraintTest, TorqueRowsAreTheSlackOfTheAffineWrench) {
   // rows·u − bounds equals C w − d for the sole-frame wrench w = Rᵀ(a + B u), so the
   // QP's rows hold exactly when the wrench the torques produce is admissible.
-  const ContactConstraint c = SoleFrameContactConstraint(ContactParams());
+  const ContactConstraint c = SoleFrameContactConstraint(ContactLimits());
   std::mt19937 rng(6);
   std::normal_distribution<double> normal(0.0, 1.0);
   const int nu = 15;
@@ -183,27 +184,20 @@ TEST(ContactConstraintTest, TorqueRowsAreTheSlackOfTheAffineWrench) {
                std::invalid_argument);
 }
 
-TEST(ContactConstraintTest, RejectsBadParameters) {
-  for (int k = 0; k < 5; ++k) {
-    ContactParams params;
-    switch (k) {
-      case 0:
-        params.friction = 0.0;
-        break;
-      case 1:
-        params.half_length = -0.1;
-        break;
-      case 2:
-        params.half_width = 0.0;
-        break;
-      case 3:
-        params.yaw_moment_coefficient = 0.0;
-        break;
-      case 4:
-        params.min_normal_force = -1.0;
-        break;
-    }
-    EXPECT_THROW(SoleFrameContactConstraint(params), std::invalid_argument) << k;
+TEST(ContactConstraintTest, ANegativeSoleWidthAdmitsNoLoadedWrench) {
+  // The two width rows add up to 2·Y·fz ≥ 0, which no fz > 0 meets when Y < 0: the
+  // controller's test of an inadmissible contact relies on this.
+  ContactLimits params;
+  params.cop_half_width = -0.01;
+  const ContactConstraint c = SoleFrameContactConstraint(params);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int trial = 0; trial < 100; ++trial) {
+    Wrench w;
+    w << 50 * unit(rng), 50 * unit(rng), 400 + 300 * unit(rng), 5 * unit(rng), 5 * unit(rng),
+        5 * unit(rng);
+    const ContactBounds slack = ContactSlack(c, w);
+    EXPECT_LT(std::min(slack(kContactPressureLeft), slack(kContactPressureRight)), 0.0) << trial;
   }
 }
 

@@ -26,7 +26,7 @@ GaitReference HipPathReference(double duration) {
   r.vd = 0.0;
   r.phase = PhaseSource::kTime;
   r.hip_position_gain = 2.0;
-  for (SupportDomain d : {SupportDomain::kDouble, SupportDomain::kSingle}) {
+  for (Domain d : {Domain::kDoubleSupport, Domain::kSingleSupport}) {
     DomainReference& ref = r.domains[static_cast<size_t>(d)];
     ref.alpha = Eigen::MatrixXd::Zero(OutputCount(d), 8);
     ref.hip_path.resize(8);
@@ -49,7 +49,7 @@ TEST(OutputTracker, VelocityOutputFollowsTheHipPath) {
   const GaitReference reference = HipPathReference(duration);
   OutputTracker tracker(reference, kNv, kNu, 0.1);
   ActualOutputs actual(kNv);
-  actual.count = OutputCount(SupportDomain::kSingle);
+  actual.count = OutputCount(Domain::kSingleSupport);
   actual.hip_position = hip;
   actual.hip_jacobian(0) = 1.0;  // δp_hip is the first coordinate
   Eigen::VectorXd qvel = Eigen::VectorXd::Zero(kNv);
@@ -60,7 +60,7 @@ TEST(OutputTracker, VelocityOutputFollowsTheHipPath) {
   dynamics.qacc_gain = Eigen::MatrixXd::Zero(kNv, kNu);
   dynamics.qacc_gain(0, 1) = 0.7;
   const OutputDynamics& out =
-      tracker.Update(SupportDomain::kSingle, true, t, 0.0, actual, qvel, dynamics);
+      tracker.Update(Domain::kSingleSupport, true, t, 0.0, actual, qvel, dynamics);
 
   const Bezier path(Eigen::MatrixXd(reference.domains[1].hip_path));
   const BezierValue b = path.Evaluate(t / duration);
@@ -73,7 +73,7 @@ TEST(OutputTracker, VelocityOutputFollowsTheHipPath) {
 
   // Past the end of the domain the hip is asked to stay at b(1).
   const OutputDynamics& late =
-      tracker.Update(SupportDomain::kSingle, false, 2 * duration, 0.0, actual, qvel, dynamics);
+      tracker.Update(Domain::kSingleSupport, false, 2 * duration, 0.0, actual, qvel, dynamics);
   const double end = reference.domains[1].hip_path(7);
   EXPECT_NEAR(late.eta(0), hip_rate - k * (end - hip), 1e-12);
 }
@@ -84,7 +84,7 @@ TEST(OutputTracker, VelocityOutputFollowsTheDesiredHipVelocityOfAStateBasedGait)
   GaitReference reference;
   reference.phase = PhaseSource::kHipPosition;
   reference.vd = 0.6;
-  for (SupportDomain d : {SupportDomain::kDouble, SupportDomain::kSingle}) {
+  for (Domain d : {Domain::kDoubleSupport, Domain::kSingleSupport}) {
     DomainReference& ref = reference.domains[static_cast<size_t>(d)];
     ref.alpha = Eigen::MatrixXd::Zero(OutputCount(d), 8);
     ref.hip_start = -0.35;
@@ -96,7 +96,7 @@ TEST(OutputTracker, VelocityOutputFollowsTheDesiredHipVelocityOfAStateBasedGait)
   const double hip = -0.2, hip_rate = 0.55, hip_acc = 1.5, span = 0.25;
   OutputTracker tracker(reference, kNv, kNu, 0.1);
   ActualOutputs actual(kNv);
-  actual.count = OutputCount(SupportDomain::kSingle);
+  actual.count = OutputCount(Domain::kSingleSupport);
   actual.hip_position = hip;
   actual.hip_jacobian(0) = 1.0;
   Eigen::VectorXd qvel = Eigen::VectorXd::Zero(kNv);
@@ -105,7 +105,7 @@ TEST(OutputTracker, VelocityOutputFollowsTheDesiredHipVelocityOfAStateBasedGait)
   dynamics.qacc_offset(0) = hip_acc;
   dynamics.qacc_gain(0, 2) = -0.4;
   const OutputDynamics& out =
-      tracker.Update(SupportDomain::kSingle, true, 0.0, 0.0, actual, qvel, dynamics);
+      tracker.Update(Domain::kSingleSupport, true, 0.0, 0.0, actual, qvel, dynamics);
   const BezierValue v = Bezier(Eigen::MatrixXd(reference.domains[1].hip_velocity)).Evaluate((hip + 0.35) / span);
   EXPECT_NEAR(out.eta(0), hip_rate - v.value(0), 1e-12);
   EXPECT_NEAR(out.drift(0), hip_acc - v.first(0) * hip_rate / span, 1e-12);
@@ -113,7 +113,7 @@ TEST(OutputTracker, VelocityOutputFollowsTheDesiredHipVelocityOfAStateBasedGait)
   // Past τ = 1 the desired velocity holds v(1), at rest.
   actual.hip_position = 0.0;
   const OutputDynamics& late =
-      tracker.Update(SupportDomain::kSingle, false, 0.1, 0.0, actual, qvel, dynamics);
+      tracker.Update(Domain::kSingleSupport, false, 0.1, 0.0, actual, qvel, dynamics);
   EXPECT_NEAR(late.eta(0), hip_rate - 0.72, 1e-12);
   EXPECT_NEAR(late.drift(0), hip_acc, 1e-12);
   // Without hip_velocity, y1 = δṗ_hip − vd.
@@ -121,7 +121,7 @@ TEST(OutputTracker, VelocityOutputFollowsTheDesiredHipVelocityOfAStateBasedGait)
   for (DomainReference& d : constant.domains) d.hip_velocity.resize(0);
   tracker.SetReference(constant);
   const OutputDynamics& plain =
-      tracker.Update(SupportDomain::kSingle, true, 0.2, 0.0, actual, qvel, dynamics);
+      tracker.Update(Domain::kSingleSupport, true, 0.2, 0.0, actual, qvel, dynamics);
   EXPECT_NEAR(plain.eta(0), hip_rate - 0.6, 1e-12);
   // A time-based phase or a wrong size is refused.
   GaitReference timed = HipPathReference(0.5);
@@ -135,23 +135,23 @@ TEST(OutputTracker, VelocityOutputFollowsTheDesiredHipVelocityOfAStateBasedGait)
 TEST(OutputTracker, PastTheEndTheOutputsGoOnAlongTheEndTangentsForTheOverrun) {
   const double duration = 0.5, overrun = 0.2;
   GaitReference reference = HipPathReference(duration);
-  DomainReference& single = reference.domains[static_cast<size_t>(SupportDomain::kSingle)];
+  DomainReference& single = reference.domains[static_cast<size_t>(Domain::kSingleSupport)];
   for (int i = 0; i < single.alpha.rows(); ++i) {
     for (int j = 0; j < 8; ++j) single.alpha(i, j) = 0.1 * (i + 1) * j * j - 0.05 * i;
   }
   single.overrun = overrun;
   OutputTracker tracker(reference, kNv, kNu, 0.1);
   ActualOutputs actual(kNv);
-  actual.count = OutputCount(SupportDomain::kSingle);
+  actual.count = OutputCount(Domain::kSingleSupport);
   const Eigen::VectorXd qvel = Eigen::VectorXd::Zero(kNv);
   const ConstrainedDynamicsResult dynamics = StillDynamics();
-  tracker.Update(SupportDomain::kSingle, true, 0.0, 0.0, actual, qvel, dynamics);
+  tracker.Update(Domain::kSingleSupport, true, 0.0, 0.0, actual, qvel, dynamics);
 
   const BezierValue end = Bezier(single.alpha).Evaluate(1.0);
   const int n2 = actual.count;
   const double k = reference.hip_position_gain, hip_end = single.hip_path(7);
   // Halfway through the overrun (τ = 1.1): b(1) + 0.1 b′(1), rate b′(1)/T, no b″ term.
-  const OutputDynamics& over = tracker.Update(SupportDomain::kSingle, false,
+  const OutputDynamics& over = tracker.Update(Domain::kSingleSupport, false,
                                               duration * (1.0 + 0.5 * overrun), 0.0, actual,
                                               qvel, dynamics);
   for (int i = 0; i < n2; ++i) {
@@ -162,7 +162,7 @@ TEST(OutputTracker, PastTheEndTheOutputsGoOnAlongTheEndTangentsForTheOverrun) {
   EXPECT_NEAR(over.eta(0), -k * hip_end, 1e-12);  // the hip holds b(1) all the same
   // Past the overrun: held where the tangent ended, at rest.
   const OutputDynamics& held =
-      tracker.Update(SupportDomain::kSingle, false, 2.0 * duration, 0.0, actual, qvel, dynamics);
+      tracker.Update(Domain::kSingleSupport, false, 2.0 * duration, 0.0, actual, qvel, dynamics);
   for (int i = 0; i < n2; ++i) {
     EXPECT_NEAR(held.desired(i), end.value(i) + overrun * end.first(i), 1e-12) << i;
     EXPECT_NEAR(held.eta(1 + n2 + i), 0.0, 1e-12) << i;
@@ -174,13 +174,13 @@ TEST(OutputTracker, BeforeTheStartAStateBasedPhaseGoesBackAlongTheStartTangents)
   const double hip_start = -0.35, span = 0.25, underrun = 0.2, hip_rate = 0.5;
   GaitReference reference;
   reference.phase = PhaseSource::kHipPosition;
-  DomainReference& single = reference.domains[static_cast<size_t>(SupportDomain::kSingle)];
+  DomainReference& single = reference.domains[static_cast<size_t>(Domain::kSingleSupport)];
   for (DomainReference& d : reference.domains) {
     d.hip_start = hip_start;
     d.hip_end = hip_start + span;
   }
-  reference.domains[0].alpha = Eigen::MatrixXd::Zero(OutputCount(SupportDomain::kDouble), 8);
-  single.alpha.resize(OutputCount(SupportDomain::kSingle), 8);
+  reference.domains[0].alpha = Eigen::MatrixXd::Zero(OutputCount(Domain::kDoubleSupport), 8);
+  single.alpha.resize(OutputCount(Domain::kSingleSupport), 8);
   for (int i = 0; i < single.alpha.rows(); ++i) {
     for (int j = 0; j < 8; ++j) single.alpha(i, j) = 0.1 * (i + 1) * j - 0.03 * j * j + 0.01 * i;
   }
@@ -188,7 +188,7 @@ TEST(OutputTracker, BeforeTheStartAStateBasedPhaseGoesBackAlongTheStartTangents)
   EXPECT_NO_THROW(ValidateGaitReference(reference));
   OutputTracker tracker(reference, kNv, kNu, 0.1);
   ActualOutputs actual(kNv);
-  actual.count = OutputCount(SupportDomain::kSingle);
+  actual.count = OutputCount(Domain::kSingleSupport);
   actual.hip_jacobian(0) = 1.0;
   Eigen::VectorXd qvel = Eigen::VectorXd::Zero(kNv);
   qvel(0) = hip_rate;  // τ̇ = 2 /s
@@ -197,9 +197,9 @@ TEST(OutputTracker, BeforeTheStartAStateBasedPhaseGoesBackAlongTheStartTangents)
   const auto at = [&](double tau) -> const OutputDynamics& {
     actual.hip_position = hip_start + tau * span;
     // Past the entry blend (0.1 s), so the outputs are the curves' alone.
-    return tracker.Update(SupportDomain::kSingle, false, 1.0, 0.0, actual, qvel, dynamics);
+    return tracker.Update(Domain::kSingleSupport, false, 1.0, 0.0, actual, qvel, dynamics);
   };
-  tracker.Update(SupportDomain::kSingle, true, 0.0, 0.0, actual, qvel, dynamics);
+  tracker.Update(Domain::kSingleSupport, true, 0.0, 0.0, actual, qvel, dynamics);
   const BezierValue start = Bezier(single.alpha).Evaluate(0.0);
   const double tau_dot = hip_rate / span;
   // τ = −0.1: b(0) − 0.1 b′(0), moving at b′(0)·τ̇ (the actual outputs are at rest here).
@@ -223,7 +223,7 @@ TEST(OutputTracker, BeforeTheStartAStateBasedPhaseGoesBackAlongTheStartTangents)
   // by b′(0)·τ̇ at τ = 0.
   single.underrun = 0.0;
   tracker.SetReference(reference);
-  tracker.Update(SupportDomain::kSingle, true, 0.0, 0.0, actual, qvel, dynamics);
+  tracker.Update(Domain::kSingleSupport, true, 0.0, 0.0, actual, qvel, dynamics);
   const OutputDynamics& plain = at(-0.1);
   for (int i = 0; i < n2; ++i) {
     EXPECT_NEAR(plain.desired(i), start.value(i), 1e-12) << i;
@@ -262,11 +262,11 @@ TEST(OutputTracker, SetReferenceOfTheSameSizesDoesNotAllocate) {
 
   // The new curves are the ones evaluated: hip held at the reversed path's end past τ = 1.
   ActualOutputs actual(kNv);
-  actual.count = OutputCount(SupportDomain::kDouble);
+  actual.count = OutputCount(Domain::kDoubleSupport);
   const Eigen::VectorXd qvel = Eigen::VectorXd::Zero(kNv);
   const ConstrainedDynamicsResult dynamics = StillDynamics();
   const OutputDynamics& out =
-      tracker.Update(SupportDomain::kDouble, true, 2.0, 0.0, actual, qvel, dynamics);
+      tracker.Update(Domain::kDoubleSupport, true, 2.0, 0.0, actual, qvel, dynamics);
   EXPECT_NEAR(out.eta(0), -next.hip_position_gain * next.domains[0].hip_path(7), 1e-12);
 
   // A bad one is refused and the current one kept.

@@ -95,7 +95,7 @@ inline ControllerQpParameters RandomParameters(std::mt19937& rng, int num_equali
   params.row_bounds(kClfRow) = params.rows.row(kClfRow).dot(feasible) - slack(row_scale);
 
   // Contact rows C Rᵀ (a + B_λ u) ≥ d with the wrench at the feasible point admissible.
-  const ContactConstraint contact = SoleFrameContactConstraint(ContactParams());
+  const ContactConstraint contact = SoleFrameContactConstraint(ContactLimits());
   for (int foot = 0; foot < (params.double_support ? 2 : 1); ++foot) {
     const Eigen::Matrix3d rotation =
         Eigen::Quaterniond(1.0, 0.1 * normal(rng), 0.1 * normal(rng), normal(rng))
@@ -108,12 +108,12 @@ inline ControllerQpParameters RandomParameters(std::mt19937& rng, int num_equali
     const auto fraction = [&] {
       return unit(rng) < 0.2 ? (unit(rng) < 0.5 ? -1.0 : 1.0) : 2.0 * unit(rng) - 1.0;
     };
-    const ContactParams limits;
+    const ContactLimits limits;
     const double fz = 50.0 + 700.0 * unit(rng);
     Wrench sole_wrench;
     sole_wrench << limits.friction * fz * fraction(), limits.friction * fz * fraction(), fz,
-        limits.half_width * fz * fraction(), limits.half_length * fz * fraction(),
-        limits.yaw_moment_coefficient * fz * fraction();
+        limits.cop_half_width * fz * fraction(), limits.cop_half_length * fz * fraction(),
+        limits.yaw_moment_arm * fz * fraction();
     Wrench world_wrench;
     world_wrench << rotation * sole_wrench.head<3>(), rotation * sole_wrench.tail<3>();
     const Wrench offset = world_wrench - force_gain * feasible.head(kTorques);

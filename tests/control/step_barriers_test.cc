@@ -1,4 +1,5 @@
 #include "control/step_barriers.h"
+#include "core/walking_terms.h"
 
 #include <gtest/gtest.h>
 
@@ -12,7 +13,6 @@
 namespace stonewalk {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kTolerance = 0.025;  // the ±2.5 cm window of eq. (37)
 
 // A step of the paper's case 3 ranges (docs/method.md §1, widened to cover cases 1 and 2): the

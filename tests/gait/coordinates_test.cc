@@ -99,11 +99,11 @@ TEST_F(GaitRobot, OutputRatesAreTheTimeDerivativesOfTheOutputs) {
   const double dt = 1e-6;
   Eigen::VectorXd y, ydot, y_plus, y_minus, unused;
   const Coordinates plus = q_ + dt * rate_, minus = q_ - dt * rate_;
-  ActualOutputs(Domain::kSingleSupport, Side::kLeft, leg, q_, rate_, robot.Evaluate(q_.data(), rate_.data()), &y,
+  ActualOutputs(Domain::kSingleSupport, Foot::kLeft, leg, q_, rate_, robot.Evaluate(q_.data(), rate_.data()), &y,
                 &ydot);
-  ActualOutputs(Domain::kSingleSupport, Side::kLeft, leg, plus, rate_, robot.Evaluate(plus.data(), rate_.data()),
+  ActualOutputs(Domain::kSingleSupport, Foot::kLeft, leg, plus, rate_, robot.Evaluate(plus.data(), rate_.data()),
                 &y_plus, &unused);
-  ActualOutputs(Domain::kSingleSupport, Side::kLeft, leg, minus, rate_, robot.Evaluate(minus.data(), rate_.data()),
+  ActualOutputs(Domain::kSingleSupport, Foot::kLeft, leg, minus, rate_, robot.Evaluate(minus.data(), rate_.data()),
                 &y_minus, &unused);
   EXPECT_EQ(y.size(), kSingleSupportOutputs);
   EXPECT_LT((ydot - (y_plus - y_minus) / (2 * dt)).cwiseAbs().maxCoeff(), 1e-7);

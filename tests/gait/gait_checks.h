@@ -160,7 +160,7 @@ class GaitChecks {
   // the soles are flat and unyawed), inside the bounds: normal force, friction pyramid,
   // centre of pressure within cop_margin of the sole, yaw moment.
   void ExpectNodesInsideTheirBounds(const GaitBounds& bounds) {
-    const int foot = map_.foot(Side::kLeft);
+    const int foot = map_.foot(Foot::kLeft);
     const double cx = bounds.cop_margin * model_->geom_size[3 * foot];
     const double cy = bounds.cop_margin * model_->geom_size[3 * foot + 1];
     constexpr double kTol = 1e-6;

@@ -80,23 +80,23 @@ TEST_F(GaitReferenceTest, ControllerOutputsMatchTheOptimisersAtEveryNode) {
   ActualOutputs mirrored = constraints.MakeOutputs();
   const double separation[3] = {2 * sole_.half_width, 2 * sole_.half_length, 2 * sole_.half_length};
   int checked = 0;
-  for (SupportDomain domain : {SupportDomain::kDouble, SupportDomain::kSingle}) {
+  for (Domain domain : {Domain::kDoubleSupport, Domain::kSingleSupport}) {
     const auto d = static_cast<size_t>(domain);
-    const gait::Domain gd = domain == SupportDomain::kDouble ? gait::Domain::kDoubleSupport
-                                                             : gait::Domain::kSingleSupport;
+    const Domain gd = domain == Domain::kDoubleSupport ? Domain::kDoubleSupport
+                                                             : Domain::kSingleSupport;
     const DomainReference& ref = gait.reference.domains[d];
     const Bezier curve(ref.alpha);
     const int n = OutputCount(domain);
     for (size_t k = 0; k < gait.nodes[d].t.size(); ++k) {
-      SCOPED_TRACE(std::string(gait::DomainName(gd)) + " node " + std::to_string(k));
+      SCOPED_TRACE(std::string(ToString(gd)) + " node " + std::to_string(k));
       const Eigen::VectorXd& qpos = gait.nodes[d].qpos[k];
       const Eigen::VectorXd& qvel = gait.nodes[d].qvel[k];
       const RobotState state = StateAt(adapter, qpos, qvel);
-      constraints.Evaluate(state, domain, Side::kLeft, &actual);
+      constraints.Evaluate(state, domain, Foot::kLeft, &actual);
       const gait::Coordinates c = gait::FromQpos(map_, qpos);
       const gait::Coordinates rate = gait::FromQvel(map_, qpos, qvel);
       Eigen::VectorXd y, ydot;
-      gait::ActualOutputs(gd, Side::kLeft, leg_, c, rate, state, &y, &ydot);
+      gait::ActualOutputs(gd, Foot::kLeft, leg_, c, rate, state, &y, &ydot);
       ASSERT_EQ(y.size(), n);
       const Eigen::VectorXd rates = actual.jacobian.topRows(n) * qvel;
       for (int i = 0; i < n; ++i) {
@@ -104,8 +104,8 @@ TEST_F(GaitReferenceTest, ControllerOutputsMatchTheOptimisersAtEveryNode) {
         EXPECT_NEAR(actual.value(i), y(i) / scale, kTolerance) << gait::OutputName(i);
         EXPECT_NEAR(rates(i), ydot(i) / scale, kTolerance) << gait::OutputName(i);
       }
-      EXPECT_NEAR(actual.hip_position, gait::HipPosition(leg_, Side::kLeft, c), 1e-12);
-      EXPECT_NEAR(actual.hip_jacobian.dot(qvel), gait::HipVelocity(leg_, Side::kLeft, rate), 1e-12);
+      EXPECT_NEAR(actual.hip_position, gait::HipPosition(leg_, Foot::kLeft, c), 1e-12);
+      EXPECT_NEAR(actual.hip_jacobian.dot(qvel), gait::HipVelocity(leg_, Foot::kLeft, rate), 1e-12);
 
       // The Bézier at the state-based τ (paper §II-C) is the node's outputs; at a domain's
       // first node also their rates. The optimiser leaves the swing-sole rows free at
@@ -116,7 +116,7 @@ TEST_F(GaitReferenceTest, ControllerOutputsMatchTheOptimisersAtEveryNode) {
       EXPECT_LT(tau, 1.0 + kTolerance);
       Eigen::VectorXd b(n), b1(n), b2(n);
       curve.Evaluate(std::clamp(tau, 0.0, 1.0), b, b1, b2);
-      const int rows = domain == SupportDomain::kSingle && k == 0 ? kSwingFootRoll : n;
+      const int rows = domain == Domain::kSingleSupport && k == 0 ? kSwingFootRoll : n;
       for (int i = 0; i < rows; ++i) {
         EXPECT_NEAR(b(i), actual.value(i), 1e-5) << gait::OutputName(i);
         if (k == 0) {
@@ -127,7 +127,7 @@ TEST_F(GaitReferenceTest, ControllerOutputsMatchTheOptimisersAtEveryNode) {
 
       // Relabelling: the mirrored state on a right stance foot has the same outputs.
       const RobotState mirror = StateAt(adapter, MirrorQpos(map_, qpos), MirrorQvel(map_, qvel));
-      constraints.Evaluate(mirror, domain, Side::kRight, &mirrored);
+      constraints.Evaluate(mirror, domain, Foot::kRight, &mirrored);
       for (int i = 0; i < n; ++i) {
         EXPECT_NEAR(mirrored.value(i), actual.value(i), 1e-9) << gait::OutputName(i);
       }
@@ -161,13 +161,13 @@ TEST_F(GaitReferenceTest, FittedHipVelocityPassesThroughTheNodes) {
   const MujocoAdapter adapter(model_.get());
   ActualOutputs actual = constraints.MakeOutputs();
   double worst = 0.0, lowest = 1e9, highest = -1e9;
-  for (SupportDomain domain : {SupportDomain::kDouble, SupportDomain::kSingle}) {
+  for (Domain domain : {Domain::kDoubleSupport, Domain::kSingleSupport}) {
     const auto d = static_cast<size_t>(domain);
     const DomainReference& ref = gait.reference.domains[d];
     const Bezier curve(Eigen::MatrixXd(ref.hip_velocity));
     for (size_t k = 0; k < gait.nodes[d].t.size(); ++k) {
       const RobotState state = StateAt(adapter, gait.nodes[d].qpos[k], gait.nodes[d].qvel[k]);
-      constraints.Evaluate(state, domain, Side::kLeft, &actual);
+      constraints.Evaluate(state, domain, Foot::kLeft, &actual);
       const double tau = (actual.hip_position - ref.hip_start) / (ref.hip_end - ref.hip_start);
       const double rate = actual.hip_jacobian.dot(gait.nodes[d].qvel[k]);
       worst = std::max(worst, std::abs(curve.Evaluate(std::clamp(tau, 0.0, 1.0)).value(0) - rate));

@@ -118,8 +118,8 @@ TEST_F(DurusModel, ArmatureDampingAndSprings) {
       EXPECT_EQ(m->jnt_stiffness[j], 0.0);            // only the springs are elastic
     }
   }
-  for (Side side : {Side::kLeft, Side::kRight}) {
-    const int spring = Id(mjOBJ_JOINT, std::string(SideName(side)) + "_spring");
+  for (Foot side : {Foot::kLeft, Foot::kRight}) {
+    const int spring = Id(mjOBJ_JOINT, std::string(ToString(side)) + "_spring");
     SCOPED_TRACE(Name(mjOBJ_JOINT, spring));
     EXPECT_NEAR(m->jnt_stiffness[spring], 45000.0, 1e-9);  // ≈ 45 kN/m
     const double damping = m->dof_damping[m->jnt_dofadr[spring]];
@@ -155,8 +155,8 @@ TEST_F(DurusModel, EveryInertiaIsPhysicallyValid) {
 }
 
 TEST_F(DurusModel, FeetAndSoleSites) {
-  for (Side side : {Side::kLeft, Side::kRight}) {
-    const std::string prefix = SideName(side);
+  for (Foot side : {Foot::kLeft, Foot::kRight}) {
+    const std::string prefix = ToString(side);
     const int foot = Id(mjOBJ_GEOM, prefix + "_foot");
     const int sole = Id(mjOBJ_SITE, prefix + "_sole");
     ASSERT_GE(foot, 0);
@@ -179,8 +179,8 @@ TEST_F(DurusModel, SpringAxisIsPerpendicularToTheSole) {
   DataPtr data = MakeData(m);
   mjData* d = data.get();
   ResetToKeyframe(m, d, "stand");
-  for (Side side : {Side::kLeft, Side::kRight}) {
-    const std::string prefix = SideName(side);
+  for (Foot side : {Foot::kLeft, Foot::kRight}) {
+    const std::string prefix = ToString(side);
     const int spring = Id(mjOBJ_JOINT, prefix + "_spring");
     const int foot = Id(mjOBJ_GEOM, prefix + "_foot");
     const Eigen::Vector3d axis(d->xaxis + 3 * spring);
@@ -363,9 +363,9 @@ TEST_F(DurusModel, StandKeyframeTouchesTheFloorOnlyWithTheSoles) {
     const mjContact& con = d->contact[c];
     const int other = con.geom1 == floor ? con.geom2 : con.geom1;
     ASSERT_TRUE(con.geom1 == floor || con.geom2 == floor) << "self-contact at stand";
-    ASSERT_TRUE(other == map.foot(Side::kLeft) || other == map.foot(Side::kRight))
+    ASSERT_TRUE(other == map.foot(Foot::kLeft) || other == map.foot(Foot::kRight))
         << Name(mjOBJ_GEOM, other) << " touches the floor";
-    ++per_foot[other == map.foot(Side::kLeft) ? 0 : 1];
+    ++per_foot[other == map.foot(Foot::kLeft) ? 0 : 1];
   }
   EXPECT_EQ(per_foot[0], 4);
   EXPECT_EQ(per_foot[1], 4);

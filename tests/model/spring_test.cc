@@ -58,8 +58,8 @@ TEST(FootSpring, DeflectionMatchesCarriedForceOverStiffness) {
   for (int b = 1; b < m->nbody; ++b) robot_mass += m->body_mass[b];
   const double g = -m->opt.gravity[2];
   double total_force = 0.0;
-  for (Side side : {Side::kLeft, Side::kRight}) {
-    SCOPED_TRACE(SideName(side));
+  for (Foot side : {Foot::kLeft, Foot::kRight}) {
+    SCOPED_TRACE(ToString(side));
     const Joint spring_joint = LegJointOf(side, kSpring);
     const int spring = mj_name2id(m, mjOBJ_JOINT, kJointNames[spring_joint]);
     const double stiffness = m->jnt_stiffness[spring];
@@ -68,11 +68,11 @@ TEST(FootSpring, DeflectionMatchesCarriedForceOverStiffness) {
     const double velocity = d->qvel[map.dof[spring_joint]];
     const double force = NormalForceOn(m, d, map.foot(side));
     // The spring carries the sole's load minus the sole plate's own weight.
-    const double sole_weight = m->body_subtreemass[map.foot_body[side == Side::kLeft ? 0 : 1]] * g;
+    const double sole_weight = m->body_subtreemass[map.foot_body[side == Foot::kLeft ? 0 : 1]] * g;
     const double predicted = (force - sole_weight) / stiffness;
     std::printf(
         "%s: normal force %.2f N, deflection %.3f mm, F/k %.3f mm, (F - m_sole g)/k %.3f mm\n",
-        SideName(side), force, 1e3 * deflection, 1e3 * force / stiffness, 1e3 * predicted);
+        ToString(side), force, 1e3 * deflection, 1e3 * force / stiffness, 1e3 * predicted);
     EXPECT_GT(force, 0.25 * robot_mass * g);  // both feet bear a real share
     EXPECT_NEAR(deflection, force / stiffness, 0.10 * force / stiffness);
     EXPECT_NEAR(deflection, predicted, 0.10 * predicted);

@@ -35,10 +35,10 @@ TEST(StandPose, SolesFlatOnTheGroundAtHalfStanceWidth) {
   ResetToKeyframe(m, d, "stand");
   const JointMap map = MakeJointMap(m);
   const StandPoseOptions options;
-  for (Side side : {Side::kLeft, Side::kRight}) {
-    SCOPED_TRACE(SideName(side));
+  for (Foot side : {Foot::kLeft, Foot::kRight}) {
+    SCOPED_TRACE(ToString(side));
     const Eigen::Vector3d p(d->site_xpos + 3 * map.sole(side));
-    const double y = (side == Side::kLeft ? 0.5 : -0.5) * options.stance_width;
+    const double y = (side == Foot::kLeft ? 0.5 : -0.5) * options.stance_width;
     EXPECT_NEAR((p - Eigen::Vector3d(0.0, y, 0.0)).norm(), 0.0, 2e-6);
     const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(d->site_xmat +
                                                                            9 * map.sole(side));

@@ -16,12 +16,12 @@
 #include "terrain/course.h"
 #include "terrain/stones_json.h"
 #include "terrain/stones_mjcf.h"
+#include "core/walking_terms.h"
 
 namespace stonewalk::testing {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kPi = 3.14159265358979323846;
 
 int QposAddress(const mjModel* m, const std::string& joint) {
   const int id = mj_name2id(m, mjOBJ_JOINT, joint.c_str());

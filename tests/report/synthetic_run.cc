@@ -7,6 +7,7 @@
 
 #include "core/csv.h"
 #include "core/json_file.h"
+#include "core/walking_terms.h"
 
 namespace stonewalk::testing {
 namespace {
@@ -17,7 +18,6 @@ using nlohmann::json;
 constexpr int kNq = 24;
 constexpr int kNv = 23;
 constexpr int kNu = 15;
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kStepLength = 0.366;
 constexpr double kHalfWidth = 0.1165;

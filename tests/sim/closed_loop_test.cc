@@ -61,8 +61,8 @@ TEST(ClosedLoop, StandsShiftsWeightAndLiftsAFootWithClfQp) {
   mjData* d = loop.data();
   const JointMap& map = loop.map();
   const WeightShiftSpec& spec = loop.spec();
-  const int left_site = map.sole(Side::kLeft), right_site = map.sole(Side::kRight);
-  const int left_foot = map.foot(Side::kLeft), right_foot = map.foot(Side::kRight);
+  const int left_site = map.sole(Foot::kLeft), right_site = map.sole(Foot::kRight);
+  const int left_foot = map.foot(Foot::kLeft), right_foot = map.foot(Foot::kRight);
   const Eigen::Vector3d left_start = SolePosition(d, left_site);
   const Eigen::Vector3d right_start = SolePosition(d, right_site);
   const double end_time = 5.0;
@@ -108,7 +108,7 @@ TEST(ClosedLoop, StandsShiftsWeightAndLiftsAFootWithClfQp) {
       " slip max %.2f mm, min pelvis height %.3f m\n",
       time_up, end_time, ticks, failures, max_torque, liftoff_time, touchdowns, v_start, v_peak,
       v_end, late_v_max,
-      loop.controller().output_dynamics()->eta.segment(1, OutputCount(SupportDomain::kSingle))
+      loop.controller().output_dynamics()->eta.segment(1, OutputCount(Domain::kSingleSupport))
           .cwiseAbs()
           .maxCoeff(),
       1e3 * lift, right_force, max_left_tilt, 1e3 * max_left_slip, min_pelvis);
@@ -173,8 +173,8 @@ struct SingleSupportState {
   static const OutputDynamics& Track(const VirtualConstraints& constraints, const RobotState& state,
                                      const ConstrainedDynamicsResult& dynamics, ActualOutputs* actual,
                                      OutputTracker* tracker) {
-    constraints.Evaluate(state, SupportDomain::kSingle, Side::kLeft, actual);
-    return tracker->Update(SupportDomain::kSingle, true, state.time, 2.0, *actual, state.qvel,
+    constraints.Evaluate(state, Domain::kSingleSupport, Foot::kLeft, actual);
+    return tracker->Update(Domain::kSingleSupport, true, state.time, 2.0, *actual, state.qvel,
                            dynamics);
   }
 
@@ -212,7 +212,7 @@ TEST(ClfEcbfQp, BarrierClfAndContactRowsHoldAtTheQpSolution) {
   contacts.rotation[0] = state.left_sole.rotation;
   contacts.min_normal_force[0] = 20.0;
   const ClfEcbfQpResult& result =
-      qp.Solve(SupportDomain::kSingle, outputs, dynamics, contacts, &barriers, &swing);
+      qp.Solve(Domain::kSingleSupport, outputs, dynamics, contacts, &barriers, &swing);
   ASSERT_EQ(result.status, QpStatus::kOptimal);
   ASSERT_FALSE(result.fallback);
   const Eigen::VectorXd& u = result.u;
@@ -234,7 +234,7 @@ TEST(ClfEcbfQp, BarrierClfAndContactRowsHoldAtTheQpSolution) {
   }
 
   // CLF row (10) with its relaxation δ.
-  const ResClf& clf = qp.clf(SupportDomain::kSingle);
+  const ResClf& clf = qp.clf(Domain::kSingleSupport);
   const Eigen::VectorXd mu = outputs.A * u + outputs.drift;
   const double v_dot = clf.LieF(outputs.eta) + clf.LieG(outputs.eta).dot(mu);
   EXPECT_NEAR(result.V, clf.Value(outputs.eta), 1e-12);
@@ -300,11 +300,11 @@ TEST(ClfEcbfQp, EcbfRowsBrakeASwingSoleHeadingForItsWindowEdge) {
   };
 
   const Eigen::VectorXd free_u =
-      qp.Solve(SupportDomain::kSingle, ss.outputs, ss.dynamics, contacts, nullptr, nullptr).u;
+      qp.Solve(Domain::kSingleSupport, ss.outputs, ss.dynamics, contacts, nullptr, nullptr).u;
   ASSERT_LT(condition(2, free_u, ecbf.gamma), -1.0) << "the state does not need the rows";
 
   const ClfEcbfQpResult& kept =
-      qp.Solve(SupportDomain::kSingle, ss.outputs, ss.dynamics, contacts, &barriers, &swing);
+      qp.Solve(Domain::kSingleSupport, ss.outputs, ss.dynamics, contacts, &barriers, &swing);
   ASSERT_EQ(kept.status, QpStatus::kOptimal);
   ASSERT_FALSE(kept.fallback);
   EXPECT_GE(kept.delta_gamma, ecbf.gamma - ecbf.gamma_max - 1e-9);
@@ -342,7 +342,7 @@ TEST(ClfEcbfQp, JointLimitRowsKeepTheirBarrierConditionAtTheQpSolution) {
   contacts.position[0] = ss.state.left_sole.position;
   contacts.min_normal_force[0] = 20.0;
   const Eigen::VectorXd free_u =
-      qp.Solve(SupportDomain::kSingle, ss.outputs, dynamics, contacts, nullptr, nullptr).u;
+      qp.Solve(Domain::kSingleSupport, ss.outputs, dynamics, contacts, nullptr, nullptr).u;
 
   const JointLimitParams& p = settings.joint_limits;
   const double h = 0.01, h_dot = -2.0;
@@ -356,7 +356,7 @@ TEST(ClfEcbfQp, JointLimitRowsKeepTheirBarrierConditionAtTheQpSolution) {
   limits.count = 1;
   limits.joints[0] = {dof, q, h_dot, q - h, q + 10.0};
   const ClfEcbfQpResult& kept =
-      qp.Solve(SupportDomain::kSingle, ss.outputs, dynamics, contacts, nullptr, nullptr, &limits);
+      qp.Solve(Domain::kSingleSupport, ss.outputs, dynamics, contacts, nullptr, nullptr, &limits);
   ASSERT_EQ(kept.status, QpStatus::kOptimal);
   EXPECT_GE(condition(kept.u), -1e-6);
   const Eigen::VectorXd lambda = dynamics.force_offset + dynamics.force_gain * kept.u;
@@ -364,7 +364,7 @@ TEST(ClfEcbfQp, JointLimitRowsKeepTheirBarrierConditionAtTheQpSolution) {
 
   limits.joints[0] = {dof, q, h_dot, q - (p.activation + 0.01), q + 10.0};
   const ClfEcbfQpResult& far =
-      qp.Solve(SupportDomain::kSingle, ss.outputs, dynamics, contacts, nullptr, nullptr, &limits);
+      qp.Solve(Domain::kSingleSupport, ss.outputs, dynamics, contacts, nullptr, nullptr, &limits);
   ASSERT_EQ(far.status, QpStatus::kOptimal);
   EXPECT_LT((far.u - free_u).cwiseAbs().maxCoeff(), 1e-6);
 }
@@ -397,7 +397,7 @@ TEST(ClfEcbfQp, TrackedCentreOfPressureIsWhereTheSoleWrenchActs) {
     contacts.cop = target;
     contacts.cop_weight = 1.0;
     const ClfEcbfQpResult& result =
-        qp.Solve(SupportDomain::kSingle, released, dynamics, contacts, nullptr, nullptr);
+        qp.Solve(Domain::kSingleSupport, released, dynamics, contacts, nullptr, nullptr);
     ASSERT_EQ(result.status, QpStatus::kOptimal);
     const Eigen::VectorXd lambda = dynamics.force_offset + dynamics.force_gain * result.u;
     const Eigen::Vector3d f = state.left_sole.rotation.transpose() * lambda.head<3>();
@@ -427,10 +427,10 @@ TEST(ClfEcbfQp, TrackedCentreOfPressureInDoubleSupportIsWhereBothSolesWrenchesAc
   ASSERT_TRUE(dynamics.ok);
   VirtualConstraints constraints(loop.map());
   ActualOutputs actual = constraints.MakeOutputs();
-  constraints.Evaluate(state, SupportDomain::kDouble, Side::kLeft, &actual);
+  constraints.Evaluate(state, Domain::kDoubleSupport, Foot::kLeft, &actual);
   OutputTracker tracker(loop.reference(), m->nv, m->nu, 0.15);
   const OutputDynamics& outputs =
-      tracker.Update(SupportDomain::kDouble, true, state.time, 0.0, actual, state.qvel, dynamics);
+      tracker.Update(Domain::kDoubleSupport, true, state.time, 0.0, actual, state.qvel, dynamics);
   OutputDynamics released(outputs.n2, m->nu);
   ReleaseCentreOfMassOutputs(outputs, &released);
 
@@ -450,7 +450,7 @@ TEST(ClfEcbfQp, TrackedCentreOfPressureInDoubleSupportIsWhereBothSolesWrenchesAc
     contacts.cop = (state.left_sole.rotation.transpose() * (target - left)).head<2>();
     contacts.cop_weight = 1.0;
     const ClfEcbfQpResult& result =
-        qp.Solve(SupportDomain::kDouble, released, dynamics, contacts, nullptr, nullptr);
+        qp.Solve(Domain::kDoubleSupport, released, dynamics, contacts, nullptr, nullptr);
     ASSERT_EQ(result.status, QpStatus::kOptimal) << share;
     const Eigen::VectorXd lambda = dynamics.force_offset + dynamics.force_gain * result.u;
     Eigen::Vector3d moment = Eigen::Vector3d::Zero();
@@ -484,8 +484,8 @@ TEST(VirtualConstraints, OutputJacobianAndJdotQdotMatchFiniteDifferences) {
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   const double step = 1e-5;
 
-  const auto evaluate = [&](const Eigen::VectorXd& q, const Eigen::VectorXd& v, SupportDomain dom,
-                            Side side, ActualOutputs* out) {
+  const auto evaluate = [&](const Eigen::VectorXd& q, const Eigen::VectorXd& v, Domain dom,
+                            Foot side, ActualOutputs* out) {
     Eigen::Map<Eigen::VectorXd>(d->qpos, m->nq) = q;
     Eigen::Map<Eigen::VectorXd>(d->qvel, m->nv) = v;
     mj_forward(m, d);
@@ -502,8 +502,8 @@ TEST(VirtualConstraints, OutputJacobianAndJdotQdotMatchFiniteDifferences) {
     q.segment<4>(3) << orientation.w(), orientation.x(), orientation.y(), orientation.z();
     Eigen::VectorXd v(m->nv);
     for (int i = 0; i < m->nv; ++i) v(i) = unit(rng);
-    const SupportDomain dom = trial % 2 ? SupportDomain::kSingle : SupportDomain::kDouble;
-    const Side side = trial % 4 < 2 ? Side::kLeft : Side::kRight;
+    const Domain dom = trial % 2 ? Domain::kSingleSupport : Domain::kDoubleSupport;
+    const Foot side = trial % 4 < 2 ? Foot::kLeft : Foot::kRight;
 
     Eigen::VectorXd q_plus = q, q_minus = q;
     mj_integratePos(m, q_plus.data(), v.data(), step);
@@ -554,7 +554,7 @@ TEST(VirtualConstraints, RightStanceOutputsEqualMirroredLeftStanceOutputs) {
   for (int j = 0; j < kJointCount; ++j) d->qpos[map.qpos[static_cast<size_t>(j)]] += unit(rng);
   mj_forward(m, d);
   adapter.Update(d, &state);
-  constraints.Evaluate(state, SupportDomain::kSingle, Side::kRight, &right);
+  constraints.Evaluate(state, Domain::kSingleSupport, Foot::kRight, &right);
   // Mirror: swap the legs, negate roll and yaw joints and the base's y, qx, qz.
   Eigen::VectorXd q = Eigen::Map<Eigen::VectorXd>(d->qpos, m->nq), mirrored = q;
   for (int j = 0; j < kJointCount; ++j) {
@@ -575,7 +575,7 @@ TEST(VirtualConstraints, RightStanceOutputsEqualMirroredLeftStanceOutputs) {
   Eigen::Map<Eigen::VectorXd>(d->qpos, m->nq) = mirrored;
   mj_forward(m, d);
   adapter.Update(d, &state);
-  constraints.Evaluate(state, SupportDomain::kSingle, Side::kLeft, &left);
+  constraints.Evaluate(state, Domain::kSingleSupport, Foot::kLeft, &left);
   EXPECT_LT((left.value - right.value).cwiseAbs().maxCoeff(), 1e-9);
   EXPECT_NEAR(left.hip_position, right.hip_position, 1e-12);
 }

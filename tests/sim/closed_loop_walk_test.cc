@@ -244,7 +244,7 @@ TEST(WalkingController, GaitModeTicksAfterTheFirstDoNotAllocate) {
   // The hand-over to the optimised gait (reference = kGait), its domains and the planned
   // stop after the last stone (the switch from the gait back to planned references).
   WalkingControllerSettings settings = DefaultWalkingControllerSettings();
-  settings.reference = ReferenceSource::kGait;
+  settings.reference = ReferenceKind::kGait;
   TickAllocations counts;
   const ControllerFactory counted = [&counts, settings](const mjModel* m, const terrain::Course&) {
     return std::unique_ptr<Controller>(std::make_unique<AllocationCountingController>(
@@ -263,7 +263,7 @@ TEST(WalkingController, LibraryModeTicksAfterTheFirstDoNotAllocate) {
   // reference = kLibrary: at every gait step's touchdown the gait and its balance tables
   // are interpolated from the library into buffers sized at construction.
   WalkingControllerSettings settings = DefaultWalkingControllerSettings();
-  settings.reference = ReferenceSource::kLibrary;
+  settings.reference = ReferenceKind::kLibrary;
   settings.controller.step_barriers = false;
   TickAllocations counts;
   const ControllerFactory counted = [&counts, settings](const mjModel* m, const terrain::Course&) {

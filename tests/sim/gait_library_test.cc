@@ -62,8 +62,8 @@ class GaitLibraryTest : public ::testing::Test {
   // The plastic impact of the last ss node, relabelled and shifted by the gait's step:
   // the largest difference from the first ds node's qpos and qvel.
   std::pair<double, double> PeriodicityError(const GaitFile& gait) {
-    const GaitNodes& ss = gait.nodes[static_cast<size_t>(SupportDomain::kSingle)];
-    const GaitNodes& ds = gait.nodes[static_cast<size_t>(SupportDomain::kDouble)];
+    const GaitNodes& ss = gait.nodes[static_cast<size_t>(Domain::kSingleSupport)];
+    const GaitNodes& ds = gait.nodes[static_cast<size_t>(Domain::kDoubleSupport)];
     const Eigen::VectorXd& q_minus = ss.qpos.back();
     const Eigen::VectorXd& v_minus = ss.qvel.back();
     Eigen::MatrixXd mass;
@@ -159,7 +159,7 @@ TEST_F(GaitLibraryTest, MidpointGaitIsSmoothAndNearlyPeriodic) {
   // velocities miss the first node's by up to 0.05 m/s or rad/s (measured 0.010-0.027 on
   // the shipped library; the grid's own orbits close to 1e-5). Every output is continuous
   // from the end of ds into the start of ss, as on the grid.
-  const SupportDomain ds = SupportDomain::kDouble, ss = SupportDomain::kSingle;
+  const Domain ds = Domain::kDoubleSupport, ss = Domain::kSingleSupport;
   for (size_t i = 0; i + 1 < library_.step_lengths.size(); ++i) {
     for (size_t j = 0; j + 1 < library_.step_widths.size(); ++j) {
       const double length = 0.5 * (library_.step_lengths[i] + library_.step_lengths[i + 1]);

@@ -34,7 +34,7 @@ namespace {
 // the gait's walk, not of the slicing (tests/sim/planned_steps_test.cc).
 WalkingControllerSettings GaitModeSettings() {
   WalkingControllerSettings settings = DefaultWalkingControllerSettings();
-  settings.reference = ReferenceSource::kGait;
+  settings.reference = ReferenceKind::kGait;
   settings.planning_iterations_per_tick = 0;
   return settings;
 }
@@ -75,7 +75,7 @@ TEST(GaitWalk, HandsOverToTheGaitsStateBasedPhaseAfterTheEntrySteps) {
   for (size_t i = 0; i < trace.rows.size(); ++i) {
     const double t = trace.number(i, t_column);
     if (t <= handover || t >= next) continue;  // the first gait step
-    const Side side = trace.rows[i][stance] == "left" ? Side::kLeft : Side::kRight;
+    const Foot side = trace.rows[i][stance] == "left" ? Foot::kLeft : Foot::kRight;
     const DomainReference& ref = gait.reference.domains[trace.rows[i][domain] == "ds" ? 0 : 1];
     const auto angle = [&](LegJoint j) {
       return trace.number(i, trace.column("qpos" + std::to_string(map.qpos[LegJointOf(side, j)])));

@@ -27,7 +27,7 @@ TEST(LibraryWalk, FlatWithoutBarriersLandsEveryStepInItsWindow) {
   scenario.terrain.seed = 7;  // a tuning seed (1-100)
   scenario.walk.steps = 12;
   WalkingControllerSettings settings = DefaultWalkingControllerSettings();
-  settings.reference = ReferenceSource::kLibrary;
+  settings.reference = ReferenceKind::kLibrary;
   settings.controller.step_barriers = false;
   RunSettings run_settings;
   run_settings.robot_xml = DefaultModelPath();
@@ -74,7 +74,7 @@ TEST(LibraryWalk, EverySwingStartsAtItsOwnPhaseZeroOnVaryingSteps) {
   scenario.terrain.length = {0.22, 0.50};
   scenario.walk.steps = 12;
   WalkingControllerSettings settings = DefaultWalkingControllerSettings();
-  settings.reference = ReferenceSource::kLibrary;
+  settings.reference = ReferenceKind::kLibrary;
   settings.controller.step_barriers = false;
   settings.gait_phase_from_entry = true;
   RunSettings run_settings;

@@ -75,8 +75,8 @@ class PlannedStepsTest : public ::testing::Test {
 TEST_F(PlannedStepsTest, APlanSpreadOverTicksIsThePlanMadeAtOnce) {
   PlannedSteps at_once(model_.get(), settings_, constraints_);
   PlannedSteps spread(model_.get(), settings_, constraints_);
-  at_once.BeginStart(state_, Side::kRight, context_);
-  spread.BeginStart(state_, Side::kRight, context_);
+  at_once.BeginStart(state_, Foot::kRight, context_);
+  spread.BeginStart(state_, Foot::kRight, context_);
   EXPECT_EQ(AdvanceUntilReady(&at_once, 0), 1);
   const int calls = AdvanceUntilReady(&spread, 7);
   EXPECT_EQ(spread.work(), at_once.work());
@@ -87,8 +87,8 @@ TEST_F(PlannedStepsTest, APlanSpreadOverTicksIsThePlanMadeAtOnce) {
   // A swing (two passes and the step timing between them) from the same state.
   StepContext swing = context_;
   swing.domain = Domain::kSingleSupport;
-  at_once.BeginSwing(state_, Side::kRight, swing);
-  spread.BeginSwing(state_, Side::kRight, swing);
+  at_once.BeginSwing(state_, Foot::kRight, swing);
+  spread.BeginSwing(state_, Foot::kRight, swing);
   EXPECT_EQ(AdvanceUntilReady(&at_once, 0), 1);
   EXPECT_GE(AdvanceUntilReady(&spread, 7), at_once.work() / (7 + PlannedSteps::kPoseEndUnits));
   EXPECT_EQ(spread.work(), at_once.work());
@@ -98,13 +98,13 @@ TEST_F(PlannedStepsTest, APlanSpreadOverTicksIsThePlanMadeAtOnce) {
 
 TEST_F(PlannedStepsTest, TheReferenceFromLaterOnIsTheRestOfThePlan) {
   PlannedSteps planner(model_.get(), settings_, constraints_);
-  planner.BeginStart(state_, Side::kRight, context_);
+  planner.BeginStart(state_, Foot::kRight, context_);
   ASSERT_TRUE(planner.Advance(0));
   const GaitReference whole = planner.ReferenceFrom(0.0);
-  const DomainReference& full = whole.domains[static_cast<size_t>(SupportDomain::kDouble)];
+  const DomainReference& full = whole.domains[static_cast<size_t>(Domain::kDoubleSupport)];
   const double elapsed = 0.012;
   const GaitReference rest = planner.ReferenceFrom(elapsed);
-  const DomainReference& tail = rest.domains[static_cast<size_t>(SupportDomain::kDouble)];
+  const DomainReference& tail = rest.domains[static_cast<size_t>(Domain::kDoubleSupport)];
   EXPECT_NEAR(tail.duration, full.duration - elapsed, 1e-12);
   // At each time t after the split both give the same desired outputs and δp_hip.
   const Bezier a(full.alpha), b(tail.alpha);
@@ -125,10 +125,10 @@ TEST_F(PlannedStepsTest, TheHoldStartsAtTheMeasuredOutputsAndTheirRates) {
   mj_forward(model_.get(), data_.get());
   adapter_.Update(data_.get(), &state_);
   PlannedSteps planner(model_.get(), settings_, constraints_);
-  for (SupportDomain domain : {SupportDomain::kDouble, SupportDomain::kSingle}) {
+  for (Domain domain : {Domain::kDoubleSupport, Domain::kSingleSupport}) {
     ActualOutputs actual = constraints_.MakeOutputs();
-    constraints_.Evaluate(state_, domain, Side::kRight, &actual);
-    const GaitReference& hold = planner.HoldReference(state_, domain, Side::kRight);
+    constraints_.Evaluate(state_, domain, Foot::kRight, &actual);
+    const GaitReference& hold = planner.HoldReference(state_, domain, Foot::kRight);
     const DomainReference& ref = hold.domains[static_cast<size_t>(domain)];
     const int rows = OutputCount(domain);
     const BezierValue start = Bezier(ref.alpha).Evaluate(0.0);

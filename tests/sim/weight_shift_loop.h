@@ -38,7 +38,7 @@ class WeightShiftLoop {
     adapter.Update(data_.get(), &state);
     VirtualConstraints constraints(map_);
     ActualOutputs start = constraints.MakeOutputs();
-    constraints.Evaluate(state, SupportDomain::kSingle, Side::kLeft, &start);
+    constraints.Evaluate(state, Domain::kSingleSupport, Foot::kLeft, &start);
     reference_ = WeightShiftReference(start.value, start.hip_position, spec_);
     settings_.step_barriers = false;
     controller_ = std::make_unique<ClfQpController>(m, reference_, settings_);

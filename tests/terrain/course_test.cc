@@ -17,6 +17,7 @@
 #include "core/error.h"
 #include "paper_courses.h"
 #include "terrain/polygon.h"
+#include "core/walking_terms.h"
 
 namespace stonewalk::terrain {
 namespace {
@@ -24,7 +25,6 @@ namespace {
 using testing::PaperCases;
 using testing::PaperSpec;
 
-constexpr double kPi = 3.14159265358979323846;
 
 // The sole rectangle (length along x after yaw) centred at `center`.
 Polygon Sole(const CourseSpec& spec, const Eigen::Vector2d& center, double yaw) {
