@@ -19,7 +19,5 @@ function(stonewalk_test name)
 endfunction()
 
 foreach(dir core model terrain control gait sim app render report suite ci reliability fuzz)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
+  add_subdirectory(${dir})
 endforeach()

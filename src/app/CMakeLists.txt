@@ -2,10 +2,5 @@ add_executable(stonewalk main.cc commands.cc render_commands.cc report_commands.
                gait_commands.cc bench_commands.cc suite_commands.cc)
 target_include_directories(stonewalk PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(stonewalk PRIVATE stonewalk_sim stonewalk_render stonewalk_report
-                      stonewalk_suite CLI11::CLI11 stonewalk_allocation_counter stonewalk_flags)
+                      stonewalk_suite stonewalk_gait CLI11::CLI11 stonewalk_allocation_counter stonewalk_flags)
 set_target_properties(stonewalk PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-
-# Command families owned by other modules add their sources and libraries here.
-foreach(part gait bench)
-  include(${CMAKE_CURRENT_LIST_DIR}/${part}.cmake OPTIONAL)
-endforeach()

@@ -13,7 +13,7 @@
 #include "gait/coordinates.h"
 #include "model/joint_map.h"
 #include "model/model.h"
-#include "sim/mujoco_adapter.h"
+#include "model/mujoco_adapter.h"
 
 namespace stonewalk::gait {
 

@@ -1,10 +1,12 @@
 # stonewalk_model: the DURUS-like MJCF loader, joint map, left/right symmetry, scene
-# composition (inline meshes) and the standing-pose solver.
+# composition (inline meshes), the standing-pose solver and the MuJoCo adapter (the
+# robot's state and dynamics read from mjData).
 find_package(tinyxml2 REQUIRED CONFIG)
 
 add_library(stonewalk_model STATIC
   joint_map.cc
   model.cc
+  mujoco_adapter.cc
   scene.cc
   stand_pose.cc
   symmetry.cc)

@@ -1,21 +1,26 @@
+# The simulation: the MuJoCo adapter, the run loop (contacts, domains, faults, trace and
+# run files) and the walking controller of `stonewalk run` with the references it tracks.
 add_library(stonewalk_sim STATIC
-  mujoco_adapter.cc)
-target_include_directories(stonewalk_sim PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(stonewalk_sim
-  PUBLIC stonewalk_core stonewalk_control mujoco::mujoco
-  PRIVATE stonewalk_flags)
-
-# The run loop (lead): contacts, domains, controllers, trace and run files.
-target_sources(stonewalk_sim PRIVATE
+  centre_of_mass.cc
+  clf_qp_controller.cc
   contact_monitor.cc
   fault_injector.cc
   fault_monitor.cc
+  gait_file.cc
+  gait_library.cc
+  gait_steps.cc
   hybrid_tracker.cc
   joint_hold_controller.cc
   mujoco_messages.cc
   physics_tick.cc
+  planned_steps.cc
+  pose_solver.cc
   run_loop.cc
   trace_writer.cc
+  walking_controller.cc
+  walking_settings.cc
   world_mismatch.cc)
-target_link_libraries(stonewalk_sim PUBLIC stonewalk_model stonewalk_terrain)
-include(${CMAKE_CURRENT_LIST_DIR}/controller.cmake OPTIONAL)
+target_include_directories(stonewalk_sim PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(stonewalk_sim
+  PUBLIC stonewalk_core stonewalk_control stonewalk_model stonewalk_terrain mujoco::mujoco
+  PRIVATE stonewalk_flags)

@@ -28,7 +28,7 @@
 #include "core/robot_state.h"
 #include "model/joint_map.h"
 #include "sim/controller.h"
-#include "sim/mujoco_adapter.h"
+#include "model/mujoco_adapter.h"
 
 namespace stonewalk {
 

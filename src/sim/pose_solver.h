@@ -17,7 +17,7 @@
 #include "control/virtual_constraints.h"
 #include "core/robot_state.h"
 #include "model/model.h"
-#include "sim/mujoco_adapter.h"
+#include "model/mujoco_adapter.h"
 
 namespace stonewalk {
 

@@ -33,7 +33,7 @@
 #include "core/scenario.h"
 #include "sim/clf_qp_controller.h"
 #include "sim/gait_steps.h"
-#include "sim/mujoco_adapter.h"
+#include "model/mujoco_adapter.h"
 #include "sim/planned_steps.h"
 #include "sim/run_loop.h"
 #include "sim/walking_settings.h"

@@ -3,4 +3,13 @@ stonewalk_test(control_tests
           contact_constraints_test.cc lip_step_planner_test.cc output_tracker_test.cc
   LIBS stonewalk_control stonewalk_allocation_counter)
 
-include(${CMAKE_CURRENT_LIST_DIR}/qp.cmake OPTIONAL)
+# QP solver tests (ALGLIB as the oracle) and benchmark.
+find_package(ALGLIB REQUIRED CONFIG)
+find_package(benchmark REQUIRED CONFIG)
+
+stonewalk_test(qp_tests SOURCES qp_test.cc
+               LIBS stonewalk_control stonewalk_allocation_counter ${ALGLIB_LIB})
+target_include_directories(qp_tests SYSTEM PRIVATE ${ALGLIB_INCLUDE_DIRS})
+
+add_executable(qp_benchmark qp_benchmark.cc)
+target_link_libraries(qp_benchmark PRIVATE stonewalk_control benchmark::benchmark stonewalk_flags)

@@ -26,7 +26,7 @@
 #include "model/model.h"
 #include "model/symmetry.h"
 #include "sim/gait_file.h"
-#include "sim/mujoco_adapter.h"
+#include "model/mujoco_adapter.h"
 #include "support/scratch.h"
 
 namespace stonewalk {

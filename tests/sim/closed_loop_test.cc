@@ -20,7 +20,7 @@
 #include "model/joint_map.h"
 #include "model/model.h"
 #include "sim/clf_qp_controller.h"
-#include "sim/mujoco_adapter.h"
+#include "model/mujoco_adapter.h"
 #include "weight_shift_loop.h"
 
 namespace stonewalk {

@@ -11,7 +11,7 @@
 
 #include "model/joint_map.h"
 #include "model/model.h"
-#include "sim/mujoco_adapter.h"
+#include "model/mujoco_adapter.h"
 
 namespace stonewalk {
 namespace {

@@ -16,7 +16,7 @@
 #include "sim/clf_qp_controller.h"
 #include "sim/contact_monitor.h"
 #include "sim/hybrid_tracker.h"
-#include "sim/mujoco_adapter.h"
+#include "model/mujoco_adapter.h"
 
 namespace stonewalk::testing {
 

@@ -1,4 +1,4 @@
-#include "sim/mujoco_adapter.h"
+#include "model/mujoco_adapter.h"
 
 #include <Eigen/Geometry>
 #include <string>
