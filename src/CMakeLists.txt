@@ -1,9 +1,10 @@
 # One static library per folder; dependencies point one way:
-# core <- model, terrain, control <- sim <- app (render and report read what sim writes).
+# core <- model, terrain, control <- gait_files <- sim, gait <- app (render and report read what sim writes).
 add_subdirectory(core)
 add_subdirectory(model)
 add_subdirectory(terrain)
 add_subdirectory(control)
+add_subdirectory(gait_files)
 add_subdirectory(sim)
 add_subdirectory(suite)
 add_subdirectory(gait)

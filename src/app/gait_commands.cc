@@ -25,6 +25,7 @@
 #include "core/json_file.h"
 #include "gait/gait_library.h"
 #include "gait/gait_optimizer.h"
+#include "gait_files/gait_library.h"
 
 namespace stonewalk {
 namespace {
@@ -94,21 +95,16 @@ std::string NodeKey(double length, double width) {
 // The library file: the accepted gaits in continuation order and the grid nodes left out.
 nlohmann::json LibraryJson(const gait::GaitLibraryConfig& config, const nlohmann::json& gaits,
                            const nlohmann::json& rejected, double wall_time) {
-  return {{"format", "stonewalk-gait-library-1"},
-          {"description", "HZD gaits over a grid of step length x width at one speed (stonewalk gait library); "
-                          "each entry is a gait file (stonewalk-gait-1)."},
-          {"vd", config.gait.target.speed},
-          {"step_lengths", config.step_lengths},
-          {"step_widths", config.step_widths},
-          {"build", {{"wall_time_s", wall_time},
-                     {"gaits", gaits.size()},
-                     {"grid_nodes", config.step_lengths.size() * config.step_widths.size()},
-                     {"max_torso_lean", config.max_torso_lean},
-                     {"max_violation", config.max_violation},
-                     {"continuation", config.continuation},
-                     {"warm_start_barrier", config.warm_start_barrier}}},
-          {"gaits", gaits},
-          {"rejected", rejected}};
+  GaitLibraryBuild build;
+  build.vd = config.gait.target.speed;
+  build.step_lengths = config.step_lengths;
+  build.step_widths = config.step_widths;
+  build.wall_time_s = wall_time;
+  build.max_torso_lean = config.max_torso_lean;
+  build.max_violation = config.max_violation;
+  build.continuation = config.continuation;
+  build.warm_start_barrier = config.warm_start_barrier;
+  return GaitLibraryJson(build, gaits, rejected);
 }
 
 void WriteAtomically(const std::string& path, const nlohmann::json& value) {

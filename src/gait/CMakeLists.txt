@@ -12,7 +12,7 @@ add_library(stonewalk_gait STATIC
   robot_evaluator.cc)
 target_include_directories(stonewalk_gait PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(stonewalk_gait
-  PUBLIC stonewalk_model stonewalk_control stonewalk_core PkgConfig::IPOPT
+  PUBLIC stonewalk_gait_files stonewalk_model stonewalk_control stonewalk_core PkgConfig::IPOPT
          Threads::Threads
   PRIVATE stonewalk_flags)
 target_link_libraries(stonewalk_gait PUBLIC tomlplusplus::tomlplusplus)

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "gait/gait_problem.h"
+#include "gait_files/gait_file.h"
 #include "gait/impact.h"
 #include "model/model.h"
 
@@ -162,7 +163,6 @@ class GaitTnlp : public Ipopt::TNLP {
   int iterations_ = 0;
 };
 
-nlohmann::json ToJson(const Vec& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
 }  // namespace
 
@@ -211,38 +211,34 @@ nlohmann::json SettingsJson(const GaitConfig& c) {
 
 namespace {
 
+// The gait file of the solution x (gait_files/gait_file.h writes it).
 nlohmann::json GaitJson(GaitProblem& problem, const Vec& x, const mjModel* model) {
   const GaitConfig& config = problem.config();
   const JointMap& map = problem.map();
   RobotEvaluator robot(model);
-  nlohmann::json domains;
+  GaitRecord gait;
   double t0 = 0.0;
-  double max_torque = 0.0;
   for (Domain domain : {Domain::kDoubleSupport, Domain::kSingleSupport}) {
     const DomainLayout& d = problem.layout(domain);
-    nlohmann::json alpha = nlohmann::json::array();
-    for (int i = 0; i < d.outputs; ++i) alpha.push_back(ToJson(x.segment(d.alpha + i * kBezierCoefficients, kBezierCoefficients)));
-    nlohmann::json names = nlohmann::json::array();
-    for (int i = 0; i < d.outputs; ++i) names.push_back(OutputName(i));
-    nlohmann::json t = nlohmann::json::array(), qpos = t, qvel = t, ctrl = t, wrench = t, spring_stop = t;
+    GaitDomainRecord& out = gait.domains[static_cast<size_t>(domain)];
+    out.duration = d.duration;
+    for (int i = 0; i < d.outputs; ++i) {
+      out.alpha.push_back(x.segment(d.alpha + i * kBezierCoefficients, kBezierCoefficients));
+      out.outputs.push_back(OutputName(i));
+    }
+    out.hip_start = x[d.phase];
+    out.hip_end = x[d.phase + 1];
     for (int k = 0; k < d.nodes; ++k) {
       const NodeValues v = problem.Node(x, domain, k);
-      t.push_back(t0 + 0.5 * k * d.interval());
-      qpos.push_back(ToJson(ToQpos(map, v.q)));
-      qvel.push_back(ToJson(ToQvel(map, v.q, v.qdot)));
-      ctrl.push_back(ToJson(v.torque));
+      out.t.push_back(t0 + 0.5 * k * d.interval());
+      out.qpos.push_back(ToQpos(map, v.q));
+      out.qvel.push_back(ToQvel(map, v.q, v.qdot));
+      out.ctrl.push_back(v.torque);
       const int sole_rows = domain == Domain::kDoubleSupport ? 12 : 6;
-      wrench.push_back(ToJson(v.force.head(sole_rows)));
-      if (v.force.size() > sole_rows) spring_stop.push_back(v.force[sole_rows]);
-      max_torque = std::max(max_torque, v.torque.cwiseAbs().maxCoeff());
+      out.wrench.push_back(v.force.head(sole_rows));
+      if (v.force.size() > sole_rows) out.swing_spring_stop_force.push_back(v.force[sole_rows]);
+      gait.max_abs_torque = std::max(gait.max_abs_torque, v.torque.cwiseAbs().maxCoeff());
     }
-    domains[ToString(domain)] = {
-        {"duration", d.duration},
-        {"outputs", names},
-        {"alpha", alpha},
-        {"hip_position", {{"start", x[d.phase]}, {"end", x[d.phase + 1]}}},
-        {"nodes", {{"t", t}, {"qpos", qpos}, {"qvel", qvel}, {"ctrl", ctrl}, {"wrench", wrench}}}};
-    if (!spring_stop.empty()) domains[ToString(domain)]["nodes"]["swing_spring_stop_force"] = spring_stop;
     t0 += d.duration;
   }
   const DomainLayout& ds = problem.layout(Domain::kDoubleSupport);
@@ -252,30 +248,22 @@ nlohmann::json GaitJson(GaitProblem& problem, const Vec& x, const mjModel* model
   const Coordinates plus = x.segment<kCoordinates>(problem.impact_velocity());
   const RobotState& s = robot.Evaluate(pre.q.data(), pre.qdot.data());
   const Eigen::Vector3d stance = s.left_sole.position, landed = s.right_sole.position;
-  const double step_time = ds.duration + ss.duration;
   const LegGeometry& leg = problem.leg();
-  return {
-      {"format", "stonewalk-gait-1"},
-      {"stance", "left"},
-      {"description",
-       "One step with the left foot as stance (sole at the origin), ds then ss; mirror for right "
-       "stance. Outputs and phase: src/gait/gait_outputs.h. qpos/qvel are MuJoCo coordinates."},
-      {"vd", config.target.speed},
-      {"bezier_order", kBezierOrder},
-      {"leg_geometry", {{"ankle", leg.ankle}, {"calf", leg.calf}, {"thigh", leg.thigh}}},
-      {"step_time", step_time},
-      {"domains", domains},
-      {"fixed_point", {{"qpos", ToJson(ToQpos(map, start.q))}, {"qvel", ToJson(ToQvel(map, start.q, start.qdot))}}},
-      {"pre_impact", {{"qpos", ToJson(ToQpos(map, pre.q))}, {"qvel", ToJson(ToQvel(map, pre.q, pre.qdot))}}},
-      {"post_impact_qvel", ToJson(ToQvel(map, pre.q, plus))},
-      {"impact_impulse", ToJson(x.segment(problem.impact_impulse(), 12))},
-      {"achieved",
-       {{"step_length", landed.x() - stance.x()},
-        {"step_width", stance.y() - landed.y()},
-        {"speed", (landed.x() - stance.x()) / step_time},
-        {"cost_of_transport", problem.Objective(x)},
-        {"max_abs_torque", max_torque}}},
-      {"optimizer", {{"settings", SettingsJson(config)}}}};
+  gait.vd = config.target.speed;
+  gait.legs = {leg.ankle, leg.calf, leg.thigh};
+  gait.step_time = ds.duration + ss.duration;
+  gait.fixed_point_qpos = ToQpos(map, start.q);
+  gait.fixed_point_qvel = ToQvel(map, start.q, start.qdot);
+  gait.pre_impact_qpos = ToQpos(map, pre.q);
+  gait.pre_impact_qvel = ToQvel(map, pre.q, pre.qdot);
+  gait.post_impact_qvel = ToQvel(map, pre.q, plus);
+  gait.impact_impulse = x.segment(problem.impact_impulse(), 12);
+  gait.step_length = landed.x() - stance.x();
+  gait.step_width = stance.y() - landed.y();
+  gait.speed = gait.step_length / gait.step_time;
+  gait.cost_of_transport = problem.Objective(x);
+  gait.optimizer_settings = SettingsJson(config);
+  return GaitFileJson(gait);
 }
 
 }  // namespace

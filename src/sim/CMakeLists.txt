@@ -6,8 +6,6 @@ add_library(stonewalk_sim STATIC
   contact_monitor.cc
   fault_injector.cc
   fault_monitor.cc
-  gait_file.cc
-  gait_library.cc
   gait_steps.cc
   hybrid_tracker.cc
   joint_hold_controller.cc
@@ -22,5 +20,5 @@ add_library(stonewalk_sim STATIC
   world_mismatch.cc)
 target_include_directories(stonewalk_sim PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(stonewalk_sim
-  PUBLIC stonewalk_core stonewalk_control stonewalk_model stonewalk_terrain mujoco::mujoco
+  PUBLIC stonewalk_core stonewalk_control stonewalk_gait_files stonewalk_model stonewalk_terrain mujoco::mujoco
   PRIVATE stonewalk_flags)

@@ -24,8 +24,8 @@
 #include "control/virtual_constraints.h"
 #include "core/robot_state.h"
 #include "sim/centre_of_mass.h"
-#include "sim/gait_file.h"
-#include "sim/gait_library.h"
+#include "gait_files/gait_file.h"
+#include "gait_files/gait_library.h"
 #include "sim/walk_types.h"
 #include "sim/walking_settings.h"
 

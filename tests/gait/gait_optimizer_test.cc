@@ -10,6 +10,9 @@
 #include <thread>
 
 #include "gait_checks.h"
+#include "gait/gait_outputs.h"
+#include "gait_files/gait_file.h"
+#include "model/model.h"
 #include "support/time_scale.h"
 
 namespace stonewalk::gait {
@@ -54,6 +57,20 @@ TEST(GaitOptimizer, CoarseMeshConvergesToAGaitThatPassesTheShippedFilesChecks) {
   {
     SCOPED_TRACE("node bounds");
     checks.ExpectNodesInsideTheirBounds(test::GaitBounds{});
+  }
+  {
+    // The file the optimiser wrote (GaitFileJson) reads back through the controller's reader.
+    SCOPED_TRACE("read back");
+    const ModelPtr model = LoadModel(DefaultModelPath());
+    const LegGeometry leg = ReadLegGeometry(model.get());
+    const GaitFile read = ParseGait(result.gait, "optimised gait", "",
+                                    {leg.foot_half_length, leg.foot_half_width}, model->nq,
+                                    model->nv);
+    EXPECT_EQ(read.step_length, result.gait["achieved"]["step_length"].get<double>());
+    EXPECT_NEAR(read.step_length, targets.step_length, 1e-3);
+    EXPECT_EQ(read.nodes[1].t.size(), result.gait["domains"]["ss"]["nodes"]["t"].size());
+    EXPECT_EQ(read.reference.domains[0].alpha(0, 3),
+              result.gait["domains"]["ds"]["alpha"][0][3].get<double>());
   }
 }
 

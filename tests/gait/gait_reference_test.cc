@@ -25,7 +25,7 @@
 #include "model/joint_map.h"
 #include "model/model.h"
 #include "model/symmetry.h"
-#include "sim/gait_file.h"
+#include "gait_files/gait_file.h"
 #include "model/mujoco_adapter.h"
 #include "support/scratch.h"
 

@@ -18,7 +18,7 @@
 #include "model/joint_map.h"
 #include "model/model.h"
 #include "model/symmetry.h"
-#include "sim/gait_library.h"
+#include "gait_files/gait_library.h"
 #include "support/scratch.h"
 
 namespace stonewalk {

@@ -17,7 +17,7 @@
 #include "core/scenario.h"
 #include "model/joint_map.h"
 #include "model/model.h"
-#include "sim/gait_file.h"
+#include "gait_files/gait_file.h"
 #include "sim/run_loop.h"
 #include "sim/walking_controller.h"
 #include "run_checks.h"

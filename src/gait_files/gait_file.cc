@@ -1,4 +1,4 @@
-#include "sim/gait_file.h"
+#include "gait_files/gait_file.h"
 
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -181,6 +181,70 @@ void FitHipVelocity(const JointMap& map, GaitFile* gait) {
     fitter.Fit(rate, &coefficients);
     ref.hip_velocity = coefficients.row(0);
   }
+}
+
+namespace {
+
+nlohmann::json ToJson(const Eigen::VectorXd& v) {
+  return std::vector<double>(v.data(), v.data() + v.size());
+}
+
+nlohmann::json ToJson(const std::vector<Eigen::VectorXd>& rows) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const Eigen::VectorXd& row : rows) out.push_back(ToJson(row));
+  return out;
+}
+
+nlohmann::json DomainJson(const GaitDomainRecord& d) {
+  nlohmann::json out = {
+      {"duration", d.duration},
+      {"outputs", d.outputs},
+      {"alpha", ToJson(d.alpha)},
+      {"hip_position", {{"start", d.hip_start}, {"end", d.hip_end}}},
+      {"nodes",
+       {{"t", d.t},
+        {"qpos", ToJson(d.qpos)},
+        {"qvel", ToJson(d.qvel)},
+        {"ctrl", ToJson(d.ctrl)},
+        {"wrench", ToJson(d.wrench)}}}};
+  if (!d.swing_spring_stop_force.empty()) {
+    out["nodes"]["swing_spring_stop_force"] = d.swing_spring_stop_force;
+  }
+  return out;
+}
+
+}  // namespace
+
+nlohmann::json GaitFileJson(const GaitRecord& gait) {
+  nlohmann::json domains;
+  for (Domain domain : {Domain::kDoubleSupport, Domain::kSingleSupport}) {
+    domains[ToString(domain)] = DomainJson(gait.domains[static_cast<size_t>(domain)]);
+  }
+  return {
+      {"format", "stonewalk-gait-1"},
+      {"stance", "left"},
+      {"description",
+       "One step with the left foot as stance (sole at the origin), ds then ss; mirror for right "
+       "stance. Outputs and phase: src/gait/gait_outputs.h. qpos/qvel are MuJoCo coordinates."},
+      {"vd", gait.vd},
+      {"bezier_order", kBezierColumns - 1},
+      {"leg_geometry",
+       {{"ankle", gait.legs.ankle}, {"calf", gait.legs.calf}, {"thigh", gait.legs.thigh}}},
+      {"step_time", gait.step_time},
+      {"domains", domains},
+      {"fixed_point",
+       {{"qpos", ToJson(gait.fixed_point_qpos)}, {"qvel", ToJson(gait.fixed_point_qvel)}}},
+      {"pre_impact",
+       {{"qpos", ToJson(gait.pre_impact_qpos)}, {"qvel", ToJson(gait.pre_impact_qvel)}}},
+      {"post_impact_qvel", ToJson(gait.post_impact_qvel)},
+      {"impact_impulse", ToJson(gait.impact_impulse)},
+      {"achieved",
+       {{"step_length", gait.step_length},
+        {"step_width", gait.step_width},
+        {"speed", gait.speed},
+        {"cost_of_transport", gait.cost_of_transport},
+        {"max_abs_torque", gait.max_abs_torque}}},
+      {"optimizer", {{"settings", gait.optimizer_settings}}}};
 }
 
 std::string DefaultGaitPath() { return STONEWALK_SOURCE_DIR "/models/durus/gait_nominal.json"; }

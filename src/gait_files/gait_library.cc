@@ -1,4 +1,4 @@
-#include "sim/gait_library.h"
+#include "gait_files/gait_library.h"
 
 #include <algorithm>
 #include <array>
@@ -53,6 +53,27 @@ bool GaitLibrary::Covers(double length, double width) const {
   constexpr double kSlack = 1e-9;
   return length >= step_lengths.front() - kSlack && length <= step_lengths.back() + kSlack &&
          width >= step_widths.front() - kSlack && width <= step_widths.back() + kSlack;
+}
+
+nlohmann::json GaitLibraryJson(const GaitLibraryBuild& build, const nlohmann::json& gaits,
+                               const nlohmann::json& rejected) {
+  return {{"format", "stonewalk-gait-library-1"},
+          {"description",
+           "HZD gaits over a grid of step length x width at one speed (stonewalk gait library); "
+           "each entry is a gait file (stonewalk-gait-1)."},
+          {"vd", build.vd},
+          {"step_lengths", build.step_lengths},
+          {"step_widths", build.step_widths},
+          {"build",
+           {{"wall_time_s", build.wall_time_s},
+            {"gaits", gaits.size()},
+            {"grid_nodes", build.step_lengths.size() * build.step_widths.size()},
+            {"max_torso_lean", build.max_torso_lean},
+            {"max_violation", build.max_violation},
+            {"continuation", build.continuation},
+            {"warm_start_barrier", build.warm_start_barrier}}},
+          {"gaits", gaits},
+          {"rejected", rejected}};
 }
 
 GaitLibrary ReadGaitLibrary(const std::string& path, const SoleSize& sole, int nq, int nv) {

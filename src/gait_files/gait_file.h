@@ -1,5 +1,6 @@
-// Reading the optimised HZD gait (models/durus/gait_nominal.json, written by
-// `stonewalk gait optimize`, src/gait/) into the controller's GaitReference.
+// The gait file (format stonewalk-gait-1, e.g. models/durus/gait_nominal.json): one
+// optimised HZD step, written by `stonewalk gait optimize` (GaitFileJson) and read into the
+// controller's GaitReference (ReadGaitFile, ParseGait).
 //
 // The file's outputs are those of src/gait/gait_outputs.h; the controller's are those of
 // control/virtual_constraints.h. Both use the same row order, the same δp_hip and
@@ -49,6 +50,40 @@ struct GaitFile {
   std::array<GaitNodes, 2> nodes;  // by Domain
   Eigen::VectorXd fixed_point_qpos, fixed_point_qvel;  // the ds start (post-impact) state
 };
+
+// One domain of a gait as the optimiser hands it to the file (left stance, MuJoCo
+// coordinates, the sole-point scaling of the swing-sole rows).
+struct GaitDomainRecord {
+  double duration = 0.0;                    // [s]
+  std::vector<std::string> outputs;         // output names in row order
+  std::vector<Eigen::VectorXd> alpha;       // one row of 8 Bézier coefficients per output
+  double hip_start = 0.0, hip_end = 0.0;    // δp_hip where τ is 0 and 1 [m]
+  std::vector<double> t;                    // node times from the step's start [s]
+  std::vector<Eigen::VectorXd> qpos, qvel;  // per node
+  std::vector<Eigen::VectorXd> ctrl;        // per node, the 15 motor torques [N·m]
+  std::vector<Eigen::VectorXd> wrench;      // per node, as GaitNodes::wrench
+  std::vector<double> swing_spring_stop_force;  // per node; empty: not written [N]
+};
+
+// Everything a gait file holds, as `stonewalk gait optimize` writes it.
+struct GaitRecord {
+  double vd = 0.0;         // [m/s]
+  LegLengths legs;         // ankle, calf, thigh [m]
+  double step_time = 0.0;  // ds + ss [s]
+  std::array<GaitDomainRecord, 2> domains;  // by Domain
+  Eigen::VectorXd fixed_point_qpos, fixed_point_qvel;  // the ds start (post-impact) state
+  Eigen::VectorXd pre_impact_qpos, pre_impact_qvel;    // the ss end
+  Eigen::VectorXd post_impact_qvel;                    // after the plastic impact
+  Eigen::VectorXd impact_impulse;                      // 12: both soles' [f; m] impulses
+  double step_length = 0.0, step_width = 0.0;  // achieved, sole to sole [m]
+  double speed = 0.0;                          // step_length / step_time [m/s]
+  double cost_of_transport = 0.0;
+  double max_abs_torque = 0.0;                 // over every node [N·m]
+  nlohmann::json optimizer_settings;           // the settings the gait was optimised with
+};
+
+// The gait file's JSON for `gait` (ParseGait reads it back).
+nlohmann::json GaitFileJson(const GaitRecord& gait);
 
 // Divides the swing-sole rows of a single-support α written as sole-point differences
 // (src/gait) by the points' separations, giving the controller's per-metre rows.

@@ -1,6 +1,7 @@
-// The gait library (models/durus/gait_library.json, written by `stonewalk gait library`,
-// src/gait/gait_library.h): periodic HZD gaits on a grid of step length × step width, and
-// the gait for any step inside the grid by bilinear interpolation of its four neighbours.
+// The gait library file (format stonewalk-gait-library-1, models/durus/gait_library.json,
+// built by `stonewalk gait library`, src/gait/gait_library.h): periodic HZD gaits on a grid
+// of step length × step width, written (GaitLibraryJson) and read (ReadGaitLibrary) here,
+// and the gait for any step inside the grid by bilinear interpolation of its neighbours.
 //
 // Every field the controller uses is interpolated with the same weights: the Bézier
 // coefficients α of both domains, δp_hip at the domain boundaries, the durations and step
@@ -11,9 +12,10 @@
 
 #include <array>
 #include <string>
+#include <nlohmann/json.hpp>
 #include <vector>
 
-#include "sim/gait_file.h"
+#include "gait_files/gait_file.h"
 
 namespace stonewalk {
 
@@ -35,6 +37,23 @@ struct GaitLibrary {
 // the gait-file checks reject (ParseGait, key "gaits[k]"), gaits of different sizes or
 // speeds, or an achieved step more than 1 mm from its grid node.
 GaitLibrary ReadGaitLibrary(const std::string& path, const SoleSize& sole, int nq, int nv);
+
+// How a library was built, as its file records it.
+struct GaitLibraryBuild {
+  double vd = 0.0;                   // [m/s]
+  std::vector<double> step_lengths;  // grid [m]
+  std::vector<double> step_widths;   // grid [m]
+  double wall_time_s = 0.0;          // optimisation wall time of the whole build [s]
+  double max_torso_lean = 0.0;       // acceptance limits [rad], [SI]
+  double max_violation = 0.0;
+  bool continuation = false;         // warm starts from neighbours
+  double warm_start_barrier = 0.0;   // IPOPT mu_init of the warm starts
+};
+
+// The library file: `gaits` (gait files, GaitFileJson) and the grid nodes left out,
+// `rejected` (objects with step_length, step_width and reason).
+nlohmann::json GaitLibraryJson(const GaitLibraryBuild& build, const nlohmann::json& gaits,
+                               const nlohmann::json& rejected);
 
 // The four grid gaits around a step and their bilinear weights (summing to 1).
 struct GaitBlend {
