@@ -1,4 +1,4 @@
-// The resident set size of this process, for the long-run memory check (issue 9: RSS at
+// The resident set size of this process, for the long-run memory check (RSS at
 // step 500 within 10 % of RSS at step 50). Linux only: read from /proc/self/status.
 #pragma once
 

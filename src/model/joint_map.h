@@ -1,8 +1,7 @@
 // Where each named joint, actuator, sole site and foot geom of the DURUS-like model
 // lives inside mjModel's arrays. The controller, gait optimiser and logger index
 // qpos/qvel/ctrl through a JointMap instead of hard-coded offsets; building one
-// checks that the model carries every name the project relies on (SPEC "The robot
-// model"). This header does not include mujoco.h.
+// checks that the model carries every name the project relies on. This header does not include mujoco.h.
 #pragma once
 
 #include <array>

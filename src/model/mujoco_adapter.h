@@ -1,5 +1,5 @@
-// The one place where MuJoCo's data becomes the controller's Eigen quantities (STYLE
-// rule 3): the dynamics M, H, B of M q̈ + H = B u + Jᵀλ, the pose, Jacobian and J̇q̇ of
+// The one place where MuJoCo's data becomes the controller's Eigen quantities: the
+// dynamics M, H, B of M q̈ + H = B u + Jᵀλ, the pose, Jacobian and J̇q̇ of
 // the soles, pelvis and hips, and the contact wrench under each sole. J̇q̇ is exact: it
 // is the frame's acceleration at q̈ = 0 without gravity, propagated from MuJoCo's
 // cdof_dot along the kinematic tree. All buffers are sized in the constructor; Update

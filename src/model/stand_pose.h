@@ -1,4 +1,4 @@
-// Numerical solution of the `stand` keyframe (SPEC "The robot model"): both soles flat
+// Numerical solution of the `stand` keyframe: both soles flat
 // on z = 0 at (0, +-stance_width/2), torso and pelvis upright, knees bent by
 // `knee_bend` with the thigh and shin symmetric about the vertical (hip pitch =
 // ankle pitch = -knee_bend / 2), each spring at the compression that carries half the

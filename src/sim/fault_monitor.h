@@ -1,4 +1,4 @@
-// Detects the controller faults a run reports in run.json (issue: reliability): an
+// Detects the controller faults a run reports in run.json: an
 // infeasible or failed QP, a joint at its limit, a spring bottoming out, a slipping or
 // tipping stance foot, a non-finite torque from the controller (replaced by zero before
 // it reaches MuJoCo), and a non-finite state. The run continues through a fault except

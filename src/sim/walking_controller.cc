@@ -111,9 +111,9 @@ void WalkingController::EnterPhase(Phase phase, double time, Foot stance, const 
   swing_ahead_ = false;
   switch (phase) {
     case Phase::kStart: planned_.BeginStart(state_, stance, context); break;
-    case Phase::kSwing:
-    case Phase::kUnload: planned_.BeginSwing(state_, stance, context); break;
+    case Phase::kSwing: planned_.BeginSwing(state_, stance, context); break;
     case Phase::kLoad: planned_.BeginLoad(state_, stance, context); break;
+    case Phase::kUnload:  // begun by BeginPlannedSwing, never entered here
     case Phase::kGait: break;
   }
 }

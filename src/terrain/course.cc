@@ -307,7 +307,7 @@ Course GenerateCourse(const CourseSpec& spec) {
   course.pit_floor_z = spec.pit_floor_z;
   course.bottom_z = spec.pit_floor_z - 0.02;
 
-  // Targets (SPEC "Terrain"): stone k = previous target + (ld_k, ±wd_k).
+  // Targets: stone k = previous target + (ld_k, ±wd_k).
   std::mt19937_64 step_rng(spec.seed);
   std::mt19937_64 shape_rng(spec.seed ^ 0x5851f42d4c957f2dULL);
   Eigen::Vector2d previous = spec.right_start;  // stance foot of step 0

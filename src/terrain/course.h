@@ -1,4 +1,4 @@
-// Seeded stepping-stone course generator (docs/method.md §5, SPEC "Terrain"): one stone per
+// Seeded stepping-stone course generator (docs/method.md §5): one stone per
 // step whose flat top holds the whole sole for any foot centre inside the ±tolerance
 // window around the step target, a start platform under both feet of the `stand`
 // keyframe, and a pit about 1 m deep between stones. Pure geometry: no MuJoCo, no I/O.

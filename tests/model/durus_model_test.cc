@@ -261,7 +261,7 @@ TEST_F(DurusModel, LengthsMatchTheBrief) {
 }
 
 // Every mass and inertia in durus.xml carries a comment saying whether it is published
-// or estimated (issue 2): the line before each <inertial> is such a comment.
+// or estimated: the line before each <inertial> is such a comment.
 TEST_F(DurusModel, EveryInertialIsCommentedAsPublishedOrEstimated) {
   std::ifstream in(DefaultModelPath());
   std::string line, previous;

@@ -1,4 +1,4 @@
-// The foot springs under load (docs/method.md §3, issue 2 "Done when"): standing on a flat
+// The foot springs under load (docs/method.md §3): standing on a flat
 // floor under the joint-hold controller, each spring's compression equals the force
 // it carries divided by its stiffness, and the two sole forces carry the robot.
 #include <gtest/gtest.h>

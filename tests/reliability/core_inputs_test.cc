@@ -1,5 +1,5 @@
 // Edge cases of the core readers and of the staged output directory found while
-// hardening them (issue 9): each test names the fault it guards against.
+// hardening them: each test names the fault it guards against.
 #include <gtest/gtest.h>
 #include <unistd.h>
 

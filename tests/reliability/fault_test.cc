@@ -1,5 +1,5 @@
 // Controller faults are detected and reported in run.json with their time and step,
-// and the controller never emits a non-finite torque (issue: reliability). The faults
+// and the controller never emits a non-finite torque. The faults
 // are caused for real: a scripted push on the pelvis ([[push]] in the scenario) knocks
 // the robot over under the real CLF-ECBF-QP, which drives its QP infeasible, a joint to
 // its limit and the loaded foot into tipping.

@@ -1,6 +1,6 @@
 // An interrupted run (SIGINT, SIGTERM) stops within a second with a message and
 // status 130, leaves the earlier run at --out byte-identical and leaves no staging
-// directory behind (issue 9, "atomic outputs").
+// directory behind (atomic outputs).
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>

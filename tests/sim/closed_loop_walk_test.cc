@@ -3,10 +3,10 @@
 // tests/sim/gait_walk_test.cc), from the run's own files: gait initiation from standing on the platform
 // under the CLF-ECBF-QP lifts the left foot and lands it inside the window of stone 0; a
 // two-step walk completes inside its windows with no QP failure; a 20-step walk keeps the
-// nominal gait's speed, step length and width (issue 4) and settles into a limit cycle;
+// nominal gait's speed, step length and width and settles into a limit cycle;
 // a controller whose
 // torque limit cannot hold the robot up reports infeasible QPs and never exceeds it; a
-// three-step walk makes no heap allocation in any tick after the first (issue 8 budget),
+// three-step walk makes no heap allocation in any tick after the first (the control-tick budget),
 // nor does the hand-over to the optimised gait and its ticks (reference = kGait).
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// The walking controller on the paper's stepping-stone courses (issue 5), from the run's
+// The walking controller on the paper's stepping-stone courses, from the run's
 // own files: the built-in case1 (length 22–50 cm), case2 (width 12–33 cm) and case3
 // (both), and explicit courses alternating the extremes of the width (12 ↔ 33 cm), the
 // length (22 ↔ 50 cm) and both together every step. Each must land every touchdown on its stone and inside its ±2.5 cm window, with

@@ -1,4 +1,4 @@
-// Facts about generated courses (docs/method.md §5, issue 2): stone placement from the step
+// Facts about generated courses (docs/method.md §5): stone placement from the step
 // targets, windows that fit on their stones, gaps, clean merges, irregular prisms,
 // determinism and input validation.
 #include "terrain/course.h"
