@@ -18,7 +18,8 @@ function(stonewalk_test name)
                        PROPERTIES ${properties})
 endfunction()
 
-foreach(dir core model terrain control gait sim app render report suite ci reliability fuzz)
+foreach(dir core model terrain run_files control gait sim app render report suite ci reliability
+        fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

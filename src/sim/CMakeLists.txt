@@ -17,5 +17,5 @@ target_sources(stonewalk_sim PRIVATE
   run_loop.cc
   trace_writer.cc
   world_mismatch.cc)
-target_link_libraries(stonewalk_sim PUBLIC stonewalk_model stonewalk_terrain)
+target_link_libraries(stonewalk_sim PUBLIC stonewalk_model stonewalk_terrain stonewalk_run_files)
 include(${CMAKE_CURRENT_LIST_DIR}/controller.cmake OPTIONAL)

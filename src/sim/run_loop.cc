@@ -15,6 +15,7 @@
 #include "core/statistics.h"
 #include "model/model.h"
 #include "model/scene.h"
+#include "run_files/stones_json.h"
 #include "sim/contact_monitor.h"
 #include "sim/fault_injector.h"
 #include "sim/fault_monitor.h"
@@ -24,7 +25,6 @@
 #include "sim/world_mismatch.h"
 #include "terrain/course_mesh_export.h"
 #include "terrain/polygon.h"
-#include "terrain/stones_json.h"
 #include "terrain/stones_mjcf.h"
 
 namespace stonewalk {
@@ -133,7 +133,7 @@ RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
     std::ofstream(scene_path, std::ios::binary)
         << ComposeSceneXml(settings.robot_xml, stones.assets, stones.worldbody, false);
   }
-  WriteJson((fs::path(dir) / "stones.json").string(), terrain::StonesToJson(course));
+  WriteJson((fs::path(dir) / "stones.json").string(), run_files::StonesToJson(course));
   terrain::ExportCourseGlb(course, (fs::path(dir) / "course.glb").string());
 
   ModelPtr model = LoadModel(scene_path);

@@ -1,9 +1,8 @@
-# Seeded stepping-stone courses: geometry, stones.json, MJCF fragments, glTF export.
+# Seeded stepping-stone courses: geometry, MJCF fragments, glTF export.
 add_library(stonewalk_terrain STATIC
   course.cc
   course_mesh_export.cc
   polygon.cc
-  stones_json.cc
   stones_mjcf.cc)
 target_include_directories(stonewalk_terrain PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(stonewalk_terrain

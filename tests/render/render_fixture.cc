@@ -12,9 +12,9 @@
 #include "core/json_file.h"
 #include "model/model.h"
 #include "model/scene.h"
+#include "run_files/stones_json.h"
 #include "sim/trace_writer.h"
 #include "terrain/course.h"
-#include "terrain/stones_json.h"
 #include "terrain/stones_mjcf.h"
 
 namespace stonewalk::testing {
@@ -43,7 +43,7 @@ int WriteFixtureRun(const std::string& dir, const FixtureSpec& spec) {
   const std::string scene_path = (fs::path(dir) / "scene.xml").string();
   std::ofstream(scene_path, std::ios::binary)
       << ComposeSceneXml(DefaultModelPath(), stones.assets, stones.worldbody, false);
-  WriteJson((fs::path(dir) / "stones.json").string(), terrain::StonesToJson(course));
+  WriteJson((fs::path(dir) / "stones.json").string(), run_files::StonesToJson(course));
   WriteJson((fs::path(dir) / "run.json").string(),
             {{"scenario", "fixture"},
              {"seed", spec.seed},

@@ -1,13 +1,22 @@
-#include "terrain/stones_json.h"
+#include "run_files/stones_json.h"
 
 #include <cmath>
 
 #include "core/error.h"
+#include "core/json_file.h"
+#include "terrain/polygon.h"
 
-namespace stonewalk::terrain {
+namespace stonewalk::run_files {
 namespace {
 
 using nlohmann::json;
+using terrain::Course;
+using terrain::CourseSpec;
+using terrain::Foot;
+using terrain::Platform;
+using terrain::Polygon;
+using terrain::Range;
+using terrain::Stone;
 
 double Rounded(double value) { return std::round(value * 1e6) / 1e6 + 0.0; }  // no -0
 
@@ -113,7 +122,7 @@ class Reader {
         Fail("must be convex and counter-clockwise (vertex " + std::to_string(i + 1) + ")");
       }
     }
-    if (SignedArea(polygon) <= 0.0) Fail("must enclose a positive counter-clockwise area");
+    if (terrain::SignedArea(polygon) <= 0.0) Fail("must enclose a positive counter-clockwise area");
     return polygon;
   }
   std::vector<int> IndexList(int stone_count) const {
@@ -241,4 +250,10 @@ Course StonesFromJson(const json& document, const std::string& file_for_errors) 
   return course;
 }
 
-}  // namespace stonewalk::terrain
+void WriteStonesJson(const std::string& path, const Course& course) {
+  WriteJson(path, StonesToJson(course));
+}
+
+Course ReadStonesJson(const std::string& path) { return StonesFromJson(ReadJson(path), path); }
+
+}  // namespace stonewalk::run_files

@@ -1,21 +1,27 @@
-// stones.json (docs/method.md §7): the schema, byte-identical output for equal inputs, a
-// lossless round trip, and errors that name the offending key.
-#include "terrain/stones_json.h"
+// stones.json: the schema, byte-identical output for equal inputs, a lossless round trip
+// (through the file too), and errors that name the file and the offending key.
+#include "run_files/stones_json.h"
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "core/error.h"
-#include "paper_courses.h"
+#include "support/scratch.h"
+#include "terrain/paper_courses.h"
 
-namespace stonewalk::terrain {
+namespace stonewalk::run_files {
 namespace {
 
 using nlohmann::json;
-using testing::PaperCases;
+using terrain::Course;
+using terrain::CourseSpec;
+using terrain::GenerateCourse;
+using terrain::testing::PaperCases;
 
-TEST(StonesJson, HasTheBriefSchema) {
+TEST(StonesJson, HasTheDocumentedSchema) {
   const Course course = GenerateCourse(PaperCases(1)[3].spec);
   const json document = StonesToJson(course);
   ASSERT_TRUE(document.is_object());
@@ -60,6 +66,38 @@ TEST(StonesJson, RoundTripIsLossless) {
   EXPECT_EQ(StonesToJson(read).dump(), document.dump());
 }
 
+TEST(StonesJson, FileRoundTripIsExact) {
+  const std::filesystem::path dir = test::FreshScratchDir("run_files_stones");
+  const std::string path = (dir / "stones.json").string();
+  const Course course = GenerateCourse(PaperCases(4)[3].spec);
+  WriteStonesJson(path, course);
+  const Course read = ReadStonesJson(path);
+  ASSERT_EQ(read.stones.size(), course.stones.size());
+  for (size_t k = 0; k < read.stones.size(); ++k) {
+    SCOPED_TRACE(k);
+    const terrain::Stone& a = read.stones[k];
+    const terrain::Stone& b = course.stones[k];
+    EXPECT_EQ(a.index, b.index);
+    EXPECT_EQ(a.foot, b.foot);
+    EXPECT_EQ(a.tolerance, b.tolerance);  // 1e-6 multiples, exact
+    EXPECT_EQ(a.merged_with, b.merged_with);
+    EXPECT_EQ(a.merged_with_platform, b.merged_with_platform);
+    EXPECT_EQ(a.top_polygon.size(), b.top_polygon.size());
+  }
+  EXPECT_EQ(read.spec.seed, course.spec.seed);
+  EXPECT_EQ(read.spec.source, path);
+  EXPECT_EQ(StonesToJson(read).dump(), StonesToJson(course).dump());
+  std::ofstream(path, std::ios::trunc) << "{\"stones\": 3}";
+  try {
+    ReadStonesJson(path);
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& error) {
+    EXPECT_EQ(error.file(), path);
+    EXPECT_EQ(error.key(), "spec");
+  }
+  std::filesystem::remove_all(dir);
+}
+
 TEST(StonesJson, MalformedFilesNameTheKey) {
   const json good = StonesToJson(GenerateCourse(PaperCases(2)[2].spec));
   const auto key_of_error = [](const json& document) {
@@ -86,4 +124,4 @@ TEST(StonesJson, MalformedFilesNameTheKey) {
 }
 
 }  // namespace
-}  // namespace stonewalk::terrain
+}  // namespace stonewalk::run_files
