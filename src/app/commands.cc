@@ -49,8 +49,8 @@ class MediaObserver : public RunObserver {
  public:
   explicit MediaObserver(LiveRunMedia& media) : media_(media) {}
   void OnStart(const mjModel* m) override { media_.Start(m->nq); }
-  void OnTouchdown(const TouchdownRow& row) override {
-    media_.AddTouchdown(row.step, ToString(row.foot), row.t);
+  void OnTouchdown(const run_files::StepRow& row) override {
+    media_.AddTouchdown(row.step, terrain::FootName(row.foot).c_str(), row.t);
   }
   void OnTick(const mjData* d, const StepContext& context, const TickRecord& record) override {
     media_.AddRow(d->time, d->qpos, ToString(context.domain), ToString(context.stance), record.h);

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -11,17 +10,20 @@
 
 #include "core/error.h"
 #include "core/json_file.h"
-#include "core/process_memory.h"
-#include "core/statistics.h"
 #include "model/model.h"
 #include "model/scene.h"
+#include "run_files/run_json.h"
+#include "run_files/run_paths.h"
 #include "run_files/stones_json.h"
+#include "run_files/timing_csv.h"
+#include "run_files/trace_csv.h"
 #include "sim/contact_monitor.h"
-#include "sim/fault_injector.h"
+#include "sim/disturbances.h"
 #include "sim/fault_monitor.h"
 #include "sim/hybrid_tracker.h"
 #include "sim/physics_tick.h"
-#include "sim/trace_writer.h"
+#include "sim/tick_statistics.h"
+#include "sim/touchdown_log.h"
 #include "sim/world_mismatch.h"
 #include "terrain/course_mesh_export.h"
 #include "terrain/polygon.h"
@@ -30,14 +32,18 @@
 namespace stonewalk {
 namespace {
 
+using Clock = std::chrono::steady_clock;
+
 constexpr const char* kStandKeyframe = "stand";
 
 Foot ToFoot(terrain::Foot f) { return f == terrain::Foot::kLeft ? Foot::kLeft : Foot::kRight; }
 
-// Median and 99th percentile of a sample; zeros when empty.
-std::pair<double, double> MedianP99(const std::vector<double>& v) {
-  if (v.empty()) return {0.0, 0.0};
-  return {Percentile(v, 0.5), Percentile(v, 0.99)};
+terrain::Foot ToCourseFoot(Foot f) {
+  return f == Foot::kLeft ? terrain::Foot::kLeft : terrain::Foot::kRight;
+}
+
+double Seconds(Clock::duration duration) {
+  return std::chrono::duration<double>(duration).count();
 }
 
 // True when every corner of the sole (site frame, half sizes from the course spec)
@@ -56,37 +62,382 @@ bool SoleOnPolygon(const mjData* d, int site, const terrain::CourseSpec& spec,
   return true;
 }
 
-// The state at a touchdown, relative to the sole that landed: the pose (pelvis position
-// from the sole centre, pelvis orientation, joint angles) and every velocity. Touchdowns
-// of the same foot compare directly (no relabelling); their difference is the
-// step-to-step change of a limit cycle, zero once it has settled.
-struct TouchdownState {
-  std::vector<double> pose, velocity;
+// Writes scene.xml (the exact scene that is simulated), stones.json and course.glb into
+// `dir`, and loads the scene.
+ModelPtr WriteCourseFiles(const std::string& robot_xml, const terrain::Course& course,
+                          const std::string& dir) {
+  const terrain::MjcfFragments stones = terrain::StonesToMjcf(course);
+  const std::string scene_path = run_files::RunFilePath(dir, run_files::kSceneXml);
+  {
+    std::ofstream(scene_path, std::ios::binary)
+        << ComposeSceneXml(robot_xml, stones.assets, stones.worldbody, false);
+  }
+  run_files::WriteStonesJson(run_files::RunFilePath(dir, run_files::kStonesJson), course);
+  terrain::ExportCourseGlb(course, run_files::RunFilePath(dir, run_files::kCourseGlb));
+  return LoadModel(scene_path);
+}
+
+// [model]: when the simulated robot differs, the controller's model is the scene loaded
+// apart, and `world` gets the mismatch; null (the world's model serves both) otherwise.
+ModelPtr ControllerModelApart(const Scenario& scenario, const std::string& dir, mjModel* world) {
+  if (scenario.model.nominal()) return nullptr;
+  ModelPtr controller_model = LoadModel(run_files::RunFilePath(dir, run_files::kSceneXml));
+  ApplyModelMismatch(scenario.model, scenario.source, world);
+  return controller_model;
+}
+
+// The robot standing in its `stand` keyframe, with its kinematics computed.
+DataPtr StandingData(const mjModel* m, const std::string& robot_xml) {
+  DataPtr data(mj_makeData(m));
+  const int key = mj_name2id(m, mjOBJ_KEY, kStandKeyframe);
+  if (key < 0) throw InputError(robot_xml, 0, "keyframe", "no keyframe 'stand'");
+  mj_resetDataKeyframe(m, data.get(), key);
+  mj_forward(m, data.get());
+  return data;
+}
+
+const char* ReferenceName(ReferenceKind reference) {
+  switch (reference) {
+    case ReferenceKind::kLibrary:
+      return "library";
+    case ReferenceKind::kGait:
+      return "gait";
+    default:
+      return "planned";
+  }
+}
+
+// The scenario's choices as run.json records them (controller, model, sensing, steps).
+nlohmann::json ScenarioChoicesJson(const Scenario& scenario) {
+  const ControllerChoice& controller = scenario.controller;
+  nlohmann::json j;
+  j["scenario_source"] = scenario.source;
+  j["reference"] = ReferenceName(controller.reference);
+  j["barriers"] = controller.barriers;
+  j["additions"] = {{"dcm_feedback", controller.dcm_feedback},
+                    {"swing_placement", controller.swing_placement}};
+  if (controller.reference == ReferenceKind::kLibrary) {
+    j["additions"]["phase_from_entry"] = controller.phase_from_entry;
+    j["additions"]["early_unload"] = controller.early_unload;
+    j["additions"]["transition_blend"] = controller.transition_blend;
+  }
+  j["model"] = {{"mass_scale", scenario.model.mass_scale},
+                {"friction", scenario.model.friction},
+                {"spring_stiffness_scale", scenario.model.spring_stiffness_scale},
+                {"torque_limit_scale", scenario.model.torque_limit_scale}};
+  j["sensing"] = {{"latency_ticks", scenario.sensing.latency_ticks},
+                  {"joint_noise", scenario.sensing.joint_noise},
+                  {"imu_noise", scenario.sensing.imu_noise}};
+  j["steps"] = scenario.walk.steps;
+  return j;
+}
+
+// One run: the constructor sets it up (course, run files, model, controller), Run
+// simulates it tick by tick and writes the summary.
+class RunSimulation {
+ public:
+  RunSimulation(const Scenario& scenario, const RunSettings& settings,
+                const ControllerFactory& make_controller, const std::string& dir);
+  RunOutcome Run();
+
+ private:
+  const mjModel* controller_model() const {
+    return controller_model_ ? controller_model_.get() : m_;
+  }
+  Eigen::Vector2d SoleXy(Foot foot) const {
+    const mjtNum* p = d_->site_xpos + 3 * sole_site_[static_cast<size_t>(foot)];
+    return Eigen::Vector2d(p[0], p[1]);
+  }
+  void AimAt(int step);
+  bool Tick();
+  bool Touchdown(const ContactSummary& contacts);
+  bool Fell(const ContactSummary& contacts);
+  void ControlTick(const ContactSummary& contacts);
+  void WriteTraceRow();
+  bool End(RunStatus status, const std::string& reason);
+  bool EndOnFault(const FaultEvent& fault);
+  nlohmann::json Summary(double simulate_wall_s, double loop_wall_s) const;
+
+  const Scenario& scenario_;
+  const RunSettings& settings_;
+  const std::string dir_;
+  const Clock::time_point wall_start_;
+  const terrain::Course course_;
+  ModelPtr model_;  // the simulated world
+  ModelPtr controller_model_;
+  const mjModel* m_;
+  DataPtr data_;
+  mjData* d_;
+  const std::array<int, 2> sole_site_;
+  const int pelvis_;
+  std::unique_ptr<Controller> controller_;
+  std::optional<SensedState> sensed_;  // [sensing]: a delayed, noisy state
+  PhysicsTick physics_;
+  ContactMonitor monitor_;
+  FaultMonitor faults_;
+  Disturbances disturbances_;
+  HybridTracker tracker_;
+  run_files::TraceCsvWriter trace_;
+  run_files::TimingCsvWriter timing_;
+  const int planned_;   // steps (stones) on the course
+  const int substeps_;  // physics steps per control tick
+  const double time_limit_;
+  const double start_x_;  // the pelvis's at the start [m]
+  StepContext context_;
+  double end_time_ = std::numeric_limits<double>::infinity();  // once every stone is done
+  double next_progress_ = 0.0;
+  RunStatus status_ = RunStatus::kTimeout;
+  std::string failure_reason_;
+  double failure_time_ = kNotApplicable;
+  TouchdownLog touchdowns_;
+  TickStatistics ticks_;
+  TickRecord record_;
 };
 
-TouchdownState ReadTouchdownState(const mjModel* m, const mjData* d, int pelvis, int site) {
-  TouchdownState x;
-  for (int k = 0; k < 3; ++k) x.pose.push_back(d->xpos[3 * pelvis + k] - d->site_xpos[3 * site + k]);
-  for (int k = 3; k < m->nq; ++k) x.pose.push_back(d->qpos[k]);
-  x.velocity.assign(d->qvel, d->qvel + m->nv);
-  return x;
+RunSimulation::RunSimulation(const Scenario& scenario, const RunSettings& settings,
+                             const ControllerFactory& make_controller, const std::string& dir)
+    : scenario_(scenario),
+      settings_(settings),
+      dir_(dir),
+      wall_start_(Clock::now()),
+      course_(terrain::GenerateCourse(CourseSpecFor(scenario))),
+      model_(WriteCourseFiles(settings.robot_xml, course_, dir)),
+      controller_model_(ControllerModelApart(scenario, dir, model_.get())),
+      m_(model_.get()),
+      data_(StandingData(m_, settings.robot_xml)),
+      d_(data_.get()),
+      sole_site_{mj_name2id(m_, mjOBJ_SITE, "left_sole"),
+                 mj_name2id(m_, mjOBJ_SITE, "right_sole")},
+      pelvis_(mj_name2id(m_, mjOBJ_BODY, "pelvis")),
+      controller_(make_controller(controller_model(), course_)),
+      physics_(m_),
+      monitor_(m_),
+      faults_(m_),
+      disturbances_(m_, scenario),
+      // Step 0 is made by the foot of stone 0; the other foot stands.
+      tracker_(Other(ToFoot(course_.stones.front().foot)), HybridTrackerSettings{}),
+      trace_(run_files::RunFilePath(dir, run_files::kTraceCsv), {m_->nq, m_->nv, m_->nu}),
+      timing_(run_files::RunFilePath(dir, run_files::kTimingCsv)),
+      planned_(static_cast<int>(course_.stones.size())),
+      substeps_(std::max(1, static_cast<int>(std::lround(settings.control_period /
+                                                         m_->opt.timestep)))),
+      time_limit_(settings.initial_time_budget + settings.time_per_step * planned_),
+      start_x_(d_->xpos[3 * pelvis_]) {
+  if (!scenario.sensing.exact()) {
+    sensed_.emplace(controller_model(), scenario.sensing, scenario.terrain.seed);
+  }
+  context_.stance = tracker_.stance();
+  context_.tolerance = course_.spec.tolerance;
+  context_.walk_speed = scenario.walk.speed;
+  AimAt(0);
+  context_.stance_sole = SoleXy(context_.stance);
 }
 
-double MaxAbsDifference(const std::vector<double>& a, const std::vector<double>& b) {
-  double out = 0.0;
-  for (size_t i = 0; i < a.size(); ++i) out = std::max(out, std::abs(a[i] - b[i]));
-  return out;
+void RunSimulation::AimAt(int step) {
+  const size_t i = static_cast<size_t>(step);
+  context_.target = course_.stones[i].target;
+  context_.has_next_target = i + 1 < course_.stones.size();
+  if (context_.has_next_target) context_.next_target = course_.stones[i + 1].target;
 }
 
-// The largest of the last ten entries (null when empty).
-nlohmann::json MaxOfLastTen(const std::vector<double>& v) {
-  if (v.empty()) return nullptr;
-  return *std::max_element(v.end() - static_cast<long>(std::min<size_t>(v.size(), 10)), v.end());
+RunOutcome RunSimulation::Run() {
+  if (settings_.observer) settings_.observer->OnStart(m_);
+  const Clock::time_point loop_start = Clock::now();
+  while (d_->time < std::min(time_limit_, end_time_)) {
+    if (settings_.interrupted && settings_.interrupted()) break;
+    if (!Tick()) break;
+  }
+  if (context_.course_done && failure_reason_.empty()) status_ = RunStatus::kCompleted;
+  trace_.Close();
+  timing_.Close();
+  run_files::WriteStepsCsv(run_files::RunFilePath(dir_, run_files::kStepsCsv), touchdowns_.rows());
+
+  const Clock::time_point loop_end = Clock::now();
+  RunOutcome outcome;
+  outcome.status = status_;
+  outcome.summary = Summary(Seconds(loop_end - wall_start_), Seconds(loop_end - loop_start));
+  WriteJson(run_files::RunFilePath(dir_, run_files::kRunJson), outcome.summary);
+  return outcome;
 }
 
-// Touchdown counts at which the run records its resident set size.
-bool IsMemoryCheckpoint(size_t touchdowns) {
-  return touchdowns == 10 || touchdowns == 50 || touchdowns % 100 == 0;
+// One control tick; false when the run ends in it.
+bool RunSimulation::Tick() {
+  // mj_step leaves M, the Jacobians and the contact forces one physics step older than
+  // qpos/qvel; recompute them so contact tracking and the controller see one state
+  // (physics.Step reuses what does not depend on the new ctrl). A non-finite state is
+  // caught before Forward's state checks would reset it silently; CheckStep reports
+  // such a reset too.
+  disturbances_.InjectDue(d_, faults_, context_.step);
+  if (const FaultEvent* fault = faults_.CheckState(m_, d_, context_.step)) {
+    return EndOnFault(*fault);
+  }
+  const double read_time = d_->time;
+  physics_.Forward(d_);
+  if (const FaultEvent* fault = faults_.CheckStep(m_, d_, read_time, context_.step)) {
+    return EndOnFault(*fault);
+  }
+  const ContactSummary contacts = monitor_.Read(m_, d_);
+  const HybridEvent event = tracker_.Update(d_->time, contacts);
+  if (event == HybridEvent::kTouchdown && !context_.course_done && !Touchdown(contacts)) {
+    return false;
+  }
+  context_.domain = tracker_.domain();
+  context_.stance = tracker_.stance();
+  context_.domain_start_time = tracker_.domain_start_time();
+  if (Fell(contacts)) return false;
+
+  ControlTick(contacts);
+  disturbances_.ApplyPushes(d_, faults_, context_.step);
+  const double tick_time = d_->time;
+  physics_.Step(d_, substeps_);
+  if (const FaultEvent* fault = faults_.CheckStep(m_, d_, tick_time, context_.step)) {
+    return EndOnFault(*fault);
+  }
+  if (settings_.progress && d_->time >= next_progress_) {
+    settings_.progress(d_->time, context_.step, planned_);
+    next_progress_ += 0.25;
+  }
+  return true;
+}
+
+// The touchdown of the foot that just landed: its steps.csv row, and the next step's
+// target. False when it missed its stone (which ends the run).
+bool RunSimulation::Touchdown(const ContactSummary& contacts) {
+  const Foot foot = tracker_.stance();
+  const int site = sole_site_[static_cast<size_t>(foot)];
+  const terrain::Stone& stone = course_.stones[static_cast<size_t>(context_.step)];
+  const Eigen::Vector2d sole = SoleXy(foot);
+  const FootContact& contact = contacts.feet[static_cast<size_t>(foot)];
+  run_files::StepRow row;
+  row.step = context_.step;
+  row.foot = ToCourseFoot(foot);
+  row.t = d_->time;
+  row.target_length = stone.target_length;
+  row.target_width = stone.target_width;
+  row.length = sole.x() - context_.stance_sole.x();
+  row.width = std::abs(sole.y() - context_.stance_sole.y());
+  row.length_error = sole.x() - stone.target.x();
+  row.width_error = sole.y() - stone.target.y();
+  row.within_tolerance = std::abs(row.length_error) <= stone.tolerance + 1e-9 &&
+                         std::abs(row.width_error) <= stone.tolerance + 1e-9;
+  row.on_stone = contact.surface == Surface::kStone && row.foot == stone.foot &&
+                 SoleOnPolygon(d_, site, course_.spec, stone.support_polygon);
+  touchdowns_.Add(row, ReadTouchdownState(m_, d_, pelvis_, site));
+  if (settings_.observer) settings_.observer->OnTouchdown(row);
+  if (!row.on_stone) {
+    return End(RunStatus::kMissedStone,
+               "touchdown of step " + std::to_string(row.step) + " not on its stone");
+  }
+  context_.stance_sole = sole;
+  ++context_.step;
+  if (context_.step == planned_) {
+    context_.course_done = true;
+    end_time_ = d_->time + settings_.settle_time;
+  } else {
+    AimAt(context_.step);
+  }
+  return true;
+}
+
+// True (and the run ends) when the pelvis is below the fall height, a body other than a
+// foot touches the world or a foot reached the pit floor.
+bool RunSimulation::Fell(const ContactSummary& contacts) {
+  const bool pit =
+      contacts.feet[0].surface == Surface::kPit || contacts.feet[1].surface == Surface::kPit;
+  const bool low = d_->xpos[3 * pelvis_ + 2] < settings_.fall_height;
+  if (!low && !contacts.body_touches_world && !pit) return false;
+  End(RunStatus::kFell, pit                          ? "a foot reached the pit floor"
+                        : contacts.body_touches_world ? "a body other than a foot hit the world"
+                                                      : "pelvis below fall height");
+  return true;
+}
+
+// The controller's tick, its torque sent, its trace row and its statistics.
+void RunSimulation::ControlTick(const ContactSummary& contacts) {
+  record_ = TickRecord{};
+  const long allocations_before = settings_.allocation_count ? settings_.allocation_count() : 0;
+  const Clock::time_point tick_start = Clock::now();
+  controller_->Tick(sensed_ ? sensed_->Sense(d_) : d_, context_, record_);
+  const Clock::time_point tick_end = Clock::now();
+  // Read before the statistics grow: their reallocations are the loop's, not the tick's.
+  const long allocations =
+      settings_.allocation_count ? settings_.allocation_count() - allocations_before : 0;
+  record_.tick_us = std::chrono::duration<double, std::micro>(tick_end - tick_start).count();
+  ticks_.AddTickTime(record_.tick_us, allocations);
+  faults_.SendTorque(m_, record_, d_, context_.step);
+  WriteTraceRow();
+  if (settings_.observer) settings_.observer->OnTick(d_, context_, record_);
+  faults_.Check(m_, d_, contacts, context_, record_);
+  ticks_.Add(m_, d_, context_, record_, settings_.control_period,
+             d_->xpos[3 * pelvis_] - start_x_);
+}
+
+void RunSimulation::WriteTraceRow() {
+  run_files::TraceRow row;
+  row.t = d_->time;
+  row.domain = ToString(context_.domain);
+  row.stance = ToString(context_.stance);
+  row.tau = record_.tau;
+  row.qpos = d_->qpos;
+  row.qvel = d_->qvel;
+  row.ctrl = d_->ctrl;  // the torque sent, after SendTorque's checks
+  row.h = record_.h;
+  row.B = record_.B;
+  row.V = record_.V;
+  row.delta = record_.delta;
+  row.delta_gamma = record_.delta_gamma;
+  row.qp_status = record_.qp_status;
+  trace_.Write(row);
+  timing_.Write({d_->time, record_.qp_status, record_.qp_us, record_.tick_us});
+}
+
+bool RunSimulation::End(RunStatus status, const std::string& reason) {
+  status_ = status;
+  failure_reason_ = reason;
+  failure_time_ = d_->time;
+  return false;
+}
+
+// A non-finite state ends the run (status fell) with the fault as its failure; the run's
+// time is the fault's (a MuJoCo reset would have put it back to 0).
+bool RunSimulation::EndOnFault(const FaultEvent& fault) {
+  status_ = RunStatus::kFell;
+  failure_reason_ = fault.kind + ": " + fault.detail;
+  failure_time_ = fault.t;
+  d_->time = fault.t;
+  return false;
+}
+
+nlohmann::json RunSimulation::Summary(double simulate_wall_s, double loop_wall_s) const {
+  nlohmann::json j = ScenarioChoicesJson(scenario_);
+  j["controller"] = controller_->name();
+  j["controller_settings"] = controller_->settings();
+  j["barrier_activity"] = ticks_.BarrierActivityJson();
+  j["effort"] = ticks_.EffortJson(mj_getTotalmass(m_) * -m_->opt.gravity[2]);
+  j["limit_cycle"] = touchdowns_.LimitCycleJson();
+  j["memory"] = touchdowns_.MemoryJson();
+  j["qp"] = ticks_.QpJson();
+  j["control_tick"] = ticks_.ControlTickJson(static_cast<bool>(settings_.allocation_count));
+  j["versions"] = {{"stonewalk", STONEWALK_VERSION}, {"mujoco", mj_versionString()}};
+  j["faults"] = faults_.ToJson();
+
+  run_files::RunJsonFields fields;
+  fields.status = ToString(status_);
+  fields.scenario = scenario_.name;
+  fields.seed = scenario_.terrain.seed;
+  fields.vd = scenario_.walk.speed;
+  fields.render = {scenario_.render.width, scenario_.render.height, scenario_.render.fps};
+  fields.counts = {planned_, static_cast<int>(touchdowns_.rows().size()),
+                   touchdowns_.within_tolerance(), touchdowns_.on_stone(), ticks_.ticks()};
+  fields.barrier_min = ticks_.barrier_min();  // infinite (written null) where never active
+  fields.qp_failures = ticks_.qp_failures();
+  fields.simulated_time_s = d_->time;
+  if (!failure_reason_.empty()) {
+    fields.failure = run_files::RunFailure{failure_reason_, context_.step, failure_time_};
+  }
+  fields.timings = {{"simulate_wall_s", simulate_wall_s}, {"loop_wall_s", loop_wall_s}};
+  run_files::SetRunJsonFields(fields, j);
+  return j;
 }
 
 }  // namespace
@@ -119,374 +470,11 @@ terrain::CourseSpec CourseSpecFor(const Scenario& scenario) {
 
 RunOutcome SimulateRun(const Scenario& scenario, const RunSettings& settings,
                        const ControllerFactory& make_controller, const std::string& dir) {
-  namespace fs = std::filesystem;
-  if (!fs::exists(settings.robot_xml)) {
+  if (!std::filesystem::exists(settings.robot_xml)) {
     throw InputError(settings.robot_xml, 0, "model", "model file not found");
   }
-  const auto wall_start = std::chrono::steady_clock::now();
-
-  // The course and the exact scene that is simulated.
-  const terrain::Course course = terrain::GenerateCourse(CourseSpecFor(scenario));
-  const terrain::MjcfFragments stones = terrain::StonesToMjcf(course);
-  const std::string scene_path = (fs::path(dir) / "scene.xml").string();
-  {
-    std::ofstream(scene_path, std::ios::binary)
-        << ComposeSceneXml(settings.robot_xml, stones.assets, stones.worldbody, false);
-  }
-  WriteJson((fs::path(dir) / "stones.json").string(), run_files::StonesToJson(course));
-  terrain::ExportCourseGlb(course, (fs::path(dir) / "course.glb").string());
-
-  ModelPtr model = LoadModel(scene_path);
-  // [model]: the world differs from the controller's model, which is loaded apart.
-  ModelPtr controller_model;
-  if (!scenario.model.nominal()) {
-    controller_model = LoadModel(scene_path);
-    ApplyModelMismatch(scenario.model, scenario.source, model.get());
-  }
-  const mjModel* m = model.get();
-  DataPtr data(mj_makeData(m));
-  mjData* d = data.get();
-  const int key = mj_name2id(m, mjOBJ_KEY, kStandKeyframe);
-  if (key < 0) throw InputError(settings.robot_xml, 0, "keyframe", "no keyframe 'stand'");
-  mj_resetDataKeyframe(m, d, key);
-  mj_forward(m, d);
-
-  const std::array<int, 2> sole_site = {mj_name2id(m, mjOBJ_SITE, "left_sole"),
-                                        mj_name2id(m, mjOBJ_SITE, "right_sole")};
-  const int pelvis = mj_name2id(m, mjOBJ_BODY, "pelvis");
-  const auto sole_xy = [&](Foot f) {
-    const mjtNum* p = d->site_xpos + 3 * sole_site[static_cast<size_t>(f)];
-    return Eigen::Vector2d(p[0], p[1]);
-  };
-
-  std::unique_ptr<Controller> controller =
-      make_controller(controller_model ? controller_model.get() : m, course);
-  // [sensing]: the controller reads a delayed, noisy state of its own model.
-  std::optional<SensedState> sensed;
-  if (!scenario.sensing.exact()) {
-    sensed.emplace(controller_model ? controller_model.get() : m, scenario.sensing, scenario.terrain.seed);
-  }
-  PhysicsTick physics(m);
-  ContactMonitor monitor(m);
-  FaultMonitor faults(m);
-  FaultInjector injector(m, scenario.injections, scenario.source);
-  // Step 0 is made by the foot of stone 0; the other foot stands.
-  const Foot first_swing = ToFoot(course.stones.front().foot);
-  HybridTracker tracker(Other(first_swing), HybridTrackerSettings{});
-  TraceWriter trace((fs::path(dir) / "trace.csv").string(),
-                    (fs::path(dir) / "timing.csv").string(), m);
-
-  if (settings.observer) settings.observer->OnStart(m);
-
-  StepContext context;
-  context.stance = tracker.stance();
-  context.tolerance = course.spec.tolerance;
-  context.walk_speed = scenario.walk.speed;
-  const auto aim_at = [&](int step) {
-    const size_t i = static_cast<size_t>(step);
-    context.target = course.stones[i].target;
-    context.has_next_target = i + 1 < course.stones.size();
-    if (context.has_next_target) context.next_target = course.stones[i + 1].target;
-  };
-  aim_at(0);
-  context.stance_sole = sole_xy(context.stance);
-
-  const int planned = static_cast<int>(course.stones.size());
-  const int substeps = std::max(1, static_cast<int>(std::lround(settings.control_period /
-                                                                m->opt.timestep)));
-  double time_limit = settings.initial_time_budget + settings.time_per_step * planned;
-  RunStatus status = RunStatus::kTimeout;
-  std::string failure_reason;
-  double failure_time = kNotApplicable;
-  double end_time = std::numeric_limits<double>::infinity();
-
-  std::vector<TouchdownRow> touchdowns;
-  std::vector<TouchdownState> touchdown_states;
-  // Per touchdown from the third, against the same foot's last one (two touchdowns before).
-  std::vector<double> pose_change, velocity_change;
-  nlohmann::json rss_kib = nlohmann::json::object();
-  std::vector<double> qp_times;
-  std::vector<double> tick_times;  // the controller's Tick, wall [µs]
-  long tick_allocations = 0;
-  int qp_failures = 0, ticks = 0;
-  // Ticks whose QP solution lay outside the torque limits before the clamp (more than
-  // round-off), and the largest excess [N·m].
-  int torque_clamped_ticks = 0;
-  double max_torque_excess = 0.0;
-  // Single-support ticks, those with an ECBF row active, and ticks with δγ ≠ 0.
-  int single_support_ticks = 0, barrier_active_ticks = 0, delta_gamma_ticks = 0;
-  // Effort while walking (start to the last touchdown): Σ‖u‖ over ticks and the
-  // mechanical work ∫ Σ|u_i q̇_i| dt of the motors (gear 1), for the cost of transport.
-  double torque_norm_sum = 0.0, motor_work = 0.0;
-  int effort_ticks = 0;
-  const double start_x = d->xpos[3 * pelvis];
-  double walked_x = 0.0;
-  std::array<double, 4> h_min;
-  h_min.fill(std::numeric_limits<double>::infinity());
-  double next_progress = 0.0;
-  TickRecord record;
-  const auto loop_start = std::chrono::steady_clock::now();
-  // A non-finite state ends the run (status fell) with the fault as its failure; the
-  // run's time is the fault's (a MuJoCo reset would have put it back to 0).
-  const auto end_on_fault = [&](const FaultEvent& fault) {
-    status = RunStatus::kFell;
-    failure_reason = fault.kind + ": " + fault.detail;
-    failure_time = fault.t;
-    d->time = fault.t;
-  };
-
-  while (d->time < std::min(time_limit, end_time)) {
-    if (settings.interrupted && settings.interrupted()) break;
-    // mj_step leaves M, the Jacobians and the contact forces one physics step older than
-    // qpos/qvel; recompute them so contact tracking and the controller see one state
-    // (physics.Step reuses what does not depend on the new ctrl). A non-finite state is
-    // caught before Forward's state checks would reset it silently; CheckStep reports
-    // such a reset too.
-    for (const std::string& what : injector.Apply(d)) {
-      faults.Record("injection", what, d->time, context.step);
-    }
-    if (const FaultEvent* fault = faults.CheckState(m, d, context.step)) {
-      end_on_fault(*fault);
-      break;
-    }
-    const double read_time = d->time;
-    physics.Forward(d);
-    if (const FaultEvent* fault = faults.CheckStep(m, d, read_time, context.step)) {
-      end_on_fault(*fault);
-      break;
-    }
-    const ContactSummary contacts = monitor.Read(m, d);
-    const HybridEvent event = tracker.Update(d->time, contacts);
-    if (event == HybridEvent::kTouchdown && !context.course_done) {
-      const Foot foot = tracker.stance();  // the foot that just landed
-      const terrain::Stone& stone = course.stones[static_cast<size_t>(context.step)];
-      const Eigen::Vector2d sole = sole_xy(foot);
-      const FootContact& fc = contacts.feet[static_cast<size_t>(foot)];
-      TouchdownRow row;
-      row.step = context.step;
-      row.foot = foot;
-      row.t = d->time;
-      row.target_length = stone.target_length;
-      row.target_width = stone.target_width;
-      row.length = sole.x() - context.stance_sole.x();
-      row.width = std::abs(sole.y() - context.stance_sole.y());
-      row.length_error = sole.x() - stone.target.x();
-      row.width_error = sole.y() - stone.target.y();
-      row.within_tolerance = std::abs(row.length_error) <= stone.tolerance + 1e-9 &&
-                             std::abs(row.width_error) <= stone.tolerance + 1e-9;
-      row.on_stone = fc.surface == Surface::kStone && foot == ToFoot(stone.foot) &&
-                     SoleOnPolygon(d, sole_site[static_cast<size_t>(foot)], course.spec,
-                                   stone.support_polygon);
-      touchdowns.push_back(row);
-      touchdown_states.push_back(
-          ReadTouchdownState(m, d, pelvis, sole_site[static_cast<size_t>(foot)]));
-      if (touchdown_states.size() >= 3) {
-        const TouchdownState& now = touchdown_states.back();
-        const TouchdownState& before = touchdown_states[touchdown_states.size() - 3];
-        pose_change.push_back(MaxAbsDifference(now.pose, before.pose));
-        velocity_change.push_back(MaxAbsDifference(now.velocity, before.velocity));
-      }
-      if (IsMemoryCheckpoint(touchdowns.size())) {
-        rss_kib[std::to_string(touchdowns.size())] = ResidentSetKib();
-      }
-      if (settings.observer) settings.observer->OnTouchdown(row);
-      if (!row.on_stone) {
-        status = RunStatus::kMissedStone;
-        failure_reason = "touchdown of step " + std::to_string(row.step) + " not on its stone";
-        failure_time = d->time;
-        break;
-      }
-      context.stance_sole = sole;
-      ++context.step;
-      if (context.step == planned) {
-        context.course_done = true;
-        end_time = d->time + settings.settle_time;
-      } else {
-        aim_at(context.step);
-      }
-    }
-    context.domain = tracker.domain();
-    context.stance = tracker.stance();
-    context.domain_start_time = tracker.domain_start_time();
-
-    const bool pit = contacts.feet[0].surface == Surface::kPit ||
-                     contacts.feet[1].surface == Surface::kPit;
-    if (d->xpos[3 * pelvis + 2] < settings.fall_height || contacts.body_touches_world || pit) {
-      status = RunStatus::kFell;
-      failure_reason = pit ? "a foot reached the pit floor"
-                           : contacts.body_touches_world ? "a body other than a foot hit the world"
-                                                         : "pelvis below fall height";
-      failure_time = d->time;
-      break;
-    }
-
-    record = TickRecord{};
-    const long allocations_before = settings.allocation_count ? settings.allocation_count() : 0;
-    const auto tick_start = std::chrono::steady_clock::now();
-    controller->Tick(sensed ? sensed->Sense(d) : d, context, record);
-    const auto tick_end = std::chrono::steady_clock::now();
-    // Read before tick_times grows: its reallocations are the loop's, not the tick's.
-    if (settings.allocation_count) {
-      tick_allocations += settings.allocation_count() - allocations_before;
-    }
-    record.tick_us = std::chrono::duration<double, std::micro>(tick_end - tick_start).count();
-    tick_times.push_back(record.tick_us);
-    faults.SendTorque(m, record, d, context.step);
-    trace.Write(d, context, record);
-    if (settings.observer) settings.observer->OnTick(d, context, record);
-    faults.Check(m, d, contacts, context, record);
-    ++ticks;
-    const std::string qp_status = record.qp_status;
-    if (qp_status == "ok") qp_times.push_back(record.qp_us);
-    if (qp_status != "ok" && qp_status != "none") ++qp_failures;
-    torque_clamped_ticks += record.torque_excess > 1e-6;
-    max_torque_excess = std::max(max_torque_excess, record.torque_excess);
-    for (size_t i = 0; i < 4; ++i) {
-      if (std::isfinite(record.h[i])) h_min[i] = std::min(h_min[i], record.h[i]);
-    }
-    if (!context.course_done) {
-      torque_norm_sum += record.ctrl.norm();
-      for (int i = 0; i < m->nu; ++i) {
-        const int joint = m->actuator_trnid[2 * i];
-        motor_work += std::abs(record.ctrl[i] * d->qvel[m->jnt_dofadr[joint]]) * settings.control_period;
-      }
-      ++effort_ticks;
-      walked_x = d->xpos[3 * pelvis] - start_x;
-    }
-    if (context.domain == Domain::kSingleSupport) {
-      ++single_support_ticks;
-      barrier_active_ticks += record.barriers_active > 0;
-    }
-    // δγ leaves 0 only when γd cannot be kept (eq. (24)); below 1e-9 is round-off.
-    delta_gamma_ticks += std::isfinite(record.delta_gamma) && std::abs(record.delta_gamma) > 1e-9;
-    // Scripted pushes ([[push]] in the scenario): a world-frame force at the pelvis.
-    mjtNum* pelvis_force = d->xfrc_applied + 6 * pelvis;
-    std::fill(pelvis_force, pelvis_force + 3, 0.0);
-    for (const Push& push : scenario.pushes) {
-      if (d->time >= push.t && d->time < push.t + push.duration) {
-        for (int k = 0; k < 3; ++k) pelvis_force[k] += push.force[static_cast<size_t>(k)];
-        char detail[96];
-        std::snprintf(detail, sizeof(detail), "%.0f %.0f %.0f N for %.3f s", push.force[0],
-                      push.force[1], push.force[2], push.duration);
-        faults.Record("push", detail, d->time, context.step);
-      }
-    }
-    const double tick_time = d->time;
-    physics.Step(d, substeps);
-    if (const FaultEvent* fault = faults.CheckStep(m, d, tick_time, context.step)) {
-      end_on_fault(*fault);
-      break;
-    }
-    if (settings.progress && d->time >= next_progress) {
-      settings.progress(d->time, context.step, planned);
-      next_progress += 0.25;
-    }
-  }
-  if (context.course_done && failure_reason.empty()) status = RunStatus::kCompleted;
-  trace.Close();
-  WriteSteps((fs::path(dir) / "steps.csv").string(), touchdowns);
-
-  const auto loop_end = std::chrono::steady_clock::now();
-  const double wall = std::chrono::duration<double>(loop_end - wall_start).count();
-  const double loop_wall = std::chrono::duration<double>(loop_end - loop_start).count();
-  int within = 0, on_stone = 0;
-  for (const auto& r : touchdowns) {
-    within += r.within_tolerance;
-    on_stone += r.on_stone;
-  }
-  const auto [qp_median, qp_p99] = MedianP99(qp_times);
-  nlohmann::json barrier_min = nlohmann::json::object();
-  for (size_t i = 0; i < 4; ++i) {
-    barrier_min["h" + std::to_string(i + 1)] =
-        std::isfinite(h_min[i]) ? nlohmann::json(h_min[i]) : nlohmann::json(nullptr);
-  }
-  RunOutcome outcome;
-  outcome.status = status;
-  nlohmann::json& j = outcome.summary;
-  j["status"] = ToString(status);
-  j["scenario"] = scenario.name;
-  j["scenario_source"] = scenario.source;
-  j["seed"] = scenario.terrain.seed;
-  j["controller"] = controller->name();
-  j["controller_settings"] = controller->settings();
-  j["reference"] = scenario.controller.reference == ReferenceKind::kLibrary ? "library"
-                   : scenario.controller.reference == ReferenceKind::kGait  ? "gait"
-                                                                            : "planned";
-  j["barriers"] = scenario.controller.barriers;
-  j["additions"] = {{"dcm_feedback", scenario.controller.dcm_feedback},
-                    {"swing_placement", scenario.controller.swing_placement}};
-  if (scenario.controller.reference == ReferenceKind::kLibrary) {
-    j["additions"]["phase_from_entry"] = scenario.controller.phase_from_entry;
-    j["additions"]["early_unload"] = scenario.controller.early_unload;
-    j["additions"]["transition_blend"] = scenario.controller.transition_blend;
-  }
-  j["model"] = {{"mass_scale", scenario.model.mass_scale},
-                {"friction", scenario.model.friction},
-                {"spring_stiffness_scale", scenario.model.spring_stiffness_scale},
-                {"torque_limit_scale", scenario.model.torque_limit_scale}};
-  j["sensing"] = {{"latency_ticks", scenario.sensing.latency_ticks},
-                  {"joint_noise", scenario.sensing.joint_noise},
-                  {"imu_noise", scenario.sensing.imu_noise}};
-  j["vd"] = scenario.walk.speed;
-  j["steps"] = scenario.walk.steps;
-  j["render"] = {{"width", scenario.render.width},
-                 {"height", scenario.render.height},
-                 {"fps", scenario.render.fps}};
-  j["counts"] = {{"steps_planned", planned},
-                 {"touchdowns", touchdowns.size()},
-                 {"within_tolerance", within},
-                 {"on_stone", on_stone},
-                 {"ticks", ticks}};
-  j["barrier_min"] = barrier_min;
-  // Cost of transport: motor work over weight times distance (the pelvis's forward travel).
-  const double weight = mj_getTotalmass(m) * -m->opt.gravity[2];
-  j["effort"] = {{"mean_torque_norm", effort_ticks > 0 ? torque_norm_sum / effort_ticks : 0.0},
-                 {"motor_work_j", motor_work},
-                 {"distance_m", walked_x},
-                 {"cost_of_transport", walked_x > 0.05 ? motor_work / (weight * walked_x) : 0.0}};
-  j["barrier_activity"] = {
-      {"single_support_ticks", single_support_ticks},
-      {"active_ticks", barrier_active_ticks},
-      {"active_fraction", single_support_ticks > 0 ? static_cast<double>(barrier_active_ticks) / single_support_ticks : 0.0},
-      {"delta_gamma_nonzero_ticks", delta_gamma_ticks}};
-  // Max-abs change of the touchdown pose [m, rad] and velocity [m/s, rad/s] from the same
-  // foot's last touchdown (ReadTouchdownState): per touchdown from the third, and the
-  // largest of the last ten.
-  j["limit_cycle"] = {{"touchdown_pose_change", pose_change},
-                      {"touchdown_velocity_change", velocity_change},
-                      {"max_pose_change_last_10", MaxOfLastTen(pose_change)},
-                      {"max_velocity_change_last_10", MaxOfLastTen(velocity_change)}};
-  j["memory"] = {{"rss_kib_at_touchdown", rss_kib}, {"rss_kib_at_end", ResidentSetKib()}};
-  j["qp"] = {{"solves", qp_times.size()},
-             {"failures", qp_failures},
-             {"torque_clamped_ticks", torque_clamped_ticks},
-             {"max_torque_excess_nm", max_torque_excess},
-             {"median_us", qp_median},
-             {"p99_us", qp_p99},
-             {"max_us", qp_times.empty() ? 0.0
-                                         : *std::max_element(qp_times.begin(), qp_times.end())}};
-  const auto [tick_median, tick_p99] = MedianP99(tick_times);
-  j["control_tick"] = {
-      {"median_us", tick_median},
-      {"p99_us", tick_p99},
-      {"max_us", tick_times.empty() ? 0.0
-                                    : *std::max_element(tick_times.begin(), tick_times.end())},
-      {"over_1ms", std::count_if(tick_times.begin(), tick_times.end(), [](double us) { return us > 1000.0; })},
-      {"allocations_per_tick",
-       settings.allocation_count && ticks > 0
-           ? nlohmann::json(static_cast<double>(tick_allocations) / ticks)
-           : nlohmann::json(nullptr)}};
-  j["simulated_time_s"] = d->time;
-  j["timings"] = {{"simulate_wall_s", wall}, {"loop_wall_s", loop_wall}};
-  j["versions"] = {{"stonewalk", STONEWALK_VERSION}, {"mujoco", mj_versionString()}};
-  j["failure"] = failure_reason.empty()
-                     ? nlohmann::json(nullptr)
-                     : nlohmann::json{{"reason", failure_reason},
-                                      {"step", context.step},
-                                      {"t", failure_time}};
-  j["faults"] = faults.ToJson();
-  WriteJson((fs::path(dir) / "run.json").string(), j);
-  return outcome;
+  RunSimulation run(scenario, settings, make_controller, dir);
+  return run.Run();
 }
 
 }  // namespace stonewalk

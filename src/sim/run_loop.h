@@ -1,9 +1,10 @@
 // The closed-loop simulation of one scenario: builds the course and the scene,
 // simulates the robot under a controller at 1 kHz (physics at the model's timestep),
-// tracks domains and touchdowns from the simulated contact, detects falls and missed
-// stones, and writes scene.xml, stones.json, course.glb, trace.csv, steps.csv and
-// run.json into a directory. Video and report are made from these files (or, for the
-// video, beside the simulation by a RunObserver that sees the same values).
+// applies the scenario's pushes and injections, tracks domains and touchdowns from the
+// simulated contact, detects falls and missed stones, and writes scene.xml, stones.json,
+// course.glb, trace.csv, timing.csv, steps.csv and run.json into a directory (through
+// run_files/). Video and report are made from these files (or, for the video, beside the
+// simulation by a RunObserver that sees the same values).
 #pragma once
 
 #include <functional>
@@ -12,8 +13,8 @@
 #include <string>
 
 #include "core/scenario.h"
+#include "run_files/steps_csv.h"
 #include "sim/controller.h"
-#include "sim/trace_writer.h"
 #include "terrain/course.h"
 
 namespace stonewalk {
@@ -30,7 +31,7 @@ class RunObserver {
   // scene.xml and stones.json are in the run directory; `m` is the simulated model.
   virtual void OnStart(const mjModel* m) = 0;
   // A touchdown, as steps.csv will hold it; before the trace row of its tick.
-  virtual void OnTouchdown(const TouchdownRow& row) = 0;
+  virtual void OnTouchdown(const run_files::StepRow& row) = 0;
   // A tick, right after its trace.csv row was written.
   virtual void OnTick(const mjData* d, const StepContext& context, const TickRecord& record) = 0;
 };

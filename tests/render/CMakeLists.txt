@@ -3,7 +3,7 @@
 add_library(stonewalk_render_fixture STATIC render_fixture.cc)
 target_include_directories(stonewalk_render_fixture PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(stonewalk_render_fixture
-  PUBLIC stonewalk_sim stonewalk_terrain stonewalk_model stonewalk_core
+  PUBLIC stonewalk_run_files stonewalk_terrain stonewalk_model stonewalk_core
   PRIVATE stonewalk_flags)
 
 stonewalk_test(render_tests
