@@ -14,5 +14,6 @@ add_library(stonewalk_render STATIC
   video_writer.cc)
 target_include_directories(stonewalk_render PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(stonewalk_render
-  PUBLIC mujoco::mujoco ${OpenCV_LIBS} stonewalk_core stonewalk_model nlohmann_json::nlohmann_json
+  PUBLIC mujoco::mujoco ${OpenCV_LIBS} stonewalk_core stonewalk_model stonewalk_run_files
+         nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::OSMESA Threads::Threads stonewalk_flags)

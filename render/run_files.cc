@@ -3,132 +3,76 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <limits>
 
-#include "core/csv.h"
 #include "core/error.h"
-#include "core/json_file.h"
+#include "run_files/run_json.h"
+#include "run_files/run_paths.h"
+#include "run_files/steps_csv.h"
+#include "run_files/stones_json.h"
+#include "run_files/trace_csv.h"
 
 namespace stonewalk {
 namespace {
 
 namespace fs = std::filesystem;
 
+// The rows the renderer replays: t, qpos, domain, stance and h1..h4 of trace.csv.
 TraceSamples ReadTrace(const std::string& path, int nq) {
-  const CsvTable table = ReadCsv(path);
+  run_files::TraceData data = run_files::ReadTraceCsv(path);
+  if (data.rows() == 0) throw InputError(path, 0, "", "no rows");
+  if (data.shape.nq != nq) {
+    throw InputError(path, 1, "qpos" + std::to_string(data.shape.nq),
+                     "the trace has " + std::to_string(data.shape.nq) +
+                         " qpos columns, the scene's model nq = " + std::to_string(nq));
+  }
   TraceSamples trace;
   trace.nq = nq;
-  trace.t = table.numbers("t");
-  const size_t rows = table.rows.size();
-  if (rows == 0) throw InputError(path, 0, "", "no rows");
-  std::vector<int> qpos_columns;
-  for (int i = 0; i < nq; ++i) qpos_columns.push_back(table.column("qpos" + std::to_string(i)));
-  const int stance = table.column("stance");
-  const int domain = table.column("domain");
-  std::array<int, 4> barrier_columns{};
-  for (int k = 0; k < 4; ++k) barrier_columns[k] = table.column("h" + std::to_string(k + 1));
-
-  trace.qpos.resize(rows * static_cast<size_t>(nq));
-  trace.stance.resize(rows);
-  trace.domain.resize(rows);
-  trace.barriers.resize(rows);
-  for (size_t r = 0; r < rows; ++r) {
-    if (r > 0 && !(trace.t[r] >= trace.t[r - 1])) {
-      throw InputError(path, CsvTable::line_of(r), "t", "time does not increase");
-    }
-    for (int i = 0; i < nq; ++i) {
-      trace.qpos[r * static_cast<size_t>(nq) + static_cast<size_t>(i)] =
-          table.number(r, qpos_columns[static_cast<size_t>(i)]);
-    }
-    trace.stance[r] = std::string(table.rows[r][static_cast<size_t>(stance)]);
-    trace.domain[r] = std::string(table.rows[r][static_cast<size_t>(domain)]);
-    for (int k = 0; k < 4; ++k) {
-      // An inactive barrier may be written as an empty field.
-      const bool empty = table.rows[r][static_cast<size_t>(barrier_columns[k])].empty();
-      trace.barriers[r][k] =
-          empty ? std::numeric_limits<double>::quiet_NaN() : table.number(r, barrier_columns[k]);
-    }
+  trace.t = std::move(data.t);
+  trace.qpos = std::move(data.qpos);
+  trace.domain = std::move(data.domain);
+  trace.stance = std::move(data.stance);
+  trace.barriers.resize(trace.t.size());
+  for (size_t r = 0; r < trace.t.size(); ++r) {
+    for (size_t k = 0; k < 4; ++k) trace.barriers[r][k] = data.h[k][r];
   }
   return trace;
 }
 
-std::array<double, 2> Pair(const nlohmann::json& value, const std::string& path,
-                           const std::string& key) {
-  if (!value.is_array() || value.size() < 2) throw InputError(path, 0, key, "expected [x, y]");
-  return {value[0].get<double>(), value[1].get<double>()};
-}
-
-std::array<double, 3> Triple(const nlohmann::json& value, const std::string& path,
-                             const std::string& key) {
-  if (!value.is_array() || value.size() < 3) throw InputError(path, 0, key, "expected [x, y, z]");
-  return {value[0].get<double>(), value[1].get<double>(), value[2].get<double>()};
-}
-
 std::vector<StoneWindow> ReadStones(const std::string& path) {
-  const nlohmann::json root = ReadJson(path);
-  if (!root.is_object() || !root.contains("stones") || !root["stones"].is_array()) {
-    throw InputError(path, 0, "stones", "expected an object with an array 'stones'");
-  }
+  const terrain::Course course = run_files::ReadStonesJson(path);
   std::vector<StoneWindow> stones;
-  for (const auto& item : root["stones"]) {
-    try {
-      StoneWindow stone;
-      stone.index = item.at("index").get<int>();
-      stone.foot = item.at("foot").get<std::string>();
-      stone.target = Pair(item.at("target"), path, "target");
-      stone.tolerance = item.at("tolerance").get<double>();
-      stone.top_z = item.at("top_z").get<double>();
-      stone.center = Triple(item.at("center"), path, "center");
-      stone.half_size = Triple(item.at("half_size"), path, "half_size");
-      stones.push_back(stone);
-    } catch (const nlohmann::json::exception& error) {
-      throw InputError(path, 0, "stones[" + std::to_string(stones.size()) + "]", error.what());
-    }
+  for (const terrain::Stone& stone : course.stones) {
+    StoneWindow window;
+    window.index = stone.index;
+    window.foot = terrain::FootName(stone.foot);
+    window.target = {stone.target.x(), stone.target.y()};
+    window.tolerance = stone.tolerance;
+    window.top_z = stone.top_z;
+    window.center = {stone.center.x(), stone.center.y(), stone.center.z()};
+    window.half_size = {stone.half_size.x(), stone.half_size.y(), stone.half_size.z()};
+    stones.push_back(window);
   }
   return stones;
 }
 
 std::vector<Touchdown> ReadTouchdowns(const std::string& path) {
-  const CsvTable table = ReadCsv(path);
-  const int step = table.column("step");
-  const int foot = table.column("foot");
-  const int t = table.column("t");
   std::vector<Touchdown> touchdowns;
-  for (size_t r = 0; r < table.rows.size(); ++r) {
-    Touchdown touchdown;
-    touchdown.step = static_cast<int>(table.number(r, step));
-    touchdown.foot = std::string(table.rows[r][static_cast<size_t>(foot)]);
-    touchdown.t = table.number(r, t);
-    touchdowns.push_back(touchdown);
+  for (const run_files::StepRow& row : run_files::ReadStepsCsv(path)) {
+    touchdowns.push_back(Touchdown{row.step, terrain::FootName(row.foot), row.t});
   }
   return touchdowns;
 }
 
 // Title and format from run.json, when the run has one.
 void ReadRunJson(const std::string& run_dir, RunFiles& run) {
-  const fs::path run_json = fs::path(run_dir) / "run.json";
+  const std::string path = run_files::RunFilePath(run_dir, run_files::kRunJson);
   std::string name = fs::path(run_dir).lexically_normal().filename().string();
   if (name.empty()) name = fs::path(run_dir).lexically_normal().parent_path().filename().string();
   run.title = name;
-  if (!fs::exists(run_json)) return;
-  const std::string path = run_json.string();
-  const nlohmann::json root = ReadJson(path);
-  if (!root.is_object()) throw InputError(path, 0, "", "expected a JSON object");
-  try {
-    if (root.contains("scenario")) run.title = root["scenario"].get<std::string>();
-    if (root.contains("seed")) run.title = RunTitle(run.title, root["seed"].get<long long>());
-  } catch (const nlohmann::json::exception& error) {
-    throw InputError(path, 0, "scenario/seed", error.what());
-  }
-  if (!root.contains("render")) return;
-  try {
-    const nlohmann::json& render = root.at("render");
-    run.format.width = render.value("width", run.format.width);
-    run.format.height = render.value("height", run.format.height);
-    run.format.fps = render.value("fps", run.format.fps);
-  } catch (const nlohmann::json::exception& error) {
-    throw InputError(path, 0, "render", error.what());
-  }
+  if (!fs::exists(path)) return;
+  const run_files::RunJson run_json = run_files::RunJson::Read(path);
+  run.title = RunTitle(run_json.scenario(), run_json.seed());
+  run.format = run_json.render();
   const VideoFormat& f = run.format;
   if (f.width <= 0 || f.height <= 0 || f.width % 2 != 0 || f.height % 2 != 0 || !(f.fps > 0.0) ||
       !std::isfinite(f.fps)) {
@@ -148,21 +92,19 @@ std::string RunTitle(const std::string& scenario, long long seed) {
 }
 
 RunFiles LoadRunSetup(const std::string& run_dir) {
-  const fs::path dir(run_dir);
-  if (!fs::is_directory(dir)) throw InputError(run_dir, 0, "", "not a run directory");
+  if (!fs::is_directory(run_dir)) throw InputError(run_dir, 0, "", "not a run directory");
   RunFiles run;
   run.dir = run_dir;
-  run.model = LoadModel((dir / "scene.xml").string());
+  run.model = LoadModel(run_files::RunFilePath(run_dir, run_files::kSceneXml));
   run.trace.nq = run.model->nq;
-  run.stones = ReadStones((dir / "stones.json").string());
+  run.stones = ReadStones(run_files::RunFilePath(run_dir, run_files::kStonesJson));
   return run;
 }
 
 RunFiles LoadRun(const std::string& run_dir) {
-  const fs::path dir(run_dir);
   RunFiles run = LoadRunSetup(run_dir);
-  run.trace = ReadTrace((dir / "trace.csv").string(), run.model->nq);
-  run.touchdowns = ReadTouchdowns((dir / "steps.csv").string());
+  run.trace = ReadTrace(run_files::RunFilePath(run_dir, run_files::kTraceCsv), run.model->nq);
+  run.touchdowns = ReadTouchdowns(run_files::RunFilePath(run_dir, run_files::kStepsCsv));
   ReadRunJson(run_dir, run);
   return run;
 }

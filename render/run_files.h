@@ -1,4 +1,4 @@
-// What the renderer reads from a run directory (docs/method.md §7): the simulated MJCF
+// What the renderer reads from a run directory (through run_files/): the simulated MJCF
 // (scene.xml), the joint trajectory (trace.csv qpos and barrier columns), the stones'
 // foothold windows (stones.json) and the touchdowns (steps.csv); run.json is optional
 // and gives the video's title (scenario, seed) and format (its "render" object).
@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "model/model.h"
+#include "run_files/run_json.h"
 
 namespace stonewalk {
 
@@ -51,11 +52,7 @@ struct TraceSamples {
 };
 
 // The scenario's [render] settings as run.json records them.
-struct VideoFormat {
-  int width = 1280;
-  int height = 720;
-  double fps = 30.0;
-};
+using VideoFormat = run_files::VideoFormat;
 
 struct RunFiles {
   std::string dir;

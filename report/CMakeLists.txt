@@ -8,5 +8,5 @@ add_library(stonewalk_report STATIC
   run_data.cc)
 target_include_directories(stonewalk_report PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(stonewalk_report
-  PUBLIC stonewalk_core nlohmann_json::nlohmann_json
+  PUBLIC stonewalk_core stonewalk_run_files nlohmann_json::nlohmann_json
   PRIVATE mgl OpenMP::OpenMP_CXX stonewalk_flags)

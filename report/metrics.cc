@@ -58,7 +58,7 @@ RunMetrics ComputeMetrics(const RunData& run) {
     target_lengths.push_back(step.target_length);
     target_widths.push_back(step.target_width);
   }
-  m.falls = run.info.falls_reported >= 0 ? run.info.falls_reported : m.status == "fell" ? 1 : 0;
+  m.falls = m.status == "fell" ? 1 : 0;  // a fall ends the run
   m.failure_reason = run.info.failure_reason;
   std::tie(m.length_error_max, m.length_error_mean) = AbsMaxMean(figures.length_error);
   std::tie(m.width_error_max, m.width_error_mean) = AbsMaxMean(figures.width_error);

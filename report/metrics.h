@@ -20,7 +20,7 @@ struct RunMetrics {
   int planned_steps = 0;  // stones in stones.json
   int steps = 0;          // touchdowns in steps.csv
   int missed_stones = 0;  // touchdowns with on_stone = 0
-  // run.json's fall count when written; else 1 when the run's status is "fell".
+  // 1 when run.json's status is "fell" (a fall ends the run), else 0.
   int falls = 0;
   std::string failure_reason;  // run.json "failure"."reason", empty if none
   // Placement errors |achieved - target|, m; NaN without touchdowns.

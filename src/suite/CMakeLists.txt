@@ -7,5 +7,5 @@ add_library(stonewalk_suite STATIC
   suite_summary.cc)
 target_include_directories(stonewalk_suite PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(stonewalk_suite
-  PUBLIC stonewalk_core nlohmann_json::nlohmann_json
+  PUBLIC stonewalk_core stonewalk_run_files nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus stonewalk_flags)

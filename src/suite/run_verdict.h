@@ -5,23 +5,17 @@
 #pragma once
 
 #include <functional>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "run_files/run_json.h"
+#include "run_files/steps_csv.h"
 
 namespace stonewalk {
 
 // A barrier minimum below this fails the run [m].
 constexpr double kBarrierFloor = -1e-3;
-
-// One row of steps.csv, as far as the verdict needs it.
-struct TouchdownCheck {
-  int step = 0;
-  double t = 0.0;
-  bool on_stone = false;
-  bool within_tolerance = false;
-};
 
 struct RunVerdict {
   bool passed = false;
@@ -32,15 +26,17 @@ struct RunVerdict {
 
 // Judges a run from its run.json and steps.csv rows. `first_barrier_breach` is asked,
 // only when a barrier minimum is below the floor, for the time it first was (NaN when
-// unknown); the step follows from the touchdowns before it.
-RunVerdict JudgeRun(const nlohmann::json& run, const std::vector<TouchdownCheck>& touchdowns,
+// unknown); the step follows from the touchdowns before it. Throws InputError naming
+// run.json and the key when a field it needs is missing.
+RunVerdict JudgeRun(const run_files::RunJson& run,
+                    const std::vector<run_files::StepRow>& touchdowns,
                     const std::function<double()>& first_barrier_breach = {});
 
 // JudgeRun on a run directory's run.json, steps.csv and (for a barrier breach) trace.csv.
 // Throws InputError naming a missing or malformed file.
 RunVerdict JudgeRunDirectory(const std::string& run_dir);
 
-// The touchdown rows of a run directory's steps.csv.
-std::vector<TouchdownCheck> ReadTouchdownChecks(const std::string& steps_csv);
+// The first tick of a run directory's trace.csv with a barrier below the floor [s], or NaN.
+double FirstBarrierBreach(const std::string& run_dir);
 
 }  // namespace stonewalk

@@ -5,9 +5,8 @@
 #include <filesystem>
 #include <map>
 
-#include "core/csv.h"
 #include "core/error.h"
-#include "core/json_file.h"
+#include "run_files/run_paths.h"
 #include "suite/run_verdict.h"
 
 namespace stonewalk {
@@ -38,35 +37,35 @@ bool IsFile(const fs::path& path) {
 }  // namespace
 
 nlohmann::json RunEntry(const SuiteRun& run, const std::string& run_dir, double wall_s) {
-  const fs::path dir(run_dir);
-  const nlohmann::json summary = ReadJson((dir / "run.json").string());
-  const RunVerdict verdict = JudgeRunDirectory(run_dir);
-  const CsvTable steps = ReadCsv((dir / "steps.csv").string());
-  const int length_error = steps.column("length_error"), width_error = steps.column("width_error");
+  using run_files::RunFilePath;
+  const run_files::RunJson summary =
+      run_files::RunJson::Read(RunFilePath(run_dir, run_files::kRunJson));
+  const std::vector<run_files::StepRow> steps =
+      run_files::ReadStepsCsv(RunFilePath(run_dir, run_files::kStepsCsv));
+  const RunVerdict verdict =
+      JudgeRun(summary, steps, [&] { return FirstBarrierBreach(run_dir); });
   double length_max = NAN, width_max = NAN;
-  for (size_t row = 0; row < steps.rows.size(); ++row) {
-    const double l = std::abs(steps.number(row, length_error));
-    const double w = std::abs(steps.number(row, width_error));
+  for (const run_files::StepRow& step : steps) {
+    const double l = std::abs(step.length_error);
+    const double w = std::abs(step.width_error);
     length_max = std::isnan(length_max) ? l : std::max(length_max, l);
     width_max = std::isnan(width_max) ? w : std::max(width_max, w);
   }
-  double barrier_min = NAN;
-  for (const auto& [name, value] : summary["barrier_min"].items()) {
-    if (value.is_number()) barrier_min = std::fmin(barrier_min, value.get<double>());
-  }
-  const nlohmann::json& counts = summary["counts"];
+  double barrier_min = NAN;  // fmin skips the barriers never active (NaN)
+  for (const double h : summary.barrier_min()) barrier_min = std::fmin(barrier_min, h);
+  const run_files::RunCounts counts = summary.counts();
   nlohmann::json entry = BaseEntry(run, wall_s);
-  entry["status"] = summary.value("status", "");
+  entry["status"] = summary.status();
   entry["passed"] = verdict.passed;
-  entry["steps_planned"] = counts.value("steps_planned", 0);
-  entry["touchdowns"] = counts.value("touchdowns", 0);
-  entry["on_stone"] = counts.value("on_stone", 0);
-  entry["within_tolerance"] = counts.value("within_tolerance", 0);
-  entry["qp_failures"] = summary["qp"].value("failures", 0);
+  entry["steps_planned"] = counts.steps_planned;
+  entry["touchdowns"] = counts.touchdowns;
+  entry["on_stone"] = counts.on_stone;
+  entry["within_tolerance"] = counts.within_tolerance;
+  entry["qp_failures"] = summary.qp_failures();
   entry["barrier_min"] = NumberOrNull(barrier_min);
   entry["placement_error_max"] = {{"length", NumberOrNull(length_max)},
                                   {"width", NumberOrNull(width_max)}};
-  entry["simulated_time_s"] = summary.value("simulated_time_s", 0.0);
+  entry["simulated_time_s"] = summary.simulated_time_s();
   entry["failure"] =
       verdict.passed
           ? nlohmann::json(nullptr)
@@ -74,6 +73,7 @@ nlohmann::json RunEntry(const SuiteRun& run, const std::string& run_dir, double 
                 {"reason", verdict.reason},
                 {"step", verdict.step ? nlohmann::json(*verdict.step) : nlohmann::json(nullptr)},
                 {"t", verdict.t ? NumberOrNull(*verdict.t) : nlohmann::json(nullptr)}};
+  const fs::path dir(run_dir);
   entry["files"] = {{"report", IsFile(dir / "report.html")},
                     {"video", IsFile(dir / "video.mp4")},
                     {"strip", IsFile(dir / "strip.png")}};

@@ -2,87 +2,110 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
-#include <nlohmann/json.hpp>
+#include <sstream>
 
-#include "core/csv.h"
 #include "core/json_file.h"
+#include "run_files/run_json.h"
+#include "run_files/run_paths.h"
+#include "run_files/steps_csv.h"
+#include "run_files/stones_json.h"
+#include "run_files/timing_csv.h"
+#include "run_files/trace_csv.h"
 
 namespace stonewalk::testing {
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using run_files::RunFilePath;
 
 constexpr int kNq = 24;
 constexpr int kNv = 23;
 constexpr int kNu = 15;
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kStepLength = 0.366;
-constexpr double kHalfWidth = 0.1165;
+constexpr double kStepWidth = 0.233;
 
-std::vector<std::string> TraceHeader() {
-  std::vector<std::string> header = {"t", "domain", "stance", "tau"};
-  for (int i = 0; i < kNq; ++i) header.push_back("qpos" + std::to_string(i));
-  for (int i = 0; i < kNv; ++i) header.push_back("qvel" + std::to_string(i));
-  for (int i = 0; i < kNu; ++i) header.push_back("ctrl" + std::to_string(i));
-  for (const char* name : {"h1", "h2", "h3", "h4", "B1", "B2", "B3", "B4", "V", "delta",
-                           "delta_gamma", "qp_status", "qp_us"}) {
-    header.emplace_back(name);
-  }
-  return header;
-}
-
-void WriteStones(const fs::path& dir, int count) {
-  json stones = json::array();
-  for (int k = 0; k < count; ++k) {
-    const double x = kStepLength * (k + 1);
-    const double y = k % 2 == 0 ? kHalfWidth : -kHalfWidth;
-    stones.push_back(
-        {{"index", k},
-         {"foot", k % 2 == 0 ? "left" : "right"},
-         {"target", {x, y}},
-         {"tolerance", 0.025},
-         {"top_z", 0.0},
-         {"top_polygon",
-          {{x - 0.2, y - 0.1}, {x + 0.2, y - 0.1}, {x + 0.2, y + 0.1}, {x - 0.2, y + 0.1}}},
-         {"center", {x, y, -0.25}},
-         {"half_size", {0.2, 0.1, 0.25}},
-         {"target_length", kStepLength},
-         {"target_width", 2 * kHalfWidth}});
-  }
-  WriteJson((dir / "stones.json").string(), json{{"stones", stones}});
+// `count` stones at the nominal step, left foot first: targets (0.366 (k + 1), ±0.1165).
+void WriteStones(const std::string& dir, int count) {
+  terrain::CourseSpec spec;
+  spec.steps = count;
+  spec.targets = {{kStepLength, kStepWidth}};
+  run_files::WriteStonesJson(RunFilePath(dir, run_files::kStonesJson),
+                             terrain::GenerateCourse(spec));
 }
 
 // The trace's fixed joint posture plus the signals each figure shows.
-void WritePose(CsvWriter& csv, double t) {
+struct Pose {
+  std::array<double, kNq> qpos{};
+  std::array<double, kNv> qvel{};
+};
+
+Pose PoseAt(double t) {
   const double w = 2 * kPi;  // one gait cycle per second
-  for (int i = 0; i < kNq; ++i) {
-    double q = 0;
-    if (i == 0) q = 0.6 * t;
-    if (i == 2) q = 0.95;
-    if (i == 3) q = 1.0;
-    if (i == 12) q = -0.3 + 0.25 * std::sin(w * t);
-    if (i == 13) q = 0.5 + 0.3 * std::sin(w * t + 1.0);
-    if (i == 14) q = -0.2 + 0.1 * std::sin(w * t);
-    if (i == 20) q = 0.5 + 0.3 * std::sin(w * t + 1.0 + kPi);
-    csv.field(q);
+  Pose pose;
+  pose.qpos[0] = 0.6 * t;
+  pose.qpos[2] = 0.95;
+  pose.qpos[3] = 1.0;
+  pose.qpos[12] = -0.3 + 0.25 * std::sin(w * t);
+  pose.qpos[13] = 0.5 + 0.3 * std::sin(w * t + 1.0);
+  pose.qpos[14] = -0.2 + 0.1 * std::sin(w * t);
+  pose.qpos[20] = 0.5 + 0.3 * std::sin(w * t + 1.0 + kPi);
+  pose.qvel[0] = 0.6 + 0.08 * std::sin(2 * w * t);
+  pose.qvel[12] = 0.3 * w * std::cos(w * t + 1.0);
+  pose.qvel[19] = 0.3 * w * std::cos(w * t + 1.0 + kPi);
+  return pose;
+}
+
+// run.json with the fields the report reads.
+run_files::RunJsonFields RunFields(const std::string& status, const std::string& scenario,
+                                   int seed, const run_files::RunCounts& counts,
+                                   double simulate_wall_s) {
+  run_files::RunJsonFields fields;
+  fields.status = status;
+  fields.scenario = scenario;
+  fields.seed = static_cast<std::uint64_t>(seed);
+  fields.vd = 0.6;
+  fields.counts = counts;
+  fields.simulated_time_s = counts.ticks * 0.005;
+  fields.timings = {{"simulate_wall_s", simulate_wall_s}};
+  return fields;
+}
+
+void WriteRunJson(const std::string& dir, const run_files::RunJsonFields& fields) {
+  json run = json::object();
+  run_files::SetRunJsonFields(fields, run);
+  WriteJson(RunFilePath(dir, run_files::kRunJson), run);
+}
+
+// Blanks every "nan" field of the trace's data rows (a controller that leaves its
+// quantities empty instead).
+void BlankNotANumberFields(const std::string& path) {
+  std::ifstream in(path);
+  std::string text, line;
+  for (bool header = true; std::getline(in, line); header = false) {
+    if (!header) {
+      std::string blanked;
+      std::stringstream fields(line);
+      std::string field;
+      for (bool first = true; std::getline(fields, field, ','); first = false) {
+        blanked += (first ? "" : ",") + (field == "nan" ? std::string() : field);
+      }
+      if (!line.empty() && line.back() == ',') blanked += ',';
+      line = blanked;
+    }
+    text += line + "\n";
   }
-  for (int i = 0; i < kNv; ++i) {
-    double v = 0;
-    if (i == 0) v = 0.6 + 0.08 * std::sin(2 * w * t);
-    if (i == 12) v = 0.3 * w * std::cos(w * t + 1.0);
-    if (i == 19) v = 0.3 * w * std::cos(w * t + 1.0 + kPi);
-    csv.field(v);
-  }
+  in.close();
+  std::ofstream(path, std::ios::trunc) << text;
 }
 
 }  // namespace
 
 SyntheticRun WriteSyntheticRun(const std::string& dir_name, const std::string& scenario) {
-  const fs::path dir(dir_name);
-  fs::create_directories(dir);
+  fs::create_directories(dir_name);
   SyntheticRun run;
   run.dir = dir_name;
   run.dt = 0.005;
@@ -94,122 +117,104 @@ SyntheticRun WriteSyntheticRun(const std::string& dir_name, const std::string& s
   run.seed = 7;
   run.h_min.fill(std::numeric_limits<double>::infinity());
 
-  CsvWriter trace((dir / "trace.csv").string(), TraceHeader());
+  run_files::TraceCsvWriter trace(RunFilePath(dir_name, run_files::kTraceCsv), {kNq, kNv, kNu});
+  run_files::TimingCsvWriter timing(RunFilePath(dir_name, run_files::kTimingCsv));
   for (int k = 0; k < run.ticks; ++k) {
     const double t = k * run.dt;
     int step = 0;
     while (step < 4 && t >= run.touchdown_times[step]) ++step;
     const double last_touchdown = step == 0 ? 0.0 : run.touchdown_times[step - 1];
-    trace.field(t);
-    trace.field(t - last_touchdown < 0.1 && step > 0 ? "ds" : "ss");
-    trace.field(step % 2 == 0 ? "right" : "left");  // the left foot swings at even steps
-    trace.field(std::fmod(t, 0.5) / 0.5);
-    WritePose(trace, t);
+    const Pose pose = PoseAt(t);
+    std::array<double, kNu> torque{};
     double torque_sq = 0;
     for (int i = 0; i < kNu; ++i) {
-      const double u = 20 * std::sin(2 * kPi * t + i) + 5 * i;
-      torque_sq += u * u;
-      trace.field(u);
+      torque[i] = 20 * std::sin(2 * kPi * t + i) + 5 * i;
+      torque_sq += torque[i] * torque[i];
     }
     run.torque_norm_max = std::max(run.torque_norm_max, std::sqrt(torque_sq));
+    run_files::TraceRow row;
+    row.t = t;
+    row.domain = t - last_touchdown < 0.1 && step > 0 ? "ds" : "ss";
+    row.stance = step % 2 == 0 ? "right" : "left";  // the left foot swings at even steps
+    row.tau = std::fmod(t, 0.5) / 0.5;
+    row.qpos = pose.qpos.data();
+    row.qvel = pose.qvel.data();
+    row.ctrl = torque.data();
     // Barriers (m): h1 and h3 dip in narrow wells, h3 below zero; h2 a slow wave.
-    const std::array<double, 4> h = {0.05 - 0.04 * std::exp(-std::pow((t - 0.73) / 0.08, 2)),
-                                     0.04 + 0.02 * std::sin(2 * kPi * t / 1.1),
-                                     0.03 - 0.035 * std::exp(-std::pow((t - 1.52) / 0.1, 2)),
-                                     0.06 - 0.01 * t};
+    row.h = {0.05 - 0.04 * std::exp(-std::pow((t - 0.73) / 0.08, 2)),
+             0.04 + 0.02 * std::sin(2 * kPi * t / 1.1),
+             0.03 - 0.035 * std::exp(-std::pow((t - 1.52) / 0.1, 2)), 0.06 - 0.01 * t};
     for (int i = 0; i < 4; ++i) {
-      trace.field(h[i]);
-      if (h[i] < run.h_min[i]) {
-        run.h_min[i] = h[i];
+      row.B[i] = 10 * row.h[i];
+      if (row.h[i] < run.h_min[i]) {
+        run.h_min[i] = row.h[i];
         run.h_min_time[i] = t;
       }
     }
-    for (int i = 0; i < 4; ++i) trace.field(10 * h[i]);
-    trace.field(0.5 * std::exp(-t));
-    trace.field(0.1 * std::pow(std::sin(3 * t), 2));
-    trace.field(0.0);
+    row.V = 0.5 * std::exp(-t);
+    row.delta = 0.1 * std::pow(std::sin(3 * t), 2);
+    row.delta_gamma = 0.0;
     const bool failed = k == 200;
+    row.qp_status = failed ? "infeasible" : "ok";
+    trace.Write(row);
     const double qp_us = 12 + 3 * std::sin(0.37 * k) + (k == 300 ? 80 : 0);
-    trace.field(failed ? "infeasible" : "ok");
-    trace.field(qp_us);
-    trace.end_row();
+    timing.Write({t, row.qp_status, qp_us, qp_us + 5});
     run.qp_us.push_back(qp_us);
     run.qp_failures += failed ? 1 : 0;
   }
-  trace.close();
+  trace.Close();
+  timing.Close();
 
-  CsvWriter steps((dir / "steps.csv").string(),
-                  {"step", "foot", "t", "target_length", "target_width", "length", "width",
-                   "length_error", "width_error", "within_tolerance", "on_stone"});
+  std::vector<run_files::StepRow> steps;
   for (int k = 0; k < 4; ++k) {
-    steps.field(k);
-    steps.field(k % 2 == 0 ? "left" : "right");
-    steps.field(run.touchdown_times[k]);
-    steps.field(kStepLength);
-    steps.field(2 * kHalfWidth);
-    steps.field(kStepLength + run.length_errors[k]);
-    steps.field(2 * kHalfWidth + (k % 2 == 0 ? 1 : -1) * run.width_errors[k]);
-    steps.field(run.length_errors[k]);
-    steps.field(run.width_errors[k]);
-    steps.field(1.0);
-    steps.field(1.0);
-    steps.end_row();
+    run_files::StepRow step;
+    step.step = k;
+    step.foot = k % 2 == 0 ? terrain::Foot::kLeft : terrain::Foot::kRight;
+    step.t = run.touchdown_times[k];
+    step.target_length = kStepLength;
+    step.target_width = kStepWidth;
+    step.length = kStepLength + run.length_errors[k];
+    step.width = kStepWidth + (k % 2 == 0 ? 1 : -1) * run.width_errors[k];
+    step.length_error = run.length_errors[k];
+    step.width_error = run.width_errors[k];
+    step.within_tolerance = true;
+    step.on_stone = true;
+    steps.push_back(step);
   }
-  steps.close();
-  WriteStones(dir, 4);
+  run_files::WriteStepsCsv(RunFilePath(dir_name, run_files::kStepsCsv), steps);
+  WriteStones(dir_name, 4);
 
-  json barrier_min = json::object();
-  for (int i = 0; i < 4; ++i) barrier_min["h" + std::to_string(i + 1)] = run.h_min[i];
-  WriteJson((dir / "run.json").string(),
-            {{"status", "completed"},
-             {"scenario", scenario},
-             {"seed", run.seed},
-             {"vd", 0.6},
-             {"counts", {{"steps_planned", 4}, {"touchdowns", 4}, {"ticks", run.ticks}}},
-             {"barrier_min", barrier_min},
-             {"timings", {{"simulate_wall_s", run.simulate_wall_s}}},
-             {"failure", nullptr}});
+  run_files::RunJsonFields fields =
+      RunFields("completed", scenario, run.seed, {4, 4, 4, 4, run.ticks}, run.simulate_wall_s);
+  fields.barrier_min = run.h_min;
+  fields.qp_failures = run.qp_failures;
+  WriteRunJson(dir_name, fields);
   return run;
 }
 
 void WriteStandingRun(const std::string& dir_name, bool empty_fields) {
-  const fs::path dir(dir_name);
-  fs::create_directories(dir);
-  const std::vector<std::string> header = TraceHeader();
-  CsvWriter trace((dir / "trace.csv").string(), header);
+  fs::create_directories(dir_name);
+  const std::string trace_path = RunFilePath(dir_name, run_files::kTraceCsv);
+  run_files::TraceCsvWriter trace(trace_path, {kNq, kNv, kNu});
+  const Pose pose = PoseAt(0.0);
+  std::array<double, kNu> torque{};
+  for (int i = 0; i < kNu; ++i) torque[i] = 30.0 + i;
   for (int k = 0; k < 200; ++k) {
-    const double t = k * 0.005;
-    trace.field(t);
-    trace.field("ds");
-    trace.field("right");
-    trace.field(0.0);
-    WritePose(trace, 0.0);
-    for (int i = 0; i < kNu; ++i) trace.field(30.0 + i);
-    for (int i = 0; i < 11; ++i) {
-      if (empty_fields) {
-        trace.field("");
-      } else {
-        trace.field(kNaN);
-      }
-    }
-    trace.field("none");
-    trace.field(0.0);
-    trace.end_row();
+    run_files::TraceRow row;  // every controller quantity NaN, qp_status none
+    row.t = k * 0.005;
+    row.domain = "ds";
+    row.stance = "right";
+    row.tau = 0.0;
+    row.qpos = pose.qpos.data();
+    row.qvel = pose.qvel.data();
+    row.ctrl = torque.data();
+    trace.Write(row);
   }
-  trace.close();
-  CsvWriter steps((dir / "steps.csv").string(),
-                  {"step", "foot", "t", "target_length", "target_width", "length", "width",
-                   "length_error", "width_error", "within_tolerance", "on_stone"});
-  steps.close();
-  WriteStones(dir, 6);
-  WriteJson((dir / "run.json").string(),
-            {{"status", "timeout"},
-             {"scenario", "standing"},
-             {"seed", 1},
-             {"vd", 0.6},
-             {"counts", {{"steps_planned", 6}, {"touchdowns", 0}, {"ticks", 200}}},
-             {"timings", {{"simulate_wall_s", 0.5}}},
-             {"failure", nullptr}});
+  trace.Close();
+  if (empty_fields) BlankNotANumberFields(trace_path);
+  run_files::WriteStepsCsv(RunFilePath(dir_name, run_files::kStepsCsv), {});
+  WriteStones(dir_name, 6);
+  WriteRunJson(dir_name, RunFields("timeout", "standing", 1, {6, 0, 0, 0, 200}, 0.5));
 }
 
 }  // namespace stonewalk::testing

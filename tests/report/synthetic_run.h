@@ -1,6 +1,7 @@
 // A run directory written by the test itself, with known values, so the report's
-// numbers and figures can be checked against the trace they came from. The files
-// follow docs/method.md §7 exactly (trace.csv, steps.csv, stones.json, run.json).
+// numbers and figures can be checked against the trace they came from. The files are
+// written by the run's own writers (run_files/: trace.csv, timing.csv, steps.csv,
+// stones.json, run.json).
 #pragma once
 
 #include <array>
@@ -18,7 +19,7 @@ struct SyntheticRun {
   std::vector<double> touchdown_times;  // s
   std::vector<double> length_errors;    // m, per touchdown
   std::vector<double> width_errors;     // m, per touchdown
-  std::vector<double> qp_us;            // per tick that solved a QP
+  std::vector<double> qp_us;            // per tick that solved a QP (timing.csv)
   int qp_failures = 0;                  // ticks with qp_status infeasible
   double torque_norm_max = 0;           // max over ticks of ||ctrl||, N m
   double simulate_wall_s = 0;

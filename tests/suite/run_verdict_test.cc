@@ -5,31 +5,57 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
-#include <fstream>
+#include <functional>
 
+#include "core/json_file.h"
+#include "run_files/run_paths.h"
+#include "run_files/trace_csv.h"
 #include "support/scratch.h"
 
 namespace stonewalk {
 namespace {
 
 namespace fs = std::filesystem;
+using run_files::RunFilePath;
+using run_files::RunJson;
+using run_files::StepRow;
+
+run_files::RunJsonFields PassingFields() {
+  run_files::RunJsonFields fields;
+  fields.status = "completed";
+  fields.counts = {2, 2, 2, 2, 1500};
+  fields.barrier_min = {0.01, -0.0009, NAN, 0.0};
+  fields.simulated_time_s = 2.0;
+  return fields;
+}
 
 nlohmann::json PassingRun() {
-  return {{"status", "completed"},
-          {"counts", {{"steps_planned", 2}, {"touchdowns", 2}}},
-          {"qp", {{"failures", 0}}},
-          {"barrier_min", {{"h1", 0.01}, {"h2", -0.0009}, {"h3", nullptr}, {"h4", 0.0}}},
-          {"failure", nullptr},
-          {"faults", {{"events", nlohmann::json::array()}}}};
+  nlohmann::json run = {{"faults", {{"events", nlohmann::json::array()}}}};
+  run_files::SetRunJsonFields(PassingFields(), run);
+  return run;
 }
 
-std::vector<TouchdownCheck> TwoGoodTouchdowns() {
-  return {{0, 0.9, true, true}, {1, 1.5, true, true}};
+RunVerdict Judge(const nlohmann::json& run, const std::vector<StepRow>& touchdowns,
+                 const std::function<double()>& first_barrier_breach = {}) {
+  return JudgeRun(RunJson(run, "run.json"), touchdowns, first_barrier_breach);
 }
+
+StepRow Touchdown(int step, double t) {
+  StepRow row;
+  row.step = step;
+  row.foot = step % 2 == 0 ? terrain::Foot::kLeft : terrain::Foot::kRight;
+  row.t = t;
+  row.on_stone = true;
+  row.within_tolerance = true;
+  return row;
+}
+
+std::vector<StepRow> TwoGoodTouchdowns() { return {Touchdown(0, 0.9), Touchdown(1, 1.5)}; }
 
 TEST(RunVerdict, PassesACompleteRunWithinEveryLimit) {
-  const RunVerdict v = JudgeRun(PassingRun(), TwoGoodTouchdowns());
+  const RunVerdict v = Judge(PassingRun(), TwoGoodTouchdowns());
   EXPECT_TRUE(v.passed);
   EXPECT_TRUE(v.reason.empty());
 }
@@ -38,7 +64,7 @@ TEST(RunVerdict, AFallGivesItsReasonStepAndTime) {
   nlohmann::json run = PassingRun();
   run["status"] = "fell";
   run["failure"] = {{"reason", "pelvis below fall height"}, {"step", 1}, {"t", 1.234}};
-  const RunVerdict v = JudgeRun(run, {{0, 0.9, true, true}});
+  const RunVerdict v = Judge(run, {Touchdown(0, 0.9)});
   EXPECT_FALSE(v.passed);
   EXPECT_EQ(v.reason, "fell: pelvis below fall height");
   EXPECT_EQ(v.step, 1);
@@ -46,9 +72,9 @@ TEST(RunVerdict, AFallGivesItsReasonStepAndTime) {
 }
 
 TEST(RunVerdict, ATouchdownOutsideTheToleranceFails) {
-  std::vector<TouchdownCheck> touchdowns = TwoGoodTouchdowns();
+  std::vector<StepRow> touchdowns = TwoGoodTouchdowns();
   touchdowns[1].within_tolerance = false;
-  const RunVerdict v = JudgeRun(PassingRun(), touchdowns);
+  const RunVerdict v = Judge(PassingRun(), touchdowns);
   EXPECT_FALSE(v.passed);
   EXPECT_EQ(v.step, 1);
   EXPECT_DOUBLE_EQ(*v.t, 1.5);
@@ -58,7 +84,7 @@ TEST(RunVerdict, AQpFailureFailsAtItsFault) {
   nlohmann::json run = PassingRun();
   run["qp"]["failures"] = 3;
   run["faults"]["events"] = {{{"kind", "qp_failure"}, {"t", 0.7}, {"step", 0}, {"detail", "x"}}};
-  const RunVerdict v = JudgeRun(run, TwoGoodTouchdowns());
+  const RunVerdict v = Judge(run, TwoGoodTouchdowns());
   EXPECT_FALSE(v.passed);
   EXPECT_EQ(v.step, 0);
   EXPECT_DOUBLE_EQ(*v.t, 0.7);
@@ -68,7 +94,7 @@ TEST(RunVerdict, ABarrierBelowMinusOneMillimetreFailsAtItsFirstBreach) {
   nlohmann::json run = PassingRun();
   run["barrier_min"]["h3"] = -0.0011;
   // The breach at 1.2 s comes after the first touchdown (0.9 s): step 1.
-  const RunVerdict v = JudgeRun(run, TwoGoodTouchdowns(), [] { return 1.2; });
+  const RunVerdict v = Judge(run, TwoGoodTouchdowns(), [] { return 1.2; });
   EXPECT_FALSE(v.passed);
   EXPECT_NE(v.reason.find("h3"), std::string::npos) << v.reason;
   EXPECT_EQ(v.step, 1);
@@ -79,7 +105,7 @@ TEST(RunVerdict, ATimeoutFails) {
   nlohmann::json run = PassingRun();
   run["status"] = "timeout";
   run["simulated_time_s"] = 4.0;
-  const RunVerdict v = JudgeRun(run, {{0, 0.9, true, true}});
+  const RunVerdict v = Judge(run, {Touchdown(0, 0.9)});
   EXPECT_FALSE(v.passed);
   EXPECT_EQ(v.step, 1);
 }
@@ -88,14 +114,20 @@ TEST(RunVerdict, ARunDirectorysBarrierBreachIsFoundInItsTrace) {
   const fs::path dir = test::FreshScratchDir("verdict");
   nlohmann::json run = PassingRun();
   run["barrier_min"]["h2"] = -0.0015;
-  std::ofstream(dir / "run.json") << run.dump();
-  std::ofstream(dir / "steps.csv")
-      << "step,foot,t,target_length,target_width,length,width,length_error,width_error,"
-         "within_tolerance,on_stone\n0,left,0.9,0.3,0.2,0.3,0.2,0,0,1,1\n"
-         "1,right,1.5,0.3,0.2,0.3,0.2,0,0,1,1\n";
+  WriteJson(RunFilePath(dir.string(), run_files::kRunJson), run);
+  run_files::WriteStepsCsv(RunFilePath(dir.string(), run_files::kStepsCsv), TwoGoodTouchdowns());
   // h2 goes below -1 mm first at t = 1.2 s, in step 1.
-  std::ofstream(dir / "trace.csv") << "t,h1,h2,h3,h4\n1.0,0.01,0,nan,0.01\n1.1,0.01,-0.0009,nan,0\n"
-                                      "1.2,0.01,-0.0015,nan,0\n1.3,0.01,-0.0012,nan,0\n";
+  run_files::TraceCsvWriter trace(RunFilePath(dir.string(), run_files::kTraceCsv), {1, 1, 1});
+  const double zero = 0.0;
+  const double h2[] = {0.0, -0.0009, -0.0015, -0.0012};
+  for (int r = 0; r < 4; ++r) {
+    run_files::TraceRow row;
+    row.t = 1.0 + 0.1 * r;
+    row.qpos = row.qvel = row.ctrl = &zero;
+    row.h = {0.01, h2[r], NAN, 0.0};
+    trace.Write(row);
+  }
+  trace.Close();
   const RunVerdict v = JudgeRunDirectory(dir.string());
   EXPECT_FALSE(v.passed);
   EXPECT_NE(v.reason.find("h2 minimum -1.50 mm"), std::string::npos) << v.reason;
