@@ -10,9 +10,11 @@
 #include <fstream>
 #include <string>
 
-#include "core/csv.h"
 #include "core/json_file.h"
 #include "model/model.h"
+#include "run_files/run_json.h"
+#include "run_files/stones_json.h"
+#include "run_files/trace_csv.h"
 #include "support/scratch.h"
 
 namespace stonewalk {
@@ -134,13 +136,12 @@ TEST(Cli, RunWritesTheWholeRunDirectory) {
   EXPECT_GE(mj_name2id(m.get(), mjOBJ_GEOM, "stone_0"), 0);
   EXPECT_GE(mj_name2id(m.get(), mjOBJ_GEOM, "stone_1"), 0);
   // The run's files agree with each other.
-  const nlohmann::json run = ReadJson((out / "run.json").string());
-  EXPECT_EQ(run["seed"], 1);
-  const nlohmann::json stones = ReadJson((out / "stones.json").string());
-  EXPECT_EQ(stones["stones"].size(), 2u);
-  const CsvTable trace = ReadCsv((out / "trace.csv").string());
-  EXPECT_EQ(trace.header.size(), 4u + 24 + 23 + 15 + 13);
-  EXPECT_EQ(static_cast<int>(trace.rows.size()), run["counts"]["ticks"].get<int>());
+  const run_files::RunJson run = run_files::RunJson::Read((out / "run.json").string());
+  EXPECT_EQ(run.seed(), 1);
+  EXPECT_EQ(run_files::ReadStonesJson((out / "stones.json").string()).stones.size(), 2u);
+  const run_files::TraceData trace = run_files::ReadTraceCsv((out / "trace.csv").string());
+  EXPECT_EQ(run_files::TraceColumns(trace.shape).size(), 4u + 24 + 23 + 15 + 13);
+  EXPECT_EQ(static_cast<int>(trace.rows()), run.counts().ticks);
 }
 
 TEST(Cli, LibraryModeRefusesStepsOutsideTheLibrary) {

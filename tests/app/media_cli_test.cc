@@ -14,7 +14,7 @@
 #include <regex>
 #include <string>
 
-#include "core/json_file.h"
+#include "run_files/run_json.h"
 #include "support/shell_command.h"
 #include "support/time_scale.h"
 
@@ -68,9 +68,9 @@ TEST(MediaCli, ReportVideoLoadsInChromiumWithTheRunsDuration) {
               : std::string("no error either"));
   const double duration = std::stod(match[1].str());
   // round(T * fps) frames at fps (render/replay.h), T the simulated time.
-  const nlohmann::json summary = ReadJson((run / "run.json").string());
-  const double fps = summary["render"]["fps"].get<double>();
-  const double expected = std::round(summary["simulated_time_s"].get<double>() * fps) / fps;
+  const run_files::RunJson summary = run_files::RunJson::Read((run / "run.json").string());
+  const double fps = summary.render().fps;
+  const double expected = std::round(summary.simulated_time_s() * fps) / fps;
   EXPECT_NEAR(duration, expected, 1.0 / fps + 1e-3) << dom.out.substr(0, 400);
   fs::remove_all(dir);
 }

@@ -11,9 +11,10 @@
 #include <set>
 #include <string>
 
-#include "core/csv.h"
 #include "core/json_file.h"
 #include "harness.h"
+#include "run_files/steps_csv.h"
+#include "run_files/trace_csv.h"
 
 namespace stonewalk::reliability {
 namespace {
@@ -60,13 +61,12 @@ TEST_F(Faults, PushIsReportedAtItsTimeAndMovesThePelvis) {
   EXPECT_EQ(push["step"].get<int>(), 0);
   // The impulse F·Δt over the robot's 79.5 kg gives the pelvis a lateral speed change
   // of the order of 0.75 m/s; compare with the unpushed run at the push's end.
-  const CsvTable pushed = ReadCsv(root_ + "/pushed/trace.csv");
-  const CsvTable calm = ReadCsv(root_ + "/calm/trace.csv");
+  const run_files::TraceData pushed = run_files::ReadTraceCsv(root_ + "/pushed/trace.csv");
+  const run_files::TraceData calm = run_files::ReadTraceCsv(root_ + "/calm/trace.csv");
   const size_t row = static_cast<size_t>(std::lround((kPushStart + kPushDuration) / 0.001));
-  ASSERT_LT(row, pushed.rows.size());
-  ASSERT_LT(row, calm.rows.size());
-  const int vy = pushed.column("qvel1");
-  const double change = pushed.number(row, vy) - calm.number(row, vy);
+  ASSERT_LT(row, pushed.rows());
+  ASSERT_LT(row, calm.rows());
+  const double change = pushed.qvel_row(row)[1] - calm.qvel_row(row)[1];  // pelvis y velocity
   EXPECT_GT(change, 0.2) << "the push should speed the pelvis up toward +y";
   EXPECT_LT(change, 1.5) << "more than the whole impulse over the whole mass";
   EXPECT_TRUE(FirstEvent(ReadJson(root_ + "/calm/run.json"), "push").is_null());
@@ -80,13 +80,13 @@ TEST_F(Faults, TheFallAfterThePushIsReportedWithStepAndTime) {
   EXPECT_GT(run["failure"]["t"].get<double>(), kPushStart);
   // The step in progress: steps.csv has a row per touchdown before it (plus, for a missed
   // stone, the failing touchdown itself, at the failure's time).
-  const CsvTable steps = ReadCsv(root_ + "/pushed/steps.csv");
+  const std::vector<run_files::StepRow> steps =
+      run_files::ReadStepsCsv(root_ + "/pushed/steps.csv");
   const bool missed = run["status"] == "missed_stone";
-  EXPECT_EQ(run["failure"]["step"].get<int>(), static_cast<int>(steps.rows.size()) - (missed ? 1 : 0));
-  if (!steps.rows.empty()) {
+  EXPECT_EQ(run["failure"]["step"].get<int>(), static_cast<int>(steps.size()) - (missed ? 1 : 0));
+  if (!steps.empty()) {
     // steps.csv writes t to the millisecond.
-    EXPECT_LE(steps.number(steps.rows.size() - 1, steps.column("t")),
-              run["failure"]["t"].get<double>() + 1e-3);
+    EXPECT_LE(steps.back().t, run["failure"]["t"].get<double>() + 1e-3);
   }
 }
 

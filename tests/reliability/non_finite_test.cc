@@ -12,9 +12,9 @@
 #include <fstream>
 #include <string>
 
-#include "core/csv.h"
 #include "core/json_file.h"
 #include "harness.h"
+#include "run_files/trace_csv.h"
 
 namespace stonewalk::reliability {
 namespace {
@@ -92,16 +92,14 @@ TEST_F(NonFiniteState, NanVelocityEndsTheRunWithItsTimeAndStep) {
   EXPECT_NEAR(run["simulated_time_s"].get<double>(), fault["t"].get<double>(), 1e-12);
   // Found before the controller or the trace saw it: every traced state and torque is
   // finite and the trace stops at the tick before.
-  const CsvTable trace = ReadCsv(dir + "/trace.csv");
-  ASSERT_GT(trace.rows.size(), 250u);
-  for (size_t c = 0; c < trace.header.size(); ++c) {
-    const std::string& name = trace.header[c];
-    if (name != "t" && name.rfind("qpos", 0) != 0 && name.rfind("qvel", 0) != 0) continue;
-    for (size_t r = 0; r < trace.rows.size(); ++r) {
-      ASSERT_TRUE(std::isfinite(trace.number(r, static_cast<int>(c)))) << name << " at row " << r;
+  const run_files::TraceData trace = run_files::ReadTraceCsv(dir + "/trace.csv");
+  ASSERT_GT(trace.rows(), 250u);
+  for (const std::vector<double>* column : {&trace.t, &trace.qpos, &trace.qvel}) {
+    for (size_t i = 0; i < column->size(); ++i) {
+      ASSERT_TRUE(std::isfinite((*column)[i])) << "t, qpos or qvel value " << i;
     }
   }
-  EXPECT_LT(trace.numbers("t").back(), fault["t"].get<double>());
+  EXPECT_LT(trace.t.back(), fault["t"].get<double>());
   ExpectFiniteTorques(run);
   // The run ended cleanly: all its outputs are there.
   for (const char* file : {"scene.xml", "stones.json", "steps.csv", "video.mp4", "strip.png",
@@ -118,13 +116,13 @@ TEST_F(NonFiniteState, MujocoResetOfAHugeVelocityIsCaughtNotContinued) {
   // Not restarted from MuJoCo's reset state at time 0: the run's time is the fault's
   // and the trace's time only grows.
   EXPECT_NEAR(run["simulated_time_s"].get<double>(), fault["t"].get<double>(), 1e-12);
-  const CsvTable trace = ReadCsv(root_ + "/huge/trace.csv");
-  const std::vector<double> t = trace.numbers("t");
+  const run_files::TraceData trace = run_files::ReadTraceCsv(root_ + "/huge/trace.csv");
+  const std::vector<double>& t = trace.t;
   for (size_t r = 1; r < t.size(); ++r) ASSERT_GT(t[r], t[r - 1]) << "row " << r;
   // The state checks at the start of the injected tick reset the 1e12 velocity before
   // the controller could read it: the last row is the tick before.
   EXPECT_NEAR(t.back(), fault["t"].get<double>() - kControlPeriod, 1e-9);
-  EXPECT_LT(std::abs(trace.numbers("qvel6").back()), 100.0);
+  EXPECT_LT(std::abs(trace.qvel_row(trace.rows() - 1)[6]), 100.0);
   ExpectFiniteTorques(run);
   // MuJoCo's warning went to stderr, not to a MUJOCO_LOG.TXT in the working directory.
   EXPECT_NE(huge_.err.find("stonewalk: MuJoCo warning: Nan, Inf or huge value in QVEL"),

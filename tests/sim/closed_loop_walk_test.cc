@@ -19,10 +19,11 @@
 #include <utility>
 
 #include "core/allocation_counter.h"
-#include "core/csv.h"
 #include "core/json_file.h"
 #include "core/scenario.h"
 #include "model/model.h"
+#include "run_files/steps_csv.h"
+#include "run_files/trace_csv.h"
 #include "sim/run_loop.h"
 #include "sim/walking_controller.h"
 #include "run_checks.h"
@@ -57,35 +58,32 @@ TEST(WalkingController, StartsFromStandingAndLandsStepZeroInsideItsWindow) {
   const std::string& dir = run.dir;
   const RunSettings settings;
   const Scenario scenario = LoadScenario("flat");
-  const CsvTable trace = ReadCsv(dir + "/trace.csv");
-  const int domain = trace.column("domain"), stance = trace.column("stance");
-  const int status = trace.column("qp_status"), v = trace.column("V");
-  const int delta = trace.column("delta"), pelvis_z = trace.column("qpos2");
+  const run_files::TraceData trace = run_files::ReadTraceCsv(dir + "/trace.csv");
   const WalkingControllerSettings defaults = DefaultWalkingControllerSettings();
   const double shift_time = defaults.initiation_shift + defaults.initiation_settle;
 
-  const CsvTable steps = ReadCsv(dir + "/steps.csv");
-  ASSERT_EQ(steps.rows.size(), 1u) << outcome.summary.dump();
-  const double t_touchdown = steps.number(0, steps.column("t"));
+  const std::vector<run_files::StepRow> steps = run_files::ReadStepsCsv(dir + "/steps.csv");
+  ASSERT_EQ(steps.size(), 1u) << outcome.summary.dump();
+  const double t_touchdown = steps[0].t;
 
   // Up to the touchdown of step 0: stance right, every QP solved, the robot up.
-  size_t liftoff = trace.rows.size();
+  size_t liftoff = trace.rows();
   int failures = 0;
   double min_pelvis = 1e9, v_max = 0.0;
-  for (size_t i = 0; i < trace.rows.size(); ++i) {
-    if (trace.number(i, trace.column("t")) >= t_touchdown) break;
-    if (trace.rows[i][domain] == "ss" && liftoff == trace.rows.size()) liftoff = i;
-    EXPECT_EQ(trace.rows[i][stance], "right") << "row " << i;
-    failures += trace.rows[i][status] != "ok";
-    EXPECT_TRUE(std::isfinite(trace.number(i, v)) && std::isfinite(trace.number(i, delta)));
-    v_max = std::max(v_max, trace.number(i, v));
-    min_pelvis = std::min(min_pelvis, trace.number(i, pelvis_z));
+  for (size_t i = 0; i < trace.rows(); ++i) {
+    if (trace.t[i] >= t_touchdown) break;
+    if (trace.domain[i] == "ss" && liftoff == trace.rows()) liftoff = i;
+    EXPECT_EQ(trace.stance[i], "right") << "row " << i;
+    failures += trace.qp_status[i] != "ok";
+    EXPECT_TRUE(std::isfinite(trace.V[i]) && std::isfinite(trace.delta[i]));
+    v_max = std::max(v_max, trace.V[i]);
+    min_pelvis = std::min(min_pelvis, trace.qpos_row(i)[2]);
   }
-  ASSERT_LT(liftoff, trace.rows.size()) << "the left foot never unloaded; run "
-                                        << outcome.summary.dump();
-  const double t_liftoff = trace.number(liftoff, trace.column("t"));
-  const double length_error = steps.number(0, steps.column("length_error"));
-  const double width_error = steps.number(0, steps.column("width_error"));
+  ASSERT_LT(liftoff, trace.rows()) << "the left foot never unloaded; run "
+                                   << outcome.summary.dump();
+  const double t_liftoff = trace.t[liftoff];
+  const double length_error = steps[0].length_error;
+  const double width_error = steps[0].width_error;
   std::printf("start sequence: lift-off of the left foot at %.3f s, touchdown at %.3f s with"
               " length error %+.1f mm, width error %+.1f mm; before it V max %.3g, QP failures"
               " %d, min pelvis height %.3f m\n",
@@ -97,9 +95,9 @@ TEST(WalkingController, StartsFromStandingAndLandsStepZeroInsideItsWindow) {
   EXPECT_LT(t_liftoff, shift_time + 0.2);
   EXPECT_GT(min_pelvis, settings.fall_height + 0.2);
   // Step 0: the left sole, on stone 0, inside its ±tolerance window (the run loop's score).
-  EXPECT_EQ(steps.rows[0][steps.column("foot")], "left");
-  EXPECT_EQ(steps.number(0, steps.column("on_stone")), 1.0);
-  EXPECT_EQ(steps.number(0, steps.column("within_tolerance")), 1.0);
+  EXPECT_EQ(steps[0].foot, terrain::Foot::kLeft);
+  EXPECT_TRUE(steps[0].on_stone);
+  EXPECT_TRUE(steps[0].within_tolerance);
   EXPECT_LE(std::abs(length_error), scenario.terrain.tolerance);
   EXPECT_LE(std::abs(width_error), scenario.terrain.tolerance);
 }
@@ -109,39 +107,38 @@ TEST(WalkingController, WalksTwoStepsInsideTheirWindowsWithoutQpFailure) {
   const RunOutcome& outcome = run.outcome;
   const std::string& dir = run.dir;
   EXPECT_EQ(outcome.status, RunStatus::kCompleted) << outcome.summary.dump();
-  const CsvTable steps = ReadCsv(dir + "/steps.csv");
-  ASSERT_EQ(steps.rows.size(), 2u);
-  for (size_t i = 0; i < steps.rows.size(); ++i) {
-    EXPECT_EQ(steps.number(i, steps.column("within_tolerance")), 1.0) << "step " << i;
-    EXPECT_EQ(steps.number(i, steps.column("on_stone")), 1.0) << "step " << i;
+  const std::vector<run_files::StepRow> steps = run_files::ReadStepsCsv(dir + "/steps.csv");
+  ASSERT_EQ(steps.size(), 2u);
+  for (size_t i = 0; i < steps.size(); ++i) {
+    EXPECT_TRUE(steps[i].within_tolerance) << "step " << i;
+    EXPECT_TRUE(steps[i].on_stone) << "step " << i;
   }
   // Single support lasts about the planned 0.55 s (the sole lands on time).
-  const double swing = steps.number(1, steps.column("t")) - steps.number(0, steps.column("t"));
+  const double swing = steps[1].t - steps[0].t;
   EXPECT_GT(swing, 0.45);
   EXPECT_LT(swing, 0.75);
-  const CsvTable trace = ReadCsv(dir + "/trace.csv");
-  const int status = trace.column("qp_status");
-  for (size_t i = 0; i < trace.rows.size(); ++i) {
-    ASSERT_EQ(trace.rows[i][status], "ok") << "row " << i;
+  const run_files::TraceData trace = run_files::ReadTraceCsv(dir + "/trace.csv");
+  for (size_t i = 0; i < trace.rows(); ++i) {
+    ASSERT_EQ(trace.qp_status[i], "ok") << "row " << i;
   }
 }
 
 TEST(WalkingController, WalksTwentyStepsAtTheNominalSpeedLengthAndWidth) {
   const FlatRun run = RunFlat(20, "walk_twenty");
   ASSERT_EQ(run.outcome.status, RunStatus::kCompleted) << run.outcome.summary.dump();
-  const CsvTable steps = ReadCsv(run.dir + "/steps.csv");
-  ASSERT_EQ(steps.rows.size(), 20u);
+  const std::vector<run_files::StepRow> steps = run_files::ReadStepsCsv(run.dir + "/steps.csv");
+  ASSERT_EQ(steps.size(), 20u);
   // Measured from the simulated touchdowns: sole-to-sole length and width per step, and
   // the speed as the distance the landing soles advanced over the time between them.
   double length = 0.0, width = 0.0, advance = 0.0;
-  for (size_t i = 0; i < steps.rows.size(); ++i) {
-    length += steps.number(i, steps.column("length"));
-    width += steps.number(i, steps.column("width"));
-    if (i > 0) advance += steps.number(i, steps.column("length"));
-    EXPECT_EQ(steps.number(i, steps.column("on_stone")), 1.0) << "step " << i;
+  for (size_t i = 0; i < steps.size(); ++i) {
+    length += steps[i].length;
+    width += steps[i].width;
+    if (i > 0) advance += steps[i].length;
+    EXPECT_TRUE(steps[i].on_stone) << "step " << i;
   }
-  const double n = static_cast<double>(steps.rows.size());
-  const double elapsed = steps.number(steps.rows.size() - 1, steps.column("t")) - steps.number(0, steps.column("t"));
+  const double n = static_cast<double>(steps.size());
+  const double elapsed = steps.back().t - steps.front().t;
   EXPECT_NEAR(length / n, 0.366, 0.015);
   EXPECT_NEAR(width / n, 0.233, 0.015);
   EXPECT_NEAR(advance / elapsed, 0.6, 0.03);
@@ -251,8 +248,8 @@ TEST(WalkingController, GaitModeTicksAfterTheFirstDoNotAllocate) {
         std::make_unique<WalkingController>(m, settings), &counts));
   };
   const FlatRun run = RunFlat(3, "walk_gait_allocations", counted);
-  const CsvTable steps = ReadCsv(run.dir + "/steps.csv");
-  ASSERT_GE(steps.rows.size(), 2u) << run.outcome.summary.dump();  // the gait tracked a step
+  const std::vector<run_files::StepRow> steps = run_files::ReadStepsCsv(run.dir + "/steps.csv");
+  ASSERT_GE(steps.size(), 2u) << run.outcome.summary.dump();  // the gait tracked a step
   EXPECT_GT(counts.ticks, 2000);
   EXPECT_EQ(counts.later_ticks, 0)
       << counts.allocating_ticks
@@ -271,8 +268,8 @@ TEST(WalkingController, LibraryModeTicksAfterTheFirstDoNotAllocate) {
         std::make_unique<WalkingController>(m, settings), &counts));
   };
   const FlatRun run = RunFlat(5, "walk_library_allocations", counted);
-  const CsvTable steps = ReadCsv(run.dir + "/steps.csv");
-  ASSERT_GE(steps.rows.size(), 4u) << run.outcome.summary.dump();  // two library steps landed
+  const std::vector<run_files::StepRow> steps = run_files::ReadStepsCsv(run.dir + "/steps.csv");
+  ASSERT_GE(steps.size(), 4u) << run.outcome.summary.dump();  // two library steps landed
   EXPECT_GT(counts.ticks, 3000);
   EXPECT_EQ(counts.later_ticks, 0)
       << counts.allocating_ticks

@@ -12,11 +12,12 @@
 #include <filesystem>
 #include <string>
 
-#include "core/csv.h"
 #include "core/json_file.h"
 #include "core/scenario.h"
 #include "model/joint_map.h"
 #include "model/model.h"
+#include "run_files/steps_csv.h"
+#include "run_files/trace_csv.h"
 #include "sim/gait_file.h"
 #include "sim/run_loop.h"
 #include "sim/walking_controller.h"
@@ -56,36 +57,32 @@ TEST(GaitWalk, HandsOverToTheGaitsStateBasedPhaseAfterTheEntrySteps) {
   std::filesystem::path dir;
   const RunOutcome outcome = RunFlat(4, "stonewalk_gait_walk", settings, &dir);
 
-  const CsvTable steps = ReadCsv((dir / "steps.csv").string());
+  const std::vector<run_files::StepRow> steps =
+      run_files::ReadStepsCsv((dir / "steps.csv").string());
   const size_t entry = static_cast<size_t>(settings.gait_entry_steps);
-  ASSERT_GE(steps.rows.size(), entry + 1) << outcome.summary.dump();
-  EXPECT_EQ(steps.number(entry - 1, steps.column("on_stone")), 1.0);
-  const double handover = steps.number(entry - 1, steps.column("t"));
-  const double next = steps.number(entry, steps.column("t"));
+  ASSERT_GE(steps.size(), entry + 1) << outcome.summary.dump();
+  EXPECT_TRUE(steps[entry - 1].on_stone);
+  const double handover = steps[entry - 1].t;
+  const double next = steps[entry].t;
 
   const ModelPtr model = LoadModel(DefaultModelPath());
   const JointMap map = MakeJointMap(model.get());
   const GaitFile gait = ReadGaitFile(DefaultGaitPath(), SoleSize{0.1, 0.05}, model->nq, model->nv);
   const LegLengths& legs = gait.legs;
-  const CsvTable trace = ReadCsv((dir / "trace.csv").string());
-  const int t_column = trace.column("t"), tau_column = trace.column("tau");
-  const int domain = trace.column("domain"), stance = trace.column("stance");
-  const int status = trace.column("qp_status");
+  const run_files::TraceData trace = run_files::ReadTraceCsv((dir / "trace.csv").string());
   int checked = 0;
-  for (size_t i = 0; i < trace.rows.size(); ++i) {
-    const double t = trace.number(i, t_column);
+  for (size_t i = 0; i < trace.rows(); ++i) {
+    const double t = trace.t[i];
     if (t <= handover || t >= next) continue;  // the first gait step
-    const Side side = trace.rows[i][stance] == "left" ? Side::kLeft : Side::kRight;
-    const DomainReference& ref = gait.reference.domains[trace.rows[i][domain] == "ds" ? 0 : 1];
-    const auto angle = [&](LegJoint j) {
-      return trace.number(i, trace.column("qpos" + std::to_string(map.qpos[LegJointOf(side, j)])));
-    };
+    const Side side = trace.stance[i] == "left" ? Side::kLeft : Side::kRight;
+    const DomainReference& ref = gait.reference.domains[trace.domain[i] == "ds" ? 0 : 1];
+    const auto angle = [&](LegJoint j) { return trace.qpos_row(i)[map.qpos[LegJointOf(side, j)]]; };
     const double hip = legs.ankle * angle(kAnklePitch) + (legs.ankle + legs.calf) * angle(kKneePitch) +
                        (legs.ankle + legs.calf + legs.thigh) * angle(kHipPitch);
     const double tau = std::clamp((hip - ref.hip_start) / (ref.hip_end - ref.hip_start), 0.0, 1.0);
     // trace.csv holds τ of the tick's state with 9 significant digits.
-    ASSERT_NEAR(trace.number(i, tau_column), tau, 1e-6) << "t = " << t;
-    ASSERT_EQ(trace.rows[i][status], "ok") << "t = " << t;
+    ASSERT_NEAR(trace.tau[i], tau, 1e-6) << "t = " << t;
+    ASSERT_EQ(trace.qp_status[i], "ok") << "t = " << t;
     ++checked;
   }
   EXPECT_GT(checked, 100);
@@ -110,25 +107,26 @@ TEST(GaitWalk, WalksFlatStepsAtTheGaitsLengthWidthAndSpeed) {
   const nlohmann::json run = ReadJson((dir / "run.json").string());
   EXPECT_EQ(run["qp"]["failures"], 0);
   EXPECT_LT(run["limit_cycle"]["max_pose_change_last_10"].get<double>(), 0.02);
-  const CsvTable steps = ReadCsv((dir / "steps.csv").string());
-  ASSERT_EQ(steps.rows.size(), 20u);
+  const std::vector<run_files::StepRow> steps =
+      run_files::ReadStepsCsv((dir / "steps.csv").string());
+  ASSERT_EQ(steps.size(), 20u);
   const size_t entry = static_cast<size_t>(settings.gait_entry_steps);
   double length = 0.0, width = 0.0;
-  for (size_t i = 0; i < steps.rows.size(); ++i) {
-    EXPECT_EQ(steps.number(i, steps.column("on_stone")), 1.0) << "step " << i;
-    EXPECT_EQ(steps.number(i, steps.column("within_tolerance")), 1.0) << "step " << i;
+  for (size_t i = 0; i < steps.size(); ++i) {
+    EXPECT_TRUE(steps[i].on_stone) << "step " << i;
+    EXPECT_TRUE(steps[i].within_tolerance) << "step " << i;
     if (i < entry) continue;
-    length += steps.number(i, steps.column("length"));
-    width += steps.number(i, steps.column("width"));
+    length += steps[i].length;
+    width += steps[i].width;
   }
-  const double gait_steps = static_cast<double>(steps.rows.size() - entry);
+  const double gait_steps = static_cast<double>(steps.size() - entry);
   EXPECT_NEAR(length / gait_steps, 0.366, 0.015);
   EXPECT_NEAR(width / gait_steps, 0.233, 0.015);
   // Speed: forward travel of the touchdowns over their time, from the handover on.
-  const size_t last = steps.rows.size() - 1;
+  const size_t last = steps.size() - 1;
   double travel = 0.0;
-  for (size_t i = entry; i <= last; ++i) travel += steps.number(i, steps.column("length"));
-  const double time = steps.number(last, steps.column("t")) - steps.number(entry - 1, steps.column("t"));
+  for (size_t i = entry; i <= last; ++i) travel += steps[i].length;
+  const double time = steps[last].t - steps[entry - 1].t;
   EXPECT_NEAR(travel / time, 0.6, 0.03);
   std::filesystem::remove_all(dir);
 }

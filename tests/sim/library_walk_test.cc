@@ -10,9 +10,10 @@
 #include <filesystem>
 #include <string>
 
-#include "core/csv.h"
 #include "core/scenario.h"
 #include "model/model.h"
+#include "run_files/steps_csv.h"
+#include "run_files/trace_csv.h"
 #include "sim/run_loop.h"
 #include "sim/walking_controller.h"
 #include "support/scratch.h"
@@ -44,20 +45,22 @@ TEST(LibraryWalk, FlatWithoutBarriersLandsEveryStepInItsWindow) {
   // No barrier row was in the QP, so none can have been active.
   EXPECT_EQ(run["barrier_activity"]["active_ticks"].get<int>(), 0);
 
-  const CsvTable steps = ReadCsv((dir / "steps.csv").string());
-  ASSERT_EQ(steps.rows.size(), static_cast<size_t>(scenario.walk.steps));
-  for (size_t i = 0; i < steps.rows.size(); ++i) {
-    EXPECT_EQ(steps.number(i, steps.column("on_stone")), 1.0) << "step " << i;
-    EXPECT_LE(std::abs(steps.number(i, steps.column("length_error"))), scenario.terrain.tolerance + 1e-9) << "step " << i;
-    EXPECT_LE(std::abs(steps.number(i, steps.column("width_error"))), scenario.terrain.tolerance + 1e-9) << "step " << i;
+  const std::vector<run_files::StepRow> steps =
+      run_files::ReadStepsCsv((dir / "steps.csv").string());
+  ASSERT_EQ(steps.size(), static_cast<size_t>(scenario.walk.steps));
+  const double tolerance = scenario.terrain.tolerance + 1e-9;
+  for (size_t i = 0; i < steps.size(); ++i) {
+    EXPECT_TRUE(steps[i].on_stone) << "step " << i;
+    EXPECT_LE(std::abs(steps[i].length_error), tolerance) << "step " << i;
+    EXPECT_LE(std::abs(steps[i].width_error), tolerance) << "step " << i;
   }
   // The gait steps walk near the library's speed: from the entry's last touchdown to the
   // last one, the stance soles advance at 0.6 m/s within 0.1 m/s.
   const size_t entry = static_cast<size_t>(settings.gait_entry_steps);
-  const size_t last = steps.rows.size() - 1;
+  const size_t last = steps.size() - 1;
   double distance = 0.0;
-  for (size_t i = entry; i <= last; ++i) distance += steps.number(i, steps.column("length"));
-  const double time = steps.number(last, steps.column("t")) - steps.number(entry - 1, steps.column("t"));
+  for (size_t i = entry; i <= last; ++i) distance += steps[i].length;
+  const double time = steps[last].t - steps[entry - 1].t;
   EXPECT_NEAR(distance / time, 0.6, 0.1);
 }
 
@@ -84,16 +87,16 @@ TEST(LibraryWalk, EverySwingStartsAtItsOwnPhaseZeroOnVaryingSteps) {
       SimulateRun(scenario, run_settings, WalkingControllerFactory(scenario, settings), dir.string());
   EXPECT_EQ(outcome.summary["status"], "completed") << outcome.summary.dump();
 
-  const CsvTable steps = ReadCsv((dir / "steps.csv").string());
-  const double handover = steps.number(static_cast<size_t>(settings.gait_entry_steps) - 1, steps.column("t"));
-  const CsvTable trace = ReadCsv((dir / "trace.csv").string());
-  const int t_column = trace.column("t"), tau_column = trace.column("tau"), domain = trace.column("domain");
+  const std::vector<run_files::StepRow> steps =
+      run_files::ReadStepsCsv((dir / "steps.csv").string());
+  const double handover = steps[static_cast<size_t>(settings.gait_entry_steps) - 1].t;
+  const run_files::TraceData trace = run_files::ReadTraceCsv((dir / "trace.csv").string());
   int fresh = 0, continued = 0;
-  for (size_t i = 1; i < trace.rows.size(); ++i) {
-    const double t = trace.number(i, t_column);
+  for (size_t i = 1; i < trace.rows(); ++i) {
+    const double t = trace.t[i];
     if (t <= handover + 1e-9) continue;
-    const double before = trace.number(i - 1, tau_column), now = trace.number(i, tau_column);
-    const bool lift_off = trace.rows[i - 1][domain] == "ds" && trace.rows[i][domain] == "ss";
+    const double before = trace.tau[i - 1], now = trace.tau[i];
+    const bool lift_off = trace.domain[i - 1] == "ds" && trace.domain[i] == "ss";
     if (now < before - 0.2) {  // a domain began on a new curve
       EXPECT_LE(now, 0.05) << "t = " << t;
       ++fresh;

@@ -10,10 +10,12 @@
 #include <filesystem>
 #include <string>
 
-#include "core/csv.h"
 #include "core/json_file.h"
 #include "core/scenario.h"
 #include "model/model.h"
+#include "run_files/run_json.h"
+#include "run_files/run_paths.h"
+#include "run_files/steps_csv.h"
 #include "sim/run_loop.h"
 #include "sim/walking_controller.h"
 #include "support/scratch.h"
@@ -49,20 +51,24 @@ inline void ExpectEveryStepOnItsStone(Scenario scenario, const std::string& name
       SimulateRun(scenario, settings, WalkingControllerFactory(scenario), dir.string());
   EXPECT_EQ(outcome.status, RunStatus::kCompleted) << outcome.summary["failure"].dump();
 
-  const CsvTable steps = ReadCsv((dir / "steps.csv").string());
-  EXPECT_EQ(steps.rows.size(), static_cast<size_t>(count));
-  for (size_t i = 0; i < steps.rows.size(); ++i) {
-    EXPECT_LE(std::abs(steps.number(i, steps.column("length_error"))), 0.025) << "step " << i;
-    EXPECT_LE(std::abs(steps.number(i, steps.column("width_error"))), 0.025) << "step " << i;
-    EXPECT_EQ(steps.number(i, steps.column("on_stone")), 1.0) << "step " << i;
+  const std::vector<run_files::StepRow> steps =
+      run_files::ReadStepsCsv(run_files::RunFilePath(dir.string(), run_files::kStepsCsv));
+  EXPECT_EQ(steps.size(), static_cast<size_t>(count));
+  for (size_t i = 0; i < steps.size(); ++i) {
+    EXPECT_LE(std::abs(steps[i].length_error), 0.025) << "step " << i;
+    EXPECT_LE(std::abs(steps[i].width_error), 0.025) << "step " << i;
+    EXPECT_TRUE(steps[i].on_stone) << "step " << i;
   }
-  const nlohmann::json run = ReadJson((dir / "run.json").string());
-  EXPECT_EQ(run["qp"]["failures"].get<int>(), 0);
+  const std::string run_path = run_files::RunFilePath(dir.string(), run_files::kRunJson);
+  const nlohmann::json run = ReadJson(run_path);
+  const run_files::RunJson summary(run, run_path);
+  EXPECT_EQ(summary.qp_failures(), 0);
   ExpectNoClampedTorque(run);
   ExpectNoNonFiniteTorque(run);
-  for (const char* h : {"h1", "h2", "h3", "h4"}) {
-    ASSERT_TRUE(run["barrier_min"][h].is_number()) << h;
-    EXPECT_GE(run["barrier_min"][h].get<double>(), -1e-3) << h;
+  const std::array<double, 4> barrier_min = summary.barrier_min();
+  for (size_t i = 0; i < barrier_min.size(); ++i) {
+    ASSERT_FALSE(std::isnan(barrier_min[i])) << "h" << i + 1 << " never active";
+    EXPECT_GE(barrier_min[i], -1e-3) << "h" << i + 1;
   }
   std::filesystem::remove_all(dir);
   if (run_json != nullptr) *run_json = run;

@@ -16,6 +16,7 @@
 #include <string>
 
 #include "core/json_file.h"
+#include "run_files/run_json.h"
 #include "support/shell_command.h"
 #include "support/time_scale.h"
 
@@ -80,10 +81,12 @@ TEST(SuiteCli, OneToppledRunFailsTheSuiteAndEveryOutputSaysWhere) {
   ASSERT_EQ(c.status, 1) << c.out << c.err;
 
   // The toppled run's own run.json: it fell, at a step and a time.
-  const nlohmann::json fallen = ReadJson((out / "topple-s5" / "run.json").string());
-  ASSERT_EQ(fallen["status"], "fell");
-  const int step = fallen["failure"]["step"].get<int>();
-  const double t = fallen["failure"]["t"].get<double>();
+  const run_files::RunJson fallen =
+      run_files::RunJson::Read((out / "topple-s5" / "run.json").string());
+  ASSERT_EQ(fallen.status(), "fell");
+  ASSERT_TRUE(fallen.failure().has_value());
+  const int step = fallen.failure()->step;
+  const double t = fallen.failure()->t;
 
   const nlohmann::json summary = ReadJson((out / "summary.json").string());
   EXPECT_EQ(summary["totals"]["runs"], 3);
