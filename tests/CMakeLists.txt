@@ -18,6 +18,7 @@ function(stonewalk_test name)
                        PROPERTIES ${properties})
 endfunction()
 
-foreach(dir core model terrain control gait sim app render report suite ci reliability fuzz)
+foreach(dir core model terrain run_files control gait sim app render report suite ci reliability
+        fuzz)
   add_subdirectory(${dir})
 endforeach()

@@ -49,7 +49,7 @@ class MediaObserver : public RunObserver {
  public:
   explicit MediaObserver(LiveRunMedia& media) : media_(media) {}
   void OnStart(const mjModel* m) override { media_.Start(m->nq); }
-  void OnTouchdown(const TouchdownRow& row) override {
+  void OnTouchdown(const run_files::StepRow& row) override {
     media_.AddTouchdown(row.step, ToString(row.foot), row.t);
   }
   void OnTick(const mjData* d, const StepContext& context, const TickRecord& record) override {
