@@ -23,6 +23,7 @@ packages=(
   chromium                            # headless screenshot of report.html
   parallel                            # GNU parallel: the README's sharded suite, and its test
   python3 python3-yaml                # the docs/ci workflow files' YAML test
+  clang-format-14                     # the format check of the project's C++ files
 )
 
 missing=()
