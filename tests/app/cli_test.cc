@@ -160,7 +160,8 @@ TEST(Cli, LibraryModeRefusesStepsOutsideTheLibrary) {
 
 TEST(Cli, MalformedGaitLibraryIsExitTwoNamingFileAndKey) {
   const fs::path library = WriteFile("broken_library.json", R"({"format": "stonewalk-gait-library-1",
-    "step_lengths": [0.3, 0.4], "step_widths": [0.2, 0.3], "gaits": [{"format": "stonewalk-gait-1"}]})");
+    "step_lengths": [0.3, 0.4], "step_widths": [0.2, 0.3],
+    "gaits": [{"format": "stonewalk-gait-1"}]})");
   const fs::path scenario = WriteFile("broken_library.toml", "[walk]\nsteps = 5\n[controller]\nreference = \"library\"\n"
                                                              "library = \"" + library.string() + "\"\n");
   const fs::path out = Fresh("broken_library_run");
