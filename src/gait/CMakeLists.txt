@@ -3,6 +3,7 @@ add_library(stonewalk_gait STATIC
   collocation.cc
   coordinates.cc
   gait_config.cc
+  gait_constraints.cc
   gait_library.cc
   gait_optimizer.cc
   gait_outputs.cc

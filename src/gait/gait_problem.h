@@ -130,7 +130,19 @@ class GaitProblem {
   void AddBlock(std::string name, std::vector<int> variables, int rows, Eigen::VectorXd lower,
                 Eigen::VectorXd upper,
                 std::function<void(const double*, double*, RobotEvaluator&)> eval);
+  // The constraint blocks (gait_constraints.cc), each appending its rows in this order:
+  // per domain, each node's dynamics, outputs and contact rows, then the domain's defects
+  // and phase rows; then the ds → ss continuity, touchdown, impact and relabelling.
   void BuildBlocks();
+  void AddNodeDynamics(const DomainLayout& d, int k, const std::string& where);
+  void AddNodeOutputs(const DomainLayout& d, int k, const std::string& where);
+  void AddNodeContact(const DomainLayout& d, int k, const std::string& where);
+  void AddIntervalDefects(const DomainLayout& d);
+  void AddPhaseNormalisation(const DomainLayout& d);
+  void AddDomainContinuity();
+  void AddTouchdown();
+  void AddImpact();
+  void AddRelabelling();
   void BuildGuess();
   void FindSparsity();
   void EvaluateBlock(const Block& block, const Eigen::VectorXd& x, double* out, RobotEvaluator& robot) const;
