@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace stonewalk {
 namespace {
@@ -234,26 +235,43 @@ void QpSolver::DropFromFactor(int position) {
   }
 }
 
+// The dual active-set iterations: from the unconstrained minimiser, the equalities
+// first, then the most violated inequality or bound, one at a time, until none is left.
 QpStatus QpSolver::Run(const QpProblem& problem) {
+  ResetActiveSet();
+  for (int i = 0; i < problem.lb.size(); ++i) {
+    if (problem.ub.size() != 0 && problem.lb(i) > problem.ub(i)) return QpStatus::kInfeasible;
+  }
+  if (!StartAtUnconstrainedMinimum(problem)) return QpStatus::kInvalidInput;
+  ComputeRowNorms(problem);
+  if (!AddEqualities(problem)) return QpStatus::kInfeasible;
+  for (;;) {
+    const int p = ChooseViolatedConstraint(problem);
+    if (p < 0) return QpStatus::kOptimal;
+    if (const std::optional<QpStatus> failure = MakeActive(problem, p)) return *failure;
+  }
+}
+
+void QpSolver::ResetActiveSet() {
   q_ = 0;
   iterations_ = 0;
   std::fill(is_active_.begin(), is_active_.end(), 0);
   warm_cursor_ = settings_.warm_start ? 0 : static_cast<int>(warm_list_.size());
   x_.setZero();
+}
 
-  for (int i = 0; i < problem.lb.size(); ++i) {
-    if (problem.ub.size() != 0 && problem.lb(i) > problem.ub(i)) return QpStatus::kInfeasible;
-  }
-
+bool QpSolver::StartAtUnconstrainedMinimum(const QpProblem& problem) {
   cholesky_.compute(problem.H);
-  if (cholesky_.info() != Eigen::Success) return QpStatus::kInvalidInput;
+  if (cholesky_.info() != Eigen::Success) return false;
   // J = L⁻ᵀ; the unconstrained minimiser is x = −H⁻¹g = −J Jᵀ g.
   J_.setIdentity();
   cholesky_.matrixU().solveInPlace(J_);
   work_.noalias() = J_.transpose() * problem.g;
   x_.noalias() = -J_ * work_;
-  if (!x_.allFinite()) return QpStatus::kInvalidInput;
+  return x_.allFinite();
+}
 
+void QpSolver::ComputeRowNorms(const QpProblem& problem) {
   normals_eq_ = problem.A_eq.transpose();
   normals_in_ = problem.A_in.transpose();
   // A zero row keeps norm 1, so 0 ≥ b with b > 0 is found infeasible.
@@ -265,32 +283,32 @@ QpStatus QpSolver::Run(const QpProblem& problem) {
     const double norm = normals_in_.col(i).norm();
     row_norm_in_(i) = norm > 0.0 ? norm : 1.0;
   }
+}
 
-  // Step data for the candidate p: z = J₂d₂ (primal), r = R⁻¹d₁ (dual).
-  // Returns false when n_p depends linearly on the active normals (z = 0).
-  const auto compute_steps = [this]() {
-    const int free_dims = n_ - q_;
-    const double free_norm = d_.tail(free_dims).norm();
-    for (int i = q_ - 1; i >= 0; --i) {
-      double sum = d_(i);
-      for (int j = i + 1; j < q_; ++j) sum -= R_(i, j) * r_(j);
-      r_(i) = sum / R_(i, i);
-    }
-    if (free_norm <= kDependencyRatio * d_.norm()) {
-      z_.setZero();
-      return false;
-    }
-    z_.noalias() = J_.rightCols(free_dims) * d_.tail(free_dims);
-    return true;
-  };
+bool QpSolver::ComputeSteps() {
+  const int free_dims = n_ - q_;
+  const double free_norm = d_.tail(free_dims).norm();
+  for (int i = q_ - 1; i >= 0; --i) {
+    double sum = d_(i);
+    for (int j = i + 1; j < q_; ++j) sum -= R_(i, j) * r_(j);
+    r_(i) = sum / R_(i, i);
+  }
+  if (free_norm <= kDependencyRatio * d_.norm()) {
+    z_.setZero();
+    return false;
+  }
+  z_.noalias() = J_.rightCols(free_dims) * d_.tail(free_dims);
+  return true;
+}
 
-  // Equalities first: full steps of either sign; they are never dropped.
+bool QpSolver::AddEqualities(const QpProblem& problem) {
+  // Full steps of either sign; equalities are never dropped.
   for (int id = 0; id < m_eq_; ++id) {
     ComputeTransformedNormal(id);
     const double slack = Slack(problem, id);
-    if (!compute_steps()) {
+    if (!ComputeSteps()) {
       if (std::abs(slack) > settings_.tolerance * RowNorm(id)) {
-        return QpStatus::kInfeasible;
+        return false;
       }
       continue;  // redundant row
     }
@@ -301,50 +319,54 @@ QpStatus QpSolver::Run(const QpProblem& problem) {
     AddToFactor(id);
     ++iterations_;
   }
+  return true;
+}
 
-  for (;;) {
-    const int p = ChooseViolatedConstraint(problem);
-    if (p < 0) return QpStatus::kOptimal;
-    u_(q_) = 0.0;
-    for (;;) {
-      if (iterations_ >= settings_.max_iterations) return QpStatus::kMaxIterations;
-      ++iterations_;
-      ComputeTransformedNormal(p);
-      const bool independent = compute_steps();
-
-      // Partial (dual) step: the largest step keeping active multipliers ≥ 0.
-      double dual_step = kInfinity;
-      int blocking = -1;
-      const double r_scale = q_ > 0 ? r_.head(q_).cwiseAbs().maxCoeff() : 0.0;
-      for (int j = 0; j < q_; ++j) {
-        if (active_[j] < m_eq_ || r_(j) <= kDualStepRatio * r_scale) continue;
-        const double ratio = u_(j) / r_(j);
-        if (ratio < dual_step) {
-          dual_step = ratio;
-          blocking = j;
-        }
-      }
-      // Full (primal) step: the step that makes constraint p active.
-      double full_step = kInfinity;
-      if (independent) {
-        full_step = -Slack(problem, p) / NormalDot(p, z_);
-      }
-
-      if (blocking < 0 && !independent) return QpStatus::kInfeasible;
-      const double step = std::min(dual_step, full_step);
-      if (independent) x_ += step * z_;
-      u_.head(q_) -= step * r_.head(q_);
-      u_(q_) += step;
-      if (independent && full_step <= dual_step) {
-        AddToFactor(p);
-        // A bound is met exactly, so lb = ub variables stay consistent.
-        const int bound = p - m_eq_ - m_in_;
-        if (bound >= 0 && bound < n_) x_(bound) = problem.lb(bound);
-        if (bound >= n_) x_(bound - n_) = problem.ub(bound - n_);
-        break;
-      }
-      DropFromFactor(blocking);
+int QpSolver::BlockingConstraint(double* dual_step) const {
+  // Partial (dual) step: the largest step keeping active multipliers ≥ 0.
+  *dual_step = kInfinity;
+  int blocking = -1;
+  const double r_scale = q_ > 0 ? r_.head(q_).cwiseAbs().maxCoeff() : 0.0;
+  for (int j = 0; j < q_; ++j) {
+    if (active_[j] < m_eq_ || r_(j) <= kDualStepRatio * r_scale) continue;
+    const double ratio = u_(j) / r_(j);
+    if (ratio < *dual_step) {
+      *dual_step = ratio;
+      blocking = j;
     }
+  }
+  return blocking;
+}
+
+std::optional<QpStatus> QpSolver::MakeActive(const QpProblem& problem, int p) {
+  u_(q_) = 0.0;
+  for (;;) {
+    if (iterations_ >= settings_.max_iterations) return QpStatus::kMaxIterations;
+    ++iterations_;
+    ComputeTransformedNormal(p);
+    const bool independent = ComputeSteps();
+    double dual_step = kInfinity;
+    const int blocking = BlockingConstraint(&dual_step);
+    // Full (primal) step: the step that makes constraint p active.
+    double full_step = kInfinity;
+    if (independent) {
+      full_step = -Slack(problem, p) / NormalDot(p, z_);
+    }
+
+    if (blocking < 0 && !independent) return QpStatus::kInfeasible;
+    const double step = std::min(dual_step, full_step);
+    if (independent) x_ += step * z_;
+    u_.head(q_) -= step * r_.head(q_);
+    u_(q_) += step;
+    if (independent && full_step <= dual_step) {
+      AddToFactor(p);
+      // A bound is met exactly, so lb = ub variables stay consistent.
+      const int bound = p - m_eq_ - m_in_;
+      if (bound >= 0 && bound < n_) x_(bound) = problem.lb(bound);
+      if (bound >= n_) x_(bound - n_) = problem.ub(bound - n_);
+      return std::nullopt;
+    }
+    DropFromFactor(blocking);
   }
 }
 

@@ -11,6 +11,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <optional>
 #include <vector>
 
 namespace stonewalk {
@@ -84,6 +85,24 @@ class QpSolver {
  private:
   bool ValidInput(const QpProblem& problem) const;
   QpStatus Run(const QpProblem& problem);
+  // Empties the active set and sets x = 0.
+  void ResetActiveSet();
+  // Factors H and sets J = L⁻ᵀ and x = −H⁻¹g; false when H is not positive definite or x
+  // is not finite.
+  bool StartAtUnconstrainedMinimum(const QpProblem& problem);
+  // The normals (rows of A_eq, A_in as columns) and their norms.
+  void ComputeRowNorms(const QpProblem& problem);
+  // Step directions for the candidate in d_: z = J₂d₂ (primal), r = R⁻¹d₁ (dual). False
+  // when its normal depends linearly on the active normals (z = 0).
+  bool ComputeSteps();
+  // Makes every equality active; false when they contradict each other.
+  bool AddEqualities(const QpProblem& problem);
+  // The position of the active constraint that limits the dual step (−1 for none), and
+  // that step.
+  int BlockingConstraint(double* dual_step) const;
+  // Steps until constraint p is active, dropping the active constraints that block it;
+  // the failure status, or nothing once p is active.
+  std::optional<QpStatus> MakeActive(const QpProblem& problem, int p);
   // Slack nᵀx − b of constraint `id` at the current x (+inf for an absent bound).
   double Slack(const QpProblem& problem, int id) const;
   double RowNorm(int id) const;
