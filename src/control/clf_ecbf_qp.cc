@@ -31,6 +31,27 @@ void SizeProblem(QpProblem* p, int n, int m_in, double torque_limit, int nu) {
   p->ub.head(nu).setConstant(torque_limit);
 }
 
+// Throws std::invalid_argument when Solve's inputs do not fit the domain's CLF, each other
+// or the QP's rows.
+void CheckSolveInputs(const ResClf& clf, int nu, const OutputDynamics& outputs,
+                      const ConstrainedDynamicsResult& dynamics, const QpContacts& contacts,
+                      const StepBarriers* barriers, const SwingKinematics* swing,
+                      const JointLimits* joint_limits) {
+  if (outputs.eta.size() != clf.num_states() || outputs.A.cols() != nu ||
+      (barriers == nullptr) != (swing == nullptr) || contacts.feet < 1 || contacts.feet > 2 ||
+      dynamics.force_offset.size() < 6 * contacts.feet) {
+    throw std::invalid_argument("ClfEcbfQp::Solve: inputs do not match the domain");
+  }
+  if (joint_limits != nullptr) {
+    bool valid = joint_limits->count >= 0 && joint_limits->count <= kJointLimitRows;
+    for (int i = 0; valid && i < joint_limits->count; ++i) {
+      const int dof = joint_limits->joints[static_cast<size_t>(i)].dof;
+      valid = dof >= 0 && dof < dynamics.qacc_offset.size();
+    }
+    if (!valid) throw std::invalid_argument("ClfEcbfQp::Solve: bad joint-limit rows");
+  }
+}
+
 }  // namespace
 
 SwingKinematics::SwingKinematics(int nu)
@@ -164,22 +185,30 @@ const ClfEcbfQpResult& ClfEcbfQp::Solve(Domain domain, const OutputDynamics& out
                                         const SwingKinematics* swing,
                                         const JointLimits* joint_limits) {
   const size_t d = static_cast<size_t>(domain);
-  const ResClf& clf = clf_[d];
-  if (outputs.eta.size() != clf.num_states() || outputs.A.cols() != nu_ ||
-      (barriers == nullptr) != (swing == nullptr) || contacts.feet < 1 || contacts.feet > 2 ||
-      dynamics.force_offset.size() < 6 * contacts.feet) {
-    throw std::invalid_argument("ClfEcbfQp::Solve: inputs do not match the domain");
-  }
-  if (joint_limits != nullptr) {
-    bool valid = joint_limits->count >= 0 && joint_limits->count <= kJointLimitRows;
-    for (int i = 0; valid && i < joint_limits->count; ++i) {
-      const int dof = joint_limits->joints[static_cast<size_t>(i)].dof;
-      valid = dof >= 0 && dof < dynamics.qacc_offset.size();
-    }
-    if (!valid) throw std::invalid_argument("ClfEcbfQp::Solve: bad joint-limit rows");
-  }
-  const int n = nu_ + 2;
+  CheckSolveInputs(clf_[d], nu_, outputs, dynamics, contacts, barriers, swing, joint_limits);
+  SetCost(outputs, dynamics, contacts);
+  const double V = SetClfRow(domain, outputs);
 
+  // Contact rows; the second foot's rows are inert (0 ≥ −1) in single support.
+  for (int foot = 0; foot < 2; ++foot) {
+    const int first = 1 + foot * kContactRowsPerFoot;
+    if (foot < contacts.feet) {
+      AddContactRows(foot, contacts.rotation[static_cast<size_t>(foot)],
+                     contacts.min_normal_force[static_cast<size_t>(foot)], dynamics, first);
+    } else {
+      problem_.A_in.middleRows(first, kContactRowsPerFoot).setZero();
+      problem_.b_in.segment(first, kContactRowsPerFoot).setConstant(-1.0);
+    }
+  }
+
+  SetStepBarrierRows(barriers, swing);
+  AddJointLimitRows(joint_limits, dynamics, kBarrierRow + 4);
+  SolveAndStoreCommand(V, barriers != nullptr);
+  return result_;
+}
+
+void ClfEcbfQp::SetCost(const OutputDynamics& outputs, const ConstrainedDynamicsResult& dynamics,
+                        const QpContacts& contacts) {
   // Cost of eq. (9)/(24): ½xᵀHx + gᵀx with H = 2AᵀA + 2ρI, 2p, 2pγ and g = 2AᵀL²f.
   auto H = problem_.H.topLeftCorner(nu_, nu_);
   H.noalias() = 2.0 * outputs.A.transpose() * outputs.A;
@@ -201,28 +230,34 @@ const ClfEcbfQpResult& ClfEcbfQp::Solve(Domain domain, const OutputDynamics& out
       }
     }
   }
+  if (contacts.track_cop) AddCopCost(contacts, dynamics);
+}
 
-  if (contacts.track_cop) {
-    // The feet's net moment about the target point c has no component along the first
-    // sole's x and y axes a when the centre of pressure is at c: Σ (m_i + r_i × f_i)·a = 0
-    // with r_i = p_i − c, and (r × f)·a = f·(a × r). One foot: m = (py f_z, −px f_z).
-    const Eigen::Matrix3d& rotation = contacts.rotation[0];
-    const Eigen::Vector3d target =
-        contacts.position[0] + rotation * Eigen::Vector3d(contacts.cop.x(), contacts.cop.y(), 0.0);
-    for (int axis = 0; axis < 2; ++axis) {
-      const Eigen::Vector3d a = rotation.col(axis);
-      wrench_row_.setZero();
-      double offset = 0.0;
-      for (int foot = 0; foot < contacts.feet; ++foot) {
-        Eigen::Matrix<double, 6, 1> direction;
-        direction << a.cross(contacts.position[static_cast<size_t>(foot)] - target), a;
-        offset += AccumulateWrenchRow(foot, direction, dynamics);
-      }
-      AddWrenchRowCost(offset, contacts.cop_weight);
+void ClfEcbfQp::AddCopCost(const QpContacts& contacts,
+                           const ConstrainedDynamicsResult& dynamics) {
+  // The feet's net moment about the target point c has no component along the first
+  // sole's x and y axes a when the centre of pressure is at c: Σ (m_i + r_i × f_i)·a = 0
+  // with r_i = p_i − c, and (r × f)·a = f·(a × r). One foot: m = (py f_z, −px f_z).
+  const Eigen::Matrix3d& rotation = contacts.rotation[0];
+  const Eigen::Vector3d target =
+      contacts.position[0] + rotation * Eigen::Vector3d(contacts.cop.x(), contacts.cop.y(), 0.0);
+  for (int axis = 0; axis < 2; ++axis) {
+    const Eigen::Vector3d a = rotation.col(axis);
+    wrench_row_.setZero();
+    double offset = 0.0;
+    for (int foot = 0; foot < contacts.feet; ++foot) {
+      Eigen::Matrix<double, 6, 1> direction;
+      direction << a.cross(contacts.position[static_cast<size_t>(foot)] - target), a;
+      offset += AccumulateWrenchRow(foot, direction, dynamics);
     }
+    AddWrenchRowCost(offset, contacts.cop_weight);
   }
+}
 
+double ClfEcbfQp::SetClfRow(Domain domain, const OutputDynamics& outputs) {
   // CLF row (10): −L_G V A u + δ ≥ (λ/ε)V + L_F V + L_G V L²f.
+  const size_t d = static_cast<size_t>(domain);
+  const ResClf& clf = clf_[d];
   Eigen::VectorXd& p_eta = p_eta_[d];
   Eigen::RowVectorXd& lie_g = lie_g_[d];
   p_eta.noalias() = clf.P_eps * outputs.eta;
@@ -234,50 +269,41 @@ const ClfEcbfQpResult& ClfEcbfQp::Solve(Domain domain, const OutputDynamics& out
   problem_.A_in(0, nu_) = 1.0;
   problem_.A_in(0, nu_ + 1) = 0.0;
   problem_.b_in(0) = (clf.rate / clf.epsilon) * V + lie_f + lie_g.dot(outputs.drift);
+  return V;
+}
 
-  // Contact rows; the second foot's rows are inert (0 ≥ −1) in single support.
-  for (int foot = 0; foot < 2; ++foot) {
-    const int first = 1 + foot * kContactRowsPerFoot;
-    if (foot < contacts.feet) {
-      AddContactRows(foot, contacts.rotation[static_cast<size_t>(foot)],
-                     contacts.min_normal_force[static_cast<size_t>(foot)], dynamics, first);
-    } else {
-      problem_.A_in.middleRows(first, kContactRowsPerFoot).setZero();
-      problem_.b_in.segment(first, kContactRowsPerFoot).setConstant(-1.0);
-    }
-  }
-
+void ClfEcbfQp::SetStepBarrierRows(const StepBarriers* barriers, const SwingKinematics* swing) {
   // ECBF rows (16)/(25): ḧ = a + b·u gives b·u − B·δγ ≥ −(a + βḣ + γd B).
-  const int barrier_row = 1 + 2 * kContactRowsPerFoot;
   result_.h.fill(kNaN);
   result_.B.fill(kNaN);
-  if (barriers != nullptr) {
-    const StepBarrierValues values = barriers->Evaluate(swing->p);
-    for (int i = 0; i < 4; ++i) {
-      const BarrierValue& value = values[static_cast<size_t>(i)];
-      // The input part ∇h·p̈_u is formed here, in place; the drift part and B come
-      // from PositionBarrierInput and BuildEcbfConstraint with an empty input matrix.
-      const EcbfInput input =
-          PositionBarrierInput(value, swing->p_dot, swing->p_ddot_drift, empty_input_);
-      const EcbfConstraint row = BuildEcbfConstraint(input, settings_.ecbf);
-      problem_.A_in.row(barrier_row + i).head(nu_).noalias() =
-          value.gradient.transpose() * swing->p_ddot_input;
-      problem_.A_in(barrier_row + i, nu_) = 0.0;
-      problem_.A_in(barrier_row + i, nu_ + 1) = -row.a_gamma;
-      problem_.b_in(barrier_row + i) = -row.b;
-      result_.h[static_cast<size_t>(i)] = value.value;
-      result_.B[static_cast<size_t>(i)] = row.barrier;
-      problem_.lb(nu_ + 1) = row.gamma_slack_min;
-      problem_.ub(nu_ + 1) = row.gamma_slack_max;
-    }
-  } else {
-    problem_.A_in.middleRows(barrier_row, 4).setZero();
-    problem_.b_in.segment(barrier_row, 4).setConstant(-1.0);
+  if (barriers == nullptr) {
+    problem_.A_in.middleRows(kBarrierRow, 4).setZero();
+    problem_.b_in.segment(kBarrierRow, 4).setConstant(-1.0);
     problem_.lb(nu_ + 1) = -kInf;
     problem_.ub(nu_ + 1) = kInf;
+    return;
   }
-  AddJointLimitRows(joint_limits, dynamics, barrier_row + 4);
+  const StepBarrierValues values = barriers->Evaluate(swing->p);
+  for (int i = 0; i < 4; ++i) {
+    const BarrierValue& value = values[static_cast<size_t>(i)];
+    // The input part ∇h·p̈_u is formed here, in place; the drift part and B come
+    // from PositionBarrierInput and BuildEcbfConstraint with an empty input matrix.
+    const EcbfInput input =
+        PositionBarrierInput(value, swing->p_dot, swing->p_ddot_drift, empty_input_);
+    const EcbfConstraint row = BuildEcbfConstraint(input, settings_.ecbf);
+    problem_.A_in.row(kBarrierRow + i).head(nu_).noalias() =
+        value.gradient.transpose() * swing->p_ddot_input;
+    problem_.A_in(kBarrierRow + i, nu_) = 0.0;
+    problem_.A_in(kBarrierRow + i, nu_ + 1) = -row.a_gamma;
+    problem_.b_in(kBarrierRow + i) = -row.b;
+    result_.h[static_cast<size_t>(i)] = value.value;
+    result_.B[static_cast<size_t>(i)] = row.barrier;
+    problem_.lb(nu_ + 1) = row.gamma_slack_min;
+    problem_.ub(nu_ + 1) = row.gamma_slack_max;
+  }
+}
 
+void ClfEcbfQp::SolveAndStoreCommand(double V, bool with_barriers) {
   const QpResult& qp = solver_.Solve(problem_);
   result_.V = V;
   result_.status = qp.status;
@@ -299,11 +325,11 @@ const ClfEcbfQpResult& ClfEcbfQp::Solve(Domain domain, const OutputDynamics& out
     result_.u = used->x.head(nu_).cwiseMax(-settings_.torque_limit)
                     .cwiseMin(settings_.torque_limit);
     result_.delta = used->x(nu_);
-    result_.delta_gamma = used == &qp ? used->x(n - 1) : 0.0;
+    result_.delta_gamma = used == &qp ? used->x(nu_ + 1) : 0.0;
     result_.barriers_active = 0;
-    if (barriers != nullptr && used == &qp) {
+    if (with_barriers && used == &qp) {
       for (int constraint : qp.active_set) {
-        result_.barriers_active += constraint >= barrier_row && constraint < barrier_row + 4;
+        result_.barriers_active += constraint >= kBarrierRow && constraint < kBarrierRow + 4;
       }
     }
   } else {
@@ -311,7 +337,6 @@ const ClfEcbfQpResult& ClfEcbfQp::Solve(Domain domain, const OutputDynamics& out
     result_.delta = kNaN;
     result_.delta_gamma = kNaN;
   }
-  return result_;
 }
 
 }  // namespace stonewalk

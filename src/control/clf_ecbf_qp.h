@@ -151,6 +151,22 @@ class ClfEcbfQp {
   static constexpr int kInequalities = 1 + 2 * kContactRowsPerFoot + 4 + kJointLimitRows;
 
  private:
+  // The first of the four ECBF rows, after the CLF row and the contact rows.
+  static constexpr int kBarrierRow = 1 + 2 * kContactRowsPerFoot;
+
+  // The cost of eqs. (9), (24) with the double-support wrench terms and, with
+  // contacts.track_cop, the centre-of-pressure term.
+  void SetCost(const OutputDynamics& outputs, const ConstrainedDynamicsResult& dynamics,
+               const QpContacts& contacts);
+  // Adds the QpContacts::track_cop cost.
+  void AddCopCost(const QpContacts& contacts, const ConstrainedDynamicsResult& dynamics);
+  // The CLF row (10) of the domain; returns V_ε(η).
+  double SetClfRow(Domain domain, const OutputDynamics& outputs);
+  // The ECBF rows (16), (25) and δγ's bounds, or inert rows without barriers; sets
+  // result_.h and result_.B.
+  void SetStepBarrierRows(const StepBarriers* barriers, const SwingKinematics* swing);
+  // Solves the full QP (or, failing that, the fallback) and stores the command in result_.
+  void SolveAndStoreCommand(double V, bool with_barriers);
   // Adds w‖cᵀλ_foot‖² to the cost for the sole-frame direction c (6, world coordinates).
   void AddWrenchCost(int foot, const Eigen::Matrix<double, 6, 1>& direction, double weight,
                      const ConstrainedDynamicsResult& dynamics);
