@@ -278,6 +278,15 @@ void OutputTracker::UpdateCurves() {
   if (hip_path_active_) SetRowCurves(reference_.domains, &DomainReference::hip_path, &hip_curves_);
 }
 
+namespace {
+
+// ẏ2_i^a = J_i q̇ of the actual output i.
+double ActualRate(const ActualOutputs& actual, const Eigen::VectorXd& qvel, int i) {
+  return actual.jacobian.row(i).dot(qvel);
+}
+
+}  // namespace
+
 const OutputDynamics& OutputTracker::Update(Domain domain, bool entering, double time,
                                             double domain_start, const ActualOutputs& actual,
                                             const Eigen::VectorXd& qvel,
@@ -286,7 +295,38 @@ const OutputDynamics& OutputTracker::Update(Domain domain, bool entering, double
   const int n2 = OutputCount(domain);
   OutputDynamics& o = out_[d];
   const DomainReference& ref = reference_.domains[d];
+  const Phase phase = EvaluatePhase(d, ref, n2, time, domain_start, actual, qvel);
+  o.tau = phase.tau;
+  SetEffectiveJacobian(n2, phase, actual);
+  if (entering) {  // the entry offsets the blend decays from
+    blend_start_ = time;
+    for (int i = 0; i < n2; ++i) {
+      offset0_(i) = actual.value(i) - bez_(i);
+      offset_rate0_(i) = ActualRate(actual, qvel, i) - bez1_(i) * phase.tau_dot;
+    }
+  }
+  const double elapsed = time - blend_start_;
+  const EntryBlend blend = EntryBlendAt(elapsed);
+  const double hip_rate = actual.hip_jacobian.dot(qvel);
+  const HipTargets hip = EvaluateHipTargets(d, ref, phase, actual.hip_position, hip_rate);
+  // y1: δṗ_hip less its desired value and, for a time-based τ, the hip position terms.
+  o.eta(0) = hip_rate - hip.velocity - hip.position_rate - hip.feedback;
+  SetOutputErrors(n2, phase.tau_dot, elapsed, blend, actual, qvel, &o);
 
+  // ẏ1 = J_hip q̈ and ÿ2 = J_eff q̈ + curvature with q̈ = a_q + B_q u (eq. (4)).
+  o.A.row(0).noalias() = actual.hip_jacobian * dynamics.qacc_gain;
+  o.drift(0) = actual.hip_jacobian.dot(dynamics.qacc_offset) - hip.position_acc -
+               hip.feedback_rate - hip.velocity_rate;
+  o.A.bottomRows(n2).noalias() = jacobian_.topRows(n2) * dynamics.qacc_gain;
+  o.drift.tail(n2).noalias() = jacobian_.topRows(n2) * dynamics.qacc_offset;
+  o.drift.tail(n2) += curvature_.head(n2);
+  return o;
+}
+
+OutputTracker::Phase OutputTracker::EvaluatePhase(int d, const DomainReference& ref, int n2,
+                                                  double time, double domain_start,
+                                                  const ActualOutputs& actual,
+                                                  const Eigen::VectorXd& qvel) {
   // Phase τ and τ̇; τ̈ = J_τ q̈ for the state-based phase (linear in q).
   double tau_raw = 0.0, tau_dot = 0.0, phase_gain = 0.0;
   if (reference_.phase == PhaseSource::kHipPosition) {
@@ -313,40 +353,42 @@ const OutputDynamics& OutputTracker::Update(Domain domain, bool entering, double
     tau_dot = hip_tau_dot = 0.0;
     phase_gain = 0.0;
   }
-  o.tau = tau;
+  return Phase{tau, tau_dot, hip_tau_dot, phase_gain};
+}
 
+void OutputTracker::SetEffectiveJacobian(int n2, const Phase& phase,
+                                         const ActualOutputs& actual) {
   // J_eff = J_a − b′ J_τ and the velocity-product terms J̇q̇ − b″τ̇².
   jacobian_.topRows(n2) = actual.jacobian.topRows(n2);
-  if (phase_gain != 0.0) {
-    jacobian_.topRows(n2).noalias() -= (phase_gain * bez1_.head(n2)) * actual.hip_jacobian;
+  if (phase.phase_gain != 0.0) {
+    jacobian_.topRows(n2).noalias() -= (phase.phase_gain * bez1_.head(n2)) * actual.hip_jacobian;
   }
-  curvature_.head(n2) = actual.jdot_qdot.head(n2) - (tau_dot * tau_dot) * bez2_.head(n2);
+  curvature_.head(n2) =
+      actual.jdot_qdot.head(n2) - (phase.tau_dot * phase.tau_dot) * bez2_.head(n2);
+}
 
-  const auto actual_rate = [&](int i) { return actual.jacobian.row(i).dot(qvel); };
-  if (entering) {
-    blend_start_ = time;
-    for (int i = 0; i < n2; ++i) {
-      offset0_(i) = actual.value(i) - bez_(i);
-      offset_rate0_(i) = actual_rate(i) - bez1_(i) * tau_dot;
-    }
-  }
+OutputTracker::EntryBlend OutputTracker::EntryBlendAt(double elapsed) const {
   // Quintic w(x) = 1 − 10x³ + 15x⁴ − 6x⁵: w(0) = 1, w′(0) = w″(0) = 0, w(1) = 0.
-  const double elapsed = time - blend_start_;
-  double w = 0.0, w1 = 0.0, w2 = 0.0;
+  EntryBlend blend;
   if (elapsed < blend_time_) {
     const double x = std::max(0.0, elapsed) / blend_time_;
     const double x2 = x * x, x3 = x2 * x;
-    w = 1.0 - 10.0 * x3 + 15.0 * x3 * x - 6.0 * x3 * x2;
-    w1 = (-30.0 * x2 + 60.0 * x3 - 30.0 * x3 * x) / blend_time_;
-    w2 = (-60.0 * x + 180.0 * x2 - 120.0 * x3) / (blend_time_ * blend_time_);
+    blend.w = 1.0 - 10.0 * x3 + 15.0 * x3 * x - 6.0 * x3 * x2;
+    blend.w1 = (-30.0 * x2 + 60.0 * x3 - 30.0 * x3 * x) / blend_time_;
+    blend.w2 = (-60.0 * x + 180.0 * x2 - 120.0 * x3) / (blend_time_ * blend_time_);
   }
+  return blend;
+}
 
+OutputTracker::HipTargets OutputTracker::EvaluateHipTargets(int d, const DomainReference& ref,
+                                                            const Phase& phase,
+                                                            double hip_position,
+                                                            double hip_rate) {
+  const double tau = phase.tau, hip_tau_dot = phase.hip_tau_dot;
+  HipTargets hip;
   // y1 = δṗ_hip − vd, with the hip position term of GaitReference for a time-based τ.
-  const double hip_rate = actual.hip_jacobian.dot(qvel);
   // Time-based τ: δp_hip^d = hip_start + σ(τ)(hip_end − hip_start), σ = 3τ² − 2τ³ (at
   // rest at both ends), so δṗ_hip^d = σ′τ̇Δ and its derivative σ″τ̇²Δ enters L_f y1.
-  double hip_feedback = 0.0, hip_feedback_rate = 0.0, hip_desired_rate = 0.0;
-  double hip_desired_acc = 0.0;
   if (reference_.phase == PhaseSource::kTime) {
     const double gain = reference_.hip_position_gain;
     const double span = ref.hip_end - ref.hip_start;
@@ -354,45 +396,42 @@ const OutputDynamics& OutputTracker::Update(Domain domain, bool entering, double
     if (!hip_path_active_) {
       const double sigma = tau * tau * (3.0 - 2.0 * tau);
       hip_desired = ref.hip_start + sigma * span;
-      hip_desired_rate = 6.0 * tau * (1.0 - tau) * hip_tau_dot * span;
-      hip_desired_acc = 6.0 * (1.0 - 2.0 * tau) * hip_tau_dot * hip_tau_dot * span;
+      hip.position_rate = 6.0 * tau * (1.0 - tau) * hip_tau_dot * span;
+      hip.position_acc = 6.0 * (1.0 - 2.0 * tau) * hip_tau_dot * hip_tau_dot * span;
     } else {  // hip_tau_dot is 0 past the ends, so the hip holds its end value there
       hip_curves_[static_cast<size_t>(d)].Evaluate(tau, hip_value_, hip_first_, hip_second_);
       hip_desired = hip_value_(0);
-      hip_desired_rate = hip_first_(0) * hip_tau_dot;
-      hip_desired_acc = hip_second_(0) * hip_tau_dot * hip_tau_dot;
+      hip.position_rate = hip_first_(0) * hip_tau_dot;
+      hip.position_acc = hip_second_(0) * hip_tau_dot * hip_tau_dot;
     }
-    hip_feedback = gain * (hip_desired - actual.hip_position);
-    hip_feedback_rate = gain * (hip_desired_rate - hip_rate);
+    hip.feedback = gain * (hip_desired - hip_position);
+    hip.feedback_rate = gain * (hip.position_rate - hip_rate);
   }
   // The desired hip velocity: vd, or δṗ_hip^d(τ) whose rate b′(τ)τ̇ enters L_f y1.
-  double velocity_desired = reference_.vd, velocity_desired_rate = 0.0;
+  hip.velocity = reference_.vd;
   if (velocity_active_) {
     velocity_curves_[static_cast<size_t>(d)].Evaluate(tau, velocity_value_, velocity_first_,
                                                       velocity_second_);
-    velocity_desired = velocity_value_(0);
-    velocity_desired_rate = velocity_first_(0) * hip_tau_dot;
+    hip.velocity = velocity_value_(0);
+    hip.velocity_rate = velocity_first_(0) * hip_tau_dot;
   }
-  o.eta(0) = hip_rate - velocity_desired - hip_desired_rate - hip_feedback;
+  return hip;
+}
+
+void OutputTracker::SetOutputErrors(int n2, double tau_dot, double elapsed,
+                                    const EntryBlend& blend, const ActualOutputs& actual,
+                                    const Eigen::VectorXd& qvel, OutputDynamics* o) {
+  // y2 = y2^a − (b(τ) + entry offset) and ẏ2; the offset's acceleration enters curvature_.
   for (int i = 0; i < n2; ++i) {
     const double linear = offset0_(i) + offset_rate0_(i) * elapsed;
-    const double offset = w * linear;
-    const double offset_rate = w1 * linear + w * offset_rate0_(i);
-    const double offset_acc = w2 * linear + 2.0 * w1 * offset_rate0_(i);
-    o.desired(i) = bez_(i) + offset;
-    o.eta(1 + i) = actual.value(i) - o.desired(i);
-    o.eta(1 + n2 + i) = actual_rate(i) - bez1_(i) * tau_dot - offset_rate;
+    const double offset = blend.w * linear;
+    const double offset_rate = blend.w1 * linear + blend.w * offset_rate0_(i);
+    const double offset_acc = blend.w2 * linear + 2.0 * blend.w1 * offset_rate0_(i);
+    o->desired(i) = bez_(i) + offset;
+    o->eta(1 + i) = actual.value(i) - o->desired(i);
+    o->eta(1 + n2 + i) = ActualRate(actual, qvel, i) - bez1_(i) * tau_dot - offset_rate;
     curvature_(i) -= offset_acc;
   }
-
-  // ẏ1 = J_hip q̈ and ÿ2 = J_eff q̈ + curvature with q̈ = a_q + B_q u (eq. (4)).
-  o.A.row(0).noalias() = actual.hip_jacobian * dynamics.qacc_gain;
-  o.drift(0) = actual.hip_jacobian.dot(dynamics.qacc_offset) - hip_desired_acc - hip_feedback_rate -
-               velocity_desired_rate;
-  o.A.bottomRows(n2).noalias() = jacobian_.topRows(n2) * dynamics.qacc_gain;
-  o.drift.tail(n2).noalias() = jacobian_.topRows(n2) * dynamics.qacc_offset;
-  o.drift.tail(n2) += curvature_.head(n2);
-  return o;
 }
 
 }  // namespace stonewalk

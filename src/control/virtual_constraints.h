@@ -215,8 +215,42 @@ class OutputTracker {
                                const ConstrainedDynamicsResult& dynamics);
 
  private:
+  // The phase of one Update (saturated τ, with the rates that apply past its ends).
+  struct Phase {
+    double tau = 0.0;          // saturated to [0, 1]
+    double tau_dot = 0.0;      // τ̇ of the desired outputs (0 where they hold)
+    double hip_tau_dot = 0.0;  // τ̇ of δp_hip^d and the hip velocity curve
+    double phase_gain = 0.0;   // ∂τ/∂δp_hip (0 for a time-based τ or where τ holds)
+  };
+  // The entry blend's weight w and its first two time derivatives.
+  struct EntryBlend {
+    double w = 0.0, w1 = 0.0, w2 = 0.0;
+  };
+  // The desired-hip terms of y1 and L_f y1.
+  struct HipTargets {
+    double feedback = 0.0, feedback_rate = 0.0;     // k·(δp_hip^d − δp_hip), its rate
+    double position_rate = 0.0, position_acc = 0.0;  // δṗ_hip^d, δp̈_hip^d (time-based τ)
+    double velocity = 0.0, velocity_rate = 0.0;      // the desired δṗ_hip, its rate
+  };
+
   // Sets curves_ and hip_curves_ from reference_, in place when they exist.
   void UpdateCurves();
+  // τ and τ̇ of domain d, with b(τ), b′, b″ in bez_, bez1_, bez2_ (extended along the end
+  // tangents by overrun and underrun, held beyond).
+  Phase EvaluatePhase(int d, const DomainReference& ref, int n2, double time,
+                      double domain_start, const ActualOutputs& actual,
+                      const Eigen::VectorXd& qvel);
+  // jacobian_ = J_a − b′ J_τ and curvature_ = J̇q̇ − b″τ̇² for the first n2 outputs.
+  void SetEffectiveJacobian(int n2, const Phase& phase, const ActualOutputs& actual);
+  // The blend weights `elapsed` after the domain's entry (0 once blend_time_ has passed).
+  EntryBlend EntryBlendAt(double elapsed) const;
+  // The desired hip position (time-based τ) and velocity terms of y1 in domain d.
+  HipTargets EvaluateHipTargets(int d, const DomainReference& ref, const Phase& phase,
+                                double hip_position, double hip_rate);
+  // desired, the y2 and ẏ2 entries of η, and the entry offset's part of curvature_.
+  void SetOutputErrors(int n2, double tau_dot, double elapsed, const EntryBlend& blend,
+                       const ActualOutputs& actual, const Eigen::VectorXd& qvel,
+                       OutputDynamics* o);
 
   GaitReference reference_;
   std::vector<Bezier> curves_;  // by Domain
