@@ -33,70 +33,19 @@ void ClfQpController::Tick(const mjData* d, const StepContext& context, TickReco
   const Foot stance = context.stance;
   const bool single = context.domain == Domain::kSingleSupport;
   const Domain domain = single ? Domain::kSingleSupport : Domain::kDoubleSupport;
-  const bool entering = !started_ || context.domain != last_domain_ ||
-                        context.stance != last_stance_ ||
-                        context.domain_start_time != last_domain_start_;
-  started_ = true;
-  last_domain_ = context.domain;
-  last_stance_ = context.stance;
-  last_domain_start_ = context.domain_start_time;
-
+  const bool entering = NoteDomainEntry(context);
   const SoleKinematics& stance_sole =
       stance == Foot::kLeft ? state_.left_sole : state_.right_sole;
   const SoleKinematics& swing_sole = stance == Foot::kLeft ? state_.right_sole : state_.left_sole;
-  if (single) {
-    single_support_jacobian_.topRows<6>() = stance_sole.jacobian;
-    single_support_jacobian_.row(6).setZero();
-    single_support_jacobian_(6, constraints_.joint_map().dof[LegJointOf(Other(stance), kSpring)]) =
-        1.0;
-    single_support_jdot_qdot_.head<6>() = stance_sole.jdot_qdot;
-  }
   const ConstrainedDynamicsResult& dynamics =
-      single ? single_support_.Solve(state_.dynamics, single_support_jacobian_,
-                                     single_support_jdot_qdot_)
-             : double_support_.Solve(state_.dynamics, stance_sole, swing_sole);
-
-  constraints_.Evaluate(state_, domain, stance, &actual_);
-  const OutputDynamics* outputs = &tracker_.Update(domain, entering, state_.time,
-                                                   context.domain_start_time, actual_,
-                                                   state_.qvel, dynamics);
-  output_dynamics_ = outputs;
-  const bool track_cop = cop_target_.has_value();
-  if (track_cop) {
-    OutputDynamics& released = free_com_outputs_[static_cast<size_t>(domain)];
-    ReleaseCentreOfMassOutputs(*outputs, &released);
-    outputs = &released;
-  }
+      SolveConstrainedDynamics(single, stance, stance_sole, swing_sole);
+  const OutputDynamics* outputs = TrackOutputs(domain, stance, entering, context, dynamics);
   record.tau = outputs->tau;
 
-  // Swing coordinates and, once per step, the barriers of eqs. (31), (36).
   const StepBarriers* barriers = nullptr;
   const SwingKinematics* swing = nullptr;
   if (single) {
-    const double stance_yaw = std::atan2(stance_sole.rotation(1, 0), stance_sole.rotation(0, 0));
-    const Eigen::Matrix3d to_swing = SwingCoordinateMatrix(stance_yaw, stance == Foot::kRight);
-    ComputeSwingKinematics(stance_sole, swing_sole, to_swing, state_.qvel, dynamics, &swing_);
-    if (entering) {
-      barriers_.reset();
-      barrier_rows_ = settings_.step_barriers;
-      if ((barrier_rows_ || settings_.barrier_values_without_rows) && !context.course_done) {
-        const Eigen::Vector3d target =
-            to_swing * Eigen::Vector3d(context.target.x() - stance_sole.position.x(),
-                                       context.target.y() - stance_sole.position.y(), 0.0);
-        const double half = context.tolerance - settings_.window_margin;
-        StepWindow window;
-        window.length_min = target.x() - half;
-        window.length_max = target.x() + half;
-        window.width_min = target.y() - half;
-        window.width_max = target.y() + half;
-        try {
-          barriers_.emplace(window, SwingStart{swing_.p.x(), swing_.p.y()},
-                            settings_.barrier_params);
-        } catch (const std::invalid_argument&) {
-          barriers_.reset();  // no window ahead of the foot: this step has no barriers
-        }
-      }
-    }
+    UpdateSwingAndBarriers(context, entering, stance, stance_sole, swing_sole, dynamics);
     if (barriers_ && barrier_rows_) {
       barriers = &*barriers_;
       swing = &swing_;
@@ -104,21 +53,8 @@ void ClfQpController::Tick(const mjData* d, const StepContext& context, TickReco
   } else {
     barriers_.reset();
   }
-
   QpContacts contacts;
-  contacts.feet = single ? 1 : 2;
-  contacts.rotation[0] = stance_sole.rotation;
-  contacts.rotation[1] = swing_sole.rotation;
-  contacts.position[0] = stance_sole.position;
-  contacts.position[1] = swing_sole.position;
-  contacts.min_normal_force[0] = single ? settings_.stance_min_normal_force : 0.0;
-  contacts.min_normal_force[1] = 0.0;
-  if (track_cop) {
-    contacts.track_cop = true;
-    contacts.cop = (stance_sole.rotation.transpose() *
-                    Eigen::Vector3d(cop_target_->x(), cop_target_->y(), 0.0)).head<2>();
-    contacts.cop_weight = settings_.cop_weight;
-  }
+  SetContacts(single, stance_sole, swing_sole, &contacts);
 
   if (!dynamics.ok) {
     // Singular mass matrix or non-finite state: hold the previous command.
@@ -126,6 +62,109 @@ void ClfQpController::Tick(const mjData* d, const StepContext& context, TickReco
     record.qp_status = ToString(QpStatus::kInvalidInput);
     return;
   }
+  SetSwingJointLimits(single, stance);
+  const auto start = std::chrono::steady_clock::now();
+  const ClfEcbfQpResult& result =
+      qp_.Solve(domain, *outputs, dynamics, contacts, barriers, swing, &joint_limits_);
+  record.qp_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+  RecordQpResult(result, single, barriers != nullptr, record);
+}
+
+bool ClfQpController::NoteDomainEntry(const StepContext& context) {
+  const bool entering = !started_ || context.domain != last_domain_ ||
+                        context.stance != last_stance_ ||
+                        context.domain_start_time != last_domain_start_;
+  started_ = true;
+  last_domain_ = context.domain;
+  last_stance_ = context.stance;
+  last_domain_start_ = context.domain_start_time;
+  return entering;
+}
+
+const ConstrainedDynamicsResult& ClfQpController::SolveConstrainedDynamics(
+    bool single, Foot stance, const SoleKinematics& stance_sole,
+    const SoleKinematics& swing_sole) {
+  // Single support holds the stance sole and the swing spring on its stop (7 rows).
+  if (single) {
+    single_support_jacobian_.topRows<6>() = stance_sole.jacobian;
+    single_support_jacobian_.row(6).setZero();
+    single_support_jacobian_(6, constraints_.joint_map().dof[LegJointOf(Other(stance), kSpring)]) =
+        1.0;
+    single_support_jdot_qdot_.head<6>() = stance_sole.jdot_qdot;
+  }
+  return single ? single_support_.Solve(state_.dynamics, single_support_jacobian_,
+                                        single_support_jdot_qdot_)
+                : double_support_.Solve(state_.dynamics, stance_sole, swing_sole);
+}
+
+const OutputDynamics* ClfQpController::TrackOutputs(Domain domain, Foot stance, bool entering,
+                                                    const StepContext& context,
+                                                    const ConstrainedDynamicsResult& dynamics) {
+  constraints_.Evaluate(state_, domain, stance, &actual_);
+  const OutputDynamics* outputs = &tracker_.Update(domain, entering, state_.time,
+                                                   context.domain_start_time, actual_,
+                                                   state_.qvel, dynamics);
+  output_dynamics_ = outputs;
+  if (cop_target_.has_value()) {
+    OutputDynamics& released = free_com_outputs_[static_cast<size_t>(domain)];
+    ReleaseCentreOfMassOutputs(*outputs, &released);
+    outputs = &released;
+  }
+  return outputs;
+}
+
+void ClfQpController::UpdateSwingAndBarriers(const StepContext& context, bool entering,
+                                             Foot stance, const SoleKinematics& stance_sole,
+                                             const SoleKinematics& swing_sole,
+                                             const ConstrainedDynamicsResult& dynamics) {
+  // Swing coordinates and, once per step, the barriers of eqs. (31), (36).
+  const double stance_yaw = std::atan2(stance_sole.rotation(1, 0), stance_sole.rotation(0, 0));
+  const Eigen::Matrix3d to_swing = SwingCoordinateMatrix(stance_yaw, stance == Foot::kRight);
+  ComputeSwingKinematics(stance_sole, swing_sole, to_swing, state_.qvel, dynamics, &swing_);
+  if (entering) BuildStepBarriers(context, stance_sole, to_swing);
+}
+
+void ClfQpController::BuildStepBarriers(const StepContext& context,
+                                        const SoleKinematics& stance_sole,
+                                        const Eigen::Matrix3d& to_swing) {
+  barriers_.reset();
+  barrier_rows_ = settings_.step_barriers;
+  if (!(barrier_rows_ || settings_.barrier_values_without_rows) || context.course_done) return;
+  const Eigen::Vector3d target =
+      to_swing * Eigen::Vector3d(context.target.x() - stance_sole.position.x(),
+                                 context.target.y() - stance_sole.position.y(), 0.0);
+  const double half = context.tolerance - settings_.window_margin;
+  StepWindow window;
+  window.length_min = target.x() - half;
+  window.length_max = target.x() + half;
+  window.width_min = target.y() - half;
+  window.width_max = target.y() + half;
+  try {
+    barriers_.emplace(window, SwingStart{swing_.p.x(), swing_.p.y()}, settings_.barrier_params);
+  } catch (const std::invalid_argument&) {
+    barriers_.reset();  // no window ahead of the foot: this step has no barriers
+  }
+}
+
+void ClfQpController::SetContacts(bool single, const SoleKinematics& stance_sole,
+                                  const SoleKinematics& swing_sole, QpContacts* contacts) const {
+  contacts->feet = single ? 1 : 2;
+  contacts->rotation[0] = stance_sole.rotation;
+  contacts->rotation[1] = swing_sole.rotation;
+  contacts->position[0] = stance_sole.position;
+  contacts->position[1] = swing_sole.position;
+  contacts->min_normal_force[0] = single ? settings_.stance_min_normal_force : 0.0;
+  contacts->min_normal_force[1] = 0.0;
+  if (cop_target_.has_value()) {
+    contacts->track_cop = true;
+    contacts->cop = (stance_sole.rotation.transpose() *
+                     Eigen::Vector3d(cop_target_->x(), cop_target_->y(), 0.0)).head<2>();
+    contacts->cop_weight = settings_.cop_weight;
+  }
+}
+
+void ClfQpController::SetSwingJointLimits(bool single, Foot stance) {
   joint_limits_.count = 0;
   if (single && settings_.joint_limit_inset >= 0.0) {
     const JointMap& map = constraints_.joint_map();
@@ -137,21 +176,19 @@ void ClfQpController::Tick(const mjData* d, const StepContext& context, TickReco
           range[1]};
     }
   }
+}
 
-  const auto start = std::chrono::steady_clock::now();
-  const ClfEcbfQpResult& result =
-      qp_.Solve(domain, *outputs, dynamics, contacts, barriers, swing, &joint_limits_);
-  record.qp_us =
-      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
-
+void ClfQpController::RecordQpResult(const ClfEcbfQpResult& result, bool single,
+                                     bool with_barriers, TickRecord& record) const {
   record.ctrl = result.u;
   record.V = result.V;
   record.delta = result.delta;
-  record.delta_gamma = barriers != nullptr ? result.delta_gamma : kNotApplicable;
+  record.delta_gamma = with_barriers ? result.delta_gamma : kNotApplicable;
   record.h = result.h;
-  record.barriers_active = barriers != nullptr ? result.barriers_active : 0;
+  record.barriers_active = with_barriers ? result.barriers_active : 0;
   record.B = result.B;
   record.torque_excess = result.torque_excess;
+  // Barriers built without ECBF rows: their values are recorded all the same.
   if (single && barriers_ && !barrier_rows_) {
     const StepBarrierValues values = barriers_->Evaluate(swing_.p);
     for (size_t i = 0; i < values.size(); ++i) record.h[i] = values[i].value;

@@ -96,6 +96,32 @@ class ClfQpController : public Controller {
   const OutputDynamics* output_dynamics() const { return output_dynamics_; }
 
  private:
+  // Whether this tick begins a domain (a new domain, stance or start time); remembers it.
+  bool NoteDomainEntry(const StepContext& context);
+  // q̈ and λ affine in u under the domain's holonomic constraints.
+  const ConstrainedDynamicsResult& SolveConstrainedDynamics(bool single, Foot stance,
+                                                            const SoleKinematics& stance_sole,
+                                                            const SoleKinematics& swing_sole);
+  // η, A and L²f of the domain (without the centre-of-mass outputs under SetCopTarget).
+  const OutputDynamics* TrackOutputs(Domain domain, Foot stance, bool entering,
+                                     const StepContext& context,
+                                     const ConstrainedDynamicsResult& dynamics);
+  // Single support: swing_, and at the domain's entry the step barriers.
+  void UpdateSwingAndBarriers(const StepContext& context, bool entering, Foot stance,
+                              const SoleKinematics& stance_sole, const SoleKinematics& swing_sole,
+                              const ConstrainedDynamicsResult& dynamics);
+  // h1..h4 of eqs. (31), (36) from the window about context.target, or none.
+  void BuildStepBarriers(const StepContext& context, const SoleKinematics& stance_sole,
+                         const Eigen::Matrix3d& to_swing);
+  // The feet on the ground for the QP, with the centre-of-pressure target when set.
+  void SetContacts(bool single, const SoleKinematics& stance_sole,
+                   const SoleKinematics& swing_sole, QpContacts* contacts) const;
+  // The swing leg's joint-limit rows (single support, joint_limit_inset ≥ 0).
+  void SetSwingJointLimits(bool single, Foot stance);
+  // The QP's command and diagnostics into the tick's record.
+  void RecordQpResult(const ClfEcbfQpResult& result, bool single, bool with_barriers,
+                      TickRecord& record) const;
+
   ClfQpControllerSettings settings_;
   MujocoAdapter adapter_;
   RobotState state_;
