@@ -330,14 +330,9 @@ std::vector<ControllerSettingValue> ReadControllerSettings(const toml::table& co
   return values;
 }
 
-}  // namespace
-
-const std::vector<std::string>& BuiltinScenarioNames() {
-  static const std::vector<std::string> names = {"flat", "case1", "case2", "case3"};
-  return names;
-}
-
-Scenario ParseScenario(const std::string& toml_text, const std::string& file) {
+// The TOML document of a scenario file: InputError for text that is not UTF-8, not TOML,
+// or empty.
+toml::table ParseScenarioToml(const std::string& toml_text, const std::string& file) {
   if (const int line = FirstInvalidUtf8Line(toml_text)) {
     throw InputError(file, line, KeyAtLine(toml_text, line),
                      "malformed TOML: not valid UTF-8 text");
@@ -354,6 +349,143 @@ Scenario ParseScenario(const std::string& toml_text, const std::string& file) {
   if (root.empty()) {
     throw InputError(file, 1, "walk", "empty scenario: expected [walk], [terrain] or [render]");
   }
+  return root;
+}
+
+// [walk]: speed and number of steps.
+void ReadWalk(const toml::table& walk, const std::string& file, Scenario* s) {
+  TableReader r(walk, "walk.", file, {"speed", "steps"});
+  s->walk.speed = r.number("speed", s->walk.speed, 0.05, 2.0);
+  s->walk.steps = static_cast<int>(r.integer("steps", s->walk.steps, 1, kMaxSteps));
+}
+
+// [terrain]: the course's seed and window tolerance, and either ranges of step lengths
+// and widths or explicit targets (which then also set the number of steps).
+void ReadTerrain(const toml::table& terrain, const std::string& file, Scenario* s) {
+  TableReader r(terrain, "terrain.", file, {"seed", "tolerance", "length", "width", "targets"});
+  s->terrain.seed = static_cast<std::uint64_t>(
+      r.integer("seed", static_cast<int64_t>(s->terrain.seed), 0, INT64_MAX));
+  // A window wider than 10 cm cannot be held by a stone the foot still fits on.
+  s->terrain.tolerance = r.number("tolerance", s->terrain.tolerance, 1e-4, 0.10);
+  s->terrain.length = r.range("length", s->terrain.length, kMinLength, kMaxLength);
+  s->terrain.width = r.range("width", s->terrain.width, kMinWidth, kMaxWidth);
+  s->terrain.targets = ReadTargets(r);
+  if (!s->terrain.targets.empty()) {
+    if (r.find("length") || r.find("width")) {
+      r.fail(*r.find("targets"), "targets", "give either targets or length/width ranges");
+    }
+    s->walk.steps = static_cast<int>(s->terrain.targets.size());
+  }
+}
+
+// [render]: the video's frame size and rate.
+void ReadRender(const toml::table& render, const std::string& file, Scenario* s) {
+  TableReader r(render, "render.", file, {"width", "height", "fps"});
+  s->render.width = static_cast<int>(r.integer("width", s->render.width, 16, 3840));
+  s->render.height = static_cast<int>(r.integer("height", s->render.height, 16, 2160));
+  // The video encoder (yuv420p) needs even frame sizes.
+  for (const auto& [key, value] : {std::pair<const char*, int>{"width", s->render.width},
+                                   std::pair<const char*, int>{"height", s->render.height}}) {
+    if (value % 2 != 0) {
+      r.fail(*r.find(key), key,
+             "expected an even number of pixels, found " + std::to_string(value));
+    }
+  }
+  s->render.fps = r.number("fps", s->render.fps, 1.0, 120.0);
+}
+
+// [controller]: the reference and its file, the switches, and the values of its
+// [controller.<table>] tables.
+void ReadController(const toml::table& table, const std::string& file, Scenario* s) {
+  std::set<std::string> known{"reference",        "gait",         "library",         "barriers",
+                              "dcm_feedback",     "swing_placement", "phase_from_entry",
+                              "early_unload",     "transition_blend"};
+  for (const auto& [name, node] : table) {
+    if (node.is_table()) known.insert(std::string(name.str()));
+  }
+  TableReader r(table, "controller.", file, known);
+  ControllerChoice& controller = s->controller;
+  controller.settings = ReadControllerSettings(table, file);
+  if (const toml::node* reference = r.find("reference")) {
+    const std::string value = reference->value_or(std::string());
+    if (!reference->is_string() ||
+        (value != "planned" && value != "gait" && value != "library")) {
+      r.fail(*reference, "reference", "expected \"planned\", \"gait\" or \"library\"");
+    }
+    controller.reference = value == "gait"      ? ReferenceKind::kGait
+                           : value == "library" ? ReferenceKind::kLibrary
+                                                : ReferenceKind::kPlanned;
+  }
+  const auto read_path = [&](const char* key, ReferenceKind needs, const char* what,
+                             std::string* out) {
+    const toml::node* node = r.find(key);
+    if (!node) return;
+    if (!node->is_string() || node->value_or(std::string()).empty()) {
+      r.fail(*node, key, std::string("expected the path of a ") + what);
+    }
+    if (controller.reference != needs) {
+      r.fail(*node, key,
+             std::string("a ") + what + " is read only with reference = \"" + key + "\"");
+    }
+    const std::filesystem::path path(node->value_or(std::string()));
+    *out = (path.is_absolute() ? path : std::filesystem::path(file).parent_path() / path)
+               .string();
+  };
+  read_path("gait", ReferenceKind::kGait, "gait file", &controller.gait);
+  read_path("library", ReferenceKind::kLibrary, "gait library", &controller.library);
+  const auto read_bool = [&](const char* key, bool* out) {
+    const toml::node* node = r.find(key);
+    if (!node) return;
+    if (!node->is_boolean()) r.fail(*node, key, "expected true or false");
+    *out = node->value_or(*out);
+  };
+  read_bool("barriers", &controller.barriers);
+  read_bool("dcm_feedback", &controller.dcm_feedback);
+  read_bool("swing_placement", &controller.swing_placement);
+  // The library's additions are read only with its reference.
+  for (const char* key : {"phase_from_entry", "early_unload", "transition_blend"}) {
+    if (const toml::node* node = r.find(key);
+        node && controller.reference != ReferenceKind::kLibrary) {
+      r.fail(*node, key, "read only with reference = \"library\"");
+    }
+  }
+  read_bool("phase_from_entry", &controller.phase_from_entry);
+  read_bool("early_unload", &controller.early_unload);
+  read_bool("transition_blend", &controller.transition_blend);
+}
+
+// [model]: the simulated robot's mismatch from the controller's model.
+void ReadModel(const toml::table& model, const std::string& file, Scenario* s) {
+  TableReader r(model, "model.", file,
+                {"mass_scale", "friction", "spring_stiffness_scale", "torque_limit_scale"});
+  // Lower bounds just above 0: a massless torso, frictionless soles, springs without
+  // stiffness or motors without torque are not a model mismatch but another robot.
+  ModelMismatch& w = s->model;
+  w.mass_scale = r.number("mass_scale", w.mass_scale, 0.1, 3.0);
+  w.friction = r.number("friction", w.friction, 0.05, 3.0);
+  w.spring_stiffness_scale =
+      r.number("spring_stiffness_scale", w.spring_stiffness_scale, 0.1, 5.0);
+  w.torque_limit_scale = r.number("torque_limit_scale", w.torque_limit_scale, 0.1, 2.0);
+}
+
+// [sensing]: latency and noise of the controller's measurements.
+void ReadSensing(const toml::table& sensing, const std::string& file, Scenario* s) {
+  TableReader r(sensing, "sensing.", file, {"latency_ticks", "joint_noise", "imu_noise"});
+  SensingSettings& k = s->sensing;
+  k.latency_ticks = static_cast<int>(r.integer("latency_ticks", k.latency_ticks, 0, 100));
+  k.joint_noise = r.number("joint_noise", k.joint_noise, 0.0, 0.1);
+  k.imu_noise = r.number("imu_noise", k.imu_noise, 0.0, 0.1);
+}
+
+}  // namespace
+
+const std::vector<std::string>& BuiltinScenarioNames() {
+  static const std::vector<std::string> names = {"flat", "case1", "case2", "case3"};
+  return names;
+}
+
+Scenario ParseScenario(const std::string& toml_text, const std::string& file) {
+  const toml::table root = ParseScenarioToml(toml_text, file);
   Scenario s;
   s.name = StemOf(file);
   s.source = file;
@@ -363,110 +495,17 @@ Scenario ParseScenario(const std::string& toml_text, const std::string& file) {
     const toml::node* node = top.find(section);
     if (node && !node->is_table()) top.fail(*node, section, "expected a table");
   }
-  if (const toml::node* walk = top.find("walk")) {
-    TableReader r(*walk->as_table(), "walk.", file, {"speed", "steps"});
-    s.walk.speed = r.number("speed", s.walk.speed, 0.05, 2.0);
-    s.walk.steps = static_cast<int>(r.integer("steps", s.walk.steps, 1, kMaxSteps));
-  }
+  if (const toml::node* walk = top.find("walk")) ReadWalk(*walk->as_table(), file, &s);
   if (const toml::node* terrain = top.find("terrain")) {
-    TableReader r(*terrain->as_table(), "terrain.", file,
-                  {"seed", "tolerance", "length", "width", "targets"});
-    s.terrain.seed = static_cast<std::uint64_t>(
-        r.integer("seed", static_cast<int64_t>(s.terrain.seed), 0, INT64_MAX));
-    // A window wider than 10 cm cannot be held by a stone the foot still fits on.
-    s.terrain.tolerance = r.number("tolerance", s.terrain.tolerance, 1e-4, 0.10);
-    s.terrain.length = r.range("length", s.terrain.length, kMinLength, kMaxLength);
-    s.terrain.width = r.range("width", s.terrain.width, kMinWidth, kMaxWidth);
-    s.terrain.targets = ReadTargets(r);
-    if (!s.terrain.targets.empty()) {
-      if (r.find("length") || r.find("width")) {
-        r.fail(*r.find("targets"), "targets", "give either targets or length/width ranges");
-      }
-      s.walk.steps = static_cast<int>(s.terrain.targets.size());
-    }
+    ReadTerrain(*terrain->as_table(), file, &s);
   }
-  if (const toml::node* render = top.find("render")) {
-    TableReader r(*render->as_table(), "render.", file, {"width", "height", "fps"});
-    s.render.width = static_cast<int>(r.integer("width", s.render.width, 16, 3840));
-    s.render.height = static_cast<int>(r.integer("height", s.render.height, 16, 2160));
-    // The video encoder (yuv420p) needs even frame sizes.
-    for (const auto& [key, value] : {std::pair<const char*, int>{"width", s.render.width},
-                                     std::pair<const char*, int>{"height", s.render.height}}) {
-      if (value % 2 != 0) {
-        r.fail(*r.find(key), key, "expected an even number of pixels, found " + std::to_string(value));
-      }
-    }
-    s.render.fps = r.number("fps", s.render.fps, 1.0, 120.0);
-  }
+  if (const toml::node* render = top.find("render")) ReadRender(*render->as_table(), file, &s);
   if (const toml::node* controller = top.find("controller")) {
-    std::set<std::string> known{"reference",        "gait",         "library",         "barriers",
-                                "dcm_feedback",     "swing_placement", "phase_from_entry",
-                                "early_unload",     "transition_blend"};
-    for (const auto& [name, node] : *controller->as_table()) {
-      if (node.is_table()) known.insert(std::string(name.str()));
-    }
-    TableReader r(*controller->as_table(), "controller.", file, known);
-    s.controller.settings = ReadControllerSettings(*controller->as_table(), file);
-    if (const toml::node* reference = r.find("reference")) {
-      const std::string value = reference->value_or(std::string());
-      if (!reference->is_string() || (value != "planned" && value != "gait" && value != "library")) {
-        r.fail(*reference, "reference", "expected \"planned\", \"gait\" or \"library\"");
-      }
-      s.controller.reference = value == "gait"      ? ReferenceKind::kGait
-                               : value == "library" ? ReferenceKind::kLibrary
-                                                    : ReferenceKind::kPlanned;
-    }
-    const auto read_path = [&](const char* key, ReferenceKind needs, const char* what, std::string* out) {
-      const toml::node* node = r.find(key);
-      if (!node) return;
-      if (!node->is_string() || node->value_or(std::string()).empty()) {
-        r.fail(*node, key, std::string("expected the path of a ") + what);
-      }
-      if (s.controller.reference != needs) {
-        r.fail(*node, key,
-               std::string("a ") + what + " is read only with reference = \"" + key + "\"");
-      }
-      const std::filesystem::path path(node->value_or(std::string()));
-      *out = (path.is_absolute() ? path : std::filesystem::path(file).parent_path() / path).string();
-    };
-    read_path("gait", ReferenceKind::kGait, "gait file", &s.controller.gait);
-    read_path("library", ReferenceKind::kLibrary, "gait library", &s.controller.library);
-    const auto read_bool = [&](const char* key, bool* out) {
-      const toml::node* node = r.find(key);
-      if (!node) return;
-      if (!node->is_boolean()) r.fail(*node, key, "expected true or false");
-      *out = node->value_or(*out);
-    };
-    read_bool("barriers", &s.controller.barriers);
-    read_bool("dcm_feedback", &s.controller.dcm_feedback);
-    read_bool("swing_placement", &s.controller.swing_placement);
-    // The library's additions are read only with its reference.
-    for (const char* key : {"phase_from_entry", "early_unload", "transition_blend"}) {
-      if (const toml::node* node = r.find(key); node && s.controller.reference != ReferenceKind::kLibrary) {
-        r.fail(*node, key, "read only with reference = \"library\"");
-      }
-    }
-    read_bool("phase_from_entry", &s.controller.phase_from_entry);
-    read_bool("early_unload", &s.controller.early_unload);
-    read_bool("transition_blend", &s.controller.transition_blend);
+    ReadController(*controller->as_table(), file, &s);
   }
-  if (const toml::node* model = top.find("model")) {
-    TableReader r(*model->as_table(), "model.", file,
-                  {"mass_scale", "friction", "spring_stiffness_scale", "torque_limit_scale"});
-    // Lower bounds just above 0: a massless torso, frictionless soles, springs without
-    // stiffness or motors without torque are not a model mismatch but another robot.
-    ModelMismatch& w = s.model;
-    w.mass_scale = r.number("mass_scale", w.mass_scale, 0.1, 3.0);
-    w.friction = r.number("friction", w.friction, 0.05, 3.0);
-    w.spring_stiffness_scale = r.number("spring_stiffness_scale", w.spring_stiffness_scale, 0.1, 5.0);
-    w.torque_limit_scale = r.number("torque_limit_scale", w.torque_limit_scale, 0.1, 2.0);
-  }
+  if (const toml::node* model = top.find("model")) ReadModel(*model->as_table(), file, &s);
   if (const toml::node* sensing = top.find("sensing")) {
-    TableReader r(*sensing->as_table(), "sensing.", file, {"latency_ticks", "joint_noise", "imu_noise"});
-    SensingSettings& k = s.sensing;
-    k.latency_ticks = static_cast<int>(r.integer("latency_ticks", k.latency_ticks, 0, 100));
-    k.joint_noise = r.number("joint_noise", k.joint_noise, 0.0, 0.1);
-    k.imu_noise = r.number("imu_noise", k.imu_noise, 0.0, 0.1);
+    ReadSensing(*sensing->as_table(), file, &s);
   }
   if (const toml::node* push = top.find("push")) s.pushes = ReadPushes(*push, file);
   if (const toml::node* inject = top.find("inject")) s.injections = ReadInjections(*inject, file);
