@@ -16,7 +16,7 @@ def project_files(root):
     files = []
     for folder in FOLDERS:
         for base, _, names in os.walk(os.path.join(root, folder)):
-            files += [os.path.join(base, n) for n in names if n.endswith((".cc", ".h", ".cc.in"))]
+            files += [os.path.join(base, n) for n in names if n.endswith((".cc", ".h"))]
     return sorted(files)
 
 

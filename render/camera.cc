@@ -1,8 +1,9 @@
 #include "render/camera.h"
-#include "core/walking_terms.h"
 
 #include <algorithm>
 #include <cmath>
+
+#include "core/walking_terms.h"
 
 namespace stonewalk {
 

@@ -6,9 +6,9 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <utility>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <utility>
 
 #include "core/error.h"
 #include "core/interrupt.h"
@@ -230,8 +230,7 @@ std::vector<GoldenImage> LoadGoldenImages(const std::string& golden_dir) {
 }
 
 SnapshotComparison CompareSnapshots(const RunFiles& run, const std::vector<GoldenImage>& goldens,
-                                    const std::string& out_dir,
-                                    const CompareThresholds& thresholds,
+                                    const std::string& out_dir, const CompareThresholds& thresholds,
                                     std::vector<cv::Mat>* rendered_frames) {
   if (!out_dir.empty()) fs::create_directories(out_dir);
   // Render the frames of each golden size with one renderer.

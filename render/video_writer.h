@@ -1,7 +1,8 @@
 // MP4 video encoding with OpenCV's VideoWriter (FFMPEG backend) and a two-thread
 // pipeline: the rendering thread (it owns the GL context) hands frames to an encoding
-// thread through a bounded queue, so memory stays flat and encoding overlaps rendering. H.264 ('avc1') is tried first; if the backend refuses
-// it the writer falls back to MPEG-4 Part 2 ('mp4v') and warns on stderr.
+// thread through a bounded queue, so memory stays flat and encoding overlaps rendering. H.264
+// ('avc1') is tried first; if the backend refuses it the writer falls back to MPEG-4 Part 2
+// ('mp4v') and warns on stderr.
 #pragma once
 
 #include <condition_variable>
@@ -109,8 +110,7 @@ struct PipelineTiming {
 // encoded(count), when given, on the encoding thread after each frame.
 class EncodingThread {
  public:
-  EncodingThread(VideoEncoder& encoder, size_t capacity,
-                 std::function<void(int)> encoded = {});
+  EncodingThread(VideoEncoder& encoder, size_t capacity, std::function<void(int)> encoded = {});
   // Without Finish (an abandoned video): drops the queued frames and stops the thread.
   ~EncodingThread();
   EncodingThread(const EncodingThread&) = delete;

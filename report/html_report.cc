@@ -11,16 +11,15 @@
 
 #include "core/markup.h"
 #include "core/run_directory.h"
+#include "core/statistics.h"
 #include "report/figures.h"
 #include "report/metrics.h"
 #include "report/run_data.h"
-#include "core/statistics.h"
 
 namespace stonewalk {
 namespace {
 
 namespace fs = std::filesystem;
-
 
 std::string Format(const char* format, double value) {
   if (!std::isfinite(value)) return "&mdash;";
@@ -148,8 +147,8 @@ std::string RunReportHtml(const RunMetrics& m, bool has_strip, bool has_video) {
     const std::string name = figure.name;
     html << "<figure id=\"" << name << "\"><a href=\"figures/" << name
          << ".svg\"><img src=\"figures/" << name << ".png\" alt=\"" << EscapeMarkup(figure.caption)
-         << "\"></a>\n<figcaption>" << EscapeMarkup(figure.caption) << " (<a href=\"figures/" << name
-         << ".svg\">SVG</a>)</figcaption></figure>\n";
+         << "\"></a>\n<figcaption>" << EscapeMarkup(figure.caption) << " (<a href=\"figures/"
+         << name << ".svg\">SVG</a>)</figcaption></figure>\n";
   }
   html << "<h2>Snapshot strip</h2>\n";
   if (has_strip) {
@@ -161,7 +160,8 @@ std::string RunReportHtml(const RunMetrics& m, bool has_strip, bool has_video) {
   if (has_video) {
     // The strip is the poster; the page records the video's duration once its metadata
     // has loaded (data-video-duration, read back by the headless-browser test).
-    html << "<video id=\"run-video\" src=\"video.mp4\"" << (has_strip ? " poster=\"strip.png\"" : "")
+    html << "<video id=\"run-video\" src=\"video.mp4\""
+         << (has_strip ? " poster=\"strip.png\"" : "")
          << " controls preload=\"metadata\"></video>\n"
             "<script>\n"
             "(function () {\n"
@@ -170,7 +170,8 @@ std::string RunReportHtml(const RunMetrics& m, bool has_strip, bool has_video) {
             "    document.body.setAttribute('data-video-duration', String(video.duration));\n"
             "  });\n"
             "  video.addEventListener('error', function () {\n"
-            "    document.body.setAttribute('data-video-error', String(video.error && video.error.code));\n"
+            "    document.body.setAttribute('data-video-error', String(video.error && "
+            "video.error.code));\n"
             "  });\n"
             "})();\n"
             "</script>\n";
@@ -261,7 +262,8 @@ std::string IndexHtml(const fs::path& out_dir, const std::vector<std::string>& r
     const std::string src =
         fs::relative(fs::absolute(barriers), fs::absolute(out_dir)).generic_string();
     html << "<figure><img src=\"" << EscapeMarkup(src) << "\" alt=\"barriers of "
-         << EscapeMarkup(metrics[i].scenario) << "\"><figcaption>" << EscapeMarkup(metrics[i].scenario)
+         << EscapeMarkup(metrics[i].scenario) << "\"><figcaption>"
+         << EscapeMarkup(metrics[i].scenario)
          << ": barriers h<sub>1</sub>..h<sub>4</sub></figcaption></figure>\n";
   }
   html << "</div>\n</body>\n</html>\n";

@@ -13,9 +13,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -102,7 +102,8 @@ int RunShell(const std::string& command) {
 
 // A closed loop with rendering off, on this thread (one core): `name` for `steps` steps
 // (0: the scenario's own) on `seed` (0: its own).
-nlohmann::json SimulateForBench(const std::string& name, int steps, std::uint64_t seed, const fs::path& run_dir) {
+nlohmann::json SimulateForBench(const std::string& name, int steps, std::uint64_t seed,
+                                const fs::path& run_dir) {
   Scenario scenario = LoadScenario(name);
   if (steps > 0) scenario.walk.steps = steps;
   if (seed > 0) scenario.terrain.seed = seed;
@@ -127,7 +128,8 @@ nlohmann::json MeasureClosedLoop(const fs::path& flat_dir, const fs::path& case3
       // The loop alone (physics, controller, trace); setup (course, scene, model compile) apart.
       {"realtime_factor", simulated / run["timings"]["loop_wall_s"].get<double>()},
       {"realtime_factor_with_setup", simulated / run["timings"]["simulate_wall_s"].get<double>()},
-      {"control_tick_us", {{"median", tick["median_us"]}, {"p99", tick["p99_us"]}, {"max", tick["max_us"]}}},
+      {"control_tick_us",
+       {{"median", tick["median_us"]}, {"p99", tick["p99_us"]}, {"max", tick["max_us"]}}},
       {"ticks_over_1ms", tick["over_1ms"]},
       {"allocations_per_tick", tick["allocations_per_tick"]},
       {"closed_loop_simulated_s", run["simulated_time_s"]},
@@ -139,7 +141,9 @@ nlohmann::json MeasureClosedLoop(const fs::path& flat_dir, const fs::path& case3
   j["realtime_factor_case3"] =
       stones["simulated_time_s"].get<double>() / stones["timings"]["loop_wall_s"].get<double>();
   j["case3"] = {{"control_tick_us",
-                 {{"median", stones_tick["median_us"]}, {"p99", stones_tick["p99_us"]}, {"max", stones_tick["max_us"]}}},
+                 {{"median", stones_tick["median_us"]},
+                  {"p99", stones_tick["p99_us"]},
+                  {"max", stones_tick["max_us"]}}},
                 {"ticks_over_1ms", stones_tick["over_1ms"]},
                 {"allocations_per_tick", stones_tick["allocations_per_tick"]},
                 {"simulated_s", stones["simulated_time_s"]},
@@ -190,8 +194,10 @@ nlohmann::json MeasureRecordSample(const fs::path& run_dir, const fs::path& work
   }
   const std::string exe = (work / "record").string();
   const std::string compile = "g++ -O2 -std=c++17 -DMJ_OSMESA -I" + samples + " " + samples +
-                              "/record.cc -o " + exe + " $(pkg-config --cflags --libs osmesa)"
-                              " -lmujoco 2>" + (work / "record_build.log").string();
+                              "/record.cc -o " + exe +
+                              " $(pkg-config --cflags --libs osmesa)"
+                              " -lmujoco 2>" +
+                              (work / "record_build.log").string();
   if (RunShell(compile) != 0) {
     return {{"record_sample_fps", nullptr}, {"record_sample_note", "record.cc did not compile"}};
   }
@@ -220,9 +226,9 @@ nlohmann::json MeasureRecordSample(const fs::path& run_dir, const fs::path& work
   const auto start = Clock::now();
   RunShell(run);  // the sample exits 1
   const double wall = std::chrono::duration<double>(Clock::now() - start).count();
-  const double frames =
-      fs::exists(frames_file) ? static_cast<double>(fs::file_size(frames_file)) / (1280 * 720 * 3)
-                              : 0.0;
+  const double frames = fs::exists(frames_file)
+                            ? static_cast<double>(fs::file_size(frames_file)) / (1280 * 720 * 3)
+                            : 0.0;
   return {{"record_sample_fps", frames / wall}, {"record_sample_frames", frames}};
 }
 
@@ -249,12 +255,13 @@ nlohmann::json MeasureGait(bool run_now) {
   if (!run_now) {
     if (!fs::exists(gait_file)) {
       return {{"gait_optimize_wall_s", nullptr},
-              {"gait_optimize_source", "no " + gait_file.string() + " (the optimisation has "
-                                       "not converged yet); measure with --gait"}};
+              {"gait_optimize_source", "no " + gait_file.string() +
+                                           " (the optimisation has "
+                                           "not converged yet); measure with --gait"}};
     }
     const nlohmann::json gait = ReadJson(gait_file.string());
-    const nlohmann::json result = gait.value("optimizer", nlohmann::json::object())
-                                      .value("result", nlohmann::json::object());
+    const nlohmann::json result =
+        gait.value("optimizer", nlohmann::json::object()).value("result", nlohmann::json::object());
     return {{"gait_optimize_wall_s", result.value("wall_time_s", nlohmann::json(nullptr))},
             {"gait_optimize_status", result.value("status", nlohmann::json(nullptr))},
             {"gait_optimize_iterations", result.value("iterations", nlohmann::json(nullptr))},
@@ -286,8 +293,7 @@ nlohmann::json MeasureDemo(const fs::path& out_dir) {
 
 int BenchCommand(const std::string& only, const std::string& json_path, bool with_demo,
                  bool run_gait) {
-  if (!only.empty() && only != "physics" && only != "render" && only != "demo" &&
-      only != "gait") {
+  if (!only.empty() && only != "physics" && only != "render" && only != "demo" && only != "gait") {
     throw InputError("<command line>", 0, "--only",
                      "expected physics, render, demo or gait, got '" + only + "'");
   }
@@ -336,9 +342,8 @@ void AddBenchCommands(CLI::App& app, CommandAction* selected) {
   bench->add_flag("--no-demo", *no_demo, "skip the whole-demo measurement (it takes minutes)");
   bench->add_flag("--gait", *run_gait,
                   "run the gait optimisation now for its wall time (else: the gait file's)");
-  bench->callback([=] {
-    *selected = [=] { return BenchCommand(*only, *json_path, !*no_demo, *run_gait); };
-  });
+  bench->callback(
+      [=] { *selected = [=] { return BenchCommand(*only, *json_path, !*no_demo, *run_gait); }; });
 }
 
 }  // namespace stonewalk

@@ -1,23 +1,22 @@
 #include "app/commands.h"
 
-#include "app/command_registry.h"
-
 #include <malloc.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <charconv>
 #include <chrono>
-#include <cstdlib>
-#include <limits>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <thread>
 #include <vector>
 
+#include "app/command_registry.h"
 #include "core/error.h"
 #include "core/interrupt.h"
 #include "core/json_file.h"
@@ -27,8 +26,8 @@
 #include "render/live_media.h"
 #include "render/run_media.h"
 #include "report/html_report.h"
-#include "sim/walking_controller.h"
 #include "sim/run_loop.h"
+#include "sim/walking_controller.h"
 
 namespace stonewalk {
 namespace {
@@ -223,8 +222,8 @@ int DemoCommand(const std::string& out_dir) {
   ThrowIfInterrupted();
   int worst = 0;
   for (size_t i = 0; i < names.size(); ++i) {
-    if (!results[i].error.empty()) std::fprintf(stderr, "stonewalk: %s: %s\n", names[i].c_str(),
-                                                results[i].error.c_str());
+    if (!results[i].error.empty())
+      std::fprintf(stderr, "stonewalk: %s: %s\n", names[i].c_str(), results[i].error.c_str());
     worst = std::max(worst, results[i].status);
   }
   if (worst > 1) return worst;  // a run is missing: no index that links to nothing

@@ -16,10 +16,10 @@
 namespace stonewalk {
 
 struct RunCommandOptions {
-  std::string scenario;                // built-in name or TOML path
-  std::optional<std::uint64_t> seed;   // overrides [terrain] seed
-  std::optional<int> steps;            // overrides [walk] steps
-  std::string out;                     // run directory (default output/<scenario>)
+  std::string scenario;               // built-in name or TOML path
+  std::optional<std::uint64_t> seed;  // overrides [terrain] seed
+  std::optional<int> steps;           // overrides [walk] steps
+  std::string out;                    // run directory (default output/<scenario>)
   bool video = true;
   bool report = true;
   // Render video.mp4 and strip.png on a second thread while the simulation runs

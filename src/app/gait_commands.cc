@@ -6,13 +6,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
-
 #include <cstdio>
 #include <filesystem>
-#include <algorithm>
-#include <chrono>
 #include <map>
 #include <memory>
 #include <optional>
@@ -41,20 +40,24 @@ int GaitOptimizeCommand(const GaitOptimizeOptions& options) {
   const std::filesystem::path out(options.out);
   const std::filesystem::path parent = out.has_parent_path() ? out.parent_path() : ".";
   if (!std::filesystem::is_directory(parent)) {
-    throw InputError("<command line>", 0, "--out", "directory " + parent.string() + " does not exist");
+    throw InputError("<command line>", 0, "--out",
+                     "directory " + parent.string() + " does not exist");
   }
   const int every = config.solver.print_every;
-  const gait::GaitResult result = gait::OptimizeGait(config, [every](const gait::IterationInfo& info) {
-    if (info.iteration % every == 0) {
-      std::fprintf(stderr, "gait: iter %5d  objective %.6e  infeasibility %.3e  dual %.3e  %.1f s\n",
-                   info.iteration, info.objective, info.infeasibility, info.dual_infeasibility,
-                   info.elapsed);
-    }
-    return !InterruptRequested();  // SIGINT/SIGTERM stop IPOPT at this iteration
-  });
+  const gait::GaitResult result =
+      gait::OptimizeGait(config, [every](const gait::IterationInfo& info) {
+        if (info.iteration % every == 0) {
+          std::fprintf(stderr,
+                       "gait: iter %5d  objective %.6e  infeasibility %.3e  dual %.3e  %.1f s\n",
+                       info.iteration, info.objective, info.infeasibility, info.dual_infeasibility,
+                       info.elapsed);
+        }
+        return !InterruptRequested();  // SIGINT/SIGTERM stop IPOPT at this iteration
+      });
   ThrowIfInterrupted();
   std::fprintf(stderr,
-               "gait: %s after %d iterations, constraint violation %.3e (worst: %s), objective %.6f, %.1f s\n",
+               "gait: %s after %d iterations, constraint violation %.3e (worst: %s), objective "
+               "%.6f, %.1f s\n",
                result.status.c_str(), result.iterations, result.constraint_violation,
                result.worst_constraint.c_str(), result.objective, result.wall_time);
   if (result.wall_time_exceeded) {
@@ -66,7 +69,9 @@ int GaitOptimizeCommand(const GaitOptimizeOptions& options) {
     return 1;
   }
   if (!result.converged) {
-    std::fprintf(stderr, "stonewalk: gait optimisation did not converge (IPOPT status %s, code %d); %s not written\n",
+    std::fprintf(stderr,
+                 "stonewalk: gait optimisation did not converge (IPOPT status %s, code %d); %s not "
+                 "written\n",
                  result.status.c_str(), result.status_code, options.out.c_str());
     return 1;
   }
@@ -74,9 +79,11 @@ int GaitOptimizeCommand(const GaitOptimizeOptions& options) {
   WriteJson(staging, result.gait);
   std::filesystem::rename(staging, out);
   const auto& achieved = result.gait["achieved"];
-  std::printf("gait: step length %.4f m, width %.4f m, speed %.4f m/s, cost of transport %.4f -> %s\n",
-              achieved["step_length"].get<double>(), achieved["step_width"].get<double>(),
-              achieved["speed"].get<double>(), achieved["cost_of_transport"].get<double>(), options.out.c_str());
+  std::printf(
+      "gait: step length %.4f m, width %.4f m, speed %.4f m/s, cost of transport %.4f -> %s\n",
+      achieved["step_length"].get<double>(), achieved["step_width"].get<double>(),
+      achieved["speed"].get<double>(), achieved["cost_of_transport"].get<double>(),
+      options.out.c_str());
   return 0;
 }
 
@@ -123,7 +130,9 @@ void WriteAtomically(const std::string& path, const nlohmann::json& value) {
 class LibraryBuild {
  public:
   LibraryBuild(const gait::GaitLibraryConfig& config, const GaitLibraryOptions& options)
-      : config_(config), options_(options), order_(gait::ContinuationOrder(config)),
+      : config_(config),
+        options_(options),
+        order_(gait::ContinuationOrder(config)),
         sidecar_(options.out + ".solutions.json") {
     for (const gait::ContinuationNode& node : order_) {
       Node n;
@@ -139,7 +148,8 @@ class LibraryBuild {
     // solves one node and hands its result back through a file (ChildResultPath).
     std::map<pid_t, int> children;  // pid → node
     while (true) {
-      while (static_cast<int>(children.size()) < std::max(1, options_.jobs) && !InterruptRequested()) {
+      while (static_cast<int>(children.size()) < std::max(1, options_.jobs) &&
+             !InterruptRequested()) {
         const auto [k, from] = NextNode();
         if (k < 0) break;
         Node& node = nodes_[static_cast<size_t>(k)];
@@ -154,8 +164,8 @@ class LibraryBuild {
         }
         node.neighbour = node.from;
         if (!config_.continuation && !node.from_neighbour) node.from = "the walking pattern";
-        std::fprintf(stderr, "gait library: gait %d of %zu, %s m, from %s\n", k + 1, nodes_.size(), node.key.c_str(),
-                     node.from.c_str());
+        std::fprintf(stderr, "gait library: gait %d of %zu, %s m, from %s\n", k + 1, nodes_.size(),
+                     node.key.c_str(), node.from.c_str());
         std::fflush(stderr);
         const pid_t pid = fork();
         if (pid < 0) throw std::runtime_error("gait library: fork failed");
@@ -179,8 +189,9 @@ class LibraryBuild {
       const auto pending = std::count_if(nodes_.begin(), nodes_.end(), [](const Node& n) {
         return n.state == State::kPending || n.state == State::kRunning;
       });
-      std::fprintf(stderr, "gait library: %zu of %zu grid nodes done, ETA %.0f s\n", nodes_.size() - pending,
-                   nodes_.size(), Seconds(start_) / finished_ * static_cast<double>(pending));
+      std::fprintf(stderr, "gait library: %zu of %zu grid nodes done, ETA %.0f s\n",
+                   nodes_.size() - pending, nodes_.size(),
+                   Seconds(start_) / finished_ * static_cast<double>(pending));
     }
     ThrowIfInterrupted();
     int accepted = 0;
@@ -191,10 +202,13 @@ class LibraryBuild {
         wall_time += n.gait["optimizer"]["result"]["wall_time_s"].get<double>();
       }
     }
-    std::printf("gait library: %d of %zu gaits accepted (%.0f s of optimisation; this run %.0f s wall, %d at a time) -> %s\n",
-                accepted, nodes_.size(), wall_time, Seconds(start_), options_.jobs, options_.out.c_str());
+    std::printf(
+        "gait library: %d of %zu gaits accepted (%.0f s of optimisation; this run %.0f s wall, %d "
+        "at a time) -> %s\n",
+        accepted, nodes_.size(), wall_time, Seconds(start_), options_.jobs, options_.out.c_str());
     for (const Node& n : nodes_) {
-      if (n.state == State::kRejected) std::printf("gait library: left out %s m: %s\n", n.key.c_str(), n.reason.c_str());
+      if (n.state == State::kRejected)
+        std::printf("gait library: left out %s m: %s\n", n.key.c_str(), n.reason.c_str());
     }
     return accepted == static_cast<int>(nodes_.size()) ? 0 : 1;
   }
@@ -205,7 +219,7 @@ class LibraryBuild {
     gait::GaitConfig config;
     std::string key;
     State state = State::kPending;
-    nlohmann::json gait;                    // kSolved
+    nlohmann::json gait;                      // kSolved
     std::optional<gait::WarmStart> solution;  // kSolved, when known
     std::string reason, from;                 // kRejected: why; the start used
     std::string neighbour;                    // the solved neighbour offered as a start
@@ -219,7 +233,8 @@ class LibraryBuild {
 
   bool Adjacent(size_t a, size_t b) const {
     return std::abs(order_[a].length_index - order_[b].length_index) +
-               std::abs(order_[a].width_index - order_[b].width_index) == 1;
+               std::abs(order_[a].width_index - order_[b].width_index) ==
+           1;
   }
 
   void Resume() {
@@ -239,7 +254,8 @@ class LibraryBuild {
       // Nodes the file left out after a walking-pattern start go straight to a neighbour's.
       for (const auto& r : old.value("rejected", nlohmann::json::array())) {
         for (Node& n : nodes_) {
-          if (n.state == State::kPending && r.value("warm_start", std::string()) == "the walking pattern" &&
+          if (n.state == State::kPending &&
+              r.value("warm_start", std::string()) == "the walking pattern" &&
               std::abs(r.value("step_length", 0.0) - n.config.target.step_length) < 1e-9 &&
               std::abs(r.value("step_width", 0.0) - n.config.target.step_width) < 1e-9) {
             n.from_neighbour = true;
@@ -247,16 +263,18 @@ class LibraryBuild {
         }
       }
     }
-    const auto kept = std::count_if(nodes_.begin(), nodes_.end(), [](const Node& n) { return n.state == State::kSolved; });
+    const auto kept = std::count_if(nodes_.begin(), nodes_.end(),
+                                    [](const Node& n) { return n.state == State::kSolved; });
     if (kept > 0) {
-      std::fprintf(stderr, "gait library: resuming: %zd of %zu gaits kept from %s\n", static_cast<ssize_t>(kept),
-                   nodes_.size(), options_.out.c_str());
+      std::fprintf(stderr, "gait library: resuming: %zd of %zu gaits kept from %s\n",
+                   static_cast<ssize_t>(kept), nodes_.size(), options_.out.c_str());
     }
     if (!std::filesystem::exists(sidecar_)) return;
     const nlohmann::json stored = ReadJson(sidecar_);
     const auto vector = [](const nlohmann::json& j) {
       const std::vector<double> v = j.get<std::vector<double>>();
-      return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
+      return Eigen::VectorXd(
+          Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
     };
     for (Node& n : nodes_) {
       const auto it = stored.find(n.key);
@@ -278,9 +296,11 @@ class LibraryBuild {
       bool waiting = false;
       for (size_t j = 0; j < nodes_.size(); ++j) {
         if (j == k || !Adjacent(j, k)) continue;
-        if (nodes_[j].state == State::kSolved && nodes_[j].solution) return {static_cast<int>(k), static_cast<int>(j)};
+        if (nodes_[j].state == State::kSolved && nodes_[j].solution)
+          return {static_cast<int>(k), static_cast<int>(j)};
         // Without continuation a node still waits for a neighbour (its fallback start).
-        if (nodes_[j].state == State::kPending || nodes_[j].state == State::kRunning) waiting = true;
+        if (nodes_[j].state == State::kPending || nodes_[j].state == State::kRunning)
+          waiting = true;
       }
       // The first node starts from the pattern; so does one whose neighbours all failed
       // (or were kept without their solutions).
@@ -305,8 +325,10 @@ class LibraryBuild {
       const int every = config_.gait.solver.print_every;
       const auto progress = [&](const gait::IterationInfo& info) {
         if (info.iteration % every == 0) {
-          std::fprintf(stderr, "gait library: gait %d of %d iter %4d  objective %.4e  infeasibility %.2e  %.0f s\n",
-                       k + 1, total, info.iteration, info.objective, info.infeasibility, info.elapsed);
+          std::fprintf(
+              stderr,
+              "gait library: gait %d of %d iter %4d  objective %.4e  infeasibility %.2e  %.0f s\n",
+              k + 1, total, info.iteration, info.objective, info.infeasibility, info.elapsed);
         }
         return !InterruptRequested();
       };
@@ -322,8 +344,8 @@ class LibraryBuild {
           result = gait::OptimizeGait(node.config, progress, nullptr);
         } catch (const std::runtime_error& e) {
           if (!warm) throw;
-          std::fprintf(stderr, "gait library: gait %d: %s; starting from %s instead\n", k + 1, e.what(),
-                       node.neighbour.c_str());
+          std::fprintf(stderr, "gait library: gait %d: %s; starting from %s instead\n", k + 1,
+                       e.what(), node.neighbour.c_str());
           gait::WarmStart neighbour = *warm;
           neighbour.solved_config.reset();  // the prediction needs the pattern too
           result = gait::OptimizeGait(node.config, progress, &neighbour);
@@ -339,8 +361,10 @@ class LibraryBuild {
         gait::GaitConfig tighter = node.config;
         tighter.bounds.torso_angle *= 0.9;
         if (std::isfinite(tighter.bounds.waist_angle)) tighter.bounds.waist_angle *= 0.9;
-        std::fprintf(stderr, "gait library: gait %d leans %.4f rad; again with torso bounds %.4f and %.4f rad\n", k + 1,
-                     posture.max_torso_lean, tighter.bounds.torso_angle, tighter.bounds.waist_angle);
+        std::fprintf(
+            stderr,
+            "gait library: gait %d leans %.4f rad; again with torso bounds %.4f and %.4f rad\n",
+            k + 1, posture.max_torso_lean, tighter.bounds.torso_angle, tighter.bounds.waist_angle);
         gait::WarmStart own;
         own.x = result.solution;
         own.bound_lower_multipliers = result.bound_lower_multipliers;
@@ -357,7 +381,9 @@ class LibraryBuild {
         posture = gait::MeasurePosture(result.gait, node.config.model);
         start += ", then again from its own solution with tighter torso bounds";
       }
-      const auto list = [](const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
+      const auto list = [](const Eigen::VectorXd& v) {
+        return std::vector<double>(v.data(), v.data() + v.size());
+      };
       const nlohmann::json out = {{"gait", result.gait},
                                   {"start", start},
                                   {"converged", result.converged},
@@ -391,22 +417,24 @@ class LibraryBuild {
       std::filesystem::remove(path);
       node.state = State::kPending;
       if (code == 2 || InterruptRequested()) return false;  // interrupted: a rerun solves it
-      throw std::runtime_error("gait library: the solve of " + node.key + " m failed (exit " + std::to_string(code) + ")");
+      throw std::runtime_error("gait library: the solve of " + node.key + " m failed (exit " +
+                               std::to_string(code) + ")");
     }
     const nlohmann::json r = ReadJson(path);
     std::filesystem::remove(path);
     if (r.contains("error")) {
       node.state = State::kRejected;
       node.reason = r["error"].get<std::string>();
-      std::fprintf(stderr, "gait library: gait %d of %zu, %s m: left out: %s\n", k + 1, nodes_.size(), node.key.c_str(),
-                   node.reason.c_str());
+      std::fprintf(stderr, "gait library: gait %d of %zu, %s m: left out: %s\n", k + 1,
+                   nodes_.size(), node.key.c_str(), node.reason.c_str());
       Write();
       return true;
     }
     node.from = r["start"].get<std::string>();
     const auto vector = [](const nlohmann::json& j) {
       const std::vector<double> v = j.get<std::vector<double>>();
-      return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
+      return Eigen::VectorXd(
+          Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
     };
     gait::GaitResult result;
     result.gait = r["gait"];
@@ -419,7 +447,9 @@ class LibraryBuild {
     result.wall_time_exceeded = r["wall_time_exceeded"].get<bool>();
     gait::GaitPosture posture{r["max_torso_lean"].get<double>(), r["min_knee"].get<double>()};
     const std::string reason = gait::RejectionReason(config_, node.config, result, posture);
-    std::fprintf(stderr, "gait library: gait %d of %zu, %s m: %s, %d iterations, violation %.2e, torso lean %.3f rad, %.1f s%s%s\n",
+    std::fprintf(stderr,
+                 "gait library: gait %d of %zu, %s m: %s, %d iterations, violation %.2e, torso "
+                 "lean %.3f rad, %.1f s%s%s\n",
                  k + 1, nodes_.size(), node.key.c_str(), result.status.c_str(), result.iterations,
                  result.constraint_violation, posture.max_torso_lean, result.wall_time,
                  reason.empty() ? "" : "; left out: ", reason.c_str());
@@ -437,7 +467,8 @@ class LibraryBuild {
       solution.bound_upper_multipliers = vector(r["bound_upper_multipliers"]);
       solution.constraint_multipliers = vector(r["constraint_multipliers"]);
       node.solution = solution;
-    } else if (!config_.continuation && !node.from_neighbour && node.from == "the walking pattern") {
+    } else if (!config_.continuation && !node.from_neighbour &&
+               node.from == "the walking pattern") {
       // Solved again from a converged neighbour (when one is, or becomes, available).
       node.state = State::kPending;
       node.from_neighbour = true;
@@ -455,16 +486,19 @@ class LibraryBuild {
     nlohmann::json gaits = nlohmann::json::array(), rejected = nlohmann::json::array();
     nlohmann::json solutions = nlohmann::json::object();
     double wall_time = 0.0;
-    const auto list = [](const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
+    const auto list = [](const Eigen::VectorXd& v) {
+      return std::vector<double>(v.data(), v.data() + v.size());
+    };
     for (const Node& n : nodes_) {
       if (n.state == State::kSolved) {
         gaits.push_back(n.gait);
         wall_time += n.gait["optimizer"]["result"]["wall_time_s"].get<double>();
         if (n.solution) {
-          solutions[n.key] = {{"x", list(n.solution->x)},
-                              {"bound_lower_multipliers", list(n.solution->bound_lower_multipliers)},
-                              {"bound_upper_multipliers", list(n.solution->bound_upper_multipliers)},
-                              {"constraint_multipliers", list(n.solution->constraint_multipliers)}};
+          solutions[n.key] = {
+              {"x", list(n.solution->x)},
+              {"bound_lower_multipliers", list(n.solution->bound_lower_multipliers)},
+              {"bound_upper_multipliers", list(n.solution->bound_upper_multipliers)},
+              {"constraint_multipliers", list(n.solution->constraint_multipliers)}};
         }
       } else if (n.state == State::kRejected) {
         rejected.push_back({{"step_length", n.config.target.step_length},
@@ -492,9 +526,11 @@ int GaitLibraryCommand(const GaitLibraryOptions& options) {
   const std::filesystem::path out(options.out);
   const std::filesystem::path parent = out.has_parent_path() ? out.parent_path() : ".";
   if (!std::filesystem::is_directory(parent)) {
-    throw InputError("<command line>", 0, "--out", "directory " + parent.string() + " does not exist");
+    throw InputError("<command line>", 0, "--out",
+                     "directory " + parent.string() + " does not exist");
   }
-  if (options.jobs < 1 || options.jobs > 64) throw InputError("<command line>", 0, "--jobs", "expected 1 to 64");
+  if (options.jobs < 1 || options.jobs > 64)
+    throw InputError("<command line>", 0, "--jobs", "expected 1 to 64");
   LibraryBuild build(config, options);
   return build.Run();
 }
@@ -506,22 +542,30 @@ void AddGaitCommands(CLI::App& app, CommandAction* selected) {
   gait_cmd->require_subcommand(1);
   auto options = std::make_shared<GaitOptimizeOptions>();
   CLI::App* optimize = gait_cmd->add_subcommand(
-      "optimize", "HZD gait optimisation (direct collocation, IPOPT); exit 1 if it does not converge");
-  optimize->add_option("--config", options->config, "gait config TOML (default: built-in settings)");
+      "optimize",
+      "HZD gait optimisation (direct collocation, IPOPT); exit 1 if it does not converge");
+  optimize->add_option("--config", options->config,
+                       "gait config TOML (default: built-in settings)");
   optimize->add_option("--out", options->out, "gait file to write (JSON)")->required();
   optimize->callback([=] { *selected = [options] { return GaitOptimizeCommand(*options); }; });
   auto library_options = std::make_shared<GaitLibraryOptions>();
   CLI::App* library = gait_cmd->add_subcommand(
       "library",
-      "HZD gaits over a grid of step length x width, each from its walking pattern or a converged neighbour; "
+      "HZD gaits over a grid of step length x width, each from its walking pattern or a converged "
+      "neighbour; "
       "progress on stderr; "
       "rerun with the same --out to resume; exit 1 if a grid node was left out");
-  library->add_option("--config", library_options->config, "gait library config TOML (models/durus/gait_library.toml)")
+  library
+      ->add_option("--config", library_options->config,
+                   "gait library config TOML (models/durus/gait_library.toml)")
       ->required();
-  library->add_option("--out", library_options->out, "library file to write (JSON), rewritten after every gait")
+  library
+      ->add_option("--out", library_options->out,
+                   "library file to write (JSON), rewritten after every gait")
       ->required();
   library->add_option("--jobs", library_options->jobs, "gaits optimised at a time (default 2)");
-  library->callback([=] { *selected = [library_options] { return GaitLibraryCommand(*library_options); }; });
+  library->callback(
+      [=] { *selected = [library_options] { return GaitLibraryCommand(*library_options); }; });
 }
 
 }  // namespace stonewalk

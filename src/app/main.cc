@@ -38,9 +38,10 @@ int main(int argc, char** argv) {
     }
     return selected ? selected() : 3;
   } catch (const Interrupted&) {
-    std::fprintf(stderr,
-                 "stonewalk: interrupted; no partial output kept (a suite keeps its finished runs, a "
-                 "gait library its finished gaits), earlier outputs left as they were\n");
+    std::fprintf(
+        stderr,
+        "stonewalk: interrupted; no partial output kept (a suite keeps its finished runs, a "
+        "gait library its finished gaits), earlier outputs left as they were\n");
     return 130;
   } catch (const InputError& e) {
     std::fprintf(stderr, "stonewalk: %s\n", e.what());

@@ -136,10 +136,10 @@ int UpdateGoldensCommand(const SnapshotCommandOptions& options, const RunFiles& 
                 100.0 * frame.mismatch_fraction);
     ++changed;
   }
-  std::printf("%s: %d golden%s updated, %d unchanged%s\n", options.compare.c_str(), changed,
-              changed == 1 ? "" : "s", kept,
-              stuck > 0 ? (", " + std::to_string(stuck) + " differ and cannot be updated").c_str()
-                        : "");
+  std::printf(
+      "%s: %d golden%s updated, %d unchanged%s\n", options.compare.c_str(), changed,
+      changed == 1 ? "" : "s", kept,
+      stuck > 0 ? (", " + std::to_string(stuck) + " differ and cannot be updated").c_str() : "");
   return stuck > 0 ? 1 : 0;
 }
 

@@ -35,8 +35,7 @@ void Bezier::SetCoefficients(const Eigen::Ref<const Eigen::MatrixXd>& coefficien
 }
 
 void Bezier::Evaluate(double s, Eigen::Ref<Eigen::VectorXd> value,
-                      Eigen::Ref<Eigen::VectorXd> first,
-                      Eigen::Ref<Eigen::VectorXd> second) const {
+                      Eigen::Ref<Eigen::VectorXd> first, Eigen::Ref<Eigen::VectorXd> second) const {
   const int m = order();
   const auto& a = coefficients_;
   value.setZero();
@@ -48,8 +47,8 @@ void Bezier::Evaluate(double s, Eigen::Ref<Eigen::VectorXd> value,
     first += (m * Bernstein(m - 1, k, s)) * (a.col(k + 1) - a.col(k));
   }
   for (int k = 0; k + 1 < m; ++k) {
-    second += (m * (m - 1) * Bernstein(m - 2, k, s)) *
-              (a.col(k + 2) - 2.0 * a.col(k + 1) + a.col(k));
+    second +=
+        (m * (m - 1) * Bernstein(m - 2, k, s)) * (a.col(k + 2) - 2.0 * a.col(k + 1) + a.col(k));
   }
 }
 

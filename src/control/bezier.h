@@ -18,8 +18,8 @@ namespace stonewalk {
 double SaturatePhase(double phase);
 
 struct BezierValue {
-  Eigen::VectorXd value;  // b(s), one entry per output
-  Eigen::VectorXd first;  // db/ds
+  Eigen::VectorXd value;   // b(s), one entry per output
+  Eigen::VectorXd first;   // db/ds
   Eigen::VectorXd second;  // d²b/ds²
 };
 

@@ -31,10 +31,10 @@ struct EcbfInput {
 // The row a_u·u + a_gamma·δγ ≤ b of eq. (24)–(25), plus δγ's bounds from γ ∈ [0, γmax].
 // As a "≥" row for QpProblem: −a_u·u − a_gamma·δγ ≥ −b.
 struct EcbfConstraint {
-  Eigen::RowVectorXd a_u;     // A_CBF = −L_G B = −b
-  double a_gamma = 0.0;       // B: coefficient of δγ
-  double b = 0.0;             // L_F B + γd·B = a + βḣ + γd·B
-  double barrier = 0.0;       // B = ḣ + βh, eq. (15)
+  Eigen::RowVectorXd a_u;        // A_CBF = −L_G B = −b
+  double a_gamma = 0.0;          // B: coefficient of δγ
+  double b = 0.0;                // L_F B + γd·B = a + βḣ + γd·B
+  double barrier = 0.0;          // B = ḣ + βh, eq. (15)
   double gamma_slack_min = 0.0;  // δγ ≥ γd − γmax
   double gamma_slack_max = 0.0;  // δγ ≤ γd, i.e. γ ≥ 0
 };

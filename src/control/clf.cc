@@ -15,8 +15,8 @@ Eigen::MatrixXd OutputDynamicsF(int n1, int n2) {
 
 Eigen::MatrixXd OutputDynamicsG(int n1, int n2) {
   Eigen::MatrixXd G = Eigen::MatrixXd::Zero(n1 + 2 * n2, n1 + n2);
-  G.topLeftCorner(n1, n1).setIdentity();             // ẏ1 = μ1
-  G.bottomRightCorner(n2, n2).setIdentity();         // ÿ2 = μ2
+  G.topLeftCorner(n1, n1).setIdentity();      // ẏ1 = μ1
+  G.bottomRightCorner(n2, n2).setIdentity();  // ÿ2 = μ2
   return G;
 }
 
@@ -27,8 +27,8 @@ ResClf::ResClf(int n1_in, int n2_in, double epsilon_in, const Eigen::MatrixXd& Q
   const int n = num_states();
   if (Q.rows() != n || Q.cols() != n) throw std::invalid_argument("ResClf: Q has wrong size");
   Q = 0.5 * (Q + Q.transpose()).eval();
-  const Eigen::VectorXd q_eigenvalues = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Q)
-                                            .eigenvalues();
+  const Eigen::VectorXd q_eigenvalues =
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Q).eigenvalues();
   if (!(q_eigenvalues.minCoeff() > 0.0)) {
     throw std::invalid_argument("ResClf: Q must be positive definite");
   }
@@ -40,8 +40,8 @@ ResClf::ResClf(int n1_in, int n2_in, double epsilon_in, const Eigen::MatrixXd& Q
   scaling.segment(n1, n2).setConstant(1.0 / epsilon);  // I_ε
   P_eps = scaling.asDiagonal() * P * scaling.asDiagonal();
 
-  const Eigen::VectorXd p_eigenvalues = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(P)
-                                            .eigenvalues();
+  const Eigen::VectorXd p_eigenvalues =
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(P).eigenvalues();
   rate = q_eigenvalues.minCoeff() / p_eigenvalues.maxCoeff();
 }
 

@@ -52,8 +52,8 @@ struct ResClf {
   int num_states() const { return n1 + 2 * n2; }
   int num_outputs() const { return n1 + n2; }
 
-  double Value(const Eigen::VectorXd& eta) const;            // V_ε, eq. (7)
-  double LieF(const Eigen::VectorXd& eta) const;             // L_F V_ε, eq. (8)
+  double Value(const Eigen::VectorXd& eta) const;             // V_ε, eq. (7)
+  double LieF(const Eigen::VectorXd& eta) const;              // L_F V_ε, eq. (8)
   Eigen::RowVectorXd LieG(const Eigen::VectorXd& eta) const;  // L_G V_ε, eq. (8)
 
   // μ = −(1/ε) Gᵀ P_ε η, which satisfies the CLF condition with `rate`.
@@ -69,7 +69,6 @@ struct ResClf {
 };
 
 // Eq. (9): H = 2AᵀA + regularisation·I, g = 2AᵀL²f.
-ClfCost TrackingCost(const Eigen::MatrixXd& A, const Eigen::VectorXd& drift,
-                     double regularisation);
+ClfCost TrackingCost(const Eigen::MatrixXd& A, const Eigen::VectorXd& drift, double regularisation);
 
 }  // namespace stonewalk

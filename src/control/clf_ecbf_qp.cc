@@ -84,8 +84,8 @@ ClfEcbfQp::ClfEcbfQp(int nu, const ClfEcbfQpSettings& settings)
       wrench_row_(Eigen::RowVectorXd::Zero(nu)),
       normal_row_(Eigen::RowVectorXd::Zero(nu)),
       sole_contact_(SoleFrameContactConstraint(settings.contact)) {
-  if (!(settings.clf_penalty > 0.0 && settings.gamma_penalty > 0.0 &&
-        settings.torque_limit > 0.0 && settings.torque_regularisation > 0.0)) {
+  if (!(settings.clf_penalty > 0.0 && settings.gamma_penalty > 0.0 && settings.torque_limit > 0.0 &&
+        settings.torque_regularisation > 0.0)) {
     throw std::invalid_argument("ClfEcbfQp: penalties, limit and regularisation must be > 0");
   }
   SizeProblem(&problem_, nu + 2, kInequalities, settings.torque_limit, nu);
@@ -100,8 +100,8 @@ ClfEcbfQp::ClfEcbfQp(int nu, const ClfEcbfQpSettings& settings)
   result_.B.fill(kNaN);
 }
 
-void ClfEcbfQp::AddWrenchCost(int foot, const Eigen::Matrix<double, 6, 1>& direction,
-                              double weight, const ConstrainedDynamicsResult& dynamics) {
+void ClfEcbfQp::AddWrenchCost(int foot, const Eigen::Matrix<double, 6, 1>& direction, double weight,
+                              const ConstrainedDynamicsResult& dynamics) {
   wrench_row_.setZero();
   AddWrenchRowCost(AccumulateWrenchRow(foot, direction, dynamics), weight);
 }
@@ -114,15 +114,15 @@ double ClfEcbfQp::AccumulateWrenchRow(int foot, const Eigen::Matrix<double, 6, 1
 }
 
 void ClfEcbfQp::AddWrenchRowCost(double offset, double weight) {
-  problem_.H.topLeftCorner(nu_, nu_).noalias() += (2.0 * weight) * wrench_row_.transpose() * wrench_row_;
+  problem_.H.topLeftCorner(nu_, nu_).noalias() +=
+      (2.0 * weight) * wrench_row_.transpose() * wrench_row_;
   problem_.g.head(nu_).noalias() += (2.0 * weight * offset) * wrench_row_.transpose();
 }
 
 // Normal force [N] a sole must be able to reach above its floor to keep its contact rows.
 constexpr double kUncontrollableForce = 1.0;
 
-void ClfEcbfQp::AddContactRows(int foot, const Eigen::Matrix3d& rotation,
-                               double min_normal_force,
+void ClfEcbfQp::AddContactRows(int foot, const Eigen::Matrix3d& rotation, double min_normal_force,
                                const ConstrainedDynamicsResult& dynamics, int first_row) {
   const int block = 6 * foot;
   // A sole held up by its passive spring has a normal force the input cannot change
@@ -180,8 +180,7 @@ void ClfEcbfQp::AddJointLimitRows(const JointLimits* joint_limits,
 
 const ClfEcbfQpResult& ClfEcbfQp::Solve(Domain domain, const OutputDynamics& outputs,
                                         const ConstrainedDynamicsResult& dynamics,
-                                        const QpContacts& contacts,
-                                        const StepBarriers* barriers,
+                                        const QpContacts& contacts, const StepBarriers* barriers,
                                         const SwingKinematics* swing,
                                         const JointLimits* joint_limits) {
   const size_t d = static_cast<size_t>(domain);
@@ -233,8 +232,7 @@ void ClfEcbfQp::SetCost(const OutputDynamics& outputs, const ConstrainedDynamics
   if (contacts.track_cop) AddCopCost(contacts, dynamics);
 }
 
-void ClfEcbfQp::AddCopCost(const QpContacts& contacts,
-                           const ConstrainedDynamicsResult& dynamics) {
+void ClfEcbfQp::AddCopCost(const QpContacts& contacts, const ConstrainedDynamicsResult& dynamics) {
   // The feet's net moment about the target point c has no component along the first
   // sole's x and y axes a when the centre of pressure is at c: Σ (m_i + r_i × f_i)·a = 0
   // with r_i = p_i − c, and (r × f)·a = f·(a × r). One foot: m = (py f_z, −px f_z).
@@ -322,8 +320,8 @@ void ClfEcbfQp::SolveAndStoreCommand(double V, bool with_barriers) {
   if (used->status == QpStatus::kOptimal && used->x.allFinite()) {
     result_.torque_excess =
         std::max(0.0, used->x.head(nu_).cwiseAbs().maxCoeff() - settings_.torque_limit);
-    result_.u = used->x.head(nu_).cwiseMax(-settings_.torque_limit)
-                    .cwiseMin(settings_.torque_limit);
+    result_.u =
+        used->x.head(nu_).cwiseMax(-settings_.torque_limit).cwiseMin(settings_.torque_limit);
     result_.delta = used->x(nu_);
     result_.delta_gamma = used == &qp ? used->x(nu_ + 1) : 0.0;
     result_.barriers_active = 0;

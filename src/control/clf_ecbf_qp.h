@@ -26,8 +26,8 @@
 #include "control/cbf.h"
 #include "control/clf.h"
 #include "control/constrained_dynamics.h"
-#include "control/qp.h"
 #include "control/contact_constraints.h"
+#include "control/qp.h"
 #include "control/step_barriers.h"
 #include "control/virtual_constraints.h"
 
@@ -59,20 +59,20 @@ struct JointLimits {
 };
 
 struct ClfEcbfQpSettings {
-  double epsilon = 0.1;          // ε of eq. (7): output convergence rate about 1/ε [s]
-  double clf_state_weight = 1.0;  // Q = clf_state_weight · I in the CARE (6)
-  double clf_penalty = 1e4;      // p of eq. (9), on the CLF relaxation δ
-  double gamma_penalty = 1e3;    // pγ of eq. (24), on δγ
-  double torque_limit = 250.0;   // u_max [N·m] (docs/method.md §3)
+  double epsilon = 0.1;                 // ε of eq. (7): output convergence rate about 1/ε [s]
+  double clf_state_weight = 1.0;        // Q = clf_state_weight · I in the CARE (6)
+  double clf_penalty = 1e4;             // p of eq. (9), on the CLF relaxation δ
+  double gamma_penalty = 1e3;           // pγ of eq. (24), on δγ
+  double torque_limit = 250.0;          // u_max [N·m] (docs/method.md §3)
   double torque_regularisation = 1e-4;  // ρ, per (N·m)²
   // Double support only, where u has directions that leave the outputs unchanged and only
   // redistribute the contact wrench between the feet: weights of each sole's moment
   // (sole frame) and tangential force in the cost. They centre the centres of pressure,
   // so the weight moves between the feet as normal force (docs/method.md §8: feet can tip).
-  double sole_moment_weight = 1e-2;    // per (N·m)²
-  double sole_shear_weight = 1e-3;     // per N²
+  double sole_moment_weight = 1e-2;  // per (N·m)²
+  double sole_shear_weight = 1e-3;   // per N²
   ContactLimits contact;
-  EcbfParams ecbf;               // β, γd, γmax of eqs. (15), (24)
+  EcbfParams ecbf;  // β, γd, γmax of eqs. (15), (24)
   JointLimitParams joint_limits;
   QpSettings solver{200, 1e-9, true};
 };
@@ -97,8 +97,8 @@ void ComputeSwingKinematics(const SoleKinematics& stance, const SoleKinematics& 
 
 // The feet on the ground, in the order of λ's 6-blocks.
 struct QpContacts {
-  int feet = 1;                             // 1 (single support) or 2 (double support)
-  std::array<Eigen::Matrix3d, 2> rotation;  // each sole's frame (columns: axes in world)
+  int feet = 1;                                      // 1 (single support) or 2 (double support)
+  std::array<Eigen::Matrix3d, 2> rotation;           // each sole's frame (columns: axes in world)
   std::array<double, 2> min_normal_force{0.0, 0.0};  // [N]
   std::array<Eigen::Vector3d, 2> position{Eigen::Vector3d::Zero(),
                                           Eigen::Vector3d::Zero()};  // sole centres (world) [m]
@@ -119,7 +119,7 @@ struct ClfEcbfQpResult {
   std::array<double, 4> B;   // B1..B4 of eq. (15), NaN without barriers
   int barriers_active = 0;   // how many ECBF rows (16) hold with equality at the optimum
   QpStatus status = QpStatus::kInvalidInput;  // of the full QP
-  bool fallback = false;     // the command is the failure fallback (see above)
+  bool fallback = false;                      // the command is the failure fallback (see above)
   // How far the solved QP's torques lay outside ±u_max before the clamp to them [N·m]: 0
   // up to round-off, as u_max bounds the QP; 0 when the previous command is held.
   double torque_excess = 0.0;

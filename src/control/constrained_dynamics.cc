@@ -82,13 +82,13 @@ const ConstrainedDynamicsResult& ConstrainedDynamics::Solve(
 }
 
 const ConstrainedDynamicsResult& ConstrainedDynamics::Solve(const RobotDynamics& dynamics,
-                                                           const SoleKinematics& stance) {
+                                                            const SoleKinematics& stance) {
   return Solve(dynamics, stance.jacobian, stance.jdot_qdot);
 }
 
 const ConstrainedDynamicsResult& ConstrainedDynamics::Solve(const RobotDynamics& dynamics,
-                                                           const SoleKinematics& first,
-                                                           const SoleKinematics& second) {
+                                                            const SoleKinematics& first,
+                                                            const SoleKinematics& second) {
   if (stacked_jacobian_.rows() != 12) {
     throw std::invalid_argument("ConstrainedDynamics: two feet need nc = 12");
   }

@@ -39,8 +39,7 @@ class ConstrainedDynamics {
   const ConstrainedDynamicsResult& Solve(const RobotDynamics& dynamics,
                                          const SoleKinematics& stance);
   // Double support: both flat feet (nc = 12), λ = [λ_first; λ_second].
-  const ConstrainedDynamicsResult& Solve(const RobotDynamics& dynamics,
-                                         const SoleKinematics& first,
+  const ConstrainedDynamicsResult& Solve(const RobotDynamics& dynamics, const SoleKinematics& first,
                                          const SoleKinematics& second);
 
   const ConstrainedDynamicsResult& result() const { return result_; }

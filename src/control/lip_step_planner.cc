@@ -71,8 +71,7 @@ StepPlan PlanStep(const LipGait& gait, const ComState& start, const Eigen::Vecto
   double best_cost = std::numeric_limits<double>::infinity();
   LipGait timed = gait;
   for (int i = 0; i < std::max(timing.candidates, 1); ++i) {
-    timed.single_support =
-        CandidateDuration(timing.shortest, timing.longest, timing.candidates, i);
+    timed.single_support = CandidateDuration(timing.shortest, timing.longest, timing.candidates, i);
     const StepFactors f = Factors(timed);
     const double gain = f.k * (1.0 - f.Ed) + f.E * f.Ed;  // −∂(ξ_end − f)/∂u
     // The prediction is affine in u: solve prediction(0) − gain·u = target, then clamp.
@@ -101,7 +100,8 @@ Eigen::Vector2d PlanInitiationZmp(const LipGait& gait, const ComState& start, do
   // ξ at the end is affine in z1 (each axis on its own): evaluate at z1 = 0 and z1 = 1.
   const double w = gait.omega();
   const auto dcm_end = [&](const Eigen::Vector2d& z1) {
-    const ComState a = PropagateLip(gait, start, start.position, (z1 - start.position) / first, first);
+    const ComState a =
+        PropagateLip(gait, start, start.position, (z1 - start.position) / first, first);
     const ComState b = PropagateLip(gait, a, z1, -z1 / second, second);
     return Eigen::Vector2d(b.position + b.velocity / w);
   };
@@ -141,8 +141,8 @@ void PropagateLipThrough(const LipGait& gait, const ComState& start,
   }
 }
 
-Eigen::Vector2d AngularMomentumZmpShift(const Eigen::Vector3d& angular_momentum_rate,
-                                        double mass, double gravity) {
+Eigen::Vector2d AngularMomentumZmpShift(const Eigen::Vector3d& angular_momentum_rate, double mass,
+                                        double gravity) {
   return Eigen::Vector2d(-angular_momentum_rate.y(), angular_momentum_rate.x()) / (mass * gravity);
 }
 

@@ -22,12 +22,12 @@
 namespace stonewalk {
 
 struct LipGait {
-  double com_height = 0.95;      // z0 [m]
-  double single_support = 0.51;  // T [s]
-  double double_support = 0.10;  // T_ds [s]
-  double step_length = 0.366;    // nominal, between consecutive sole centres [m]
-  double step_width = 0.233;     // nominal [m]
-  double gravity = 9.81;         // [m/s²]
+  double com_height = 0.95;               // z0 [m]
+  double single_support = 0.51;           // T [s]
+  double double_support = 0.10;           // T_ds [s]
+  double step_length = 0.366;             // nominal, between consecutive sole centres [m]
+  double step_width = 0.233;              // nominal [m]
+  double gravity = 9.81;                  // [m/s²]
   Eigen::Vector2d zmp_limit{0.08, 0.03};  // |u| bound along x and y (sole frame ≈ world) [m]
 
   double omega() const;
@@ -77,7 +77,7 @@ double CandidateDuration(double shortest, double longest, int candidates, int i)
 
 struct StepPlan {
   Eigen::Vector2d zmp_offset = Eigen::Vector2d::Zero();  // u, inside ±zmp_limit
-  double single_support = 0.0;                            // T [s]
+  double single_support = 0.0;                           // T [s]
 };
 
 // PlanZmpOffset over each candidate duration T (gait.single_support is the nominal
@@ -125,8 +125,8 @@ void PropagateLipThrough(const LipGait& gait, const ComState& start,
 
 // The ZMP shift a centroidal angular-momentum rate L̇ [N·m] causes: the ground must supply
 // that moment about the centre of mass, so the ZMP moves by (−L̇_y, L̇_x)/(m g).
-Eigen::Vector2d AngularMomentumZmpShift(const Eigen::Vector3d& angular_momentum_rate,
-                                        double mass, double gravity);
+Eigen::Vector2d AngularMomentumZmpShift(const Eigen::Vector3d& angular_momentum_rate, double mass,
+                                        double gravity);
 
 // The ZMP that makes the divergent component's error from its plan decay at `rate` k
 // [1/s]: ξ̇ = ω(ξ − z), so z = z_plan + (1 + k/ω)(ξ − ξ_plan).

@@ -57,11 +57,11 @@ const char* ToString(QpStatus status);
 // with λ_in, λ_lb, λ_ub ≥ 0 and λ_eq free.
 struct QpResult {
   QpStatus status = QpStatus::kInvalidInput;
-  Eigen::VectorXd x;             // n, always finite
-  Eigen::VectorXd multipliers;   // m_eq + m_in + 2n, zero for inactive constraints
-  std::vector<int> active_set;   // numbers of the active constraints, in order of addition
-  int iterations = 0;            // active-set changes made
-  double objective = 0.0;        // ½ xᵀH x + gᵀx at x
+  Eigen::VectorXd x;            // n, always finite
+  Eigen::VectorXd multipliers;  // m_eq + m_in + 2n, zero for inactive constraints
+  std::vector<int> active_set;  // numbers of the active constraints, in order of addition
+  int iterations = 0;           // active-set changes made
+  double objective = 0.0;       // ½ xᵀH x + gᵀx at x
 };
 
 class QpSolver {

@@ -73,7 +73,8 @@ VirtualConstraints::VirtualConstraints(const JointMap& map, const LegLengths& le
   }
 }
 
-double LinearHipPosition(const LegLengths& legs, double ankle_pitch, double knee_pitch, double hip_pitch) {
+double LinearHipPosition(const LegLengths& legs, double ankle_pitch, double knee_pitch,
+                         double hip_pitch) {
   return legs.ankle * ankle_pitch + (legs.ankle + legs.calf) * knee_pitch +
          (legs.ankle + legs.calf + legs.thigh) * hip_pitch;
 }
@@ -105,9 +106,9 @@ void VirtualConstraints::Evaluate(const RobotState& state, Domain domain, Foot s
   const SoleKinematics& sole = stance == Foot::kLeft ? state.right_sole : state.left_sole;
   const double mirror = stance == Foot::kLeft ? 1.0 : -1.0;
   const Eigen::Vector3d omega = sole.jacobian.bottomRows<3>() * state.qvel;
-  OrientationRow(sole, omega, 1, 2, mirror, kSwingFootRoll, out);   // (R e_y)_z
-  OrientationRow(sole, omega, 0, 2, 1.0, kSwingFootPitch, out);     // (R e_x)_z
-  OrientationRow(sole, omega, 0, 1, mirror, kSwingFootYaw, out);    // (R e_x)_y
+  OrientationRow(sole, omega, 1, 2, mirror, kSwingFootRoll, out);  // (R e_y)_z
+  OrientationRow(sole, omega, 0, 2, 1.0, kSwingFootPitch, out);    // (R e_x)_z
+  OrientationRow(sole, omega, 0, 1, mirror, kSwingFootYaw, out);   // (R e_x)_y
 }
 
 void ValidateGaitReference(const GaitReference& reference) {
@@ -128,8 +129,9 @@ void ValidateGaitReference(const GaitReference& reference) {
     }
     if (d.hip_velocity.size() != 0 &&
         (!state_phase || d.hip_velocity.size() != kBezierColumns || !d.hip_velocity.allFinite())) {
-      throw std::invalid_argument("GaitReference: " + std::string(name) +
-                                  " hip_velocity needs a state-based phase and 8 finite coefficients");
+      throw std::invalid_argument(
+          "GaitReference: " + std::string(name) +
+          " hip_velocity needs a state-based phase and 8 finite coefficients");
     }
     if (!(d.overrun >= 0.0) || !(d.underrun >= 0.0) || !std::isfinite(d.overrun) ||
         !std::isfinite(d.underrun)) {
@@ -257,7 +259,8 @@ void SetRowCurves(const Domains& domains, BezierRow DomainReference::*row,
     return;
   }
   curves->clear();
-  for (size_t i = 0; i < domains.size(); ++i) curves->emplace_back(Eigen::MatrixXd(coefficients(i)));
+  for (size_t i = 0; i < domains.size(); ++i)
+    curves->emplace_back(Eigen::MatrixXd(coefficients(i)));
 }
 
 }  // namespace
@@ -273,7 +276,8 @@ void OutputTracker::UpdateCurves() {
   }
   // The desired hip velocity and hip path curves: each for all domains or none.
   velocity_active_ = EveryDomainHas(reference_.domains, &DomainReference::hip_velocity);
-  if (velocity_active_) SetRowCurves(reference_.domains, &DomainReference::hip_velocity, &velocity_curves_);
+  if (velocity_active_)
+    SetRowCurves(reference_.domains, &DomainReference::hip_velocity, &velocity_curves_);
   hip_path_active_ = EveryDomainHas(reference_.domains, &DomainReference::hip_path);
   if (hip_path_active_) SetRowCurves(reference_.domains, &DomainReference::hip_path, &hip_curves_);
 }
@@ -356,8 +360,7 @@ OutputTracker::Phase OutputTracker::EvaluatePhase(int d, const DomainReference& 
   return Phase{tau, tau_dot, hip_tau_dot, phase_gain};
 }
 
-void OutputTracker::SetEffectiveJacobian(int n2, const Phase& phase,
-                                         const ActualOutputs& actual) {
+void OutputTracker::SetEffectiveJacobian(int n2, const Phase& phase, const ActualOutputs& actual) {
   // J_eff = J_a − b′ J_τ and the velocity-product terms J̇q̇ − b″τ̇².
   jacobian_.topRows(n2) = actual.jacobian.topRows(n2);
   if (phase.phase_gain != 0.0) {
@@ -381,8 +384,7 @@ OutputTracker::EntryBlend OutputTracker::EntryBlendAt(double elapsed) const {
 }
 
 OutputTracker::HipTargets OutputTracker::EvaluateHipTargets(int d, const DomainReference& ref,
-                                                            const Phase& phase,
-                                                            double hip_position,
+                                                            const Phase& phase, double hip_position,
                                                             double hip_rate) {
   const double tau = phase.tau, hip_tau_dot = phase.hip_tau_dot;
   HipTargets hip;
@@ -418,9 +420,9 @@ OutputTracker::HipTargets OutputTracker::EvaluateHipTargets(int d, const DomainR
   return hip;
 }
 
-void OutputTracker::SetOutputErrors(int n2, double tau_dot, double elapsed,
-                                    const EntryBlend& blend, const ActualOutputs& actual,
-                                    const Eigen::VectorXd& qvel, OutputDynamics* o) {
+void OutputTracker::SetOutputErrors(int n2, double tau_dot, double elapsed, const EntryBlend& blend,
+                                    const ActualOutputs& actual, const Eigen::VectorXd& qvel,
+                                    OutputDynamics* o) {
   // y2 = y2^a − (b(τ) + entry offset) and ẏ2; the offset's acceleration enters curvature_.
   for (int i = 0; i < n2; ++i) {
     const double linear = offset0_(i) + offset_rate0_(i) * elapsed;

@@ -22,7 +22,6 @@
 
 namespace stonewalk {
 
-
 // Row order of the relative-degree-2 outputs (docs/method.md §2). Double support uses the
 // first 9 rows, single support all 14.
 enum OutputRow : int {
@@ -34,12 +33,12 @@ enum OutputRow : int {
   kWaistRollOutput,
   kWaistPitchOutput,
   kWaistYawOutput,
-  kSwingKnee,         // θnsk
-  kSwingSlope,        // −θsa − θsk − θsh + Lc/(Lc+Lt)·θnsk + θnsh
-  kSwingLegRoll,      // φsh − φnsh
-  kSwingFootRoll,     // sole inner − outer height, per metre of separation
-  kSwingFootPitch,    // sole toe − heel height, per metre of separation
-  kSwingFootYaw,      // sole toe − heel lateral offset (world y), per metre
+  kSwingKnee,       // θnsk
+  kSwingSlope,      // −θsa − θsk − θsh + Lc/(Lc+Lt)·θnsk + θnsh
+  kSwingLegRoll,    // φsh − φnsh
+  kSwingFootRoll,   // sole inner − outer height, per metre of separation
+  kSwingFootPitch,  // sole toe − heel height, per metre of separation
+  kSwingFootYaw,    // sole toe − heel lateral offset (world y), per metre
   kOutputRowCount
 };
 
@@ -58,7 +57,8 @@ struct LegLengths {
 
 // δp_hip = La·θa + (La+Lc)·θk + (La+Lc+Lt)·θh (docs/method.md §2) from the stance leg's ankle,
 // knee and hip pitch; of their rates it is δṗ_hip.
-double LinearHipPosition(const LegLengths& legs, double ankle_pitch, double knee_pitch, double hip_pitch);
+double LinearHipPosition(const LegLengths& legs, double ankle_pitch, double knee_pitch,
+                         double hip_pitch);
 
 // The actual outputs ya(q) with ẏa = J q̇ and ÿa = J q̈ + J̇q̇, and δp_hip(q), the
 // forward position of the hip over the stance sole in the pelvis frame, linearised
@@ -83,8 +83,7 @@ class VirtualConstraints {
 
   // Fills *out for `domain` with `stance` on the ground. Uses state.qpos and the swing
   // sole's rotation, Jacobian and J̇q̇; no heap allocation.
-  void Evaluate(const RobotState& state, Domain domain, Foot stance,
-                ActualOutputs* out) const;
+  void Evaluate(const RobotState& state, Domain domain, Foot stance, ActualOutputs* out) const;
 
   const JointMap& joint_map() const { return map_; }
 
@@ -161,12 +160,12 @@ void ValidateGaitReference(const GaitReference& reference);
 // (with the defaults the sole rises by about 5 cm) and holds it. `start` are the actual ss
 // outputs at the initial double-support pose, left-stance frame.
 struct WeightShiftSpec {
-  double shift_time = 2.5;        // double support duration [s]
-  double lift_time = 1.5;         // single support duration until the hold [s]
-  double ankle_roll = 0.15;       // stance ankle roll at the end of the shift [rad]
-  double unload_knee = 0.15;      // extra swing knee bend in double support [rad]
-  double knee_lift = 0.35;        // extra swing knee bend in single support [rad]
-  double swing_leg_roll = 0.0;    // φsh − φnsh in ss; 0 keeps the legs parallel [rad]
+  double shift_time = 2.5;      // double support duration [s]
+  double lift_time = 1.5;       // single support duration until the hold [s]
+  double ankle_roll = 0.15;     // stance ankle roll at the end of the shift [rad]
+  double unload_knee = 0.15;    // extra swing knee bend in double support [rad]
+  double knee_lift = 0.35;      // extra swing knee bend in single support [rad]
+  double swing_leg_roll = 0.0;  // φsh − φnsh in ss; 0 keeps the legs parallel [rad]
 };
 GaitReference WeightShiftReference(const Eigen::Matrix<double, kOutputRowCount, 1>& start,
                                    double start_hip,
@@ -178,10 +177,10 @@ struct OutputDynamics {
   OutputDynamics(int n2, int nu);
 
   int n2 = 0;
-  Eigen::VectorXd eta;    // 1 + 2·n2
-  Eigen::MatrixXd A;      // decoupling matrix, (1 + n2) × nu
-  Eigen::VectorXd drift;  // L²f, 1 + n2
-  double tau = 0.0;       // phase, saturated to [0, 1]
+  Eigen::VectorXd eta;      // 1 + 2·n2
+  Eigen::MatrixXd A;        // decoupling matrix, (1 + n2) × nu
+  Eigen::VectorXd drift;    // L²f, 1 + n2
+  double tau = 0.0;         // phase, saturated to [0, 1]
   Eigen::VectorXd desired;  // y2^d including the entry blend, n2
 };
 
@@ -209,9 +208,8 @@ class OutputTracker {
 
   // entering: the first tick of this domain (records the blend offsets);
   // time: now; domain_start: when the domain began (for PhaseSource::kTime).
-  const OutputDynamics& Update(Domain domain, bool entering, double time,
-                               double domain_start, const ActualOutputs& actual,
-                               const Eigen::VectorXd& qvel,
+  const OutputDynamics& Update(Domain domain, bool entering, double time, double domain_start,
+                               const ActualOutputs& actual, const Eigen::VectorXd& qvel,
                                const ConstrainedDynamicsResult& dynamics);
 
  private:
@@ -228,7 +226,7 @@ class OutputTracker {
   };
   // The desired-hip terms of y1 and L_f y1.
   struct HipTargets {
-    double feedback = 0.0, feedback_rate = 0.0;     // k·(δp_hip^d − δp_hip), its rate
+    double feedback = 0.0, feedback_rate = 0.0;      // k·(δp_hip^d − δp_hip), its rate
     double position_rate = 0.0, position_acc = 0.0;  // δṗ_hip^d, δp̈_hip^d (time-based τ)
     double velocity = 0.0, velocity_rate = 0.0;      // the desired δṗ_hip, its rate
   };
@@ -237,9 +235,8 @@ class OutputTracker {
   void UpdateCurves();
   // τ and τ̇ of domain d, with b(τ), b′, b″ in bez_, bez1_, bez2_ (extended along the end
   // tangents by overrun and underrun, held beyond).
-  Phase EvaluatePhase(int d, const DomainReference& ref, int n2, double time,
-                      double domain_start, const ActualOutputs& actual,
-                      const Eigen::VectorXd& qvel);
+  Phase EvaluatePhase(int d, const DomainReference& ref, int n2, double time, double domain_start,
+                      const ActualOutputs& actual, const Eigen::VectorXd& qvel);
   // jacobian_ = J_a − b′ J_τ and curvature_ = J̇q̇ − b″τ̇² for the first n2 outputs.
   void SetEffectiveJacobian(int n2, const Phase& phase, const ActualOutputs& actual);
   // The blend weights `elapsed` after the domain's entry (0 once blend_time_ has passed).
@@ -249,8 +246,7 @@ class OutputTracker {
                                 double hip_position, double hip_rate);
   // desired, the y2 and ẏ2 entries of η, and the entry offset's part of curvature_.
   void SetOutputErrors(int n2, double tau_dot, double elapsed, const EntryBlend& blend,
-                       const ActualOutputs& actual, const Eigen::VectorXd& qvel,
-                       OutputDynamics* o);
+                       const ActualOutputs& actual, const Eigen::VectorXd& qvel, OutputDynamics* o);
 
   GaitReference reference_;
   std::vector<Bezier> curves_;  // by Domain
@@ -268,8 +264,8 @@ class OutputTracker {
   Eigen::Matrix<double, kOutputRowCount, 1> offset0_, offset_rate0_;
   Eigen::Matrix<double, kOutputRowCount, 1> bez_, bez1_, bez2_;
   Eigen::Matrix<double, kOutputRowCount, Eigen::Dynamic> jacobian_;  // J_a − b′ J_τ
-  Eigen::Matrix<double, kOutputRowCount, 1> curvature_;            // J̇q̇ − b″τ̇² − ö
-  Eigen::VectorXd hip_value_, hip_first_, hip_second_;  // 1 each, for hip_curves_
+  Eigen::Matrix<double, kOutputRowCount, 1> curvature_;              // J̇q̇ − b″τ̇² − ö
+  Eigen::VectorXd hip_value_, hip_first_, hip_second_;               // 1 each, for hip_curves_
   Eigen::VectorXd velocity_value_, velocity_first_, velocity_second_;  // 1 each
 };
 

@@ -33,8 +33,8 @@ std::vector<std::string> SplitLine(const std::string& line) {
 // %.9g of a finite value (std::to_chars gives printf's digits without its cost).
 void AppendNumber(std::string& out, double value) {
   char text[32];
-  const auto result = std::to_chars(text, text + sizeof(text), value,
-                                    std::chars_format::general, 9);
+  const auto result =
+      std::to_chars(text, text + sizeof(text), value, std::chars_format::general, 9);
   out.append(text, result.ptr);
 }
 

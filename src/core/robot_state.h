@@ -34,8 +34,8 @@ struct FrameKinematics {
         jacobian(Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, nv)),
         jdot_qdot(Eigen::Matrix<double, 6, 1>::Zero()) {}
 
-  Eigen::Vector3d position;  // frame origin in world [m]
-  Eigen::Matrix3d rotation;  // columns: the frame's x, y, z axes in world
+  Eigen::Vector3d position;                           // frame origin in world [m]
+  Eigen::Matrix3d rotation;                           // columns: the frame's x, y, z axes in world
   Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian;  // 6 × nv, [linear; angular]
   Eigen::Matrix<double, 6, 1> jdot_qdot;              // J̇ q̇, [linear; angular]
 };

@@ -1,5 +1,7 @@
 #include "core/scenario.h"
 
+#include <toml++/toml.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -8,7 +10,6 @@
 #include <map>
 #include <set>
 #include <sstream>
-#include <toml++/toml.h>
 #include <utility>
 
 #include "core/builtin_scenarios.h"
@@ -38,8 +39,8 @@ class TableReader {
     const toml::node* node = find(key);
     if (!node) return fallback;
     if (!node->is_number()) fail(*node, key, "expected a number");
-    const double value = node->is_integer() ? static_cast<double>(*node->value<int64_t>())
-                                            : *node->value<double>();
+    const double value =
+        node->is_integer() ? static_cast<double>(*node->value<int64_t>()) : *node->value<double>();
     if (!std::isfinite(value) || value < lo || value > hi) {
       std::ostringstream what;
       what << "expected a number in [" << lo << ", " << hi << "], found " << value;
@@ -110,7 +111,7 @@ std::vector<Push> ReadPushes(const toml::node& node, const std::string& file) {
     if (!xyz || xyz->size() != 3) r.fail(*force, "force", "expected [fx, fy, fz] in N");
     for (size_t k = 0; k < 3; ++k) {
       const toml::node& v = (*xyz)[k];
-      const double value = v.is_integer()  ? static_cast<double>(*v.value<int64_t>())
+      const double value = v.is_integer()          ? static_cast<double>(*v.value<int64_t>())
                            : v.is_floating_point() ? *v.value<double>()
                                                    : NAN;
       if (!std::isfinite(value) || std::abs(value) > kMaxPushForce) {
@@ -131,8 +132,7 @@ std::vector<Injection> ReadInjections(const toml::node& node, const std::string&
   const toml::array* list = node.as_array();
   if (!list || !list->is_array_of_tables() || list->size() > kMaxInjections) {
     throw InputError(file, LineOf(node), "inject",
-                     "expected [[inject]] tables (at most " + std::to_string(kMaxInjections) +
-                         ")");
+                     "expected [[inject]] tables (at most " + std::to_string(kMaxInjections) + ")");
   }
   std::vector<Injection> injections;
   for (size_t i = 0; i < list->size(); ++i) {
@@ -190,8 +190,10 @@ std::vector<std::array<double, 2>> ReadTargets(const TableReader& terrain) {
       const toml::node& v = (*pair)[static_cast<size_t>(j)];
       target[j] = v.is_integer() ? static_cast<double>(*v.value<int64_t>()) : *v.value<double>();
     }
-    const bool length_ok = std::isfinite(target[0]) && target[0] >= kMinLength && target[0] <= kMaxLength;
-    const bool width_ok = std::isfinite(target[1]) && target[1] >= kMinWidth && target[1] <= kMaxWidth;
+    const bool length_ok =
+        std::isfinite(target[0]) && target[0] >= kMinLength && target[0] <= kMaxLength;
+    const bool width_ok =
+        std::isfinite(target[1]) && target[1] >= kMinWidth && target[1] <= kMaxWidth;
     if (!length_ok || !width_ok) {
       std::ostringstream what;
       what << "length must be in [" << kMinLength << ", " << kMaxLength << "] and width in ["
@@ -223,8 +225,8 @@ std::string Trim(const std::string& text) {
 bool IsBareKey(const std::string& text) {
   if (text.empty()) return false;
   for (const char c : text) {
-    const bool ok = std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' ||
-                    c == '.' || c == ' ';
+    const bool ok =
+        std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.' || c == ' ';
     if (!ok) return false;
   }
   return true;
@@ -397,9 +399,9 @@ void ReadRender(const toml::table& render, const std::string& file, Scenario* s)
 // [controller]: the reference and its file, the switches, and the values of its
 // [controller.<table>] tables.
 void ReadController(const toml::table& table, const std::string& file, Scenario* s) {
-  std::set<std::string> known{"reference",        "gait",         "library",         "barriers",
-                              "dcm_feedback",     "swing_placement", "phase_from_entry",
-                              "early_unload",     "transition_blend"};
+  std::set<std::string> known{"reference",        "gait",         "library",
+                              "barriers",         "dcm_feedback", "swing_placement",
+                              "phase_from_entry", "early_unload", "transition_blend"};
   for (const auto& [name, node] : table) {
     if (node.is_table()) known.insert(std::string(name.str()));
   }
@@ -408,8 +410,7 @@ void ReadController(const toml::table& table, const std::string& file, Scenario*
   controller.settings = ReadControllerSettings(table, file);
   if (const toml::node* reference = r.find("reference")) {
     const std::string value = reference->value_or(std::string());
-    if (!reference->is_string() ||
-        (value != "planned" && value != "gait" && value != "library")) {
+    if (!reference->is_string() || (value != "planned" && value != "gait" && value != "library")) {
       r.fail(*reference, "reference", "expected \"planned\", \"gait\" or \"library\"");
     }
     controller.reference = value == "gait"      ? ReferenceKind::kGait
@@ -428,8 +429,7 @@ void ReadController(const toml::table& table, const std::string& file, Scenario*
              std::string("a ") + what + " is read only with reference = \"" + key + "\"");
     }
     const std::filesystem::path path(node->value_or(std::string()));
-    *out = (path.is_absolute() ? path : std::filesystem::path(file).parent_path() / path)
-               .string();
+    *out = (path.is_absolute() ? path : std::filesystem::path(file).parent_path() / path).string();
   };
   read_path("gait", ReferenceKind::kGait, "gait file", &controller.gait);
   read_path("library", ReferenceKind::kLibrary, "gait library", &controller.library);
@@ -463,8 +463,7 @@ void ReadModel(const toml::table& model, const std::string& file, Scenario* s) {
   ModelMismatch& w = s->model;
   w.mass_scale = r.number("mass_scale", w.mass_scale, 0.1, 3.0);
   w.friction = r.number("friction", w.friction, 0.05, 3.0);
-  w.spring_stiffness_scale =
-      r.number("spring_stiffness_scale", w.spring_stiffness_scale, 0.1, 5.0);
+  w.spring_stiffness_scale = r.number("spring_stiffness_scale", w.spring_stiffness_scale, 0.1, 5.0);
   w.torque_limit_scale = r.number("torque_limit_scale", w.torque_limit_scale, 0.1, 2.0);
 }
 
@@ -489,8 +488,9 @@ Scenario ParseScenario(const std::string& toml_text, const std::string& file) {
   Scenario s;
   s.name = StemOf(file);
   s.source = file;
-  TableReader top(root, "", file,
-                  {"walk", "terrain", "render", "controller", "model", "sensing", "push", "inject"});
+  TableReader top(
+      root, "", file,
+      {"walk", "terrain", "render", "controller", "model", "sensing", "push", "inject"});
   for (const char* section : {"walk", "terrain", "render", "controller", "model", "sensing"}) {
     const toml::node* node = top.find(section);
     if (node && !node->is_table()) top.fail(*node, section, "expected a table");
@@ -523,8 +523,8 @@ Scenario LoadScenario(const std::string& name_or_path) {
   if (!looks_like_file) {
     std::string known;
     for (const auto& n : BuiltinScenarioNames()) known += (known.empty() ? "" : ", ") + n;
-    throw InputError(name_or_path, 0, "", "unknown scenario (built-in: " + known +
-                                              "; or a path to a .toml file)");
+    throw InputError(name_or_path, 0, "",
+                     "unknown scenario (built-in: " + known + "; or a path to a .toml file)");
   }
   std::error_code ec;
   if (std::filesystem::is_directory(name_or_path, ec)) {

@@ -23,10 +23,10 @@ struct WalkSettings {
 };
 
 struct TerrainSettings {
-  std::uint64_t seed = 1;          // seed of the course generator
-  double tolerance = 0.025;        // half-size of the foothold window [m], eq. (37)
-  Range length{0.366, 0.366};      // per-step length ld, uniform in [min, max] [m]
-  Range width{0.233, 0.233};       // per-step width wd, uniform in [min, max] [m]
+  std::uint64_t seed = 1;      // seed of the course generator
+  double tolerance = 0.025;    // half-size of the foothold window [m], eq. (37)
+  Range length{0.366, 0.366};  // per-step length ld, uniform in [min, max] [m]
+  Range width{0.233, 0.233};   // per-step width wd, uniform in [min, max] [m]
   // Explicit (length, width) per step; when non-empty it replaces the ranges and
   // sets the number of steps.
   std::vector<std::array<double, 2>> targets;
@@ -104,18 +104,18 @@ struct RenderSettings {
 // A push on the pelvis (a scripted disturbance): a constant world-frame force applied
 // at the pelvis origin from time t for `duration` seconds.
 struct Push {
-  double t = 0.0;                    // start [s]
-  std::array<double, 3> force{};     // [N], world x, y, z
-  double duration = 0.1;             // [s]
+  double t = 0.0;                 // start [s]
+  std::array<double, 3> force{};  // [N], world x, y, z
+  double duration = 0.1;          // [s]
 };
 
 // A scripted corruption of the simulated state ([[inject]], a testing aid for the
 // fault handling): at the first control tick at or after t, entry `index` of qpos or
 // qvel is overwritten with `value` (NaN and infinities allowed), once.
 struct Injection {
-  double t = 0.0;      // [s]
-  std::string state;   // "qpos" or "qvel"
-  int index = 0;       // checked against the model when the run starts
+  double t = 0.0;     // [s]
+  std::string state;  // "qpos" or "qvel"
+  int index = 0;      // checked against the model when the run starts
   double value = 0.0;
 };
 
@@ -125,10 +125,10 @@ struct Scenario {
   WalkSettings walk;
   TerrainSettings terrain;
   RenderSettings render;
-  ControllerChoice controller;  // [controller]
-  ModelMismatch model;          // [model]
-  SensingSettings sensing;      // [sensing]
-  std::vector<Push> pushes;  // [[push]] tables, in time order
+  ControllerChoice controller;        // [controller]
+  ModelMismatch model;                // [model]
+  SensingSettings sensing;            // [sensing]
+  std::vector<Push> pushes;           // [[push]] tables, in time order
   std::vector<Injection> injections;  // [[inject]] tables, in time order
 };
 

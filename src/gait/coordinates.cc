@@ -20,7 +20,7 @@ Eigen::Matrix3d BodyRateMatrix(double roll, double pitch) {
   const double cr = std::cos(roll), sr = std::sin(roll);
   const double cp = std::cos(pitch), sp = std::sin(pitch);
   Eigen::Matrix3d e;
-  e << 1.0, 0.0, -sp,  //
+  e << 1.0, 0.0, -sp,    //
       0.0, cr, sr * cp,  //
       0.0, -sr, cr * cp;
   return e;
@@ -69,8 +69,9 @@ Coordinates FromQpos(const JointMap& map, const Eigen::VectorXd& qpos) {
   Coordinates c;
   const int r = map.root_qpos;
   c.head<3>() = qpos.segment<3>(r);
-  const Eigen::Matrix3d rot =
-      Eigen::Quaterniond(qpos[r + 3], qpos[r + 4], qpos[r + 5], qpos[r + 6]).normalized().toRotationMatrix();
+  const Eigen::Matrix3d rot = Eigen::Quaterniond(qpos[r + 3], qpos[r + 4], qpos[r + 5], qpos[r + 6])
+                                  .normalized()
+                                  .toRotationMatrix();
   c[kBaseYaw] = std::atan2(rot(1, 0), rot(0, 0));
   c[kBasePitch] = std::asin(std::clamp(-rot(2, 0), -1.0, 1.0));
   c[kBaseRoll] = std::atan2(rot(2, 1), rot(2, 2));
@@ -78,13 +79,15 @@ Coordinates FromQpos(const JointMap& map, const Eigen::VectorXd& qpos) {
   return c;
 }
 
-Coordinates FromQvel(const JointMap& map, const Eigen::VectorXd& qpos, const Eigen::VectorXd& qvel) {
+Coordinates FromQvel(const JointMap& map, const Eigen::VectorXd& qpos,
+                     const Eigen::VectorXd& qvel) {
   const Coordinates c = FromQpos(map, qpos);
   Coordinates rate;
   const int r = map.root_dof;
   rate.head<3>() = qvel.segment<3>(r);
-  rate.segment<3>(3) =
-      BodyRateMatrix(c[kBaseRoll], c[kBasePitch]).partialPivLu().solve(Eigen::Vector3d(qvel.segment<3>(r + 3)));
+  rate.segment<3>(3) = BodyRateMatrix(c[kBaseRoll], c[kBasePitch])
+                           .partialPivLu()
+                           .solve(Eigen::Vector3d(qvel.segment<3>(r + 3)));
   for (int j = 0; j < kJointCount; ++j) rate[kFirstJoint + j] = qvel[map.dof[j]];
   return rate;
 }

@@ -1,10 +1,11 @@
 #include "gait/gait_config.h"
 
+#include <toml++/toml.h>
+
 #include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "core/error.h"
 
@@ -30,8 +31,8 @@ class Table {
     const toml::node* node = table_.get(key);
     if (!node) return;
     if (!node->is_number()) Fail(*node, key, "expected a number");
-    const double value = node->is_integer() ? static_cast<double>(*node->value<int64_t>())
-                                            : *node->value<double>();
+    const double value =
+        node->is_integer() ? static_cast<double>(*node->value<int64_t>()) : *node->value<double>();
     if (!std::isfinite(value) || value < lo || value > hi) {
       std::ostringstream what;
       what << "expected a number in [" << lo << ", " << hi << "], found " << value;
@@ -46,8 +47,9 @@ class Table {
     if (!node->is_integer()) Fail(*node, key, "expected an integer");
     const int64_t value = *node->value<int64_t>();
     if (value < lo || value > hi) {
-      Fail(*node, key, "expected an integer in [" + std::to_string(lo) + ", " +
-                           std::to_string(hi) + "], found " + std::to_string(value));
+      Fail(*node, key,
+           "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+               "], found " + std::to_string(value));
     }
     *out = static_cast<int>(value);
   }
@@ -70,6 +72,46 @@ class Table {
   const std::string& file_;
 };
 
+// The [bounds] keys, and their reading into `s`.
+const std::set<std::string> kBoundKeys = {"torque",
+                                          "friction",
+                                          "cop_margin",
+                                          "yaw_moment",
+                                          "min_normal_force",
+                                          "torso_angle",
+                                          "impact_velocity_down",
+                                          "impact_velocity_tangential",
+                                          "swing_clearance",
+                                          "hip_velocity_band",
+                                          "pelvis_yaw",
+                                          "waist_angle",
+                                          "pelvis_forward_band",
+                                          "pelvis_lateral_band",
+                                          "max_normal_force",
+                                          "joint_rate",
+                                          "pelvis_vertical_rate"};
+
+void ReadBounds(const Table& t, BoundSettings* bounds) {
+  BoundSettings& s = *bounds;
+  t.Number("torque", 1.0, 250.0, &s.torque);
+  t.Number("friction", 0.05, 2.0, &s.friction);
+  t.Number("cop_margin", 0.1, 1.0, &s.cop_margin);
+  t.Number("yaw_moment", 0.0, 1.0, &s.yaw_moment);
+  t.Number("min_normal_force", 0.0, 800.0, &s.min_normal_force);
+  t.Number("torso_angle", 0.01, 1.0, &s.torso_angle);
+  t.Number("impact_velocity_down", 0.0, 5.0, &s.impact_velocity_down);
+  t.Number("impact_velocity_tangential", 0.0, 5.0, &s.impact_velocity_tangential);
+  t.Number("swing_clearance", 0.0, 0.3, &s.swing_clearance);
+  t.Number("hip_velocity_band", 0.01, 2.0, &s.hip_velocity_band);
+  t.Number("pelvis_yaw", 0.001, 1.0, &s.pelvis_yaw);
+  t.Number("waist_angle", 0.001, 1.0, &s.waist_angle);
+  t.Number("pelvis_forward_band", 0.01, 1.0, &s.pelvis_forward_band);
+  t.Number("pelvis_lateral_band", 0.01, 1.0, &s.pelvis_lateral_band);
+  t.Number("max_normal_force", 100.0, 5000.0, &s.max_normal_force);
+  t.Number("joint_rate", 0.5, 20.0, &s.joint_rate);
+  t.Number("pelvis_vertical_rate", 0.01, 20.0, &s.pelvis_vertical_rate);
+}
+
 }  // namespace
 
 toml::table ParseTomlFile(const std::string& path, const char* what) {
@@ -91,7 +133,8 @@ GaitConfig LoadGaitConfig(const std::string& path) {
 
 GaitConfig ParseGaitConfig(const toml::table& root, const std::string& path,
                            const std::set<std::string>& other_tables) {
-  std::set<std::string> tables = {"model", "target", "domains", "bounds", "cost", "guess", "solver"};
+  std::set<std::string> tables = {"model", "target", "domains", "bounds",
+                                  "cost",  "guess",  "solver"};
   tables.insert(other_tables.begin(), other_tables.end());
   for (const auto& [key, node] : root) {
     if (other_tables.count(std::string(key.str()))) continue;
@@ -104,7 +147,8 @@ GaitConfig ParseGaitConfig(const toml::table& root, const std::string& path,
   }
   GaitConfig config;
   if (const toml::node* model = root.get("model")) {
-    if (!model->is_string()) throw InputError(path, LineOf(*model), "model", "expected a file name");
+    if (!model->is_string())
+      throw InputError(path, LineOf(*model), "model", "expected a file name");
     config.model = *model->value<std::string>();
   }
   auto table = [&](const char* name, const std::set<std::string>& known) {
@@ -126,42 +170,19 @@ GaitConfig ParseGaitConfig(const toml::table& root, const std::string& path,
     t.Integer("ds_intervals", 4, 50, &s.ds_intervals);
     t.Integer("ss_intervals", 4, 100, &s.ss_intervals);
   }
-  {
-    auto& s = config.bounds;
-    const Table t = table("bounds", {"torque", "friction", "cop_margin", "yaw_moment",
-                                     "min_normal_force", "torso_angle", "impact_velocity_down",
-                                     "impact_velocity_tangential", "swing_clearance",
-                                     "hip_velocity_band", "pelvis_yaw", "waist_angle",
-                                     "pelvis_forward_band", "pelvis_lateral_band",
-                                     "max_normal_force", "joint_rate", "pelvis_vertical_rate"});
-    t.Number("torque", 1.0, 250.0, &s.torque);
-    t.Number("friction", 0.05, 2.0, &s.friction);
-    t.Number("cop_margin", 0.1, 1.0, &s.cop_margin);
-    t.Number("yaw_moment", 0.0, 1.0, &s.yaw_moment);
-    t.Number("min_normal_force", 0.0, 800.0, &s.min_normal_force);
-    t.Number("torso_angle", 0.01, 1.0, &s.torso_angle);
-    t.Number("impact_velocity_down", 0.0, 5.0, &s.impact_velocity_down);
-    t.Number("impact_velocity_tangential", 0.0, 5.0, &s.impact_velocity_tangential);
-    t.Number("swing_clearance", 0.0, 0.3, &s.swing_clearance);
-    t.Number("hip_velocity_band", 0.01, 2.0, &s.hip_velocity_band);
-    t.Number("pelvis_yaw", 0.001, 1.0, &s.pelvis_yaw);
-    t.Number("waist_angle", 0.001, 1.0, &s.waist_angle);
-    t.Number("pelvis_forward_band", 0.01, 1.0, &s.pelvis_forward_band);
-    t.Number("pelvis_lateral_band", 0.01, 1.0, &s.pelvis_lateral_band);
-    t.Number("max_normal_force", 100.0, 5000.0, &s.max_normal_force);
-    t.Number("joint_rate", 0.5, 20.0, &s.joint_rate);
-    t.Number("pelvis_vertical_rate", 0.01, 20.0, &s.pelvis_vertical_rate);
-  }
+  ReadBounds(table("bounds", kBoundKeys), &config.bounds);
   {
     auto& s = config.cost;
-    const Table t = table("cost", {"power_smoothing", "torque_regularisation", "acceleration_smoothing"});
+    const Table t =
+        table("cost", {"power_smoothing", "torque_regularisation", "acceleration_smoothing"});
     t.Number("power_smoothing", 1e-6, 100.0, &s.power_smoothing);
     t.Number("torque_regularisation", 0.0, 1.0, &s.torque_regularisation);
     t.Number("acceleration_smoothing", 0.0, 100.0, &s.acceleration_smoothing);
   }
   {
     auto& s = config.guess;
-    const Table t = table("guess", {"pelvis_height", "pelvis_offset", "lateral_sway", "swing_height"});
+    const Table t =
+        table("guess", {"pelvis_height", "pelvis_offset", "lateral_sway", "swing_height"});
     t.Number("pelvis_height", 0.7, 1.1, &s.pelvis_height);
     t.Number("pelvis_offset", -0.2, 0.2, &s.pelvis_offset);
     t.Number("lateral_sway", 0.0, 0.1, &s.lateral_sway);
@@ -169,9 +190,9 @@ GaitConfig ParseGaitConfig(const toml::table& root, const std::string& path,
   }
   {
     auto& s = config.solver;
-    const Table t = table("solver", {"max_iterations", "tolerance", "constraint_tolerance",
-                                     "max_wall_time", "threads", "fd_step", "central_differences",
-                                     "lbfgs_history", "print_every"});
+    const Table t = table(
+        "solver", {"max_iterations", "tolerance", "constraint_tolerance", "max_wall_time",
+                   "threads", "fd_step", "central_differences", "lbfgs_history", "print_every"});
     t.Integer("max_iterations", 1, 100000, &s.max_iterations);
     t.Number("tolerance", 1e-12, 1.0, &s.tolerance);
     t.Number("constraint_tolerance", 1e-12, 1.0, &s.constraint_tolerance);

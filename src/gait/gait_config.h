@@ -4,10 +4,11 @@
 // names file:line:key.
 #pragma once
 
+#include <toml++/toml.h>
+
 #include <limits>
 #include <set>
 #include <string>
-#include <toml++/toml.h>
 
 namespace stonewalk::gait {
 
@@ -26,39 +27,40 @@ struct DomainSettings {
 inline constexpr double kNoBound = std::numeric_limits<double>::infinity();
 
 struct BoundSettings {
-  double torque = 250.0;             // |u| limit per motor [N·m]
-  double friction = 0.6;             // friction pyramid |fx|, |fy| ≤ μ fz
-  double cop_margin = 0.8;           // CoP within this fraction of the sole half-sizes
-  double yaw_moment = 0.05;          // |mz| ≤ this · fz [m]
-  double min_normal_force = 20.0;    // stance normal force in single support [N]
-  double torso_angle = 0.2;          // |pelvis roll|, |pitch|, |yaw| [rad]
-  double impact_velocity_down = 0.6; // swing sole vertical speed at touchdown [m/s]
+  double torque = 250.0;                    // |u| limit per motor [N·m]
+  double friction = 0.6;                    // friction pyramid |fx|, |fy| ≤ μ fz
+  double cop_margin = 0.8;                  // CoP within this fraction of the sole half-sizes
+  double yaw_moment = 0.05;                 // |mz| ≤ this · fz [m]
+  double min_normal_force = 20.0;           // stance normal force in single support [N]
+  double torso_angle = 0.2;                 // |pelvis roll|, |pitch|, |yaw| [rad]
+  double impact_velocity_down = 0.6;        // swing sole vertical speed at touchdown [m/s]
   double impact_velocity_tangential = 0.3;  // swing sole horizontal speed at touchdown [m/s]
-  double swing_clearance = 0.05;     // swing sole height at mid-swing, profile (4σ(1−σ))² [m]
-  double hip_velocity_band = 0.3;    // |δṗ_hip − vd| at every node [m/s]
+  double swing_clearance = 0.05;   // swing sole height at mid-swing, profile (4σ(1−σ))² [m]
+  double hip_velocity_band = 0.3;  // |δṗ_hip − vd| at every node [m/s]
   // Bounds that keep the orbit an ordinary walk; absent from a file (infinite) they are off.
-  double pelvis_yaw = kNoBound;           // |pelvis yaw|, where tighter than torso_angle [rad]
-  double waist_angle = kNoBound;          // |waist yaw|, |roll|, |pitch|, inside the joint ranges [rad]
-  double pelvis_forward_band = kNoBound;  // |x_pelvis − (−L/2 + vd·t)| from the stance sole, t from ds start [m]
+  double pelvis_yaw = kNoBound;   // |pelvis yaw|, where tighter than torso_angle [rad]
+  double waist_angle = kNoBound;  // |waist yaw|, |roll|, |pitch|, inside the joint ranges [rad]
+  double pelvis_forward_band =
+      kNoBound;  // |x_pelvis − (−L/2 + vd·t)| from the stance sole, t from ds start [m]
   double pelvis_lateral_band = kNoBound;  // |y_pelvis + W/2| from the stance sole [m]
   double max_normal_force = kNoBound;     // per sole in contact, every node [N]
-  double joint_rate = 20.0;          // |q̇| of the actuated joints [rad/s]
-  double pelvis_vertical_rate = 20.0;  // |ż_pelvis| [m/s]
+  double joint_rate = 20.0;               // |q̇| of the actuated joints [rad/s]
+  double pelvis_vertical_rate = 20.0;     // |ż_pelvis| [m/s]
 };
 
 struct CostSettings {
-  double power_smoothing = 1.0;          // ε in √(p² + ε²) ≈ |p| for joint power p [W]
-  double torque_regularisation = 1e-4;   // weight of ∫|u|² dt / (m g L), numerical only
+  double power_smoothing = 1.0;         // ε in √(p² + ε²) ≈ |p| for joint power p [W]
+  double torque_regularisation = 1e-4;  // weight of ∫|u|² dt / (m g L), numerical only
   // Weight of Σ h |a_m − (a_0 + a_1)/2|² / (m g L) over the intervals: damps the node-to-node
   // zig-zag of q̈, torques and forces that the defects cannot see (gait/collocation.h).
   double acceleration_smoothing = 0.0;
 };
 
 struct GuessSettings {
-  double pelvis_height = 0.98;    // constant pelvis height of the pattern [m]
-  double pelvis_offset = 0.0;     // pelvis ahead of the feet's midpoint [m]
-  double lateral_sway = 0.03;     // pelvis sway toward the stance foot, amplitude [m]
-  double swing_height = 0.06;     // swing sole apex of the pattern [m]
+  double pelvis_height = 0.98;  // constant pelvis height of the pattern [m]
+  double pelvis_offset = 0.0;   // pelvis ahead of the feet's midpoint [m]
+  double lateral_sway = 0.03;   // pelvis sway toward the stance foot, amplitude [m]
+  double swing_height = 0.06;   // swing sole apex of the pattern [m]
 };
 
 struct SolverSettings {

@@ -109,18 +109,16 @@ void GaitProblem::AddNodeDynamics(const DomainLayout& d, int k, const std::strin
   const Eigen::Vector3d trailing_place(-step_length, -step_width, 0.0);
   AddBlock(where + "dynamics", Range(node, d.node_size), nv + nc, Vec::Zero(nv + nc),
            Vec::Zero(nv + nc), [=](const double* x, double* out, RobotEvaluator& robot) {
-             const RobotState& s =
-                 robot.Evaluate(x + DomainLayout::kQ, x + DomainLayout::kQdot);
-             const Vec qacc = ToQacc(map, CMap(x + DomainLayout::kQ),
-                                     CMap(x + DomainLayout::kQdot),
+             const RobotState& s = robot.Evaluate(x + DomainLayout::kQ, x + DomainLayout::kQdot);
+             const Vec qacc = ToQacc(map, CMap(x + DomainLayout::kQ), CMap(x + DomainLayout::kQdot),
                                      CMap(x + DomainLayout::kQddot));
              Eigen::MatrixXd jc;
              Vec jdq;
              ContactKinematics(s, nc, swing_spring_dof, &jc, &jdq);
              const Eigen::Map<const Vec> u(x + DomainLayout::kTorque, nu),
                  f(x + DomainLayout::kForce, nc);
-             Eigen::Map<Vec>(out, nv) = s.dynamics.M * qacc + s.dynamics.bias -
-                                        s.dynamics.B * u - jc.transpose() * f;
+             Eigen::Map<Vec>(out, nv) =
+                 s.dynamics.M * qacc + s.dynamics.bias - s.dynamics.B * u - jc.transpose() * f;
              if (!hold_position) {
                Eigen::Map<Vec>(out + nv, nc) = jc * qacc + jdq;
                return;
@@ -166,9 +164,8 @@ void GaitProblem::AddNodeOutputs(const DomainLayout& d, int k, const std::string
              const CMap q(x), qdot(x + kCoordinates);
              // Double-support outputs are linear in q and need no model evaluation.
              static const RobotState kUnused;
-             const RobotState& s = domain == Domain::kSingleSupport
-                                       ? robot.Evaluate(x, x + kCoordinates)
-                                       : kUnused;
+             const RobotState& s =
+                 domain == Domain::kSingleSupport ? robot.Evaluate(x, x + kCoordinates) : kUnused;
              Vec y, ydot;
              ActualOutputs(domain, kStance, leg, q, qdot, s, &y, &ydot);
              using RowMajor =

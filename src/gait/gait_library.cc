@@ -21,29 +21,33 @@ std::vector<double> ReadGrid(const toml::table& library, const char* key, double
   const toml::node* node = library.get(key);
   if (!node) throw InputError(path, table_line, name, "missing (a list of numbers)");
   const toml::array* list = node->as_array();
-  if (!list || list->size() < 2) throw InputError(path, LineOf(*node), name, "expected a list of at least two numbers");
+  if (!list || list->size() < 2)
+    throw InputError(path, LineOf(*node), name, "expected a list of at least two numbers");
   std::vector<double> grid;
   for (const toml::node& item : *list) {
     if (!item.is_number()) throw InputError(path, LineOf(item), name, "expected numbers");
-    const double value = item.is_integer() ? static_cast<double>(*item.value<int64_t>()) : *item.value<double>();
+    const double value =
+        item.is_integer() ? static_cast<double>(*item.value<int64_t>()) : *item.value<double>();
     if (!std::isfinite(value) || value < lo || value > hi) {
       std::ostringstream what;
       what << "expected values in [" << lo << ", " << hi << "], found " << value;
       throw InputError(path, LineOf(item), name, what.str());
     }
-    if (!grid.empty() && value <= grid.back()) throw InputError(path, LineOf(item), name, "must be strictly increasing");
+    if (!grid.empty() && value <= grid.back())
+      throw InputError(path, LineOf(item), name, "must be strictly increasing");
     grid.push_back(value);
   }
   return grid;
 }
 
-double ReadNumber(const toml::table& library, const char* key, double lo, double hi, double fallback,
-                  const std::string& path) {
+double ReadNumber(const toml::table& library, const char* key, double lo, double hi,
+                  double fallback, const std::string& path) {
   const toml::node* node = library.get(key);
   if (!node) return fallback;
   const std::string name = std::string("library.") + key;
   if (!node->is_number()) throw InputError(path, LineOf(*node), name, "expected a number");
-  const double value = node->is_integer() ? static_cast<double>(*node->value<int64_t>()) : *node->value<double>();
+  const double value =
+      node->is_integer() ? static_cast<double>(*node->value<int64_t>()) : *node->value<double>();
   if (!std::isfinite(value) || value < lo || value > hi) {
     std::ostringstream what;
     what << "expected a number in [" << lo << ", " << hi << "], found " << value;
@@ -62,8 +66,8 @@ GaitLibraryConfig LoadGaitLibraryConfig(const std::string& path) {
   if (!node) throw InputError(path, 0, "library", "missing table [library] (the grid)");
   const toml::table* library = node->as_table();
   if (!library) throw InputError(path, LineOf(*node), "library", "expected a table");
-  const std::set<std::string> known = {"step_lengths", "step_widths", "continuation", "warm_start_barrier",
-                                       "max_torso_lean", "max_violation"};
+  const std::set<std::string> known = {"step_lengths",       "step_widths",    "continuation",
+                                       "warm_start_barrier", "max_torso_lean", "max_violation"};
   for (const auto& [key, value] : *library) {
     if (!known.count(std::string(key.str()))) {
       throw InputError(path, LineOf(value), "library." + std::string(key.str()), "unknown key");
@@ -73,13 +77,17 @@ GaitLibraryConfig LoadGaitLibraryConfig(const std::string& path) {
   config.step_widths = ReadGrid(*library, "step_widths", 0.05, 0.5, path, LineOf(*node));
   if (const toml::node* continuation = library->get("continuation")) {
     if (!continuation->is_boolean()) {
-      throw InputError(path, LineOf(*continuation), "library.continuation", "expected true or false");
+      throw InputError(path, LineOf(*continuation), "library.continuation",
+                       "expected true or false");
     }
     config.continuation = *continuation->value<bool>();
   }
-  config.warm_start_barrier = ReadNumber(*library, "warm_start_barrier", 1e-9, 1.0, config.warm_start_barrier, path);
-  config.max_torso_lean = ReadNumber(*library, "max_torso_lean", 0.0, 1.0, config.max_torso_lean, path);
-  config.max_violation = ReadNumber(*library, "max_violation", 1e-12, 1.0, config.max_violation, path);
+  config.warm_start_barrier =
+      ReadNumber(*library, "warm_start_barrier", 1e-9, 1.0, config.warm_start_barrier, path);
+  config.max_torso_lean =
+      ReadNumber(*library, "max_torso_lean", 0.0, 1.0, config.max_torso_lean, path);
+  config.max_violation =
+      ReadNumber(*library, "max_violation", 1e-12, 1.0, config.max_violation, path);
   // Every grid step must leave single support at least 20 % of its step time (as in a gait config).
   const double shortest_step_time = config.step_lengths.front() / config.gait.target.speed;
   if (config.gait.domains.ds_duration >= 0.8 * shortest_step_time) {
@@ -102,11 +110,14 @@ std::vector<ContinuationNode> ContinuationOrder(const GaitLibraryConfig& config)
   auto nearest = [](const std::vector<double>& grid, double value) {
     int best = 0;
     for (int i = 1; i < static_cast<int>(grid.size()); ++i) {
-      if (std::abs(grid[static_cast<size_t>(i)] - value) < std::abs(grid[static_cast<size_t>(best)] - value)) best = i;
+      if (std::abs(grid[static_cast<size_t>(i)] - value) <
+          std::abs(grid[static_cast<size_t>(best)] - value))
+        best = i;
     }
     return best;
   };
-  std::vector<int> position(static_cast<size_t>(lengths * widths), -1);  // node → index in the order
+  std::vector<int> position(static_cast<size_t>(lengths * widths),
+                            -1);  // node → index in the order
   std::vector<ContinuationNode> order;
   std::deque<int> queue;
   const int first = nearest(config.step_lengths, config.gait.target.step_length) * widths +
@@ -155,8 +166,8 @@ GaitPosture MeasurePosture(const nlohmann::json& gait, const std::string& model_
   return posture;
 }
 
-std::string RejectionReason(const GaitLibraryConfig& config, const GaitConfig& node, const GaitResult& result,
-                            const GaitPosture& posture) {
+std::string RejectionReason(const GaitLibraryConfig& config, const GaitConfig& node,
+                            const GaitResult& result, const GaitPosture& posture) {
   std::ostringstream why;
   if (!result.converged) {
     why << "IPOPT " << result.status << " after " << result.iterations << " iterations";
@@ -165,13 +176,14 @@ std::string RejectionReason(const GaitLibraryConfig& config, const GaitConfig& n
     return why.str();
   }
   if (result.constraint_violation > config.max_violation) {
-    why << "constraint violation " << result.constraint_violation << " > " << config.max_violation << " ("
-        << result.worst_constraint << ")";
+    why << "constraint violation " << result.constraint_violation << " > " << config.max_violation
+        << " (" << result.worst_constraint << ")";
     return why.str();
   }
   const double length = result.gait["achieved"]["step_length"].get<double>();
   const double width = result.gait["achieved"]["step_width"].get<double>();
-  if (std::abs(length - node.target.step_length) > 1e-3 || std::abs(width - node.target.step_width) > 1e-3) {
+  if (std::abs(length - node.target.step_length) > 1e-3 ||
+      std::abs(width - node.target.step_width) > 1e-3) {
     why << "achieved step " << length << " x " << width << " m is not the target";
     return why.str();
   }

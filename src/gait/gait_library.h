@@ -23,15 +23,15 @@
 namespace stonewalk::gait {
 
 struct GaitLibraryConfig {
-  GaitConfig gait;                  // settings of every gait; target step set per grid node
+  GaitConfig gait;                   // settings of every gait; target step set per grid node
   std::vector<double> step_lengths;  // [m]
   std::vector<double> step_widths;   // [m]
   // Start each node from a converged neighbour's solution (continuation); false: from the
   // walking pattern of its own step (gait/initial_guess.h).
   bool continuation = true;
   double warm_start_barrier = 1e-3;
-  double max_torso_lean = 0.15;     // [rad]
-  double max_violation = 1e-6;      // [SI]
+  double max_torso_lean = 0.15;  // [rad]
+  double max_violation = 1e-6;   // [SI]
 };
 
 // InputError naming file, line and key for an unknown key, a value out of range, or a grid

@@ -7,8 +7,8 @@
 #include <cmath>
 
 #include "gait/gait_problem.h"
-#include "gait_files/gait_file.h"
 #include "gait/impact.h"
+#include "gait_files/gait_file.h"
 #include "model/model.h"
 
 namespace stonewalk::gait {
@@ -56,8 +56,9 @@ class GaitTnlp : public Ipopt::TNLP {
     return true;
   }
 
-  bool get_starting_point(Ipopt::Index n, bool, Ipopt::Number* x, bool init_z, Ipopt::Number* z_lower,
-                          Ipopt::Number* z_upper, Ipopt::Index m, bool init_lambda, Ipopt::Number* lambda) override {
+  bool get_starting_point(Ipopt::Index n, bool, Ipopt::Number* x, bool init_z,
+                          Ipopt::Number* z_lower, Ipopt::Number* z_upper, Ipopt::Index m,
+                          bool init_lambda, Ipopt::Number* lambda) override {
     Eigen::Map<Vec>(x, n) = problem_->initial_guess().cwiseQuotient(problem_->scale());
     if (init_z) {
       if (!warm_start_ || warm_start_->bound_lower_multipliers.size() != n ||
@@ -80,11 +81,13 @@ class GaitTnlp : public Ipopt::TNLP {
   }
 
   bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* z, bool, Ipopt::Number* grad) override {
-    Eigen::Map<Vec>(grad, n) = problem_->ObjectiveGradient(Physical(n, z)).cwiseProduct(problem_->scale());
+    Eigen::Map<Vec>(grad, n) =
+        problem_->ObjectiveGradient(Physical(n, z)).cwiseProduct(problem_->scale());
     return true;
   }
 
-  bool eval_g(Ipopt::Index n, const Ipopt::Number* z, bool, Ipopt::Index m, Ipopt::Number* g) override {
+  bool eval_g(Ipopt::Index n, const Ipopt::Number* z, bool, Ipopt::Index m,
+              Ipopt::Number* g) override {
     Vec values;
     problem_->Constraints(Physical(n, z), &values);
     Eigen::Map<Vec>(g, m) = values;
@@ -103,14 +106,16 @@ class GaitTnlp : public Ipopt::TNLP {
     Vec jac;
     problem_->Jacobian(Physical(n, z), &jac);
     const Vec& s = problem_->scale();
-    for (Ipopt::Index i = 0; i < nele; ++i) values[i] = jac[i] * s[problem_->jacobian_cols()[static_cast<size_t>(i)]];
+    for (Ipopt::Index i = 0; i < nele; ++i)
+      values[i] = jac[i] * s[problem_->jacobian_cols()[static_cast<size_t>(i)]];
     return jac.allFinite();
   }
 
   bool intermediate_callback(Ipopt::AlgorithmMode mode, Ipopt::Index iter, Ipopt::Number obj,
-                             Ipopt::Number inf_pr, Ipopt::Number inf_du, Ipopt::Number, Ipopt::Number,
-                             Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Index,
-                             const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities* cq) override {
+                             Ipopt::Number inf_pr, Ipopt::Number inf_du, Ipopt::Number,
+                             Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
+                             Ipopt::Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities* cq) override {
     iterations_ = iter;
     // inf_pr is measured on IPOPT's internally scaled constraints; report the largest
     // violation of our own constraints instead (the restoration phase has no such value).
@@ -126,10 +131,10 @@ class GaitTnlp : public Ipopt::TNLP {
     return !progress_ || progress_({iter, obj, infeasibility, inf_du, elapsed});
   }
 
-  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* z, const Ipopt::Number* z_lower,
-                         const Ipopt::Number* z_upper, Ipopt::Index m, const Ipopt::Number*,
-                         const Ipopt::Number* lambda, Ipopt::Number obj, const Ipopt::IpoptData*,
-                         Ipopt::IpoptCalculatedQuantities*) override {
+  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* z,
+                         const Ipopt::Number* z_lower, const Ipopt::Number* z_upper, Ipopt::Index m,
+                         const Ipopt::Number*, const Ipopt::Number* lambda, Ipopt::Number obj,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     solution_ = Physical(n, z);
     bound_lower_multipliers_ = Eigen::Map<const Vec>(z_lower, n);
     bound_upper_multipliers_ = Eigen::Map<const Vec>(z_upper, n);
@@ -163,38 +168,59 @@ class GaitTnlp : public Ipopt::TNLP {
   int iterations_ = 0;
 };
 
-
 }  // namespace
 
 nlohmann::json SettingsJson(const GaitConfig& c) {
   nlohmann::json settings = {{"model", c.model},
-          {"target", {{"speed", c.target.speed}, {"step_length", c.target.step_length},
-                      {"step_width", c.target.step_width}}},
-          {"domains", {{"ds_duration", c.domains.ds_duration}, {"ds_intervals", c.domains.ds_intervals},
-                       {"ss_intervals", c.domains.ss_intervals}}},
-          {"bounds", {{"torque", c.bounds.torque}, {"friction", c.bounds.friction},
-                      {"cop_margin", c.bounds.cop_margin}, {"yaw_moment", c.bounds.yaw_moment},
-                      {"min_normal_force", c.bounds.min_normal_force}, {"torso_angle", c.bounds.torso_angle},
-                      {"impact_velocity_down", c.bounds.impact_velocity_down},
-                      {"impact_velocity_tangential", c.bounds.impact_velocity_tangential},
-                      {"swing_clearance", c.bounds.swing_clearance},
-                      {"hip_velocity_band", c.bounds.hip_velocity_band}}},
-          {"cost", {{"power_smoothing", c.cost.power_smoothing},
-                    {"torque_regularisation", c.cost.torque_regularisation}}},
-          {"guess", {{"pelvis_height", c.guess.pelvis_height}, {"pelvis_offset", c.guess.pelvis_offset},
-                     {"lateral_sway", c.guess.lateral_sway}, {"swing_height", c.guess.swing_height}}},
-          {"solver", {{"max_iterations", c.solver.max_iterations}, {"tolerance", c.solver.tolerance},
-                      {"constraint_tolerance", c.solver.constraint_tolerance},
-                      {"max_wall_time", c.solver.max_wall_time}, {"threads", c.solver.threads},
-                      {"fd_step", c.solver.fd_step}, {"central_differences", c.solver.central_differences},
-                      {"lbfgs_history", c.solver.lbfgs_history}, {"hessian", "limited-memory"},
-                      {"bound_relax_factor", 0.0}, {"linear_solver", "mumps"},
-                      {"mumps_mem_percent", 100},
-                      {"collocation", "Hermite-Simpson (separated)"}, {"jacobian", "finite differences per block, probed sparsity"}}}};
+                             {"target",
+                              {{"speed", c.target.speed},
+                               {"step_length", c.target.step_length},
+                               {"step_width", c.target.step_width}}},
+                             {"domains",
+                              {{"ds_duration", c.domains.ds_duration},
+                               {"ds_intervals", c.domains.ds_intervals},
+                               {"ss_intervals", c.domains.ss_intervals}}},
+                             {"bounds",
+                              {{"torque", c.bounds.torque},
+                               {"friction", c.bounds.friction},
+                               {"cop_margin", c.bounds.cop_margin},
+                               {"yaw_moment", c.bounds.yaw_moment},
+                               {"min_normal_force", c.bounds.min_normal_force},
+                               {"torso_angle", c.bounds.torso_angle},
+                               {"impact_velocity_down", c.bounds.impact_velocity_down},
+                               {"impact_velocity_tangential", c.bounds.impact_velocity_tangential},
+                               {"swing_clearance", c.bounds.swing_clearance},
+                               {"hip_velocity_band", c.bounds.hip_velocity_band}}},
+                             {"cost",
+                              {{"power_smoothing", c.cost.power_smoothing},
+                               {"torque_regularisation", c.cost.torque_regularisation}}},
+                             {"guess",
+                              {{"pelvis_height", c.guess.pelvis_height},
+                               {"pelvis_offset", c.guess.pelvis_offset},
+                               {"lateral_sway", c.guess.lateral_sway},
+                               {"swing_height", c.guess.swing_height}}},
+                             {"solver",
+                              {{"max_iterations", c.solver.max_iterations},
+                               {"tolerance", c.solver.tolerance},
+                               {"constraint_tolerance", c.solver.constraint_tolerance},
+                               {"max_wall_time", c.solver.max_wall_time},
+                               {"threads", c.solver.threads},
+                               {"fd_step", c.solver.fd_step},
+                               {"central_differences", c.solver.central_differences},
+                               {"lbfgs_history", c.solver.lbfgs_history},
+                               {"hessian", "limited-memory"},
+                               {"bound_relax_factor", 0.0},
+                               {"linear_solver", "mumps"},
+                               {"mumps_mem_percent", 100},
+                               {"collocation", "Hermite-Simpson (separated)"},
+                               {"jacobian", "finite differences per block, probed sparsity"}}}};
   // The ordinary-walk bounds appear only when set, so a file made without them keeps
   // the settings it had before they existed.
   const BoundSettings off;
-  const struct { const char* key; double value, unset; } optional[] = {
+  const struct {
+    const char* key;
+    double value, unset;
+  } optional[] = {
       {"pelvis_yaw", c.bounds.pelvis_yaw, off.pelvis_yaw},
       {"waist_angle", c.bounds.waist_angle, off.waist_angle},
       {"pelvis_forward_band", c.bounds.pelvis_forward_band, off.pelvis_forward_band},
@@ -205,7 +231,8 @@ nlohmann::json SettingsJson(const GaitConfig& c) {
   for (const auto& bound : optional) {
     if (bound.value != bound.unset) settings["bounds"][bound.key] = bound.value;
   }
-  if (c.cost.acceleration_smoothing > 0.0) settings["cost"]["acceleration_smoothing"] = c.cost.acceleration_smoothing;
+  if (c.cost.acceleration_smoothing > 0.0)
+    settings["cost"]["acceleration_smoothing"] = c.cost.acceleration_smoothing;
   return settings;
 }
 
@@ -270,26 +297,43 @@ nlohmann::json GaitJson(GaitProblem& problem, const Vec& x, const mjModel* model
 
 std::string IpoptStatusName(int status) {
   switch (status) {
-    case Ipopt::Solve_Succeeded: return "Solve_Succeeded";
-    case Ipopt::Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
-    case Ipopt::Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
-    case Ipopt::Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
-    case Ipopt::Diverging_Iterates: return "Diverging_Iterates";
-    case Ipopt::User_Requested_Stop: return "User_Requested_Stop";
-    case Ipopt::Feasible_Point_Found: return "Feasible_Point_Found";
-    case Ipopt::Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
-    case Ipopt::Restoration_Failed: return "Restoration_Failed";
-    case Ipopt::Error_In_Step_Computation: return "Error_In_Step_Computation";
-    case Ipopt::Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
-    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
-    case Ipopt::Invalid_Problem_Definition: return "Invalid_Problem_Definition";
-    case Ipopt::Invalid_Option: return "Invalid_Option";
-    case Ipopt::Invalid_Number_Detected: return "Invalid_Number_Detected";
-    default: return "IPOPT_status_" + std::to_string(status);
+    case Ipopt::Solve_Succeeded:
+      return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level:
+      return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected:
+      return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+      return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates:
+      return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop:
+      return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found:
+      return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed:
+      return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation:
+      return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom:
+      return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition:
+      return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option:
+      return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected:
+      return "Invalid_Number_Detected";
+    default:
+      return "IPOPT_status_" + std::to_string(status);
   }
 }
 
-GaitResult OptimizeGait(const GaitConfig& config, const std::function<bool(const IterationInfo&)>& progress,
+GaitResult OptimizeGait(const GaitConfig& config,
+                        const std::function<bool(const IterationInfo&)>& progress,
                         const WarmStart* warm_start) {
   const Clock::time_point start = Clock::now();
   const ModelPtr model = LoadGaitModel(config.model.empty() ? DefaultModelPath() : config.model);

@@ -7,8 +7,8 @@
 
 #include <Eigen/Core>
 #include <functional>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "gait/gait_config.h"
@@ -25,9 +25,9 @@ struct IterationInfo {
 };
 
 struct GaitResult {
-  bool converged = false;       // IPOPT Solve_Succeeded
-  int status_code = 0;          // IPOPT's ApplicationReturnStatus
-  std::string status;           // its name, e.g. "Solve_Succeeded"
+  bool converged = false;  // IPOPT Solve_Succeeded
+  int status_code = 0;     // IPOPT's ApplicationReturnStatus
+  std::string status;      // its name, e.g. "Solve_Succeeded"
   int iterations = 0;
   double objective = 0.0;
   double constraint_violation = 0.0;  // largest bound or constraint violation, SI units
@@ -35,7 +35,7 @@ struct GaitResult {
   std::string worst_constraint;       // the most violated constraint row, for diagnosis
   bool wall_time_exceeded = false;    // stopped at solver.max_wall_time (User_Requested_Stop)
   nlohmann::json gait;                // the gait file
-  Eigen::VectorXd solution;           // the NLP's final x (physical units), to warm-start a neighbour
+  Eigen::VectorXd solution;  // the NLP's final x (physical units), to warm-start a neighbour
   // IPOPT's final multipliers (of its scaled problem): bounds below, above, constraints.
   Eigen::VectorXd bound_lower_multipliers, bound_upper_multipliers, constraint_multipliers;
 };

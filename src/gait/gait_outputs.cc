@@ -10,10 +10,10 @@ namespace stonewalk::gait {
 namespace {
 
 constexpr std::array<const char*, kSingleSupportOutputs> kOutputNames = {
-    "stance_knee_pitch",  "stance_torso_pitch", "stance_ankle_roll", "stance_torso_roll",
-    "stance_hip_yaw",     "waist_roll",         "waist_pitch",       "waist_yaw",
-    "swing_knee_pitch",   "swing_slope",        "swing_leg_roll",    "swing_foot_roll",
-    "swing_foot_pitch",   "swing_foot_yaw"};
+    "stance_knee_pitch", "stance_torso_pitch", "stance_ankle_roll", "stance_torso_roll",
+    "stance_hip_yaw",    "waist_roll",         "waist_pitch",       "waist_yaw",
+    "swing_knee_pitch",  "swing_slope",        "swing_leg_roll",    "swing_foot_roll",
+    "swing_foot_pitch",  "swing_foot_yaw"};
 
 constexpr int kLinearOutputs = kFirstSwingFootOutput;
 
@@ -25,7 +25,7 @@ double BodyOffset(const mjModel* model, const char* body) {
 
 // Rows of the outputs that are linear in the coordinates: y = L q (kLinearOutputs × 23).
 Eigen::Matrix<double, kLinearOutputs, kCoordinates> LinearOutputs(const LegGeometry& leg,
-                                                                 Foot stance) {
+                                                                  Foot stance) {
   const Foot swing = Other(stance);
   auto s = [&](LegJoint j) { return CoordinateOf(LegJointOf(stance, j)); };
   auto ns = [&](LegJoint j) { return CoordinateOf(LegJointOf(swing, j)); };
@@ -50,7 +50,6 @@ Eigen::Matrix<double, kLinearOutputs, kCoordinates> LinearOutputs(const LegGeome
 
 }  // namespace
 
-
 const char* OutputName(int index) { return kOutputNames.at(static_cast<size_t>(index)); }
 
 LegGeometry ReadLegGeometry(const mjModel* model) {
@@ -67,8 +66,8 @@ LegGeometry ReadLegGeometry(const mjModel* model) {
 
 double HipPosition(const LegGeometry& leg, Foot stance, const Coordinates& q) {
   const auto at = [&](LegJoint j) { return q[CoordinateOf(LegJointOf(stance, j))]; };
-  return LinearHipPosition(LegLengths{leg.ankle, leg.calf, leg.thigh}, at(kAnklePitch), at(kKneePitch),
-                           at(kHipPitch));
+  return LinearHipPosition(LegLengths{leg.ankle, leg.calf, leg.thigh}, at(kAnklePitch),
+                           at(kKneePitch), at(kHipPitch));
 }
 
 double HipVelocity(const LegGeometry& leg, Foot stance, const Coordinates& qdot) {
@@ -94,7 +93,8 @@ void ActualOutputs(Domain domain, Foot stance, const LegGeometry& leg, const Coo
   const Eigen::Vector3d omega = sole.jacobian.bottomRows<3>() * state.qvel;
   // Inner is toward the stance foot: +y of a right sole, −y of a left sole.
   const double inner = swing == Foot::kRight ? 1.0 : -1.0;
-  const Eigen::Vector3d across = sole.rotation * Eigen::Vector3d(0, 2 * inner * leg.foot_half_width, 0);
+  const Eigen::Vector3d across =
+      sole.rotation * Eigen::Vector3d(0, 2 * inner * leg.foot_half_width, 0);
   const Eigen::Vector3d along = sole.rotation * Eigen::Vector3d(2 * leg.foot_half_length, 0, 0);
   const Eigen::Vector3d across_rate = omega.cross(across);
   const Eigen::Vector3d along_rate = omega.cross(along);

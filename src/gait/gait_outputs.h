@@ -12,13 +12,12 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "core/robot_state.h"
 #include "control/virtual_constraints.h"
+#include "core/robot_state.h"
 #include "core/walking_terms.h"
 #include "gait/coordinates.h"
 
 namespace stonewalk::gait {
-
 
 constexpr int kDoubleSupportOutputs = 9;
 constexpr int kSingleSupportOutputs = 14;

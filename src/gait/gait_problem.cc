@@ -50,7 +50,8 @@ GaitProblem::GaitProblem(const mjModel* model, const GaitConfig& config, const V
     workers_.push_back(std::make_unique<RobotEvaluator>(model));
   }
   const double step_time = config.target.step_length / config.target.speed;
-  AddDomainVariables(Domain::kDoubleSupport, config.domains.ds_intervals, config.domains.ds_duration);
+  AddDomainVariables(Domain::kDoubleSupport, config.domains.ds_intervals,
+                     config.domains.ds_duration);
   AddDomainVariables(Domain::kSingleSupport, config.domains.ss_intervals,
                      step_time - config.domains.ds_duration);
   auto add = [&](int count, double lo, double hi, double scale) {
@@ -106,17 +107,24 @@ void GaitProblem::AddDomainVariables(Domain domain, int intervals, double durati
   const double torso = b.torso_angle;
   const double step_length = config_.target.step_length, step_width = config_.target.step_width;
   const double t0 = domain == Domain::kSingleSupport ? config_.domains.ds_duration : 0.0;
-  auto is_waist = [](int i) { return i >= CoordinateOf(kWaistYaw) && i <= CoordinateOf(kWaistPitch); };
-  auto is_spring = [](int i) { return i == CoordinateOf(kLeftSpring) || i == CoordinateOf(kRightSpring); };
+  auto is_waist = [](int i) {
+    return i >= CoordinateOf(kWaistYaw) && i <= CoordinateOf(kWaistPitch);
+  };
+  auto is_spring = [](int i) {
+    return i == CoordinateOf(kLeftSpring) || i == CoordinateOf(kRightSpring);
+  };
   for (int k = 0; k < d.nodes; ++k) {
     // The pelvis advances with the pattern of the initial guess (gait/initial_guess.h):
     // between the soles in ds, over the stance sole in mid-ss, half a step behind the
     // new stance sole at impact.
-    const double pelvis_x = -0.5 * step_length + config_.target.speed * (t0 + 0.5 * k * d.interval());
+    const double pelvis_x =
+        -0.5 * step_length + config_.target.speed * (t0 + 0.5 * k * d.interval());
     for (int i = 0; i < kCoordinates; ++i) {
       double lo = -kInf, hi = kInf;
       if (i == 0) lo = pelvis_x - b.pelvis_forward_band, hi = pelvis_x + b.pelvis_forward_band;
-      if (i == 1) lo = -0.5 * step_width - b.pelvis_lateral_band, hi = -0.5 * step_width + b.pelvis_lateral_band;
+      if (i == 1)
+        lo = -0.5 * step_width - b.pelvis_lateral_band,
+        hi = -0.5 * step_width + b.pelvis_lateral_band;
       if (i == 2) lo = 0.5, hi = 1.3;
       if (i >= kBaseRoll && i <= kBaseYaw) lo = -torso, hi = torso;
       if (i == kBaseYaw) lo = std::max(lo, -b.pelvis_yaw), hi = std::min(hi, b.pelvis_yaw);
@@ -129,7 +137,8 @@ void GaitProblem::AddDomainVariables(Domain domain, int intervals, double durati
         if (is_spring(i)) lo -= kSpringStopAllowance;
         // At lift-off the trailing sole carries no load, so its spring is back at rest
         // (a compressed spring would push the unloaded sole into the ground).
-        if (i == CoordinateOf(kRightSpring) && domain == Domain::kDoubleSupport && k + 1 == d.nodes) hi = 0.0;
+        if (i == CoordinateOf(kRightSpring) && domain == Domain::kDoubleSupport && k + 1 == d.nodes)
+          hi = 0.0;
         if (is_waist(i)) lo = std::max(lo, -b.waist_angle), hi = std::min(hi, b.waist_angle);
       }
       lower_list_.push_back(lo);
@@ -163,7 +172,8 @@ void GaitProblem::AddDomainVariables(Domain domain, int intervals, double durati
   domains_.push_back(d);
 }
 
-void GaitProblem::AddBlock(std::string name, std::vector<int> variables, int rows, Vec lower, Vec upper,
+void GaitProblem::AddBlock(std::string name, std::vector<int> variables, int rows, Vec lower,
+                           Vec upper,
                            std::function<void(const double*, double*, RobotEvaluator&)> eval) {
   auto block = std::make_unique<Block>();
   block->name = std::move(name);
@@ -193,8 +203,8 @@ NodeValues GaitProblem::Node(const Eigen::VectorXd& x, Domain domain, int k) con
 
 void GaitProblem::SetInitialGuess(const Vec& x) {
   if (x.size() != num_variables()) {
-    throw std::invalid_argument("warm start has " + std::to_string(x.size()) + " variables, the problem " +
-                                std::to_string(num_variables()));
+    throw std::invalid_argument("warm start has " + std::to_string(x.size()) +
+                                " variables, the problem " + std::to_string(num_variables()));
   }
   guess_ = x.cwiseMax(lower_).cwiseMin(upper_);
 }
@@ -210,7 +220,8 @@ void GaitProblem::BuildGuess() {
     Vec hip(d.nodes);
     for (int k = 0; k < d.nodes; ++k) {
       const double t = t0 + 0.5 * k * d.interval();
-      const Coordinates q = pattern.Position(t), qdot = pattern.Rate(t), qddot = pattern.Acceleration(t);
+      const Coordinates q = pattern.Position(t), qdot = pattern.Rate(t),
+                        qddot = pattern.Acceleration(t);
       const int node = d.Node(k);
       guess_.segment<kCoordinates>(node + DomainLayout::kQ) = q;
       guess_.segment<kCoordinates>(node + DomainLayout::kQdot) = qdot;
@@ -238,8 +249,10 @@ void GaitProblem::BuildGuess() {
     // Least-squares Bézier fit of the pattern's outputs over τ.
     const Bezier basis(Eigen::MatrixXd::Identity(kBezierCoefficients, kBezierCoefficients));
     Eigen::MatrixXd phi(d.nodes, kBezierCoefficients);
-    for (int k = 0; k < d.nodes; ++k) phi.row(k) = basis.Evaluate((hip[k] - p0) / (p1 - p0)).value.transpose();
-    const Eigen::MatrixXd alpha = phi.completeOrthogonalDecomposition().solve(outputs);  // 8 × outputs
+    for (int k = 0; k < d.nodes; ++k)
+      phi.row(k) = basis.Evaluate((hip[k] - p0) / (p1 - p0)).value.transpose();
+    const Eigen::MatrixXd alpha =
+        phi.completeOrthogonalDecomposition().solve(outputs);  // 8 × outputs
     for (int i = 0; i < d.outputs; ++i) {
       for (int c = 0; c < kBezierCoefficients; ++c) {
         const int index = d.alpha + i * kBezierCoefficients + c;
@@ -290,7 +303,8 @@ void GaitProblem::BlockJacobian(const Block& block, const Eigen::VectorXd& x, do
     }
     local[j] = saved;
     const double width = central ? 2.0 * step : step;
-    for (int r : rows) values[nz++] = (plus[static_cast<size_t>(r)] - minus[static_cast<size_t>(r)]) / width;
+    for (int r : rows)
+      values[nz++] = (plus[static_cast<size_t>(r)] - minus[static_cast<size_t>(r)]) / width;
   }
 }
 
@@ -355,7 +369,8 @@ void GaitProblem::FindSparsity() {
   }
 }
 
-Eigen::VectorXd GaitProblem::IntervalKink(const Eigen::VectorXd& x, const DomainLayout& d, int interval) {
+Eigen::VectorXd GaitProblem::IntervalKink(const Eigen::VectorXd& x, const DomainLayout& d,
+                                          int interval) {
   const auto a = [&](int k) { return x.segment<kCoordinates>(d.Node(k) + DomainLayout::kQddot); };
   Vec kink(kCoordinates);
   AccelerationKink(a(2 * interval), a(2 * interval + 1), a(2 * interval + 2), kink);
@@ -371,9 +386,11 @@ double GaitProblem::Objective(const Eigen::VectorXd& x) const {
       const int node = d.Node(k);
       for (int a = 0; a < model_->nu; ++a) {
         const double u = x[node + DomainLayout::kTorque + a];
-        const double rate = x[node + DomainLayout::kQdot + CoordinateOf(kActuatedJoints[static_cast<size_t>(a)])];
+        const double rate =
+            x[node + DomainLayout::kQdot + CoordinateOf(kActuatedJoints[static_cast<size_t>(a)])];
         const double power = u * rate;
-        total += w * (std::sqrt(power * power + eps * eps) - eps + config_.cost.torque_regularisation * u * u);
+        total += w * (std::sqrt(power * power + eps * eps) - eps +
+                      config_.cost.torque_regularisation * u * u);
       }
     }
   }
@@ -399,7 +416,8 @@ Eigen::VectorXd GaitProblem::ObjectiveGradient(const Eigen::VectorXd& x) const {
       const int node = d.Node(k);
       for (int a = 0; a < model_->nu; ++a) {
         const int iu = node + DomainLayout::kTorque + a;
-        const int ir = node + DomainLayout::kQdot + CoordinateOf(kActuatedJoints[static_cast<size_t>(a)]);
+        const int ir =
+            node + DomainLayout::kQdot + CoordinateOf(kActuatedJoints[static_cast<size_t>(a)]);
         const double power = x[iu] * x[ir];
         const double dpower = power / std::sqrt(power * power + eps * eps);
         grad[iu] += w * (dpower * x[ir] + 2.0 * config_.cost.torque_regularisation * x[iu]);
@@ -413,7 +431,8 @@ Eigen::VectorXd GaitProblem::ObjectiveGradient(const Eigen::VectorXd& x) const {
       for (int i = 0; i < d.intervals; ++i) {
         const Vec e = IntervalKink(x, d, i);
         const double w = 2.0 * smoothing * d.interval() * norm;
-        const int a0 = d.Node(2 * i) + DomainLayout::kQddot, am = d.Node(2 * i + 1) + DomainLayout::kQddot,
+        const int a0 = d.Node(2 * i) + DomainLayout::kQddot,
+                  am = d.Node(2 * i + 1) + DomainLayout::kQddot,
                   a1 = d.Node(2 * i + 2) + DomainLayout::kQddot;
         grad.segment<kCoordinates>(am) += w * e;
         grad.segment<kCoordinates>(a0) -= 0.5 * w * e;
@@ -445,7 +464,8 @@ double GaitProblem::MaxViolation(const Eigen::VectorXd& x) {
   for (int i = 0; i < num_rows_; ++i) {
     worst = std::max({worst, g_lower_[i] - g[i], g[i] - g_upper_[i]});
   }
-  for (Eigen::Index i = 0; i < x.size(); ++i) worst = std::max({worst, lower_[i] - x[i], x[i] - upper_[i]});
+  for (Eigen::Index i = 0; i < x.size(); ++i)
+    worst = std::max({worst, lower_[i] - x[i], x[i] - upper_[i]});
   return worst;
 }
 
@@ -463,7 +483,8 @@ std::string GaitProblem::VariableName(int index) const {
     if (i < DomainLayout::kForce)
       return name + "torque[" + std::to_string(i - DomainLayout::kTorque) + "]";
     const int row = i - DomainLayout::kForce;
-    if (d.domain == Domain::kSingleSupport && row == kWrench) return name + "swing spring stop force";
+    if (d.domain == Domain::kSingleSupport && row == kWrench)
+      return name + "swing spring stop force";
     return name + "wrench[" + std::to_string(row) + "]";
   }
   for (const DomainLayout& d : domains_) {

@@ -20,8 +20,8 @@
 //    step targets, measured sole to sole) with bounded touchdown velocity; plastic impact
 //    with both feet; relabelling to the first ds node, which closes the periodic orbit.
 // Bounds: torques, joint ranges and rates, pelvis orientation, waist angles, the pelvis
-// position in a band about the guess's pattern, the soles' normal force. Cost: mechanical cost of transport
-// ∫ Σ|u_j q̇_j| dt / (m g L) (smoothed), plus an optional small ∫|u|² regulariser and an
+// position in a band about the guess's pattern, the soles' normal force. Cost: mechanical cost of
+// transport ∫ Σ|u_j q̇_j| dt / (m g L) (smoothed), plus an optional small ∫|u|² regulariser and an
 // optional penalty on each interval's a_m − (a_0 + a_1)/2 (gait/collocation.h).
 //
 // Every block is evaluated in physical units; its Jacobian is a forward (or, with
@@ -30,12 +30,11 @@
 // with its own mjData).
 #pragma once
 
+#include <Eigen/Core>
 #include <functional>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "gait/gait_config.h"
 #include "gait/gait_outputs.h"
@@ -50,10 +49,10 @@ constexpr int kBezierCoefficients = kBezierOrder + 1;
 struct DomainLayout {
   Domain domain = Domain::kDoubleSupport;
   int intervals = 0;
-  int nodes = 0;           // 2·intervals + 1
-  double duration = 0.0;   // [s]
-  int contacts = 0;        // λ rows: 12 in ds (left, right sole), 7 in ss (left sole, swing spring stop)
-  int outputs = 0;         // relative degree 2 outputs
+  int nodes = 0;          // 2·intervals + 1
+  double duration = 0.0;  // [s]
+  int contacts = 0;  // λ rows: 12 in ds (left, right sole), 7 in ss (left sole, swing spring stop)
+  int outputs = 0;   // relative degree 2 outputs
   int first_variable = 0;  // node 0's q
   int node_size = 0;       // 3·23 + 15 + contacts
   int alpha = 0;           // α, row-major outputs × kBezierCoefficients
@@ -78,7 +77,8 @@ class GaitProblem {
   // `model` comes from LoadGaitModel and must outlive the problem. The initial guess is the
   // config's walking pattern (std::runtime_error where its inverse kinematics cannot reach
   // the step), or `start` clipped into the bounds when given (SetInitialGuess).
-  GaitProblem(const mjModel* model, const GaitConfig& config, const Eigen::VectorXd* start = nullptr);
+  GaitProblem(const mjModel* model, const GaitConfig& config,
+              const Eigen::VectorXd* start = nullptr);
   ~GaitProblem();
 
   int num_variables() const { return static_cast<int>(lower_.size()); }
@@ -125,7 +125,8 @@ class GaitProblem {
   struct Worker;
 
   // a_m − (a_0 + a_1)/2 of one Hermite–Simpson interval (gait/collocation.h).
-  static Eigen::VectorXd IntervalKink(const Eigen::VectorXd& x, const DomainLayout& d, int interval);
+  static Eigen::VectorXd IntervalKink(const Eigen::VectorXd& x, const DomainLayout& d,
+                                      int interval);
   void AddDomainVariables(Domain domain, int intervals, double duration);
   void AddBlock(std::string name, std::vector<int> variables, int rows, Eigen::VectorXd lower,
                 Eigen::VectorXd upper,
@@ -145,8 +146,10 @@ class GaitProblem {
   void AddRelabelling();
   void BuildGuess();
   void FindSparsity();
-  void EvaluateBlock(const Block& block, const Eigen::VectorXd& x, double* out, RobotEvaluator& robot) const;
-  void BlockJacobian(const Block& block, const Eigen::VectorXd& x, double* values, RobotEvaluator& robot) const;
+  void EvaluateBlock(const Block& block, const Eigen::VectorXd& x, double* out,
+                     RobotEvaluator& robot) const;
+  void BlockJacobian(const Block& block, const Eigen::VectorXd& x, double* values,
+                     RobotEvaluator& robot) const;
   void ForEachBlock(const std::function<void(const Block&, RobotEvaluator&)>& work);
 
   const mjModel* model_;

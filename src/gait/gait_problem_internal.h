@@ -3,9 +3,8 @@
 // library's interface.
 #pragma once
 
-#include <limits>
-
 #include <Eigen/Core>
+#include <limits>
 
 #include "core/robot_state.h"
 #include "gait/coordinates.h"

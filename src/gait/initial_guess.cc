@@ -51,7 +51,8 @@ void WalkingPattern::SolveLeg(Foot side, const Eigen::Vector3d& target, Coordina
       jacobian.col(k) << jp.col(dof), jr.col(dof);
     }
     const Eigen::Matrix<double, 6, 1> step = jacobian.partialPivLu().solve(error);
-    for (int k = 0; k < 6; ++k) (*q)[CoordinateOf(LegJointOf(side, static_cast<LegJoint>(k)))] += step[k];
+    for (int k = 0; k < 6; ++k)
+      (*q)[CoordinateOf(LegJointOf(side, static_cast<LegJoint>(k)))] += step[k];
   }
   throw std::runtime_error("initial guess: inverse kinematics of the walking pattern failed");
 }

@@ -14,10 +14,10 @@ constexpr int kBezierColumns = 8;  // 7th order
 
 // The controller's row names, in OutputRow order (the gait file's names).
 constexpr std::array<const char*, kOutputRowCount> kRowNames = {
-    "stance_knee_pitch",  "stance_torso_pitch", "stance_ankle_roll", "stance_torso_roll",
-    "stance_hip_yaw",     "waist_roll",         "waist_pitch",       "waist_yaw",
-    "swing_knee_pitch",   "swing_slope",        "swing_leg_roll",    "swing_foot_roll",
-    "swing_foot_pitch",   "swing_foot_yaw"};
+    "stance_knee_pitch", "stance_torso_pitch", "stance_ankle_roll", "stance_torso_roll",
+    "stance_hip_yaw",    "waist_roll",         "waist_pitch",       "waist_yaw",
+    "swing_knee_pitch",  "swing_slope",        "swing_leg_roll",    "swing_foot_roll",
+    "swing_foot_pitch",  "swing_foot_yaw"};
 
 // A JSON node and its dotted key, so every error names where it is.
 class Node {
@@ -71,7 +71,8 @@ void ReadDomain(const Node& d, Domain domain, int nq, int nv, DomainReference* r
   outputs.ArraySize(static_cast<size_t>(rows));
   for (int i = 0; i < rows; ++i) {
     if (outputs[static_cast<size_t>(i)].String() != kRowNames[static_cast<size_t>(i)]) {
-      outputs[static_cast<size_t>(i)].Fail(std::string("expected ") + kRowNames[static_cast<size_t>(i)] +
+      outputs[static_cast<size_t>(i)].Fail(std::string("expected ") +
+                                           kRowNames[static_cast<size_t>(i)] +
                                            " (the controller's output order)");
     }
   }
@@ -83,7 +84,8 @@ void ReadDomain(const Node& d, Domain domain, int nq, int nv, DomainReference* r
   }
   ref->hip_start = d["hip_position"]["start"].Number();
   ref->hip_end = d["hip_position"]["end"].Number();
-  if (!(ref->hip_end > ref->hip_start)) d["hip_position"].Fail("expected start < end (δp_hip advances)");
+  if (!(ref->hip_end > ref->hip_start))
+    d["hip_position"].Fail("expected start < end (δp_hip advances)");
   ref->duration = d["duration"].Number();
   if (!(ref->duration > 0.0)) d["duration"].Fail("expected a positive duration");
 
@@ -123,7 +125,8 @@ GaitFile ParseGait(const nlohmann::json& j, const std::string& path, const std::
     throw std::invalid_argument("ParseGait: sole size must be positive");
   }
   const Node root(j, key, path);
-  if (root["format"].String() != "stonewalk-gait-1") root["format"].Fail("expected stonewalk-gait-1");
+  if (root["format"].String() != "stonewalk-gait-1")
+    root["format"].Fail("expected stonewalk-gait-1");
   if (root["bezier_order"].Number() != 7.0) root["bezier_order"].Fail("expected 7");
   if (root["stance"].String() != "left") root["stance"].Fail("expected left");
 
@@ -142,7 +145,8 @@ GaitFile ParseGait(const nlohmann::json& j, const std::string& path, const std::
     ReadDomain(root["domains"][domain == Domain::kDoubleSupport ? "ds" : "ss"], domain, nq, nv,
                &gait.reference.domains[i], &gait.nodes[i]);
   }
-  ScaleSwingFootRows(sole, &gait.reference.domains[static_cast<size_t>(Domain::kSingleSupport)].alpha);
+  ScaleSwingFootRows(sole,
+                     &gait.reference.domains[static_cast<size_t>(Domain::kSingleSupport)].alpha);
   gait.step_length = root["achieved"]["step_length"].Number();
   gait.step_width = root["achieved"]["step_width"].Number();
   gait.step_time = root["step_time"].Number();
@@ -196,17 +200,16 @@ nlohmann::json ToJson(const std::vector<Eigen::VectorXd>& rows) {
 }
 
 nlohmann::json DomainJson(const GaitDomainRecord& d) {
-  nlohmann::json out = {
-      {"duration", d.duration},
-      {"outputs", d.outputs},
-      {"alpha", ToJson(d.alpha)},
-      {"hip_position", {{"start", d.hip_start}, {"end", d.hip_end}}},
-      {"nodes",
-       {{"t", d.t},
-        {"qpos", ToJson(d.qpos)},
-        {"qvel", ToJson(d.qvel)},
-        {"ctrl", ToJson(d.ctrl)},
-        {"wrench", ToJson(d.wrench)}}}};
+  nlohmann::json out = {{"duration", d.duration},
+                        {"outputs", d.outputs},
+                        {"alpha", ToJson(d.alpha)},
+                        {"hip_position", {{"start", d.hip_start}, {"end", d.hip_end}}},
+                        {"nodes",
+                         {{"t", d.t},
+                          {"qpos", ToJson(d.qpos)},
+                          {"qvel", ToJson(d.qvel)},
+                          {"ctrl", ToJson(d.ctrl)},
+                          {"wrench", ToJson(d.wrench)}}}};
   if (!d.swing_spring_stop_force.empty()) {
     out["nodes"]["swing_spring_stop_force"] = d.swing_spring_stop_force;
   }

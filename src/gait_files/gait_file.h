@@ -14,8 +14,8 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <nlohmann/json.hpp>
 #include <array>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -33,7 +33,7 @@ struct SoleSize {
 // One domain's collocation nodes as the file stores them (MuJoCo coordinates, left
 // stance, the stance sole at the origin).
 struct GaitNodes {
-  std::vector<double> t;             // time from the domain's start [s]
+  std::vector<double> t;              // time from the domain's start [s]
   std::vector<Eigen::VectorXd> qpos;  // nq each
   std::vector<Eigen::VectorXd> qvel;  // nv each
   // The contact wrench on each sole in contact, [f; m] in world axes about the sole
@@ -42,11 +42,11 @@ struct GaitNodes {
 };
 
 struct GaitFile {
-  GaitReference reference;  // PhaseSource::kHipPosition, the controller's output scaling
-  LegLengths legs;          // the file's leg_geometry
-  double step_length = 0.0;  // achieved, sole to sole [m]
-  double step_width = 0.0;   // [m]
-  double step_time = 0.0;    // ds + ss duration [s]
+  GaitReference reference;         // PhaseSource::kHipPosition, the controller's output scaling
+  LegLengths legs;                 // the file's leg_geometry
+  double step_length = 0.0;        // achieved, sole to sole [m]
+  double step_width = 0.0;         // [m]
+  double step_time = 0.0;          // ds + ss duration [s]
   std::array<GaitNodes, 2> nodes;  // by Domain
   Eigen::VectorXd fixed_point_qpos, fixed_point_qvel;  // the ds start (post-impact) state
 };
@@ -54,32 +54,32 @@ struct GaitFile {
 // One domain of a gait as the optimiser hands it to the file (left stance, MuJoCo
 // coordinates, the sole-point scaling of the swing-sole rows).
 struct GaitDomainRecord {
-  double duration = 0.0;                    // [s]
-  std::vector<std::string> outputs;         // output names in row order
-  std::vector<Eigen::VectorXd> alpha;       // one row of 8 Bézier coefficients per output
-  double hip_start = 0.0, hip_end = 0.0;    // δp_hip where τ is 0 and 1 [m]
-  std::vector<double> t;                    // node times from the step's start [s]
-  std::vector<Eigen::VectorXd> qpos, qvel;  // per node
-  std::vector<Eigen::VectorXd> ctrl;        // per node, the 15 motor torques [N·m]
-  std::vector<Eigen::VectorXd> wrench;      // per node, as GaitNodes::wrench
+  double duration = 0.0;                        // [s]
+  std::vector<std::string> outputs;             // output names in row order
+  std::vector<Eigen::VectorXd> alpha;           // one row of 8 Bézier coefficients per output
+  double hip_start = 0.0, hip_end = 0.0;        // δp_hip where τ is 0 and 1 [m]
+  std::vector<double> t;                        // node times from the step's start [s]
+  std::vector<Eigen::VectorXd> qpos, qvel;      // per node
+  std::vector<Eigen::VectorXd> ctrl;            // per node, the 15 motor torques [N·m]
+  std::vector<Eigen::VectorXd> wrench;          // per node, as GaitNodes::wrench
   std::vector<double> swing_spring_stop_force;  // per node; empty: not written [N]
 };
 
 // Everything a gait file holds, as `stonewalk gait optimize` writes it.
 struct GaitRecord {
-  double vd = 0.0;         // [m/s]
-  LegLengths legs;         // ankle, calf, thigh [m]
-  double step_time = 0.0;  // ds + ss [s]
-  std::array<GaitDomainRecord, 2> domains;  // by Domain
+  double vd = 0.0;                                     // [m/s]
+  LegLengths legs;                                     // ankle, calf, thigh [m]
+  double step_time = 0.0;                              // ds + ss [s]
+  std::array<GaitDomainRecord, 2> domains;             // by Domain
   Eigen::VectorXd fixed_point_qpos, fixed_point_qvel;  // the ds start (post-impact) state
   Eigen::VectorXd pre_impact_qpos, pre_impact_qvel;    // the ss end
   Eigen::VectorXd post_impact_qvel;                    // after the plastic impact
   Eigen::VectorXd impact_impulse;                      // 12: both soles' [f; m] impulses
-  double step_length = 0.0, step_width = 0.0;  // achieved, sole to sole [m]
-  double speed = 0.0;                          // step_length / step_time [m/s]
+  double step_length = 0.0, step_width = 0.0;          // achieved, sole to sole [m]
+  double speed = 0.0;                                  // step_length / step_time [m/s]
   double cost_of_transport = 0.0;
-  double max_abs_torque = 0.0;                 // over every node [N·m]
-  nlohmann::json optimizer_settings;           // the settings the gait was optimised with
+  double max_abs_torque = 0.0;        // over every node [N·m]
+  nlohmann::json optimizer_settings;  // the settings the gait was optimised with
 };
 
 // The gait file's JSON for `gait` (ParseGait reads it back).

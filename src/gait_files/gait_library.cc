@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <array>
-#include <optional>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <stdexcept>
 
 #include "core/error.h"
@@ -20,8 +20,10 @@ std::vector<double> ReadGrid(const nlohmann::json& root, const char* key, const 
   }
   std::vector<double> grid;
   for (const auto& value : *it) {
-    if (!value.is_number() || !std::isfinite(value.get<double>())) throw InputError(path, 0, key, "expected finite numbers");
-    if (!grid.empty() && value.get<double>() <= grid.back()) throw InputError(path, 0, key, "must be strictly increasing");
+    if (!value.is_number() || !std::isfinite(value.get<double>()))
+      throw InputError(path, 0, key, "expected finite numbers");
+    if (!grid.empty() && value.get<double>() <= grid.back())
+      throw InputError(path, 0, key, "must be strictly increasing");
     grid.push_back(value.get<double>());
   }
   return grid;
@@ -42,7 +44,8 @@ std::pair<size_t, double> Cell(const std::vector<double>& grid, double value) {
 
 // out = Σ w_k · x_k over the four corners, in place (sizes already equal).
 template <typename Get, typename Value>
-void Blend(const std::array<const GaitFile*, 4>& corners, const std::array<double, 4>& w, Get get, Value& out) {
+void Blend(const std::array<const GaitFile*, 4>& corners, const std::array<double, 4>& w, Get get,
+           Value& out) {
   out = w[0] * get(*corners[0]);
   for (size_t k = 1; k < 4; ++k) out += w[k] * get(*corners[k]);
 }
@@ -86,7 +89,8 @@ GaitLibrary ReadGaitLibrary(const std::string& path, const SoleSize& sole, int n
   library.step_lengths = ReadGrid(root, "step_lengths", path);
   library.step_widths = ReadGrid(root, "step_widths", path);
   const auto gaits = root.find("gaits");
-  if (gaits == root.end() || !gaits->is_array()) throw InputError(path, 0, "gaits", "expected an array of gaits");
+  if (gaits == root.end() || !gaits->is_array())
+    throw InputError(path, 0, "gaits", "expected an array of gaits");
   const size_t widths = library.step_widths.size();
   std::vector<std::optional<GaitFile>> grid(library.step_lengths.size() * widths);
   auto index_of = [](const std::vector<double>& axis, double value) -> std::optional<size_t> {
@@ -101,11 +105,13 @@ GaitLibrary ReadGaitLibrary(const std::string& path, const SoleSize& sole, int n
     const auto i = index_of(library.step_lengths, gait.step_length);
     const auto j = index_of(library.step_widths, gait.step_width);
     if (!i || !j) {
-      throw InputError(path, 0, key + ".achieved",
-                       "step " + NodeName(gait.step_length, gait.step_width) + " is not a grid node");
+      throw InputError(
+          path, 0, key + ".achieved",
+          "step " + NodeName(gait.step_length, gait.step_width) + " is not a grid node");
     }
     if (library.gaits.empty() && k == 0) library.vd = gait.reference.vd;
-    if (std::abs(gait.reference.vd - library.vd) > 1e-9) throw InputError(path, 0, key + ".vd", "differs from gaits[0].vd");
+    if (std::abs(gait.reference.vd - library.vd) > 1e-9)
+      throw InputError(path, 0, key + ".vd", "differs from gaits[0].vd");
     grid[*i * widths + *j] = std::move(gait);
   }
   // Every node present, with the first gait's node counts (interpolation blends node by node).
@@ -117,11 +123,13 @@ GaitLibrary ReadGaitLibrary(const std::string& path, const SoleSize& sole, int n
       for (const auto& r : rejected) {
         if (std::abs(r.value("step_length", 0.0) - library.step_lengths[i]) < 1e-6 &&
             std::abs(r.value("step_width", 0.0) - library.step_widths[j]) < 1e-6) {
-          why = " (left out when built: " + r.value("reason", std::string("no reason recorded")) + ")";
+          why = " (left out when built: " + r.value("reason", std::string("no reason recorded")) +
+                ")";
         }
       }
       throw InputError(path, 0, "gaits",
-                       "no gait at grid node " + NodeName(library.step_lengths[i], library.step_widths[j]) + why);
+                       "no gait at grid node " +
+                           NodeName(library.step_lengths[i], library.step_widths[j]) + why);
     }
   }
   for (auto& gait : grid) library.gaits.push_back(std::move(*gait));
@@ -138,9 +146,10 @@ GaitLibrary ReadGaitLibrary(const std::string& path, const SoleSize& sole, int n
 
 GaitBlend BlendFor(const GaitLibrary& library, double length, double width) {
   if (!library.Covers(length, width)) {
-    throw std::out_of_range("step " + NodeName(length, width) + " is outside the gait library's grid " +
-                            NodeName(library.step_lengths.front(), library.step_widths.front()) + " to " +
-                            NodeName(library.step_lengths.back(), library.step_widths.back()));
+    throw std::out_of_range(
+        "step " + NodeName(length, width) + " is outside the gait library's grid " +
+        NodeName(library.step_lengths.front(), library.step_widths.front()) + " to " +
+        NodeName(library.step_lengths.back(), library.step_widths.back()));
   }
   const auto [i, u] = Cell(library.step_lengths, length);
   const auto [j, v] = Cell(library.step_widths, width);
@@ -157,25 +166,46 @@ void InterpolateGait(const GaitLibrary& library, const GaitBlend& blend, GaitFil
   const std::array<double, 4>& w = blend.weight;
   gait->legs = c[0]->legs;
   gait->reference.phase = c[0]->reference.phase;
-  Blend(c, w, [](const GaitFile& g) { return g.reference.vd; }, gait->reference.vd);
-  Blend(c, w, [](const GaitFile& g) { return g.step_length; }, gait->step_length);
-  Blend(c, w, [](const GaitFile& g) { return g.step_width; }, gait->step_width);
-  Blend(c, w, [](const GaitFile& g) { return g.step_time; }, gait->step_time);
-  Blend(c, w, [](const GaitFile& g) -> const Eigen::VectorXd& { return g.fixed_point_qpos; }, gait->fixed_point_qpos);
-  Blend(c, w, [](const GaitFile& g) -> const Eigen::VectorXd& { return g.fixed_point_qvel; }, gait->fixed_point_qvel);
+  Blend(
+      c, w, [](const GaitFile& g) { return g.reference.vd; }, gait->reference.vd);
+  Blend(
+      c, w, [](const GaitFile& g) { return g.step_length; }, gait->step_length);
+  Blend(
+      c, w, [](const GaitFile& g) { return g.step_width; }, gait->step_width);
+  Blend(
+      c, w, [](const GaitFile& g) { return g.step_time; }, gait->step_time);
+  Blend(
+      c, w, [](const GaitFile& g) -> const Eigen::VectorXd& { return g.fixed_point_qpos; },
+      gait->fixed_point_qpos);
+  Blend(
+      c, w, [](const GaitFile& g) -> const Eigen::VectorXd& { return g.fixed_point_qvel; },
+      gait->fixed_point_qvel);
   for (size_t d = 0; d < 2; ++d) {
     DomainReference& ref = gait->reference.domains[d];
-    Blend(c, w, [d](const GaitFile& g) -> const Eigen::MatrixXd& { return g.reference.domains[d].alpha; }, ref.alpha);
-    Blend(c, w, [d](const GaitFile& g) { return g.reference.domains[d].hip_start; }, ref.hip_start);
-    Blend(c, w, [d](const GaitFile& g) { return g.reference.domains[d].hip_end; }, ref.hip_end);
-    Blend(c, w, [d](const GaitFile& g) { return g.reference.domains[d].duration; }, ref.duration);
+    Blend(
+        c, w,
+        [d](const GaitFile& g) -> const Eigen::MatrixXd& { return g.reference.domains[d].alpha; },
+        ref.alpha);
+    Blend(
+        c, w, [d](const GaitFile& g) { return g.reference.domains[d].hip_start; }, ref.hip_start);
+    Blend(
+        c, w, [d](const GaitFile& g) { return g.reference.domains[d].hip_end; }, ref.hip_end);
+    Blend(
+        c, w, [d](const GaitFile& g) { return g.reference.domains[d].duration; }, ref.duration);
     GaitNodes& nodes = gait->nodes[d];
     for (size_t k = 0; k < nodes.t.size(); ++k) {
-      Blend(c, w, [d, k](const GaitFile& g) { return g.nodes[d].t[k]; }, nodes.t[k]);
-      Blend(c, w, [d, k](const GaitFile& g) -> const Eigen::VectorXd& { return g.nodes[d].qpos[k]; }, nodes.qpos[k]);
-      Blend(c, w, [d, k](const GaitFile& g) -> const Eigen::VectorXd& { return g.nodes[d].qvel[k]; }, nodes.qvel[k]);
-      Blend(c, w, [d, k](const GaitFile& g) -> const Eigen::VectorXd& { return g.nodes[d].wrench[k]; },
-            nodes.wrench[k]);
+      Blend(
+          c, w, [d, k](const GaitFile& g) { return g.nodes[d].t[k]; }, nodes.t[k]);
+      Blend(
+          c, w, [d, k](const GaitFile& g) -> const Eigen::VectorXd& { return g.nodes[d].qpos[k]; },
+          nodes.qpos[k]);
+      Blend(
+          c, w, [d, k](const GaitFile& g) -> const Eigen::VectorXd& { return g.nodes[d].qvel[k]; },
+          nodes.qvel[k]);
+      Blend(
+          c, w,
+          [d, k](const GaitFile& g) -> const Eigen::VectorXd& { return g.nodes[d].wrench[k]; },
+          nodes.wrench[k]);
     }
   }
   // The base quaternions (qpos 3..6 of the free joint, MuJoCo's layout) back to unit length.
@@ -186,6 +216,8 @@ void InterpolateGait(const GaitLibrary& library, const GaitBlend& blend, GaitFil
   }
 }
 
-std::string DefaultGaitLibraryPath() { return STONEWALK_SOURCE_DIR "/models/durus/gait_library.json"; }
+std::string DefaultGaitLibraryPath() {
+  return STONEWALK_SOURCE_DIR "/models/durus/gait_library.json";
+}
 
 }  // namespace stonewalk

@@ -11,8 +11,8 @@
 #pragma once
 
 #include <array>
-#include <string>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "gait_files/gait_file.h"
@@ -46,8 +46,8 @@ struct GaitLibraryBuild {
   double wall_time_s = 0.0;          // optimisation wall time of the whole build [s]
   double max_torso_lean = 0.0;       // acceptance limits [rad], [SI]
   double max_violation = 0.0;
-  bool continuation = false;         // warm starts from neighbours
-  double warm_start_barrier = 0.0;   // IPOPT mu_init of the warm starts
+  bool continuation = false;        // warm starts from neighbours
+  double warm_start_barrier = 0.0;  // IPOPT mu_init of the warm starts
 };
 
 // The library file: `gaits` (gait files, GaitFileJson) and the grid nodes left out,

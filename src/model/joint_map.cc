@@ -7,17 +7,16 @@
 namespace stonewalk {
 
 const std::array<const char*, kJointCount> kJointNames = {
-    "waist_yaw",       "waist_roll",       "waist_pitch",      "left_hip_yaw",
-    "left_hip_roll",   "left_hip_pitch",   "left_knee_pitch",  "left_ankle_pitch",
-    "left_ankle_roll", "left_spring",      "right_hip_yaw",    "right_hip_roll",
+    "waist_yaw",       "waist_roll",       "waist_pitch",       "left_hip_yaw",
+    "left_hip_roll",   "left_hip_pitch",   "left_knee_pitch",   "left_ankle_pitch",
+    "left_ankle_roll", "left_spring",      "right_hip_yaw",     "right_hip_roll",
     "right_hip_pitch", "right_knee_pitch", "right_ankle_pitch", "right_ankle_roll",
     "right_spring"};
 
 const std::array<Joint, kActuatorCount> kActuatedJoints = {
-    kWaistYaw,        kWaistRoll,        kWaistPitch,     kLeftHipYaw,     kLeftHipRoll,
-    kLeftHipPitch,    kLeftKneePitch,    kLeftAnklePitch, kLeftAnkleRoll,  kRightHipYaw,
-    kRightHipRoll,    kRightHipPitch,    kRightKneePitch, kRightAnklePitch, kRightAnkleRoll};
-
+    kWaistYaw,     kWaistRoll,     kWaistPitch,     kLeftHipYaw,      kLeftHipRoll,
+    kLeftHipPitch, kLeftKneePitch, kLeftAnklePitch, kLeftAnkleRoll,   kRightHipYaw,
+    kRightHipRoll, kRightHipPitch, kRightKneePitch, kRightAnklePitch, kRightAnkleRoll};
 
 namespace {
 

@@ -1,7 +1,8 @@
 // Where each named joint, actuator, sole site and foot geom of the DURUS-like model
 // lives inside mjModel's arrays. The controller, gait optimiser and logger index
 // qpos/qvel/ctrl through a JointMap instead of hard-coded offsets; building one
-// checks that the model carries every name the project relies on. This header does not include mujoco.h.
+// checks that the model carries every name the project relies on. This header does not include
+// mujoco.h.
 #pragma once
 
 #include <array>
@@ -65,12 +66,12 @@ struct JointMap {
   int nu = 0;
   int root_qpos = 0;  // free joint: position (3) then quaternion w, x, y, z (4)
   int root_dof = 0;   // free joint: world linear velocity (3), body angular velocity (3)
-  std::array<int, kJointCount> qpos{};  // qpos address of each joint
-  std::array<int, kJointCount> dof{};   // qvel address of each joint
+  std::array<int, kJointCount> qpos{};         // qpos address of each joint
+  std::array<int, kJointCount> dof{};          // qvel address of each joint
   std::array<int, kActuatorCount> actuator{};  // actuator id driving kActuatedJoints[i]
-  std::array<int, 2> sole_site{};   // site ids of left_sole, right_sole (index by Foot)
-  std::array<int, 2> foot_geom{};   // geom ids of left_foot, right_foot
-  std::array<int, 2> foot_body{};   // body ids holding the foot geoms
+  std::array<int, 2> sole_site{};              // site ids of left_sole, right_sole (index by Foot)
+  std::array<int, 2> foot_geom{};              // geom ids of left_foot, right_foot
+  std::array<int, 2> foot_body{};              // body ids holding the foot geoms
   int pelvis_body = 0;
   int torso_body = 0;
 

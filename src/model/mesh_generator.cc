@@ -1,5 +1,4 @@
 #include "model/mesh_generator.h"
-#include "core/walking_terms.h"
 
 #include <assimp/scene.h>
 
@@ -10,9 +9,10 @@
 #include <memory>
 #include <stdexcept>
 
+#include "core/walking_terms.h"
+
 namespace stonewalk {
 namespace {
-
 
 // Signed power used by the superellipsoid parametrisation.
 double SignedPow(double value, double exponent) {
@@ -39,7 +39,8 @@ TriangleMesh SphereTopology(int rings, int segments,
   };
   for (int segment = 0; segment < segments; ++segment) {
     mesh.faces.push_back({0, ring_vertex(1, segment + 1), ring_vertex(1, segment)});
-    mesh.faces.push_back({top, ring_vertex(rings - 1, segment), ring_vertex(rings - 1, segment + 1)});
+    mesh.faces.push_back(
+        {top, ring_vertex(rings - 1, segment), ring_vertex(rings - 1, segment + 1)});
   }
   for (int ring = 1; ring + 1 < rings; ++ring) {
     for (int segment = 0; segment < segments; ++segment) {
@@ -121,8 +122,8 @@ std::vector<LinkMesh> DurusLinkMeshes() {
 
   // Pelvis frame: free-joint origin; the waist column covers the waist yaw/roll links.
   TriangleMesh pelvis = RoundedBox(V(0, 0, -0.005), V(0.10, 0.15, 0.07), 0.45, kSegments);
-  pelvis.Append(TaperedCapsule(V(0, 0, 0.03), 0.065, V(0, 0, 0.13), 0.065, Eigen::Vector2d(1.3, 1.6),
-                               kSegments));
+  pelvis.Append(TaperedCapsule(V(0, 0, 0.03), 0.065, V(0, 0, 0.13), 0.065,
+                               Eigen::Vector2d(1.3, 1.6), kSegments));
   links.push_back({"pelvis", pelvis});
 
   // Hip motor housings, frame at the hip point.
@@ -135,7 +136,8 @@ std::vector<LinkMesh> DurusLinkMeshes() {
   TriangleMesh thigh = TaperedCapsule(V(0, 0, -0.03), 0.08, V(0, 0, -0.40), 0.058,
                                       Eigen::Vector2d(1.0, 0.85), kSegments);
   thigh.Append(RoundedBox(V(0.025, 0, -0.18), V(0.06, 0.06, 0.14), 0.8, kSegments));
-  thigh.Append(TaperedCapsule(V(0, -0.045, -0.44), 0.05, V(0, 0.045, -0.44), 0.05, round, kSegments));
+  thigh.Append(
+      TaperedCapsule(V(0, -0.045, -0.44), 0.05, V(0, 0.045, -0.44), 0.05, round, kSegments));
   links.push_back({"thigh", thigh});
 
   // Shin frame: knee axis; ankle 0.44 m below.

@@ -73,8 +73,8 @@ void MujocoAdapter::ComputeKinematics(const mjData* data, RobotState* state) {
                &state->pelvis);
   const int left_thigh = model_->jnt_bodyid[left_hip_joint_];
   const int right_thigh = model_->jnt_bodyid[right_hip_joint_];
-  ComputeFrame(data, left_thigh, data->xanchor + 3 * left_hip_joint_,
-               data->xmat + 9 * left_thigh, &state->left_hip);
+  ComputeFrame(data, left_thigh, data->xanchor + 3 * left_hip_joint_, data->xmat + 9 * left_thigh,
+               &state->left_hip);
   ComputeFrame(data, right_thigh, data->xanchor + 3 * right_hip_joint_,
                data->xmat + 9 * right_thigh, &state->right_hip);
 }

@@ -122,7 +122,8 @@ std::string ComposeSceneXml(const std::string& robot_xml_path, const std::string
   XMLElement* asset = ChildOrNew(root, "asset");
   for (XMLElement* mesh = asset->FirstChildElement("mesh"); mesh != nullptr;
        mesh = mesh->NextSiblingElement("mesh")) {
-    if (const char* file = mesh->Attribute("file")) InlineMesh(JoinPath(mesh_directory, file), mesh);
+    if (const char* file = mesh->Attribute("file"))
+      InlineMesh(JoinPath(mesh_directory, file), mesh);
   }
   AppendFragment(extra_assets, "<extra_assets>", &document, asset);
 

@@ -36,9 +36,11 @@ double StaticSpringCompression(const mjModel* model) {
   const JointMap map = MakeJointMap(model);
   const int spring = mj_name2id(model, mjOBJ_JOINT, kJointNames[kLeftSpring]);
   const int sole_body = model->jnt_bodyid[spring];
-  const double weight_above = (model->body_subtreemass[0] - 2 * model->body_subtreemass[sole_body]) *
-                              -model->opt.gravity[2];
-  return model->qpos_spring[map.qpos[kLeftSpring]] + 0.5 * weight_above / model->jnt_stiffness[spring];
+  const double weight_above =
+      (model->body_subtreemass[0] - 2 * model->body_subtreemass[sole_body]) *
+      -model->opt.gravity[2];
+  return model->qpos_spring[map.qpos[kLeftSpring]] +
+         0.5 * weight_above / model->jnt_stiffness[spring];
 }
 
 Eigen::VectorXd SolveStandPose(const mjModel* model, const StandPoseOptions& options) {
@@ -50,15 +52,16 @@ Eigen::VectorXd SolveStandPose(const mjModel* model, const StandPoseOptions& opt
     const Eigen::VectorXd qpos = PoseFor(model, map, options, compression, unknowns);
     Eigen::Map<Eigen::VectorXd>(data->qpos, model->nq) = qpos;
     mj_kinematics(model, data.get());
-    return Eigen::Vector3d(Eigen::Map<const Eigen::Vector3d>(data->site_xpos + 3 * map.sole(Foot::kLeft)) -
-                           target);
+    return Eigen::Vector3d(
+        Eigen::Map<const Eigen::Vector3d>(data->site_xpos + 3 * map.sole(Foot::kLeft)) - target);
   };
   Eigen::Vector3d unknowns(0.0, 1.0, 0.0);
   constexpr int kMaxIterations = 50;
   constexpr double kStep = 1e-7;
   for (int iteration = 0; iteration < kMaxIterations; ++iteration) {
     const Eigen::Vector3d error = residual(unknowns);
-    if (error.norm() < options.tolerance) return PoseFor(model, map, options, compression, unknowns);
+    if (error.norm() < options.tolerance)
+      return PoseFor(model, map, options, compression, unknowns);
     Eigen::Matrix3d jacobian;
     for (int k = 0; k < 3; ++k) {
       Eigen::Vector3d perturbed = unknowns;

@@ -94,9 +94,8 @@ void SetRunJsonFields(const RunJsonFields& fields, json& run) {
   run[kScenario] = fields.scenario;
   run[kSeed] = fields.seed;
   run[kVd] = fields.vd;
-  run[kRender] = {{"width", fields.render.width},
-                  {"height", fields.render.height},
-                  {"fps", fields.render.fps}};
+  run[kRender] = {
+      {"width", fields.render.width}, {"height", fields.render.height}, {"fps", fields.render.fps}};
   const RunCounts& counts = fields.counts;
   run[kCounts] = {{"steps_planned", counts.steps_planned},
                   {"touchdowns", counts.touchdowns},
@@ -160,9 +159,7 @@ std::array<double, 4> RunJson::barrier_min() const {
   return out;
 }
 
-int RunJson::qp_failures() const {
-  return Node(document_, "", file_)[kQp][kQpFailures].Integer();
-}
+int RunJson::qp_failures() const { return Node(document_, "", file_)[kQp][kQpFailures].Integer(); }
 
 double RunJson::simulated_time_s() const {
   return Node(document_, "", file_)[kSimulatedTime].Number();

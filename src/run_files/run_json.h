@@ -56,7 +56,7 @@ struct RunJsonFields {
   std::array<double, 4> barrier_min{NAN, NAN, NAN, NAN};  // h1..h4; NaN: never active (null)
   int qp_failures = 0;
   double simulated_time_s = 0.0;
-  std::optional<RunFailure> failure;  // null when the run did not stop early
+  std::optional<RunFailure> failure;                    // null when the run did not stop early
   std::vector<std::pair<std::string, double>> timings;  // wall times [s] by name
 };
 

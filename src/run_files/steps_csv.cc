@@ -8,8 +8,8 @@ namespace stonewalk::run_files {
 
 const std::vector<std::string>& StepColumns() {
   static const std::vector<std::string> columns = {
-      "step",   "foot",         "t",           "target_length",    "target_width", "length",
-      "width",  "length_error", "width_error", "within_tolerance", "on_stone"};
+      "step",  "foot",         "t",           "target_length",    "target_width", "length",
+      "width", "length_error", "width_error", "within_tolerance", "on_stone"};
   return columns;
 }
 

@@ -14,15 +14,15 @@ const std::vector<std::string>& StepColumns();
 
 // One touchdown.
 struct StepRow {
-  int step = 0;  // the step, and the index of its target stone
+  int step = 0;             // the step, and the index of its target stone
   Foot foot = Foot::kLeft;  // the foot that landed
   double t = 0.0;
   double target_length = 0.0, target_width = 0.0;  // the course's (ld_k, wd_k) [m]
-  double length = 0.0, width = 0.0;  // achieved, from the actual stance sole [m]
-  double length_error = 0.0;         // sole x minus target x [m]
-  double width_error = 0.0;          // sole y minus target y [m]
-  bool within_tolerance = false;     // both errors inside ±tolerance
-  bool on_stone = false;             // the whole sole rests on the target stone
+  double length = 0.0, width = 0.0;                // achieved, from the actual stance sole [m]
+  double length_error = 0.0;                       // sole x minus target x [m]
+  double width_error = 0.0;                        // sole y minus target y [m]
+  bool within_tolerance = false;                   // both errors inside ±tolerance
+  bool on_stone = false;                           // the whole sole rests on the target stone
 };
 
 // Writes every row; throws when a write failed, naming the file.

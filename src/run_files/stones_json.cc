@@ -116,7 +116,8 @@ class Reader {
     for (size_t i = 0; i < ArraySize(3); ++i) polygon.push_back((*this)[i].Point2());
     for (size_t i = 0; i < polygon.size(); ++i) {
       const Eigen::Vector2d a = polygon[(i + 1) % polygon.size()] - polygon[i];
-      const Eigen::Vector2d b = polygon[(i + 2) % polygon.size()] - polygon[(i + 1) % polygon.size()];
+      const Eigen::Vector2d b =
+          polygon[(i + 2) % polygon.size()] - polygon[(i + 1) % polygon.size()];
       if (a.x() * b.y() - a.y() * b.x() < -1e-9) {
         Fail("must be convex and counter-clockwise (vertex " + std::to_string(i + 1) + ")");
       }
@@ -133,9 +134,7 @@ class Reader {
     }
     return indices;
   }
-  [[noreturn]] void Fail(const std::string& what) const {
-    throw InputError(file_, 0, path_, what);
-  }
+  [[noreturn]] void Fail(const std::string& what) const { throw InputError(file_, 0, path_, what); }
 
  private:
   std::string Join(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }

@@ -13,9 +13,9 @@ const std::vector<std::string>& LeadColumns() {
 }
 
 const std::vector<std::string>& ControllerColumns() {
-  static const std::vector<std::string> names = {
-      "h1", "h2", "h3", "h4", "B1", "B2", "B3", "B4", "V", "delta", "delta_gamma", "qp_status",
-      "qp_us"};
+  static const std::vector<std::string> names = {"h1",          "h2",        "h3",   "h4", "B1",
+                                                 "B2",          "B3",        "B4",   "V",  "delta",
+                                                 "delta_gamma", "qp_status", "qp_us"};
   return names;
 }
 
@@ -50,8 +50,8 @@ void ReadRow(const CsvTable& table, size_t r, const std::vector<int>& col, Trace
 }
 
 void Reserve(size_t rows, TraceData& trace) {
-  for (auto* column : {&trace.t, &trace.tau, &trace.V, &trace.delta, &trace.delta_gamma,
-                       &trace.qp_us}) {
+  for (auto* column :
+       {&trace.t, &trace.tau, &trace.V, &trace.delta, &trace.delta_gamma, &trace.qp_us}) {
     column->reserve(rows);
   }
   for (auto& column : trace.h) column.reserve(rows);

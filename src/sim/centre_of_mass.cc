@@ -21,8 +21,8 @@ ComState CentreOfMass::Measure(const double* qpos, const double* qvel, double* h
   return com;
 }
 
-Eigen::Vector3d CentreOfMass::AngularMomentum(const double* qpos, const double* from, const double* to,
-                                              double dt) {
+Eigen::Vector3d CentreOfMass::AngularMomentum(const double* qpos, const double* from,
+                                              const double* to, double dt) {
   const mjModel* m = model_;
   mjData* s = data_.get();
   mj_differentiatePos(m, s->qvel, dt, from, to);

@@ -21,7 +21,8 @@ class CentreOfMass {
   ComState Measure(const double* qpos, const double* qvel, double* height);
   // The angular momentum about the centre of mass of the configuration qpos moving at the
   // velocity that takes `from` to `to` in `dt` seconds.
-  Eigen::Vector3d AngularMomentum(const double* qpos, const double* from, const double* to, double dt);
+  Eigen::Vector3d AngularMomentum(const double* qpos, const double* from, const double* to,
+                                  double dt);
   const mjData* data() const { return data_.get(); }
 
  private:

@@ -34,8 +34,7 @@ void ClfQpController::Tick(const mjData* d, const StepContext& context, TickReco
   const bool single = context.domain == Domain::kSingleSupport;
   const Domain domain = single ? Domain::kSingleSupport : Domain::kDoubleSupport;
   const bool entering = NoteDomainEntry(context);
-  const SoleKinematics& stance_sole =
-      stance == Foot::kLeft ? state_.left_sole : state_.right_sole;
+  const SoleKinematics& stance_sole = stance == Foot::kLeft ? state_.left_sole : state_.right_sole;
   const SoleKinematics& swing_sole = stance == Foot::kLeft ? state_.right_sole : state_.left_sole;
   const ConstrainedDynamicsResult& dynamics =
       SolveConstrainedDynamics(single, stance, stance_sole, swing_sole);
@@ -83,8 +82,7 @@ bool ClfQpController::NoteDomainEntry(const StepContext& context) {
 }
 
 const ConstrainedDynamicsResult& ClfQpController::SolveConstrainedDynamics(
-    bool single, Foot stance, const SoleKinematics& stance_sole,
-    const SoleKinematics& swing_sole) {
+    bool single, Foot stance, const SoleKinematics& stance_sole, const SoleKinematics& swing_sole) {
   // Single support holds the stance sole and the swing spring on its stop (7 rows).
   if (single) {
     single_support_jacobian_.topRows<6>() = stance_sole.jacobian;
@@ -102,9 +100,8 @@ const OutputDynamics* ClfQpController::TrackOutputs(Domain domain, Foot stance, 
                                                     const StepContext& context,
                                                     const ConstrainedDynamicsResult& dynamics) {
   constraints_.Evaluate(state_, domain, stance, &actual_);
-  const OutputDynamics* outputs = &tracker_.Update(domain, entering, state_.time,
-                                                   context.domain_start_time, actual_,
-                                                   state_.qvel, dynamics);
+  const OutputDynamics* outputs = &tracker_.Update(
+      domain, entering, state_.time, context.domain_start_time, actual_, state_.qvel, dynamics);
   output_dynamics_ = outputs;
   if (cop_target_.has_value()) {
     OutputDynamics& released = free_com_outputs_[static_cast<size_t>(domain)];
@@ -114,8 +111,8 @@ const OutputDynamics* ClfQpController::TrackOutputs(Domain domain, Foot stance, 
   return outputs;
 }
 
-void ClfQpController::UpdateSwingAndBarriers(const StepContext& context, bool entering,
-                                             Foot stance, const SoleKinematics& stance_sole,
+void ClfQpController::UpdateSwingAndBarriers(const StepContext& context, bool entering, Foot stance,
+                                             const SoleKinematics& stance_sole,
                                              const SoleKinematics& swing_sole,
                                              const ConstrainedDynamicsResult& dynamics) {
   // Swing coordinates and, once per step, the barriers of eqs. (31), (36).
@@ -159,7 +156,8 @@ void ClfQpController::SetContacts(bool single, const SoleKinematics& stance_sole
   if (cop_target_.has_value()) {
     contacts->track_cop = true;
     contacts->cop = (stance_sole.rotation.transpose() *
-                     Eigen::Vector3d(cop_target_->x(), cop_target_->y(), 0.0)).head<2>();
+                     Eigen::Vector3d(cop_target_->x(), cop_target_->y(), 0.0))
+                        .head<2>();
     contacts->cop_weight = settings_.cop_weight;
   }
 }
@@ -178,8 +176,8 @@ void ClfQpController::SetSwingJointLimits(bool single, Foot stance) {
   }
 }
 
-void ClfQpController::RecordQpResult(const ClfEcbfQpResult& result, bool single,
-                                     bool with_barriers, TickRecord& record) const {
+void ClfQpController::RecordQpResult(const ClfEcbfQpResult& result, bool single, bool with_barriers,
+                                     TickRecord& record) const {
   record.ctrl = result.u;
   record.V = result.V;
   record.delta = result.delta;

@@ -27,28 +27,28 @@
 #include "control/virtual_constraints.h"
 #include "core/robot_state.h"
 #include "model/joint_map.h"
-#include "sim/controller.h"
 #include "model/mujoco_adapter.h"
+#include "sim/controller.h"
 
 namespace stonewalk {
 
 struct ClfQpControllerSettings {
   ClfEcbfQpSettings qp;
-  LegLengths legs;                     // for δp_hip and the swing slope
-  double blend_time = 0.15;            // decay of the domain-entry output offsets [s]
+  LegLengths legs;                        // for δp_hip and the swing slope
+  double blend_time = 0.15;               // decay of the domain-entry output offsets [s]
   double stance_min_normal_force = 20.0;  // f_z floor of the stance sole in ss [N]
-  bool step_barriers = true;           // h1..h4 toward context.target in ss
+  bool step_barriers = true;              // h1..h4 toward context.target in ss
   // For tests: a single support entered without step barriers still builds h1..h4 and
   // records their values (TickRecord::h, so trace.csv and run.json's barrier_min), but no
   // ECBF row enters the QP; the robot walks as without barriers.
   bool barrier_values_without_rows = false;
-  StepBarrierParams barrier_params;    // l1, d2, O3/O4 radii (step_barriers.h)
+  StepBarrierParams barrier_params;  // l1, d2, O3/O4 radii (step_barriers.h)
   // The barriers' window is the stone's tolerance less this [m] on each side: h1..h4 hold
   // the sole centre inside the window at zero height, but a sole first touches with its
   // centre a few millimetres up (tilted by a degree), where the O2 dome is a few
   // millimetres shorter (eq. (31)).
   double window_margin = 0.0;
-  double cop_weight = 1.0;             // SetCopTarget's cost weight, per (N·m)²
+  double cop_weight = 1.0;  // SetCopTarget's cost weight, per (N·m)²
   // In single support the QP keeps the swing leg's six joints this far [rad] inside
   // their model ranges (ClfEcbfQp's joint-limit barriers); negative: no such rows.
   double joint_limit_inset = -1.0;
@@ -114,8 +114,8 @@ class ClfQpController : public Controller {
   void BuildStepBarriers(const StepContext& context, const SoleKinematics& stance_sole,
                          const Eigen::Matrix3d& to_swing);
   // The feet on the ground for the QP, with the centre-of-pressure target when set.
-  void SetContacts(bool single, const SoleKinematics& stance_sole,
-                   const SoleKinematics& swing_sole, QpContacts* contacts) const;
+  void SetContacts(bool single, const SoleKinematics& stance_sole, const SoleKinematics& swing_sole,
+                   QpContacts* contacts) const;
   // The swing leg's joint-limit rows (single support, joint_limit_inset ≥ 0).
   void SetSwingJointLimits(bool single, Foot stance);
   // The QP's command and diagnostics into the tick's record.

@@ -17,7 +17,7 @@ enum class Surface { kNone, kStone, kPlatform, kPit };
 struct FootContact {
   double normal_force = 0.0;  // sum of contact normal forces on the foot [N]
   Surface surface = Surface::kNone;
-  int stone = -1;             // stone index when surface == kStone
+  int stone = -1;  // stone index when surface == kStone
 };
 
 struct ContactSummary {

@@ -26,7 +26,8 @@ std::string FirstNonFinite(const char* name, const mjtNum* values, int size) {
 std::string NonFiniteState(const mjModel* m, const mjData* d) {
   for (const auto& found :
        {FirstNonFinite("qpos", d->qpos, m->nq), FirstNonFinite("qvel", d->qvel, m->nv),
-        FirstNonFinite("qacc", d->qacc, m->nv), FirstNonFinite("efc_force", d->efc_force, d->nefc)}) {
+        FirstNonFinite("qacc", d->qacc, m->nv),
+        FirstNonFinite("efc_force", d->efc_force, d->nefc)}) {
     if (!found.empty()) return found;
   }
   return {};
@@ -43,8 +44,7 @@ FaultMonitor::FaultMonitor(const mjModel* m, FaultSettings settings) : settings_
   }
 }
 
-void FaultMonitor::Report(const std::string& kind, const std::string& detail, double t,
-                          int step) {
+void FaultMonitor::Report(const std::string& kind, const std::string& detail, double t, int step) {
   ++tick_counts_[kind];
   const auto last = last_step_reported_.find(kind);
   if (last != last_step_reported_.end() && last->second == step) return;
@@ -83,7 +83,8 @@ void FaultMonitor::Check(const mjModel* m, const mjData* d, const ContactSummary
     const int site = sole_site_[f];
     const mjtNum* position = d->site_xpos + 3 * site;
     if (!load_anchor_[f]) load_anchor_[f] = std::array<double, 2>{position[0], position[1]};
-    const double slide = std::hypot(position[0] - (*load_anchor_[f])[0], position[1] - (*load_anchor_[f])[1]);
+    const double slide =
+        std::hypot(position[0] - (*load_anchor_[f])[0], position[1] - (*load_anchor_[f])[1]);
     max_slide_[f] = std::max(max_slide_[f], slide);
     const char* foot = ToString(static_cast<Foot>(f));
     if (slide > settings_.slip_distance) {
@@ -104,8 +105,7 @@ const FaultEvent* FaultMonitor::CheckState(const mjModel* m, const mjData* d, in
   return &events_.back();
 }
 
-const FaultEvent* FaultMonitor::CheckStep(const mjModel* m, const mjData* d, double t,
-                                          int step) {
+const FaultEvent* FaultMonitor::CheckStep(const mjModel* m, const mjData* d, double t, int step) {
   // mj_resetData clears the warnings before MuJoCo counts the one that caused it, so a
   // reset shows as a changed count, or as time going back.
   std::string found;
@@ -128,7 +128,8 @@ void FaultMonitor::SendTorque(const mjModel* m, const TickRecord& record, mjData
   for (int i = 0; i < m->nu; ++i) {
     const double u = record.ctrl[i];
     d->ctrl[i] = std::isfinite(u) ? u : 0.0;
-    if (!std::isfinite(u)) Report("non_finite_torque", mj_id2name(m, mjOBJ_ACTUATOR, i), d->time, step);
+    if (!std::isfinite(u))
+      Report("non_finite_torque", mj_id2name(m, mjOBJ_ACTUATOR, i), d->time, step);
   }
 }
 

@@ -11,8 +11,8 @@
 
 #include <array>
 #include <map>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,15 +28,15 @@ struct FaultSettings {
   // landing sole moved at up to 0.36 m/s in its first 3 ms under load, and 0.3 mm in all.
   // Sole centres moved up to 8 mm on case1-3 where a sole tipped onto its edge.)
   double slip_distance = 0.01;
-  double tip_angle = 0.0873;         // stance sole tilt from its stone's normal, 5° [rad]
-  double loaded_force = 50.0;        // a foot carrying this much is a stance foot [N]
+  double tip_angle = 0.0873;   // stance sole tilt from its stone's normal, 5° [rad]
+  double loaded_force = 50.0;  // a foot carrying this much is a stance foot [N]
 };
 
 struct FaultEvent {
   // qp_failure, joint_limit, spring_bottom_out, foot_slip, foot_tip, non_finite_torque,
   // non_finite_state, push, injection
   std::string kind;
-  double t = 0.0;      // first time in its step [s]
+  double t = 0.0;  // first time in its step [s]
   int step = 0;
   std::string detail;  // e.g. the joint or foot
 };

@@ -25,7 +25,8 @@ void FitCopTrend(const std::vector<double>& tau, std::vector<Eigen::Vector2d>* c
     values.col(k) = (*cop)[static_cast<size_t>(k)];
   }
   const Bezier trend(FitBezier(phase, values, 3));
-  for (Eigen::Index k = 0; k < n; ++k) (*cop)[static_cast<size_t>(k)] = trend.Evaluate(phase(k)).value;
+  for (Eigen::Index k = 0; k < n; ++k)
+    (*cop)[static_cast<size_t>(k)] = trend.Evaluate(phase(k)).value;
 }
 
 // The Bernstein polynomial C(n, j) t^j (1 − t)^(n − j).
@@ -39,7 +40,10 @@ double BernsteinBasis(int n, int j, double t) {
 
 GaitSteps::GaitSteps(const mjModel* m, const WalkingControllerSettings& settings,
                      const VirtualConstraints& constraints)
-    : model_(m), settings_(settings), constraints_(constraints), com_(m, constraints.joint_map().pelvis_body) {
+    : model_(m),
+      settings_(settings),
+      constraints_(constraints),
+      com_(m, constraints.joint_map().pelvis_body) {
   if (settings_.gait_entry_steps < 1) {
     throw std::invalid_argument("WalkingController: gait_entry_steps must be >= 1");
   }
@@ -49,11 +53,14 @@ GaitSteps::GaitSteps(const mjModel* m, const WalkingControllerSettings& settings
   GaitBalance balance;
   double mean_height = 0.0;
   if (settings_.reference == ReferenceKind::kLibrary) {
-    library_ = ReadGaitLibrary(settings_.library_path.empty() ? DefaultGaitLibraryPath() : settings_.library_path,
-                               sole, m->nq, m->nv);
+    library_ = ReadGaitLibrary(
+        settings_.library_path.empty() ? DefaultGaitLibraryPath() : settings_.library_path, sole,
+        m->nq, m->nv);
     for (GaitFile& gait : library_->gaits) {
-      for (DomainReference& domain : gait.reference.domains) domain.underrun = settings_.gait_underrun;
-      gait.reference.domains[static_cast<size_t>(Domain::kSingleSupport)].overrun = settings_.swing_overrun;
+      for (DomainReference& domain : gait.reference.domains)
+        domain.underrun = settings_.gait_underrun;
+      gait.reference.domains[static_cast<size_t>(Domain::kSingleSupport)].overrun =
+          settings_.swing_overrun;
       library_balance_.emplace_back();
       MeasureGaitBalance(gait, &library_balance_.back(), &mean_height);
     }
@@ -64,11 +71,13 @@ GaitSteps::GaitSteps(const mjModel* m, const WalkingControllerSettings& settings
     InterpolateGait(*library_, blend, &*gait_);
     gait_last_ = gait_;
   } else {
-    gait_ = ReadGaitFile(settings_.gait_path.empty() ? DefaultGaitPath() : settings_.gait_path, sole, m->nq, m->nv);
+    gait_ = ReadGaitFile(settings_.gait_path.empty() ? DefaultGaitPath() : settings_.gait_path,
+                         sole, m->nq, m->nv);
     if (settings_.gait_hip_velocity) FitHipVelocity(constraints_.joint_map(), &*gait_);
     DomainReference& ss = gait_->reference.domains[static_cast<size_t>(Domain::kSingleSupport)];
     ss.overrun = settings_.swing_overrun;  // a late touchdown finds the sole still descending
-    for (DomainReference& domain : gait_->reference.domains) domain.underrun = settings_.gait_underrun;
+    for (DomainReference& domain : gait_->reference.domains)
+      domain.underrun = settings_.gait_underrun;
   }
   MeasureGaitBalance(*gait_, &balance, &mean_height);
   gait_balance_ = balance.domains;
@@ -83,12 +92,14 @@ GaitSteps::GaitSteps(const mjModel* m, const WalkingControllerSettings& settings
   const GaitNodes& ds = gait_->nodes[static_cast<size_t>(Domain::kDoubleSupport)];
   double unused = 0.0;
   com_.Measure(ds.qpos.front().data(), ds.qvel.front().data(), &unused);
-  const double pelvis_height = s->xpos[3 * map.pelvis_body + 2] -
-                               s->site_xpos[3 * map.sole_site[static_cast<size_t>(Foot::kLeft)] + 2];
+  const double pelvis_height =
+      s->xpos[3 * map.pelvis_body + 2] -
+      s->site_xpos[3 * map.sole_site[static_cast<size_t>(Foot::kLeft)] + 2];
   entry_posture_ = std::array<double, 2>{pelvis_height, ds.qpos.front()(map.qpos[kWaistPitch])};
 }
 
-void GaitSteps::MeasureGaitBalance(const GaitFile& gait, GaitBalance* balance, double* mean_height) {
+void GaitSteps::MeasureGaitBalance(const GaitFile& gait, GaitBalance* balance,
+                                   double* mean_height) {
   // The centre of mass and the centre of pressure (from the contact wrenches) at every
   // node, relative to the stance (left, front) sole centre; then ξ = c + ċ/ω.
   const mjModel* m = model_;
@@ -98,7 +109,8 @@ void GaitSteps::MeasureGaitBalance(const GaitFile& gait, GaitBalance* balance, d
   double height_sum = 0.0;
   int count = 0;
   const auto sole_at = [&](Foot side) {
-    return Eigen::Vector3d(Eigen::Map<const Eigen::Vector3d>(s->site_xpos + 3 * map.sole_site[static_cast<size_t>(side)]));
+    return Eigen::Vector3d(Eigen::Map<const Eigen::Vector3d>(
+        s->site_xpos + 3 * map.sole_site[static_cast<size_t>(side)]));
   };
   for (Domain domain : {Domain::kDoubleSupport, Domain::kSingleSupport}) {
     const size_t i = static_cast<size_t>(domain);
@@ -122,7 +134,8 @@ void GaitSteps::MeasureGaitBalance(const GaitFile& gait, GaitBalance* balance, d
       for (int f = 0; 6 * f < w.size(); ++f) {
         const Eigen::Vector3d p = sole_at(f == 0 ? Foot::kLeft : Foot::kRight) - stance;
         const double fz = w(6 * f + 2);
-        moment += fz * p.head<2>() + Eigen::Vector2d(-w(6 * f + 4), w(6 * f + 3));  // p + (−m_y, m_x)/f_z
+        moment +=
+            fz * p.head<2>() + Eigen::Vector2d(-w(6 * f + 4), w(6 * f + 3));  // p + (−m_y, m_x)/f_z
         force += fz;
       }
       b.cop.push_back(moment / std::max(force, 1.0));
@@ -132,7 +145,8 @@ void GaitSteps::MeasureGaitBalance(const GaitFile& gait, GaitBalance* balance, d
   *mean_height = height_sum / count;
   const double omega = std::sqrt(-m->opt.gravity[2] / *mean_height);
   for (size_t i = 0; i < 2; ++i) {
-    for (const ComState& c : com[i]) balance->domains[i].dcm.push_back(c.position + c.velocity / omega);
+    for (const ComState& c : com[i])
+      balance->domains[i].dcm.push_back(c.position + c.velocity / omega);
   }
   // The gait's own step: the swing (right) sole from the stance one at ss τ = 1.
   const GaitNodes& swing = gait.nodes[static_cast<size_t>(Domain::kSingleSupport)];
@@ -142,7 +156,7 @@ void GaitSteps::MeasureGaitBalance(const GaitFile& gait, GaitBalance* balance, d
 }
 
 Eigen::Vector2d GaitSteps::BlendBalance(const GaitBlend& blend,
-                                                std::array<NominalBalance, 2>* balance) const {
+                                        std::array<NominalBalance, 2>* balance) const {
   Eigen::Vector2d step = Eigen::Vector2d::Zero();
   for (size_t d = 0; d < 2; ++d) {
     NominalBalance& b = (*balance)[d];
@@ -167,7 +181,8 @@ void GaitSteps::SelectStepGait(const RobotState& state, Foot stance, const StepC
   const auto clamped = [&](const Eigen::Vector2d& step) {
     return Eigen::Vector2d(
         std::clamp(step.x(), library_->step_lengths.front(), library_->step_lengths.back()),
-        std::clamp(-mirror * step.y(), library_->step_widths.front(), library_->step_widths.back()));
+        std::clamp(-mirror * step.y(), library_->step_widths.front(),
+                   library_->step_widths.back()));
   };
   // The step just made, from the rear sole to the new stance sole (its width is toward the
   // new stance side: the y mirror of a step from this stance).
@@ -230,9 +245,9 @@ bool GaitSteps::TakesOver(const StepContext& context) const {
 Eigen::Vector2d GaitSteps::BalanceCop(const mjData* d, Domain domain, Foot stance) {
   const NominalBalance& b = gait_balance_[static_cast<size_t>(domain)];
   const DomainReference& ref = gait_->reference.domains[static_cast<size_t>(domain)];
-  const double tau = std::clamp((HipPosition(d->qpos, stance) - ref.hip_start) /
-                                    (ref.hip_end - ref.hip_start),
-                                b.tau.front(), b.tau.back());
+  const double tau =
+      std::clamp((HipPosition(d->qpos, stance) - ref.hip_start) / (ref.hip_end - ref.hip_start),
+                 b.tau.front(), b.tau.back());
   // Linear between the nodes (their τ increase along the domain).
   size_t k = 0;
   while (k + 2 < b.tau.size() && b.tau[k + 1] < tau) ++k;
@@ -267,7 +282,8 @@ const GaitReference& GaitSteps::PlaceSwing(Foot stance, const StepContext& conte
   // The landing's move (world): the stone's miss and the ξ share; then in the left-stance
   // frame of the curves.
   const double mirror = stance == Foot::kLeft ? 1.0 : -1.0;
-  const Eigen::Vector2d gait_landing = origin_ + Eigen::Vector2d(gait_step_.x(), mirror * gait_step_.y());
+  const Eigen::Vector2d gait_landing =
+      origin_ + Eigen::Vector2d(gait_step_.x(), mirror * gait_step_.y());
   const Eigen::Vector2d move =
       context.target - gait_landing + settings_.gait_placement_gain.cwiseProduct(dcm_error_);
   // Linearised about a vertical swing leg, the sole lands −(Lc + Lt)·Δslope forward and
@@ -282,15 +298,16 @@ const GaitReference& GaitSteps::PlaceSwing(Foot stance, const StepContext& conte
   const Eigen::MatrixXd& nominal = gait_->reference.domains[ss].alpha;
   Eigen::MatrixXd& placed = placed_.domains[ss].alpha;
   for (int j = 0; j < static_cast<int>(kRamp.size()); ++j) {
-    placed(kSwingSlope, j) = nominal(kSwingSlope, j) - kRamp[static_cast<size_t>(j)] * move.x() / leg;
+    placed(kSwingSlope, j) =
+        nominal(kSwingSlope, j) - kRamp[static_cast<size_t>(j)] * move.x() / leg;
     placed(kSwingLegRoll, j) =
         nominal(kSwingLegRoll, j) - kRamp[static_cast<size_t>(j)] * mirror * move.y() / leg;
   }
   return placed_;
 }
 
-
-void GaitSteps::BeginStep(const RobotState& state, Foot stance, const StepContext& context, Domain domain) {
+void GaitSteps::BeginStep(const RobotState& state, Foot stance, const StepContext& context,
+                          Domain domain) {
   const SoleKinematics& sole = stance == Foot::kLeft ? state.left_sole : state.right_sole;
   origin_ = sole.position.head<2>();
   if (library_ && domain == Domain::kDoubleSupport) SelectStepGait(state, stance, context);

@@ -23,9 +23,9 @@
 
 #include "control/virtual_constraints.h"
 #include "core/robot_state.h"
-#include "sim/centre_of_mass.h"
 #include "gait_files/gait_file.h"
 #include "gait_files/gait_library.h"
+#include "sim/centre_of_mass.h"
 #include "sim/walk_types.h"
 #include "sim/walking_settings.h"
 
@@ -36,7 +36,8 @@ class GaitSteps {
   // Reads the gait file (kGait) or library (kLibrary) of `settings`; throws InputError for
   // a model without a left_foot geom or a bad file, std::invalid_argument for
   // gait_entry_steps < 1.
-  GaitSteps(const mjModel* m, const WalkingControllerSettings& settings, const VirtualConstraints& constraints);
+  GaitSteps(const mjModel* m, const WalkingControllerSettings& settings,
+            const VirtualConstraints& constraints);
 
   bool library() const { return library_.has_value(); }
   // kGait: the posture the planned entry steps take on so that the gait's first domain
@@ -80,7 +81,8 @@ class GaitSteps {
   // centre-of-mass height above the stance sole [m].
   void MeasureGaitBalance(const GaitFile& gait, GaitBalance* balance, double* mean_height);
   // Blends the balance tables of `blend` into *balance (sizes kept) and returns their step.
-  Eigen::Vector2d BlendBalance(const GaitBlend& blend, std::array<NominalBalance, 2>* balance) const;
+  Eigen::Vector2d BlendBalance(const GaitBlend& blend,
+                               std::array<NominalBalance, 2>* balance) const;
   // kLibrary: the gait and its balance for the step from the stance sole to the target
   // (clamped into the library's grid).
   void SelectStepGait(const RobotState& state, Foot stance, const StepContext& context);

@@ -10,10 +10,10 @@
 namespace stonewalk {
 
 struct HybridTrackerSettings {
-  double liftoff_force = 5.0;      // trailing sole force below which it has left [N]
-  double touchdown_force = 20.0;   // swing sole force above which it has landed [N]
-  double debounce = 0.004;         // the lift-off must hold this long [s]
-  double min_swing_time = 0.08;    // ignore touchdowns earlier than this after lift-off [s]
+  double liftoff_force = 5.0;     // trailing sole force below which it has left [N]
+  double touchdown_force = 20.0;  // swing sole force above which it has landed [N]
+  double debounce = 0.004;        // the lift-off must hold this long [s]
+  double min_swing_time = 0.08;   // ignore touchdowns earlier than this after lift-off [s]
 };
 
 enum class HybridEvent { kNone, kLiftoff, kTouchdown };

@@ -6,8 +6,8 @@
 #include <limits>
 #include <stdexcept>
 
-#include "model/joint_map.h"
 #include "core/walking_terms.h"
+#include "model/joint_map.h"
 
 namespace stonewalk {
 namespace {
@@ -55,8 +55,10 @@ PlannedSteps::PlannedSteps(const mjModel* m, const WalkingControllerSettings& se
       solver_(m, constraints, settings.ik_iterations, settings.joint_limit_margin),
       com_(m, constraints.joint_map().pelvis_body),
       state_(m->nq, m->nv, m->nu),
-      fitters_{BezierFitter(SamplePhases(settings.samples), kOrder, OutputCount(Domain::kDoubleSupport) + 1),
-               BezierFitter(SamplePhases(settings.samples), kOrder, OutputCount(Domain::kSingleSupport) + 1)},
+      fitters_{BezierFitter(SamplePhases(settings.samples), kOrder,
+                            OutputCount(Domain::kDoubleSupport) + 1),
+               BezierFitter(SamplePhases(settings.samples), kOrder,
+                            OutputCount(Domain::kSingleSupport) + 1)},
       values_{Eigen::MatrixXd::Zero(OutputCount(Domain::kDoubleSupport) + 1, settings.samples),
               Eigen::MatrixXd::Zero(OutputCount(Domain::kSingleSupport) + 1, settings.samples)},
       fits_{Eigen::MatrixXd::Zero(OutputCount(Domain::kDoubleSupport) + 1, kOrder + 1),
@@ -81,7 +83,8 @@ void PlannedSteps::SetPosture(double pelvis_height, double waist_pitch) {
   settings_.waist_pitch = waist_pitch;
 }
 
-void PlannedSteps::BeginPlan(const RobotState& state, Foot stance, const StepContext& context, Motion motion) {
+void PlannedSteps::BeginPlan(const RobotState& state, Foot stance, const StepContext& context,
+                             Motion motion) {
   state_ = state;
   context_ = context;
   work_ = 0;
@@ -102,8 +105,10 @@ void PlannedSteps::BeginStart(const RobotState& state, Foot stance, const StepCo
   s.start = MeasureCom(&height);
   s.gait = PlanningGait(height);
   s.start.position -= s.p;
-  s.via = PlanInitiationZmp(s.gait, s.start, s.first, s.second, LiftoffDcmOffset(s.gait, context.target - s.p));
-  s.after_first = PropagateLip(s.gait, s.start, s.start.position, (s.via - s.start.position) / s.first, s.first);
+  s.via = PlanInitiationZmp(s.gait, s.start, s.first, s.second,
+                            LiftoffDcmOffset(s.gait, context.target - s.p));
+  s.after_first = PropagateLip(s.gait, s.start, s.start.position,
+                               (s.via - s.start.position) / s.first, s.first);
   s.swing_position = swing_sole.position;
   s.swing_rotation = swing_sole.rotation;
   s.start_height = state_.qpos(constraints_.joint_map().root_qpos + 2) - stance_sole.position.z();
@@ -113,10 +118,13 @@ void PlannedSteps::BeginStart(const RobotState& state, Foot stance, const StepCo
 PoseTarget PlannedSteps::StartTarget(double t) const {
   const StartMotion& s = start_;
   const double first = s.first, second = s.second;
-  const ComState com = t < first ? PropagateLip(s.gait, s.start, s.start.position, (s.via - s.start.position) / first, t)
-                                 : PropagateLip(s.gait, s.after_first, s.via, -s.via / second, t - first);
-  const Eigen::Vector2d zmp = t < first ? Eigen::Vector2d(s.start.position + (s.via - s.start.position) * (t / first))
-                                        : Eigen::Vector2d(s.via * (1.0 - (t - first) / second));
+  const ComState com =
+      t < first
+          ? PropagateLip(s.gait, s.start, s.start.position, (s.via - s.start.position) / first, t)
+          : PropagateLip(s.gait, s.after_first, s.via, -s.via / second, t - first);
+  const Eigen::Vector2d zmp =
+      t < first ? Eigen::Vector2d(s.start.position + (s.via - s.start.position) * (t / first))
+                : Eigen::Vector2d(s.via * (1.0 - (t - first) / second));
   // Each spring carries the share of the weight the lever rule gives for this ZMP.
   const Eigen::Vector2d across = (s.p - s.q);
   const double share = std::clamp((zmp + s.p - s.q).dot(across) / across.squaredNorm(), 0.0, 1.0);
@@ -124,7 +132,8 @@ PoseTarget PlannedSteps::StartTarget(double t) const {
   target.swing_position = s.swing_position;
   target.swing_rotation = s.swing_rotation;
   target.com = com.position + s.p;
-  target.pelvis_height = s.start_height + MinimumJerk(t / (first + second)) * (settings_.pelvis_height - s.start_height);
+  target.pelvis_height = s.start_height + MinimumJerk(t / (first + second)) *
+                                              (settings_.pelvis_height - s.start_height);
   target.spring[static_cast<size_t>(stance_)] = share * full_load_compression_;
   target.spring[static_cast<size_t>(Other(stance_))] = (1.0 - share) * full_load_compression_;
   return target;
@@ -139,13 +148,15 @@ void PlannedSteps::BeginSwing(const RobotState& state, Foot stance, const StepCo
   s.lift = Sole(Other(stance)).position;
   s.target = context.course_done ? Eigen::Vector2d(s.lift.head<2>()) : context.target;
   s.aim = s.target - UpdateLandingCorrection(stance, s.p, s.target, context);
-  s.land = Eigen::Vector3d(s.aim.x(), s.aim.y(), stance_sole.position.z() - settings_.landing_depth);
+  s.land =
+      Eigen::Vector3d(s.aim.x(), s.aim.y(), stance_sole.position.z() - settings_.landing_depth);
   s.rotation = stance_sole.rotation;
   double height = 0.0;
   s.start = MeasureCom(&height);
   s.gait = PlanningGait(height);
   s.dt = s.gait.single_support / (settings_.samples - 1);
-  s.correction = UpdateDcmCorrection(stance, s.start.position + s.start.velocity / s.gait.omega(), s.gait);
+  s.correction =
+      UpdateDcmCorrection(stance, s.start.position + s.start.velocity / s.gait.omega(), s.gait);
   // The centre of mass relative to p, at the sample times, for ZMP offset u and the
   // angular-momentum ZMP shifts (zero in the first pass).
   s.start.position -= s.p;
@@ -170,10 +181,12 @@ PoseTarget PlannedSteps::SwingTarget(double t) const {
   pose.swing_position.z() = m.lift.z() + std::pow(s, 6) * (m.land.z() - m.lift.z()) +
                             settings_.swing_clearance * 16.0 * s * s * (1.0 - s) * (1.0 - s) +
                             settings_.touchdown_speed * m.gait.single_support * s * s * (1.0 - s);
-  const double toe_down = s < settings_.swing_pitch_end
-                              ? settings_.swing_pitch * std::pow(std::sin(kPi * s / settings_.swing_pitch_end), 2)
-                              : 0.0;
-  pose.swing_rotation = m.rotation * Eigen::AngleAxisd(toe_down, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const double toe_down =
+      s < settings_.swing_pitch_end
+          ? settings_.swing_pitch * std::pow(std::sin(kPi * s / settings_.swing_pitch_end), 2)
+          : 0.0;
+  pose.swing_rotation =
+      m.rotation * Eigen::AngleAxisd(toe_down, Eigen::Vector3d::UnitY()).toRotationMatrix();
   pose.com = m.p + com_path_[static_cast<size_t>(std::lround(t / m.dt))].position;
   pose.pelvis_height = settings_.pelvis_height;
   pose.spring[static_cast<size_t>(stance_)] = full_load_compression_;
@@ -192,7 +205,8 @@ void PlannedSteps::PlanSwingTiming() {
   const auto dcm_at_end = [&](const std::vector<ComState>* states) {
     return Eigen::Vector2d(states->back().position + states->back().velocity / s.gait.omega());
   };
-  const Eigen::Vector2d dcm_with_shift = dcm_at_end(com_path(Eigen::Vector2d::Zero(), &other_path_));
+  const Eigen::Vector2d dcm_with_shift =
+      dcm_at_end(com_path(Eigen::Vector2d::Zero(), &other_path_));
   PropagateLipThrough(s.gait, s.start, no_shift_, s.dt, &other_path_);
   const Eigen::Vector2d bias = dcm_with_shift - dcm_at_end(&other_path_);
   // Pass 2: u and the single-support duration for the bias. The poses are resampled over
@@ -202,8 +216,8 @@ void PlannedSteps::PlanSwingTiming() {
   const Eigen::Vector2d next_step = context_.has_next_target && !context_.course_done
                                         ? Eigen::Vector2d(context_.next_target - s.target)
                                         : NominalNextStep(s.gait, s.target - s.p);
-  const StepPlan plan = PlanStep(s.gait, s.start, s.target - s.p, bias + s.correction, settings_.timing,
-                                 next_step, Eigen::Vector2d(bias.x(), -bias.y()));
+  const StepPlan plan = PlanStep(s.gait, s.start, s.target - s.p, bias + s.correction,
+                                 settings_.timing, next_step, Eigen::Vector2d(bias.x(), -bias.y()));
   zmp_offset_ = plan.zmp_offset;
   const double time_scale = s.gait.single_support / plan.single_support;
   for (Eigen::Vector2d& shift : zmp_shift_) shift *= time_scale * time_scale;
@@ -213,19 +227,24 @@ void PlannedSteps::PlanSwingTiming() {
     // What u could not steer: move the foothold inside the window to take it up
     // (ξ_end − f falls by k(E_d − 1) per metre the foothold moves forward).
     const Eigen::Vector2d base = s.target - s.p;
-    const Eigen::Vector2d end = PredictStepEndDcm(s.gait, s.start, base, zmp_offset_, bias + s.correction);
-    const Eigen::Vector2d miss =
-        end - NominalDcmOffset(PlanningGait(height), next_step, Eigen::Vector2d(bias.x(), -bias.y()));
+    const Eigen::Vector2d end =
+        PredictStepEndDcm(s.gait, s.start, base, zmp_offset_, bias + s.correction);
+    const Eigen::Vector2d miss = end - NominalDcmOffset(PlanningGait(height), next_step,
+                                                        Eigen::Vector2d(bias.x(), -bias.y()));
     // The prediction is affine in the foothold with the same slope on both axes.
-    const double gain = end.x() - PredictStepEndDcm(s.gait, s.start, base + Eigen::Vector2d(1.0, 0.0),
-                                                    zmp_offset_, bias + s.correction).x();
+    const double gain =
+        end.x() - PredictStepEndDcm(s.gait, s.start, base + Eigen::Vector2d(1.0, 0.0), zmp_offset_,
+                                    bias + s.correction)
+                      .x();
     const double range = settings_.placement_range;
-    const Eigen::Vector2d placed = (s.aim + (miss / gain).cwiseMax(-range).cwiseMin(range) - s.target)
-                                       .cwiseMax(-settings_.placement_limit)
-                                       .cwiseMin(settings_.placement_limit) +
-                                   s.target;
+    const Eigen::Vector2d placed =
+        (s.aim + (miss / gain).cwiseMax(-range).cwiseMin(range) - s.target)
+            .cwiseMax(-settings_.placement_limit)
+            .cwiseMin(settings_.placement_limit) +
+        s.target;
     s.land.head<2>() = placed;
-    predicted_dcm_ = placed + PredictStepEndDcm(s.gait, s.start, placed - s.p, zmp_offset_, bias + s.correction);
+    predicted_dcm_ =
+        placed + PredictStepEndDcm(s.gait, s.start, placed - s.p, zmp_offset_, bias + s.correction);
   }
   com_path(zmp_offset_, &com_path_);
   swing_plan_ = {s.p, s.dt, s.gait.omega(), false};
@@ -270,7 +289,8 @@ PoseTarget PlannedSteps::LoadTarget(double t) const {
   target.swing_rotation = l.rear_rotation;
   target.com = PropagateLip(l.gait, l.start, l.zmp_start, l.zmp_rate, t).position;
   target.pelvis_height = settings_.pelvis_height;
-  target.spring[static_cast<size_t>(stance_)] = l.front_spring + s * (full_load_compression_ - l.front_spring);
+  target.spring[static_cast<size_t>(stance_)] =
+      l.front_spring + s * (full_load_compression_ - l.front_spring);
   target.spring[static_cast<size_t>(Other(stance_))] = (1.0 - s) * l.rear_spring;
   return target;
 }
@@ -285,17 +305,26 @@ PoseTarget PlannedSteps::StopTarget(double t) const {
   target.com = l.start.position + sigma * (l.middle - l.start.position);
   target.pelvis_height = settings_.pelvis_height;
   target.spring[static_cast<size_t>(stance_)] = l.front_spring + sigma * (half - l.front_spring);
-  target.spring[static_cast<size_t>(Other(stance_))] = l.rear_spring + sigma * (half - l.rear_spring);
+  target.spring[static_cast<size_t>(Other(stance_))] =
+      l.rear_spring + sigma * (half - l.rear_spring);
   return target;
 }
 
 PoseTarget PlannedSteps::Target(double t) const {
   PoseTarget target;
   switch (motion_) {
-    case Motion::kStart: target = StartTarget(t); break;
-    case Motion::kSwing: target = SwingTarget(t); break;
-    case Motion::kLoad: target = LoadTarget(t); break;
-    case Motion::kStop: target = StopTarget(t); break;
+    case Motion::kStart:
+      target = StartTarget(t);
+      break;
+    case Motion::kSwing:
+      target = SwingTarget(t);
+      break;
+    case Motion::kLoad:
+      target = LoadTarget(t);
+      break;
+    case Motion::kStop:
+      target = StopTarget(t);
+      break;
   }
   target.waist_pitch = settings_.waist_pitch;
   return target;
@@ -338,7 +367,8 @@ bool PlannedSteps::Advance(int budget) {
     PoseOutputs pose = solver_.Finish();
     spend(kPoseEndUnits);
     pose_open_ = false;
-    if (with_shift_) poses_.col(sample_) = Eigen::Map<const Eigen::VectorXd>(solver_.qpos(), model_->nq);
+    if (with_shift_)
+      poses_.col(sample_) = Eigen::Map<const Eigen::VectorXd>(solver_.qpos(), model_->nq);
     SetWaistOutputs(settings_.waist_pitch, &pose.value);
     const int rows = OutputCount(domain_);
     values_[static_cast<size_t>(domain_)].col(sample_).head(rows) = pose.value.head(rows);
@@ -398,7 +428,8 @@ const GaitReference& PlannedSteps::ReferenceFrom(double elapsed) {
   return tail_;
 }
 
-const GaitReference& PlannedSteps::HoldReference(const RobotState& state, Domain domain, Foot stance) {
+const GaitReference& PlannedSteps::HoldReference(const RobotState& state, Domain domain,
+                                                 Foot stance) {
   constexpr double kHorizon = 0.05;  // the curves' duration [s]; they hold after it
   constraints_.Evaluate(state, domain, stance, &hold_outputs_);
   const ActualOutputs& y = hold_outputs_;
@@ -431,15 +462,17 @@ void PlannedSteps::AngularMomentumShifts(double dt) {
   // centre of mass at each pose, then its rate by central differences again.
   for (int i = 0; i < n; ++i) {
     const int lo = std::max(0, i - 1), hi = std::min(n - 1, i + 1);
-    momentum_[static_cast<size_t>(i)] =
-        com_.AngularMomentum(poses_.col(i).data(), poses_.col(lo).data(), poses_.col(hi).data(), (hi - lo) * dt);
+    momentum_[static_cast<size_t>(i)] = com_.AngularMomentum(
+        poses_.col(i).data(), poses_.col(lo).data(), poses_.col(hi).data(), (hi - lo) * dt);
   }
   const double mass = mj_getTotalmass(model_);
   for (int i = 0; i < n; ++i) {
     const int lo = std::max(0, i - 1), hi = std::min(n - 1, i + 1);
     const Eigen::Vector3d rate =
-        (momentum_[static_cast<size_t>(hi)] - momentum_[static_cast<size_t>(lo)]) / ((hi - lo) * dt);
-    zmp_shift_[static_cast<size_t>(i)] = AngularMomentumZmpShift(rate, mass, -model_->opt.gravity[2]);
+        (momentum_[static_cast<size_t>(hi)] - momentum_[static_cast<size_t>(lo)]) /
+        ((hi - lo) * dt);
+    zmp_shift_[static_cast<size_t>(i)] =
+        AngularMomentumZmpShift(rate, mass, -model_->opt.gravity[2]);
   }
 }
 
@@ -455,7 +488,8 @@ LipGait PlannedSteps::PlanningGait(double com_height) const {
   return gait;
 }
 
-double PlannedSteps::LoadDuration(const LipGait& gait, const ComState& start, const Eigen::Vector2d& zmp_start,
+double PlannedSteps::LoadDuration(const LipGait& gait, const ComState& start,
+                                  const Eigen::Vector2d& zmp_start,
                                   const Eigen::Vector2d& zmp_end) const {
   const StepTiming& timing = settings_.load_timing;
   if (!predicted_dcm_ || timing.candidates < 2) return gait.double_support;
@@ -475,12 +509,14 @@ double PlannedSteps::LoadDuration(const LipGait& gait, const ComState& start, co
 }
 
 Eigen::Vector2d PlannedSteps::UpdateLandingCorrection(Foot stance, const Eigen::Vector2d& landed,
-                                                      const Eigen::Vector2d& target, const StepContext& context) {
+                                                      const Eigen::Vector2d& target,
+                                                      const StepContext& context) {
   // Errors are kept for a left foot being placed (y mirrored for a right one).
   const double landed_mirror = stance == Foot::kLeft ? 1.0 : -1.0;
   if (aimed_target_) {
     const Eigen::Vector2d error = landed - *aimed_target_;
-    landing_correction_ += settings_.landing_correction_gain * Eigen::Vector2d(error.x(), landed_mirror * error.y());
+    landing_correction_ +=
+        settings_.landing_correction_gain * Eigen::Vector2d(error.x(), landed_mirror * error.y());
     aimed_target_.reset();
   }
   if (context.course_done) return Eigen::Vector2d::Zero();
@@ -488,13 +524,15 @@ Eigen::Vector2d PlannedSteps::UpdateLandingCorrection(Foot stance, const Eigen::
   return {landing_correction_.x(), -landed_mirror * landing_correction_.y()};
 }
 
-Eigen::Vector2d PlannedSteps::UpdateDcmCorrection(Foot stance, const Eigen::Vector2d& dcm, const LipGait& gait) {
+Eigen::Vector2d PlannedSteps::UpdateDcmCorrection(Foot stance, const Eigen::Vector2d& dcm,
+                                                  const LipGait& gait) {
   // The error of the last prediction is in the frame of the step that made it, whose
   // stance was the other foot; a shift b at the end of single support arrives as E_d·b.
   const double mirror = stance == Foot::kLeft ? 1.0 : -1.0;
   if (predicted_dcm_) {
     const Eigen::Vector2d error = dcm - *predicted_dcm_;
-    dcm_correction_ += settings_.dcm_correction_gain / std::exp(gait.omega() * gait.double_support) *
+    dcm_correction_ += settings_.dcm_correction_gain /
+                       std::exp(gait.omega() * gait.double_support) *
                        Eigen::Vector2d(error.x(), -mirror * error.y());
     predicted_dcm_.reset();
   }
@@ -509,7 +547,9 @@ std::optional<Eigen::Vector2d> PlannedSteps::SwingBalanceCop(const mjData* d, do
   const std::vector<ComState>& path = com_path_;
   // The planned ξ at this time, between the samples of the plan; past its end (a late
   // touchdown) ξ keeps diverging from the planned ZMP.
-  const auto dcm = [&](const ComState& c) { return Eigen::Vector2d(c.position + c.velocity / omega); };
+  const auto dcm = [&](const ComState& c) {
+    return Eigen::Vector2d(c.position + c.velocity / omega);
+  };
   const double last = static_cast<double>(path.size() - 1);
   const double phase = std::max(elapsed / swing_plan_.dt, 0.0);
   Eigen::Vector2d planned;
@@ -534,10 +574,12 @@ std::optional<Eigen::Vector2d> PlannedSteps::LoadBalanceCop(const mjData* d, dou
   const double duration = plan.gait.double_support;
   // The planned ξ now; past the ramp's end ξ keeps diverging from the front sole centre.
   const double t = std::max(elapsed, 0.0);
-  const ComState at = PropagateLip(plan.gait, plan.start, plan.zmp_start, plan.zmp_rate, std::min(t, duration));
+  const ComState at =
+      PropagateLip(plan.gait, plan.start, plan.zmp_start, plan.zmp_rate, std::min(t, duration));
   Eigen::Vector2d planned = at.position + at.velocity / omega;
   Eigen::Vector2d zmp = plan.zmp_start + plan.zmp_rate * std::min(t, duration);
-  if (t > duration) planned = plan.front + (planned - plan.front) * std::exp(omega * (t - duration));
+  if (t > duration)
+    planned = plan.front + (planned - plan.front) * std::exp(omega * (t - duration));
   const Eigen::Vector2d measured = com.position + com.velocity / omega;
   return DcmFeedbackZmp(zmp - plan.front, measured, planned, settings_.load_feedback_rate, omega);
 }

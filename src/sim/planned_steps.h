@@ -115,8 +115,11 @@ class PlannedSteps {
   double LoadDuration(const LipGait& gait, const ComState& start, const Eigen::Vector2d& zmp_start,
                       const Eigen::Vector2d& zmp_end) const;
   Eigen::Vector2d UpdateLandingCorrection(Foot stance, const Eigen::Vector2d& landed,
-                                          const Eigen::Vector2d& target, const StepContext& context);
-  const SoleKinematics& Sole(Foot side) const { return side == Foot::kLeft ? state_.left_sole : state_.right_sole; }
+                                          const Eigen::Vector2d& target,
+                                          const StepContext& context);
+  const SoleKinematics& Sole(Foot side) const {
+    return side == Foot::kLeft ? state_.left_sole : state_.right_sole;
+  }
 
   const mjModel* model_;
   WalkingControllerSettings settings_;

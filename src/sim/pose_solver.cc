@@ -102,27 +102,33 @@ bool PoseSolver::Step() {
   mj_jacSite(m, s, jp.data(), jr.data(), stance_site);
   put(0, jp);
   put(3, jr);
-  err.segment<3>(0) = stance_position_ - Eigen::Map<const Eigen::Vector3d>(s->site_xpos + 3 * stance_site);
+  err.segment<3>(0) =
+      stance_position_ - Eigen::Map<const Eigen::Vector3d>(s->site_xpos + 3 * stance_site);
   err.segment<3>(3) = RotationError(SiteRotation(s, stance_site), stance_rotation_);
   mj_jacSite(m, s, jp.data(), jr.data(), swing_site);
   put(6, jp);
   put(9, jr);
-  err.segment<3>(6) = target_.swing_position - Eigen::Map<const Eigen::Vector3d>(s->site_xpos + 3 * swing_site);
+  err.segment<3>(6) =
+      target_.swing_position - Eigen::Map<const Eigen::Vector3d>(s->site_xpos + 3 * swing_site);
   err.segment<3>(9) = RotationError(SiteRotation(s, swing_site), target_.swing_rotation);
   mj_jacBody(m, s, nullptr, jr.data(), map.pelvis_body);
   put(12, jr);
   err.segment<3>(12) = RotationError(
-      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(s->xmat + 9 * map.pelvis_body), upright_);
+      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(s->xmat + 9 * map.pelvis_body),
+      upright_);
   mj_jacSubtreeCom(m, s, jp.data(), map.pelvis_body);
-  for (int c = 0; c < n; ++c) jac.block<2, 1>(15, c) = jp.block<2, 1>(0, dofs_[static_cast<size_t>(c)]);
-  err.segment<2>(15) = target_.com - Eigen::Map<const Eigen::Vector2d>(s->subtree_com + 3 * map.pelvis_body);
+  for (int c = 0; c < n; ++c)
+    jac.block<2, 1>(15, c) = jp.block<2, 1>(0, dofs_[static_cast<size_t>(c)]);
+  err.segment<2>(15) =
+      target_.com - Eigen::Map<const Eigen::Vector2d>(s->subtree_com + 3 * map.pelvis_body);
   mj_jacBody(m, s, jp.data(), nullptr, map.pelvis_body);
   for (int c = 0; c < n; ++c) jac(17, c) = jp(2, dofs_[static_cast<size_t>(c)]);
   err(17) = stance_position_.z() + target_.pelvis_height - s->xpos[3 * map.pelvis_body + 2];
   // Converged, or stalled: a target the joint ranges keep out of reach leaves the error
   // where it was (the clamps undo the step), and more iterations change nothing.
   const double error = err.norm();
-  stalled_iterations_ = iterations_ > 1 && error >= last_error_ * (1.0 - 1e-9) ? stalled_iterations_ + 1 : 0;
+  stalled_iterations_ =
+      iterations_ > 1 && error >= last_error_ * (1.0 - 1e-9) ? stalled_iterations_ + 1 : 0;
   last_error_ = error;
   if (error < 1e-7 || stalled_iterations_ >= kStallIterations) return false;
   // Damped least squares, Δ = Jᵀ (J Jᵀ + λ² I)⁻¹ e, with the step capped at 0.1.
@@ -138,7 +144,8 @@ bool PoseSolver::Step() {
   for (int j = 0; j < m->njnt; ++j) {
     if (m->jnt_type[j] != mjJNT_HINGE || !m->jnt_limited[j]) continue;
     mjtNum& q = s->qpos[m->jnt_qposadr[j]];
-    q = std::clamp(q, m->jnt_range[2 * j] + joint_limit_margin_, m->jnt_range[2 * j + 1] - joint_limit_margin_);
+    q = std::clamp(q, m->jnt_range[2 * j] + joint_limit_margin_,
+                   m->jnt_range[2 * j + 1] - joint_limit_margin_);
   }
   return true;
 }

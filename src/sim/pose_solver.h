@@ -25,9 +25,9 @@ namespace stonewalk {
 struct PoseTarget {
   Eigen::Vector3d swing_position;
   Eigen::Matrix3d swing_rotation;
-  Eigen::Vector2d com;          // centre of mass, world xy [m]
-  double pelvis_height = 0.0;   // pelvis origin above the stance sole [m]
-  double waist_pitch = 0.0;     // [rad]
+  Eigen::Vector2d com;             // centre of mass, world xy [m]
+  double pelvis_height = 0.0;      // pelvis origin above the stance sole [m]
+  double waist_pitch = 0.0;        // [rad]
   std::array<double, 2> spring{};  // each spring's compression, by Foot [m]
 };
 

@@ -36,14 +36,9 @@ using Clock = std::chrono::steady_clock;
 
 constexpr const char* kStandKeyframe = "stand";
 
+Foot ToCourseFoot(Foot f) { return f == Foot::kLeft ? Foot::kLeft : Foot::kRight; }
 
-Foot ToCourseFoot(Foot f) {
-  return f == Foot::kLeft ? Foot::kLeft : Foot::kRight;
-}
-
-double Seconds(Clock::duration duration) {
-  return std::chrono::duration<double>(duration).count();
-}
+double Seconds(Clock::duration duration) { return std::chrono::duration<double>(duration).count(); }
 
 // True when every corner of the sole (site frame, half sizes from the course spec)
 // lies on the polygon.
@@ -194,8 +189,7 @@ RunSimulation::RunSimulation(const Scenario& scenario, const RunSettings& settin
       m_(model_.get()),
       data_(StandingData(m_, settings.robot_xml)),
       d_(data_.get()),
-      sole_site_{mj_name2id(m_, mjOBJ_SITE, "left_sole"),
-                 mj_name2id(m_, mjOBJ_SITE, "right_sole")},
+      sole_site_{mj_name2id(m_, mjOBJ_SITE, "left_sole"), mj_name2id(m_, mjOBJ_SITE, "right_sole")},
       pelvis_(mj_name2id(m_, mjOBJ_BODY, "pelvis")),
       controller_(make_controller(controller_model(), course_)),
       physics_(m_),
@@ -207,8 +201,8 @@ RunSimulation::RunSimulation(const Scenario& scenario, const RunSettings& settin
       trace_(run_files::RunFilePath(dir, run_files::kTraceCsv), {m_->nq, m_->nv, m_->nu}),
       timing_(run_files::RunFilePath(dir, run_files::kTimingCsv)),
       planned_(static_cast<int>(course_.stones.size())),
-      substeps_(std::max(1, static_cast<int>(std::lround(settings.control_period /
-                                                         m_->opt.timestep)))),
+      substeps_(
+          std::max(1, static_cast<int>(std::lround(settings.control_period / m_->opt.timestep)))),
       time_limit_(settings.initial_time_budget + settings.time_per_step * planned_),
       start_x_(d_->xpos[3 * pelvis_]) {
   if (!scenario.sensing.exact()) {
@@ -334,7 +328,7 @@ bool RunSimulation::Fell(const ContactSummary& contacts) {
       contacts.feet[0].surface == Surface::kPit || contacts.feet[1].surface == Surface::kPit;
   const bool low = d_->xpos[3 * pelvis_ + 2] < settings_.fall_height;
   if (!low && !contacts.body_touches_world && !pit) return false;
-  End(RunStatus::kFell, pit                          ? "a foot reached the pit floor"
+  End(RunStatus::kFell, pit                           ? "a foot reached the pit floor"
                         : contacts.body_touches_world ? "a body other than a foot hit the world"
                                                       : "pelvis below fall height");
   return true;
@@ -356,8 +350,7 @@ void RunSimulation::ControlTick(const ContactSummary& contacts) {
   WriteTraceRow();
   if (settings_.observer) settings_.observer->OnTick(d_, context_, record_);
   faults_.Check(m_, d_, contacts, context_, record_);
-  ticks_.Add(m_, d_, context_, record_, settings_.control_period,
-             d_->xpos[3 * pelvis_] - start_x_);
+  ticks_.Add(m_, d_, context_, record_, settings_.control_period, d_->xpos[3 * pelvis_] - start_x_);
 }
 
 void RunSimulation::WriteTraceRow() {

@@ -37,12 +37,12 @@ class RunObserver {
 };
 
 struct RunSettings {
-  std::string robot_xml;           // the robot's MJCF (models/durus/durus.xml)
-  double control_period = 0.001;   // controller period [s] (1 kHz)
-  double settle_time = 0.5;        // simulated time after the last touchdown [s]
-  double time_per_step = 1.0;      // time budget per step before a timeout [s]
+  std::string robot_xml;             // the robot's MJCF (models/durus/durus.xml)
+  double control_period = 0.001;     // controller period [s] (1 kHz)
+  double settle_time = 0.5;          // simulated time after the last touchdown [s]
+  double time_per_step = 1.0;        // time budget per step before a timeout [s]
   double initial_time_budget = 2.0;  // extra budget for getting into the first step [s]
-  double fall_height = 0.55;       // pelvis height below which the robot has fallen [m]
+  double fall_height = 0.55;         // pelvis height below which the robot has fallen [m]
   // Called about every simulated 0.25 s with (time, steps done, steps planned).
   std::function<void(double, int, int)> progress;
   // Polled every tick; returning true stops the run (SIGINT/SIGTERM).

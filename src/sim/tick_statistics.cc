@@ -66,16 +66,16 @@ nlohmann::json TickStatistics::QpJson() const {
 
 nlohmann::json TickStatistics::ControlTickJson(bool allocations_counted) const {
   const auto [median, p99] = MedianP99(tick_times_);
-  const auto over_1ms = std::count_if(tick_times_.begin(), tick_times_.end(),
-                                      [](double us) { return us > 1000.0; });
-  return {{"median_us", median},
-          {"p99_us", p99},
-          {"max_us", MaxOrZero(tick_times_)},
-          {"over_1ms", over_1ms},
-          {"allocations_per_tick",
-           allocations_counted && ticks_ > 0
-               ? nlohmann::json(static_cast<double>(tick_allocations_) / ticks_)
-               : nlohmann::json(nullptr)}};
+  const auto over_1ms =
+      std::count_if(tick_times_.begin(), tick_times_.end(), [](double us) { return us > 1000.0; });
+  return {
+      {"median_us", median},
+      {"p99_us", p99},
+      {"max_us", MaxOrZero(tick_times_)},
+      {"over_1ms", over_1ms},
+      {"allocations_per_tick", allocations_counted && ticks_ > 0
+                                   ? nlohmann::json(static_cast<double>(tick_allocations_) / ticks_)
+                                   : nlohmann::json(nullptr)}};
 }
 
 nlohmann::json TickStatistics::EffortJson(double weight) const {
@@ -88,9 +88,8 @@ nlohmann::json TickStatistics::EffortJson(double weight) const {
 
 nlohmann::json TickStatistics::BarrierActivityJson() const {
   const double active_fraction =
-      single_support_ticks_ > 0
-          ? static_cast<double>(barrier_active_ticks_) / single_support_ticks_
-          : 0.0;
+      single_support_ticks_ > 0 ? static_cast<double>(barrier_active_ticks_) / single_support_ticks_
+                                : 0.0;
   return {{"single_support_ticks", single_support_ticks_},
           {"active_ticks", barrier_active_ticks_},
           {"active_fraction", active_fraction},

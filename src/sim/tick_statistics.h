@@ -20,8 +20,8 @@ class TickStatistics {
   void AddTickTime(double tick_us, long allocations);
   // A tick's record, after its torque was sent. The effort counts until the last touchdown
   // (context.course_done); `walked_x` is the pelvis's forward travel so far [m].
-  void Add(const mjModel* m, const mjData* d, const StepContext& context,
-           const TickRecord& record, double control_period, double walked_x);
+  void Add(const mjModel* m, const mjData* d, const StepContext& context, const TickRecord& record,
+           double control_period, double walked_x);
 
   int ticks() const { return ticks_; }
   int qp_failures() const { return qp_failures_; }

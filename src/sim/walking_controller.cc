@@ -46,7 +46,8 @@ void WalkingController::Tick(const mjData* d, const StepContext& context, TickRe
   const Domain support =
       inner.domain == Domain::kSingleSupport ? Domain::kSingleSupport : Domain::kDoubleSupport;
   controller_.SetCopTarget(CopTarget(d, support, stance));
-  if (phase_ == Phase::kGait && settings_.gait_swing_placement && support == Domain::kSingleSupport) {
+  if (phase_ == Phase::kGait && settings_.gait_swing_placement &&
+      support == Domain::kSingleSupport) {
     controller_.SetReference(gait_->PlaceSwing(stance, context));
   }
   controller_.Tick(d, inner, record);
@@ -54,7 +55,8 @@ void WalkingController::Tick(const mjData* d, const StepContext& context, TickRe
 
 void WalkingController::UpdatePhase(const mjData* d, const StepContext& context) {
   const Foot stance = context.stance;
-  const bool entering = !started_ || context.domain != last_domain_ || context.stance != last_stance_ ||
+  const bool entering = !started_ || context.domain != last_domain_ ||
+                        context.stance != last_stance_ ||
                         context.domain_start_time != last_domain_start_;
   const bool single = context.domain == Domain::kSingleSupport;
   const bool unloaded = Unloading() && single;
@@ -76,8 +78,8 @@ void WalkingController::UpdatePhase(const mjData* d, const StepContext& context)
     } else {
       EnterPhase(single ? Phase::kSwing : Phase::kLoad, d->time, stance, context);
     }
-  } else if ((phase_ == Phase::kStart || phase_ == Phase::kLoad) && !context.course_done && !planning_ &&
-             !swing_ahead_ && in_phase >= PartEnd() - SwingLead()) {
+  } else if ((phase_ == Phase::kStart || phase_ == Phase::kLoad) && !context.course_done &&
+             !planning_ && !swing_ahead_ && in_phase >= PartEnd() - SwingLead()) {
     // The next swing is planned from now, ahead of the part's end (its time from now).
     adapter_.Update(d, &state_);
     planned_.BeginSwing(state_, stance, context);
@@ -85,8 +87,8 @@ void WalkingController::UpdatePhase(const mjData* d, const StepContext& context)
     plan_fresh_ = false;
     swing_ahead_ = true;
     swing_origin_ = d->time;
-  } else if (phase_ == Phase::kGait && gait_->library() && settings_.gait_early_unload && !gait_unloading_ &&
-             !single && !context.course_done &&
+  } else if (phase_ == Phase::kGait && gait_->library() && settings_.gait_early_unload &&
+             !gait_unloading_ && !single && !context.course_done &&
              gait_->HipPosition(d->qpos, stance) >= gait_->DoubleSupportHipEnd()) {
     // The hip has passed the double support's end: the swing begins (its τ from here).
     adapter_.Update(d, &state_);
@@ -94,7 +96,8 @@ void WalkingController::UpdatePhase(const mjData* d, const StepContext& context)
     gait_settled_ = true;
     EnterPhase(Phase::kGait, d->time, stance, context);
     controller_.SetReference(gait_->StartDomain(state_, Domain::kSingleSupport, stance));
-  } else if (phase_ == Phase::kGait && !gait_settled_ && in_phase >= settings_.gait_impact_settle - 1e-9) {
+  } else if (phase_ == Phase::kGait && !gait_settled_ &&
+             in_phase >= settings_.gait_impact_settle - 1e-9) {
     // The impact has settled: a new domain start for the QP controller re-takes the entry
     // blend's offsets (τ is state-based, so it does not restart).
     gait_settled_ = true;
@@ -102,7 +105,8 @@ void WalkingController::UpdatePhase(const mjData* d, const StepContext& context)
   }
 }
 
-void WalkingController::EnterPhase(Phase phase, double time, Foot stance, const StepContext& context) {
+void WalkingController::EnterPhase(Phase phase, double time, Foot stance,
+                                   const StepContext& context) {
   phase_ = phase;
   phase_start_ = time;
   reference_start_ = time;
@@ -110,11 +114,18 @@ void WalkingController::EnterPhase(Phase phase, double time, Foot stance, const 
   plan_fresh_ = planning_;
   swing_ahead_ = false;
   switch (phase) {
-    case Phase::kStart: planned_.BeginStart(state_, stance, context); break;
-    case Phase::kSwing: planned_.BeginSwing(state_, stance, context); break;
-    case Phase::kLoad: planned_.BeginLoad(state_, stance, context); break;
+    case Phase::kStart:
+      planned_.BeginStart(state_, stance, context);
+      break;
+    case Phase::kSwing:
+      planned_.BeginSwing(state_, stance, context);
+      break;
+    case Phase::kLoad:
+      planned_.BeginLoad(state_, stance, context);
+      break;
     case Phase::kUnload:  // begun by BeginPlannedSwing, never entered here
-    case Phase::kGait: break;
+    case Phase::kGait:
+      break;
   }
 }
 
@@ -127,8 +138,8 @@ void WalkingController::AdvancePlan(const mjData* d, const StepContext& context)
   } else if (plan_fresh_) {
     // A domain just began and its plan is not ready: the outputs go on as they are.
     const Domain domain = Unloading() || context.domain == Domain::kSingleSupport
-                                     ? Domain::kSingleSupport
-                                     : Domain::kDoubleSupport;
+                              ? Domain::kSingleSupport
+                              : Domain::kDoubleSupport;
     controller_.SetReference(planned_.HoldReference(state_, domain, context.stance));
   }
   plan_fresh_ = false;
@@ -176,7 +187,8 @@ void WalkingController::UpdateBarriers() {
   }
 }
 
-std::optional<Eigen::Vector2d> WalkingController::CopTarget(const mjData* d, Domain domain, Foot stance) {
+std::optional<Eigen::Vector2d> WalkingController::CopTarget(const mjData* d, Domain domain,
+                                                            Foot stance) {
   const double elapsed = d->time - phase_start_;
   if (phase_ == Phase::kGait) {
     if (settings_.gait_dcm_feedback_rate > 0.0) return gait_->BalanceCop(d, domain, stance);
@@ -186,7 +198,8 @@ std::optional<Eigen::Vector2d> WalkingController::CopTarget(const mjData* d, Dom
       settings_.dcm_feedback_rate > 0.0) {
     return planned_.SwingBalanceCop(d, elapsed);
   }
-  if (phase_ == Phase::kLoad && settings_.load_feedback_rate > 0.0) return planned_.LoadBalanceCop(d, elapsed);
+  if (phase_ == Phase::kLoad && settings_.load_feedback_rate > 0.0)
+    return planned_.LoadBalanceCop(d, elapsed);
   return std::nullopt;
 }
 
@@ -205,20 +218,23 @@ ControllerFactory WalkingControllerFactory(const Scenario& scenario,
     }
   }
   if (settings.reference == ReferenceKind::kLibrary) {
-    const std::string path = settings.library_path.empty() ? DefaultGaitLibraryPath() : settings.library_path;
-    const GaitLibrary library = ReadGaitLibrary(path, SoleSize{0.1, 0.05}, 7 + kJointCount, 6 + kJointCount);
+    const std::string path =
+        settings.library_path.empty() ? DefaultGaitLibraryPath() : settings.library_path;
+    const GaitLibrary library =
+        ReadGaitLibrary(path, SoleSize{0.1, 0.05}, 7 + kJointCount, 6 + kJointCount);
     if (std::abs(library.vd - scenario.walk.speed) > 1e-6) {
       throw InputError(scenario.source, 0, "walk.speed",
                        "the gait library " + path + " walks at vd = " + std::to_string(library.vd) +
                            " m/s, not " + std::to_string(scenario.walk.speed));
     }
     // Every step the course asks for must lie inside the library's grid.
-    const auto refuse = [&](const char* key, double lo, double hi, const std::vector<double>& grid) {
+    const auto refuse = [&](const char* key, double lo, double hi,
+                            const std::vector<double>& grid) {
       if (lo < grid.front() - 1e-9 || hi > grid.back() + 1e-9) {
         throw InputError(scenario.source, 0, key,
                          "steps of " + std::to_string(lo) + " to " + std::to_string(hi) +
-                             " m are outside the gait library's " + std::to_string(grid.front()) + " to " +
-                             std::to_string(grid.back()) + " m (" + path + ")");
+                             " m are outside the gait library's " + std::to_string(grid.front()) +
+                             " to " + std::to_string(grid.back()) + " m (" + path + ")");
       }
     };
     const TerrainSettings& t = scenario.terrain;

@@ -18,9 +18,9 @@
 // is known) `swing_plan_lead` before that part ends, so that it is ready when the swing
 // begins; one for a domain that began by an event (a touchdown, a lift-off) when it
 // begins, the outputs carrying on from where they are until it is ready
-// (PlannedSteps::HoldReference). Each is tracked from its time on. Gait domains take their curves from the gait.
-// In both, the stance sole's centre of pressure closes the loop on ξ where the settings
-// say so (ClfQpController::SetCopTarget).
+// (PlannedSteps::HoldReference). Each is tracked from its time on. Gait domains take their curves
+// from the gait. In both, the stance sole's centre of pressure closes the loop on ξ where the
+// settings say so (ClfQpController::SetCopTarget).
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -31,9 +31,9 @@
 #include "control/virtual_constraints.h"
 #include "core/robot_state.h"
 #include "core/scenario.h"
+#include "model/mujoco_adapter.h"
 #include "sim/clf_qp_controller.h"
 #include "sim/gait_steps.h"
-#include "model/mujoco_adapter.h"
 #include "sim/planned_steps.h"
 #include "sim/run_loop.h"
 #include "sim/walking_settings.h"
@@ -73,7 +73,9 @@ class WalkingController : public Controller {
   void UpdateBarriers();
   // The centre-of-pressure target of this tick, if any.
   std::optional<Eigen::Vector2d> CopTarget(const mjData* d, Domain domain, Foot stance);
-  bool Unloading() const { return phase_ == Phase::kUnload || (phase_ == Phase::kGait && gait_unloading_); }
+  bool Unloading() const {
+    return phase_ == Phase::kUnload || (phase_ == Phase::kGait && gait_unloading_);
+  }
 
   const mjModel* model_;
   WalkingControllerSettings settings_;
@@ -84,14 +86,14 @@ class WalkingController : public Controller {
   PlannedSteps planned_;
   std::optional<GaitSteps> gait_;
   Phase phase_ = Phase::kStart;
-  double phase_start_ = 0.0;      // when the phase (and its plan's time) began [s]
-  double reference_start_ = 0.0;  // when the QP's reference began (its domain entry) [s]
-  bool planning_ = false;         // a planned reference is not ready yet
-  bool plan_fresh_ = false;       // ... and no tick has advanced it
-  bool swing_ahead_ = false;      // the plan is the swing after the start or load part
-  double swing_origin_ = 0.0;     // when that swing plan's state was measured [s]
-  bool gait_settled_ = false;     // kGait: the entry blend was taken again after the impact
-  bool gait_unloading_ = false;   // kGait: double support tracking the swing curves
+  double phase_start_ = 0.0;          // when the phase (and its plan's time) began [s]
+  double reference_start_ = 0.0;      // when the QP's reference began (its domain entry) [s]
+  bool planning_ = false;             // a planned reference is not ready yet
+  bool plan_fresh_ = false;           // ... and no tick has advanced it
+  bool swing_ahead_ = false;          // the plan is the swing after the start or load part
+  double swing_origin_ = 0.0;         // when that swing plan's state was measured [s]
+  bool gait_settled_ = false;         // kGait: the entry blend was taken again after the impact
+  bool gait_unloading_ = false;       // kGait: double support tracking the swing curves
   bool gait_barrier_tuning_ = false;  // the QP controller has the gait steps' barrier tuning
   bool started_ = false;
   Domain last_domain_ = Domain::kDoubleSupport;

@@ -44,7 +44,7 @@ struct WalkingControllerSettings {
   // steps (an optimised swing approaches the barriers faster than a planned one).
   EcbfParams gait_ecbf{40.0, 40.0};
   double gait_barrier_start_margin = 0.03;  // [m], StepBarrierParams::start_margin
-  double gait_underrun = 0.3;  // DomainReference::underrun of both gait domains
+  double gait_underrun = 0.3;               // DomainReference::underrun of both gait domains
   // The swing landing moves by the stone's miss plus these shares (x, y) of the ξ error,
   // through the end coefficients of the swing slope and leg roll (PlaceSwing).
   Eigen::Vector2d gait_placement_gain{0.2, 0.15};
@@ -58,24 +58,24 @@ struct WalkingControllerSettings {
 
   // The planned steps (kPlanned, and the entry steps and stop of the others;
   // sim/planned_steps.h).
-  double initiation_shift = 0.5;   // gait initiation: ZMP to its via point [s]
-  double initiation_settle = 0.5;  // then onto the stance sole [s]
-  LipGait gait = PlanningPendulum();  // durations and nominal step (z0 is measured)
-  StepTiming timing{0.40, 0.65, 26, 0.04};  // single-support durations PlanStep may pick
+  double initiation_shift = 0.5;                 // gait initiation: ZMP to its via point [s]
+  double initiation_settle = 0.5;                // then onto the stance sole [s]
+  LipGait gait = PlanningPendulum();             // durations and nominal step (z0 is measured)
+  StepTiming timing{0.40, 0.65, 26, 0.04};       // single-support durations PlanStep may pick
   StepTiming load_timing{0.04, 0.16, 13, 0.04};  // double-support durations after a touchdown
-  double swing_clearance = 0.09;   // sole height at mid-swing [m]
+  double swing_clearance = 0.09;                 // sole height at mid-swing [m]
   // Toe-down swing sole: by up to this [rad] in the first `swing_pitch_end` of single
   // support (θ·sin²(π s / end)), flat again well before touchdown.
   double swing_pitch = 0.1;
-  double swing_pitch_end = 0.7;    // share of single support
-  double landing_depth = 0.005;    // end-of-swing sole below the stance sole height [m]
-  double touchdown_speed = 0.2;    // the swing sole's planned descent speed at the end [m/s]
+  double swing_pitch_end = 0.7;  // share of single support
+  double landing_depth = 0.005;  // end-of-swing sole below the stance sole height [m]
+  double touchdown_speed = 0.2;  // the swing sole's planned descent speed at the end [m/s]
   // A late touchdown: the swing reference goes on along its end tangent for this share of
   // the single-support duration (DomainReference::overrun).
   double swing_overrun = 0.2;
-  double pelvis_height = 0.95;     // pelvis origin above the stance sole in the poses [m]
-  double waist_pitch = 0.0;        // waist pitch of the poses [rad]
-  double stop_time = 1.0;          // after the last stone: centre of mass to mid-feet [s]
+  double pelvis_height = 0.95;  // pelvis origin above the stance sole in the poses [m]
+  double waist_pitch = 0.0;     // waist pitch of the poses [rad]
+  double stop_time = 1.0;       // after the last stone: centre of mass to mid-feet [s]
   // Step-to-step correction: the share of each step's ξ prediction error (measured at the
   // next plan) added to the bias every later step plans with.
   double dcm_correction_gain = 0.6;

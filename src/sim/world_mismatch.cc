@@ -10,7 +10,8 @@
 namespace stonewalk {
 namespace {
 
-int Require(const mjModel* m, mjtObj type, const char* name, const std::string& source, const char* key) {
+int Require(const mjModel* m, mjtObj type, const char* name, const std::string& source,
+            const char* key) {
   const int id = mj_name2id(m, type, name);
   if (id < 0) throw InputError(source, 0, key, std::string("the model has no '") + name + "'");
   return id;
@@ -26,12 +27,14 @@ void ApplyModelMismatch(const ModelMismatch& mismatch, const std::string& source
   }
   if (mismatch.friction != 1.0) {
     for (const char* foot : {"left_foot", "right_foot"}) {
-      m->geom_friction[3 * Require(m, mjOBJ_GEOM, foot, source, "model.friction")] = mismatch.friction;
+      m->geom_friction[3 * Require(m, mjOBJ_GEOM, foot, source, "model.friction")] =
+          mismatch.friction;
     }
   }
   if (mismatch.spring_stiffness_scale != 1.0) {
     for (Joint spring : {kLeftSpring, kRightSpring}) {
-      const int joint = Require(m, mjOBJ_JOINT, kJointNames[spring], source, "model.spring_stiffness_scale");
+      const int joint =
+          Require(m, mjOBJ_JOINT, kJointNames[spring], source, "model.spring_stiffness_scale");
       m->jnt_stiffness[joint] *= mismatch.spring_stiffness_scale;
     }
   }
@@ -43,13 +46,16 @@ void ApplyModelMismatch(const ModelMismatch& mismatch, const std::string& source
   }
 }
 
-SensedState::SensedState(const mjModel* nominal, const SensingSettings& settings, std::uint64_t seed)
+SensedState::SensedState(const mjModel* nominal, const SensingSettings& settings,
+                         std::uint64_t seed)
     : model_(nominal),
       settings_(settings),
       data_(MakeData(nominal)),
       times_(static_cast<size_t>(settings.latency_ticks + 1), 0.0),
-      qpos_(static_cast<size_t>(settings.latency_ticks + 1), std::vector<mjtNum>(static_cast<size_t>(nominal->nq))),
-      qvel_(static_cast<size_t>(settings.latency_ticks + 1), std::vector<mjtNum>(static_cast<size_t>(nominal->nv))),
+      qpos_(static_cast<size_t>(settings.latency_ticks + 1),
+            std::vector<mjtNum>(static_cast<size_t>(nominal->nq))),
+      qvel_(static_cast<size_t>(settings.latency_ticks + 1),
+            std::vector<mjtNum>(static_cast<size_t>(nominal->nv))),
       random_(seed) {
   for (int j = 0; j < nominal->njnt; ++j) {
     if (nominal->jnt_type[j] == mjJNT_HINGE) hinge_qpos_.push_back(nominal->jnt_qposadr[j]);

@@ -77,8 +77,8 @@ RunVerdict JudgeRun(const run_files::RunJson& run, const std::vector<StepRow>& t
   for (size_t i = 0; i < barrier_min.size(); ++i) {
     const double h = barrier_min[i];  // NaN: the barrier was never active
     if (!(h < kBarrierFloor)) continue;
-    const std::string reason = "barrier h" + std::to_string(i + 1) + " minimum " +
-                               Millimetres(h) + " below " + Millimetres(kBarrierFloor);
+    const std::string reason = "barrier h" + std::to_string(i + 1) + " minimum " + Millimetres(h) +
+                               " below " + Millimetres(kBarrierFloor);
     const double t =
         first_barrier_breach ? first_barrier_breach() : std::numeric_limits<double>::quiet_NaN();
     if (!std::isfinite(t)) return Fail(reason, std::nullopt, std::nullopt);

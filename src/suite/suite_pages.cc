@@ -19,7 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-
 // A CSV field: quoted when it holds a separator, a quote or a line break.
 std::string CsvField(const std::string& text) {
   if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
@@ -75,9 +74,9 @@ std::string PassRateSvg(const nlohmann::json& scenarios) {
     const double rate = runs > 0 ? static_cast<double>(passed) / runs : 0.0;
     const int y = top + row * (bar + gap);
     svg << "<text x=\"" << left - 8 << "\" y=\"" << y + bar - 6 << "\" text-anchor=\"end\">"
-        << EscapeMarkup(name) << "</text>\n<rect x=\"" << left << "\" y=\"" << y << "\" width=\"" << span
-        << "\" height=\"" << bar << "\" fill=\"#f3d4d8\"/>\n<rect x=\"" << left << "\" y=\"" << y
-        << "\" width=\"" << static_cast<int>(std::lround(rate * span)) << "\" height=\"" << bar
+        << EscapeMarkup(name) << "</text>\n<rect x=\"" << left << "\" y=\"" << y << "\" width=\""
+        << span << "\" height=\"" << bar << "\" fill=\"#f3d4d8\"/>\n<rect x=\"" << left << "\" y=\""
+        << y << "\" width=\"" << static_cast<int>(std::lround(rate * span)) << "\" height=\"" << bar
         << "\" fill=\"#2e9d55\"/>\n<text x=\"" << left + span + 6 << "\" y=\"" << y + bar - 6
         << "\">" << passed << "/" << runs << "</text>\n";
     ++row;
@@ -196,13 +195,14 @@ std::string JunitXml(const nlohmann::json& summary) {
   xml << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"stonewalk\" tests=\""
       << totals["runs"].get<int>() << "\" failures=\"" << failures << "\" errors=\"" << errors
       << "\" time=\"" << Number(totals["wall_s"], "%.3f") << "\">\n  <testsuite name=\""
-      << EscapeMarkup(suite) << "\" tests=\"" << totals["runs"].get<int>() << "\" failures=\"" << failures
-      << "\" errors=\"" << errors << "\" skipped=\"0\" time=\"" << Number(totals["wall_s"], "%.3f")
-      << "\">\n";
+      << EscapeMarkup(suite) << "\" tests=\"" << totals["runs"].get<int>() << "\" failures=\""
+      << failures << "\" errors=\"" << errors << "\" skipped=\"0\" time=\""
+      << Number(totals["wall_s"], "%.3f") << "\">\n";
   for (const nlohmann::json& r : summary["runs"]) {
-    xml << "    <testcase classname=\"" << EscapeMarkup(suite + "." + r["scenario"].get<std::string>())
-        << "\" name=\"" << EscapeMarkup(r["name"].get<std::string>()) << "\" time=\""
-        << Number(r["wall_s"], "%.3f") << "\"";
+    xml << "    <testcase classname=\""
+        << EscapeMarkup(suite + "." + r["scenario"].get<std::string>()) << "\" name=\""
+        << EscapeMarkup(r["name"].get<std::string>()) << "\" time=\"" << Number(r["wall_s"], "%.3f")
+        << "\"";
     if (r["passed"].get<bool>()) {
       xml << "/>\n";
       continue;
@@ -210,10 +210,10 @@ std::string JunitXml(const nlohmann::json& summary) {
     const std::string element = r["status"] == "error" ? "error" : "failure";
     const std::string text = FailureText(r["failure"]);
     xml << ">\n      <" << element << " message=\"" << EscapeMarkup(text) << "\" type=\""
-        << EscapeMarkup(Text(r["status"])) << "\">" << EscapeMarkup(r["name"].get<std::string>()) << ": "
-        << EscapeMarkup(text) << "; " << Text(r["touchdowns"]) << " of " << Text(r["steps_planned"])
-        << " touchdowns, " << Text(r["within_tolerance"]) << " within tolerance</" << element
-        << ">\n    </testcase>\n";
+        << EscapeMarkup(Text(r["status"])) << "\">" << EscapeMarkup(r["name"].get<std::string>())
+        << ": " << EscapeMarkup(text) << "; " << Text(r["touchdowns"]) << " of "
+        << Text(r["steps_planned"]) << " touchdowns, " << Text(r["within_tolerance"])
+        << " within tolerance</" << element << ">\n    </testcase>\n";
   }
   xml << "  </testsuite>\n</testsuites>\n";
   return xml.str();
@@ -257,7 +257,8 @@ std::string SuiteIndexHtml(const nlohmann::json& summary) {
     const bool ok = r["passed"].get<bool>();
     html << "<tr class=\"" << (ok ? "run-pass" : "run-fail") << "\"><td>";
     if (files.value("report", false)) {
-      html << "<a href=\"" << EscapeMarkup(name) << "/report.html\">" << EscapeMarkup(name) << "</a>";
+      html << "<a href=\"" << EscapeMarkup(name) << "/report.html\">" << EscapeMarkup(name)
+           << "</a>";
     } else {
       html << EscapeMarkup(name);
     }

@@ -42,8 +42,7 @@ nlohmann::json RunEntry(const SuiteRun& run, const std::string& run_dir, double 
       run_files::RunJson::Read(RunFilePath(run_dir, run_files::kRunJson));
   const std::vector<run_files::StepRow> steps =
       run_files::ReadStepsCsv(RunFilePath(run_dir, run_files::kStepsCsv));
-  const RunVerdict verdict =
-      JudgeRun(summary, steps, [&] { return FirstBarrierBreach(run_dir); });
+  const RunVerdict verdict = JudgeRun(summary, steps, [&] { return FirstBarrierBreach(run_dir); });
   double length_max = NAN, width_max = NAN;
   for (const run_files::StepRow& step : steps) {
     const double l = std::abs(step.length_error);

@@ -250,7 +250,6 @@ void SetBoundingBox(const Polygon& top, double top_z, double bottom_z, Eigen::Ve
 
 }  // namespace
 
-
 double UnitIntervalFromBits(std::uint64_t bits) {
   return static_cast<double>(bits >> 11) * (1.0 / 9007199254740992.0);  // 2^-53
 }

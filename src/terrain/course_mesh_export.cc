@@ -76,8 +76,9 @@ MeshBuilder PrismMesh(const Polygon& top, double top_z, double bottom_z,
     const Eigen::Vector2d& a = top[i];
     const Eigen::Vector2d& b = top[(i + 1) % top.size()];
     const Eigen::Vector2d outward = Eigen::Vector2d(b.y() - a.y(), a.x() - b.x()).normalized();
-    builder.AddFace({at(a, top_z), at(a, bottom_z), at(b, bottom_z), at(b, top_z)},
-                    aiVector3D(static_cast<float>(outward.x()), static_cast<float>(outward.y()), 0));
+    builder.AddFace(
+        {at(a, top_z), at(a, bottom_z), at(b, bottom_z), at(b, top_z)},
+        aiVector3D(static_cast<float>(outward.x()), static_cast<float>(outward.y()), 0));
   }
   return builder;
 }
@@ -132,10 +133,10 @@ void ExportCourseGlb(const Course& course, const std::string& path) {
                            .Build(part.name + "_mesh", i);
     aiNode* node = HandOver<aiNode>(part.name);
     node->mParent = &root;
-    aiMatrix4x4::Translation(aiVector3D(static_cast<float>(part.center.x()),
-                                        static_cast<float>(part.center.y()),
-                                        static_cast<float>(part.center.z())),
-                             node->mTransformation);
+    aiMatrix4x4::Translation(
+        aiVector3D(static_cast<float>(part.center.x()), static_cast<float>(part.center.y()),
+                   static_cast<float>(part.center.z())),
+        node->mTransformation);
     node->mNumMeshes = 1;
     node->mMeshes = HandOverArray<unsigned>(1);
     node->mMeshes[0] = i;

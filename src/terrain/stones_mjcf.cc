@@ -36,14 +36,14 @@ void AppendPrismAsset(const std::string& name, const Polygon& top, double top_z,
   }
   std::string faces;
   for (const auto& t : prism.triangles) {
-    faces += (faces.empty() ? "" : "  ") + std::to_string(t[0]) + " " + std::to_string(t[1]) +
-             " " + std::to_string(t[2]);
+    faces += (faces.empty() ? "" : "  ") + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " +
+             std::to_string(t[2]);
   }
   assets += "    <material name=\"" + name + "_material\" rgba=\"" +
             Numbers({colour.x(), colour.y(), colour.z(), 1.0}) +
             "\" specular=\"0.1\" shininess=\"0.1\"/>\n";
-  assets += "    <mesh name=\"" + name + "_mesh\" vertex=\"" + vertices + "\" face=\"" + faces +
-            "\"/>\n";
+  assets +=
+      "    <mesh name=\"" + name + "_mesh\" vertex=\"" + vertices + "\" face=\"" + faces + "\"/>\n";
 }
 
 std::string PrismGeom(const std::string& name, const Eigen::Vector3d& center) {

@@ -35,8 +35,8 @@ Result Stonewalk(const std::string& args) {
   const char* bin = std::getenv("STONEWALK_BIN");
   EXPECT_NE(bin, nullptr);
   const fs::path err_file = Scratch("stderr.txt");
-  const std::string command = std::string(bin) + " " + args + " 2>" + err_file.string() +
-                              " >/dev/null";
+  const std::string command =
+      std::string(bin) + " " + args + " 2>" + err_file.string() + " >/dev/null";
   const int raw = std::system(command.c_str());
   Result r;
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
@@ -70,7 +70,8 @@ TEST(Cli, HelpTellsTheCommands) {
 TEST(Cli, BadInputExitsTwoAndWritesNothing) {
   const fs::path bad_toml = WriteFile("typo.toml", "[walk]\nspeed = 0.6\nsetps = 4\n");
   const fs::path broken_toml = WriteFile("broken.toml", "[walk\nspeed = 0.6\n");
-  const fs::path negative = WriteFile("neg.toml", "[terrain]\nlength = { min = -0.2, max = 0.3 }\n");
+  const fs::path negative =
+      WriteFile("neg.toml", "[terrain]\nlength = { min = -0.2, max = 0.3 }\n");
   const fs::path wide_tol = WriteFile("tol.toml", "[terrain]\ntolerance = 0.4\n");
   const fs::path zero_steps = WriteFile("zero.toml", "[walk]\nsteps = 0\n");
   // The gait file walks at its own vd; another speed with reference = "gait" is an error.
@@ -120,8 +121,8 @@ TEST(Cli, BadInputLeavesAnEarlierRunAsItWas) {
 
 TEST(Cli, RunWritesTheWholeRunDirectory) {
   const fs::path out = Fresh("case3");
-  const Result r = Stonewalk("run case3 --seed 1 --steps 2 --no-video --no-report --out " +
-                             out.string());
+  const Result r =
+      Stonewalk("run case3 --seed 1 --steps 2 --no-video --no-report --out " + out.string());
   ASSERT_TRUE(r.status == 0 || r.status == 1) << r.err;
   for (const char* file : {"run.json", "scene.xml", "stones.json", "steps.csv", "trace.csv"}) {
     EXPECT_TRUE(fs::exists(out / file)) << file;
@@ -146,11 +147,13 @@ TEST(Cli, RunWritesTheWholeRunDirectory) {
 
 TEST(Cli, LibraryModeRefusesStepsOutsideTheLibrary) {
   // The shipped library spans 22-50 cm of step length; 15-60 cm is outside it.
-  const fs::path scenario = WriteFile("outside_library.toml",
-                                      "[walk]\nsteps = 5\n[terrain]\nlength = { min = 0.15, max = 0.60 }\n"
-                                      "[controller]\nreference = \"library\"\n");
+  const fs::path scenario =
+      WriteFile("outside_library.toml",
+                "[walk]\nsteps = 5\n[terrain]\nlength = { min = 0.15, max = 0.60 }\n"
+                "[controller]\nreference = \"library\"\n");
   const fs::path out = Fresh("outside_library_run");
-  const Result r = Stonewalk("run " + scenario.string() + " --no-video --no-report --out " + out.string());
+  const Result r =
+      Stonewalk("run " + scenario.string() + " --no-video --no-report --out " + out.string());
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_NE(r.err.find(scenario.string()), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("terrain.length"), std::string::npos) << r.err;
@@ -159,13 +162,17 @@ TEST(Cli, LibraryModeRefusesStepsOutsideTheLibrary) {
 }
 
 TEST(Cli, MalformedGaitLibraryIsExitTwoNamingFileAndKey) {
-  const fs::path library = WriteFile("broken_library.json", R"({"format": "stonewalk-gait-library-1",
+  const fs::path library =
+      WriteFile("broken_library.json", R"({"format": "stonewalk-gait-library-1",
     "step_lengths": [0.3, 0.4], "step_widths": [0.2, 0.3],
     "gaits": [{"format": "stonewalk-gait-1"}]})");
-  const fs::path scenario = WriteFile("broken_library.toml", "[walk]\nsteps = 5\n[controller]\nreference = \"library\"\n"
-                                                             "library = \"" + library.string() + "\"\n");
+  const fs::path scenario = WriteFile("broken_library.toml",
+                                      "[walk]\nsteps = 5\n[controller]\nreference = \"library\"\n"
+                                      "library = \"" +
+                                          library.string() + "\"\n");
   const fs::path out = Fresh("broken_library_run");
-  const Result r = Stonewalk("run " + scenario.string() + " --no-video --no-report --out " + out.string());
+  const Result r =
+      Stonewalk("run " + scenario.string() + " --no-video --no-report --out " + out.string());
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_NE(r.err.find(library.string()), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("gaits[0]"), std::string::npos) << r.err;
@@ -173,7 +180,8 @@ TEST(Cli, MalformedGaitLibraryIsExitTwoNamingFileAndKey) {
 }
 
 TEST(Cli, GaitLibraryConfigErrorsNameFileLineAndKey) {
-  const fs::path config = WriteFile("bad_library.toml", "[library]\nstep_lengths = [0.3, 0.2]\nstep_widths = [0.2, 0.3]\n");
+  const fs::path config = WriteFile(
+      "bad_library.toml", "[library]\nstep_lengths = [0.3, 0.2]\nstep_widths = [0.2, 0.3]\n");
   const fs::path out = Scratch("bad_library.json");
   fs::remove(out);
   const Result r = Stonewalk("gait library --config " + config.string() + " --out " + out.string());

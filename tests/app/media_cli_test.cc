@@ -30,7 +30,6 @@ using test::Scratch;
 using test::Shell;
 using test::Stonewalk;
 
-
 // One step of case1's stones, at a small video size.
 fs::path ShortRun(const fs::path& dir, const std::string& flags) {
   fs::create_directories(dir);

@@ -24,10 +24,9 @@ TEST(CareTest, ScalarCaseMatchesClosedForm) {
   // 2aP − P²b²/r + q = 0  ⇒  P = r(a + √(a² + b²q/r))/b².
   for (double a : {-1.5, 0.0, 2.0}) {
     const double b = 0.7, q = 3.0, r = 0.5;
-    const Eigen::MatrixXd P = SolveCare(Eigen::MatrixXd::Constant(1, 1, a),
-                                        Eigen::MatrixXd::Constant(1, 1, b),
-                                        Eigen::MatrixXd::Constant(1, 1, q),
-                                        Eigen::MatrixXd::Constant(1, 1, r));
+    const Eigen::MatrixXd P =
+        SolveCare(Eigen::MatrixXd::Constant(1, 1, a), Eigen::MatrixXd::Constant(1, 1, b),
+                  Eigen::MatrixXd::Constant(1, 1, q), Eigen::MatrixXd::Constant(1, 1, r));
     EXPECT_NEAR(P(0, 0), r * (a + std::sqrt(a * a + b * b * q / r)) / (b * b), 1e-12);
   }
 }
@@ -107,9 +106,9 @@ TEST(CareTest, ThrowsWithoutStabilisingSolution) {
   // Unstable uncontrollable mode.
   Eigen::Matrix2d F;
   F << 1, 0, 0, 2;
-  EXPECT_THROW(SolveCare(F, Eigen::Vector2d(0, 1), Eigen::Matrix2d::Identity(),
-                         Eigen::MatrixXd::Ones(1, 1)),
-               std::runtime_error);
+  EXPECT_THROW(
+      SolveCare(F, Eigen::Vector2d(0, 1), Eigen::Matrix2d::Identity(), Eigen::MatrixXd::Ones(1, 1)),
+      std::runtime_error);
   // Uncontrollable, unobservable mode on the imaginary axis.
   EXPECT_THROW(SolveCare(Eigen::MatrixXd::Zero(1, 1), Eigen::MatrixXd::Zero(1, 1),
                          Eigen::MatrixXd::Zero(1, 1), Eigen::MatrixXd::Ones(1, 1)),

@@ -46,8 +46,8 @@ TEST(ContactConstraintTest, WrenchOfForcesInsideTheSoleIsAdmissible) {
     Eigen::Vector3d cop = Eigen::Vector3d::Zero();
     double total = 0.0;
     for (int k = 0; k < 4; ++k) {
-      points.emplace_back(0.9 * params.cop_half_length * unit(rng), 0.9 * params.cop_half_width * unit(rng),
-                          0.0);
+      points.emplace_back(0.9 * params.cop_half_length * unit(rng),
+                          0.9 * params.cop_half_width * unit(rng), 0.0);
       forces.emplace_back(0.0, 0.0, weight(rng));
       cop += forces.back().z() * points.back();
       total += forces.back().z();

@@ -56,8 +56,9 @@ TEST(LipStepPlanner, NominalOffsetsMakeAPeriodicGait) {
   start.velocity = {0.4, 0.1};
   start.position = NominalDcmOffset(gait, f) - start.velocity / gait.omega();
   const Eigen::Vector2d end = DcmAfterStep(gait, start, Eigen::Vector2d::Zero(), f);
-  EXPECT_LT((end - NominalDcmOffset(gait, Eigen::Vector2d(gait.step_length, gait.step_width))).norm(),
-            1e-12);
+  EXPECT_LT(
+      (end - NominalDcmOffset(gait, Eigen::Vector2d(gait.step_length, gait.step_width))).norm(),
+      1e-12);
   // The average speed of that gait is the step length over the step period.
   EXPECT_NEAR(gait.step_length / (gait.single_support + gait.double_support), 0.6, 1e-3);
 }
@@ -65,10 +66,10 @@ TEST(LipStepPlanner, NominalOffsetsMakeAPeriodicGait) {
 TEST(LipStepPlanner, PlannedOffsetReachesTheNominalOffsetOfTheNextStep) {
   const LipGait gait;
   const Eigen::Vector2d f(0.40, 0.21);  // right stance, left foot next
-  ComState start;  // 1 cm and 0.4 cm off the state that needs no correction
+  ComState start;                       // 1 cm and 0.4 cm off the state that needs no correction
   start.velocity = {0.62, 0.15};
-  start.position = LiftoffDcmOffset(gait, f) + Eigen::Vector2d(0.01, -0.004) -
-                   start.velocity / gait.omega();
+  start.position =
+      LiftoffDcmOffset(gait, f) + Eigen::Vector2d(0.01, -0.004) - start.velocity / gait.omega();
   const Eigen::Vector2d u = PlanZmpOffset(gait, start, f);
   ASSERT_GT(u.norm(), 1e-3);
   ASSERT_LT(std::abs(u.x()), gait.zmp_limit.x());
@@ -100,7 +101,8 @@ TEST(LipStepPlanner, PredictionMatchesThePropagatedStep) {
   const double Ed = std::exp(gait.omega() * gait.double_support);
   for (const Eigen::Vector2d& u : {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(0.04, -0.02)}) {
     const Eigen::Vector2d b(0.01, 0.03);
-    EXPECT_LT((PredictStepEndDcm(gait, start, f, u, b) - (DcmAfterStep(gait, start, u, f) + Ed * b)).norm(),
+    EXPECT_LT((PredictStepEndDcm(gait, start, f, u, b) - (DcmAfterStep(gait, start, u, f) + Ed * b))
+                  .norm(),
               1e-12);
   }
   // The planner's offset is the one whose prediction is the next step's nominal offset.
@@ -110,8 +112,10 @@ TEST(LipStepPlanner, PredictionMatchesThePropagatedStep) {
   const Eigen::Vector2d u = PlanZmpOffset(gait, near, f, b);
   ASSERT_LT(std::abs(u.x()), gait.zmp_limit.x());
   ASSERT_LT(std::abs(u.y()), gait.zmp_limit.y());
-  EXPECT_LT((PredictStepEndDcm(gait, near, f, u, b) - NominalDcmOffset(gait, NominalNextStep(gait, f))).norm(),
-            1e-12);
+  EXPECT_LT(
+      (PredictStepEndDcm(gait, near, f, u, b) - NominalDcmOffset(gait, NominalNextStep(gait, f)))
+          .norm(),
+      1e-12);
 }
 
 // With a bias b every step (y mirrored with the stance), the offset NominalDcmOffset gives
@@ -125,7 +129,8 @@ TEST(LipStepPlanner, BiasedNominalOffsetsMakeAPeriodicGait) {
   start.position = NominalDcmOffset(gait, f, b) - start.velocity / gait.omega();
   const Eigen::Vector2d next_step(f.x(), -f.y());
   const Eigen::Vector2d end = PredictStepEndDcm(gait, start, f, Eigen::Vector2d::Zero(), b);
-  EXPECT_LT((end - NominalDcmOffset(gait, next_step, Eigen::Vector2d(b.x(), -b.y()))).norm(), 1e-12);
+  EXPECT_LT((end - NominalDcmOffset(gait, next_step, Eigen::Vector2d(b.x(), -b.y()))).norm(),
+            1e-12);
 }
 
 // PlanStep with one candidate is PlanZmpOffset. When the offset saturates, the duration it
@@ -150,7 +155,8 @@ TEST(LipStepPlanner, StepTimingTakesUpWhatTheSaturatedOffsetCannot) {
   const auto miss = [&](const StepPlan& plan) {
     LipGait g = gait;
     g.single_support = plan.single_support;
-    return (PredictStepEndDcm(g, start, f, plan.zmp_offset) - NominalDcmOffset(gait, next_step)).norm();
+    return (PredictStepEndDcm(g, start, f, plan.zmp_offset) - NominalDcmOffset(gait, next_step))
+        .norm();
   };
   const StepPlan nominal = PlanStep(gait, start, f, Eigen::Vector2d::Zero(), fixed, next_step);
   EXPECT_DOUBLE_EQ(std::abs(nominal.zmp_offset.x()), gait.zmp_limit.x());

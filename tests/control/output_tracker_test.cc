@@ -106,7 +106,8 @@ TEST(OutputTracker, VelocityOutputFollowsTheDesiredHipVelocityOfAStateBasedGait)
   dynamics.qacc_gain(0, 2) = -0.4;
   const OutputDynamics& out =
       tracker.Update(Domain::kSingleSupport, true, 0.0, 0.0, actual, qvel, dynamics);
-  const BezierValue v = Bezier(Eigen::MatrixXd(reference.domains[1].hip_velocity)).Evaluate((hip + 0.35) / span);
+  const BezierValue v =
+      Bezier(Eigen::MatrixXd(reference.domains[1].hip_velocity)).Evaluate((hip + 0.35) / span);
   EXPECT_NEAR(out.eta(0), hip_rate - v.value(0), 1e-12);
   EXPECT_NEAR(out.drift(0), hip_acc - v.first(0) * hip_rate / span, 1e-12);
   EXPECT_NEAR(out.A(0, 2), -0.4, 1e-15);
@@ -151,9 +152,8 @@ TEST(OutputTracker, PastTheEndTheOutputsGoOnAlongTheEndTangentsForTheOverrun) {
   const int n2 = actual.count;
   const double k = reference.hip_position_gain, hip_end = single.hip_path(7);
   // Halfway through the overrun (τ = 1.1): b(1) + 0.1 b′(1), rate b′(1)/T, no b″ term.
-  const OutputDynamics& over = tracker.Update(Domain::kSingleSupport, false,
-                                              duration * (1.0 + 0.5 * overrun), 0.0, actual,
-                                              qvel, dynamics);
+  const OutputDynamics& over = tracker.Update(
+      Domain::kSingleSupport, false, duration * (1.0 + 0.5 * overrun), 0.0, actual, qvel, dynamics);
   for (int i = 0; i < n2; ++i) {
     EXPECT_NEAR(over.desired(i), end.value(i) + 0.5 * overrun * end.first(i), 1e-12) << i;
     EXPECT_NEAR(over.eta(1 + n2 + i), -end.first(i) / duration, 1e-12) << i;

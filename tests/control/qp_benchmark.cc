@@ -72,10 +72,10 @@ void BM_QpTickSequencesWarm(benchmark::State& state) {
   SolveAll(state, problems, Start::kWarm);
 }
 
-BENCHMARK(BM_QpRandomInstancesCold)->Iterations(kInstances * kRepeats);
-BENCHMARK(BM_QpRandomInstancesWarmFromSameProblem)->Iterations(kInstances * kRepeats);
-BENCHMARK(BM_QpTickSequencesCold)->Iterations(kInstances * kRepeats);
-BENCHMARK(BM_QpTickSequencesWarm)->Iterations(kInstances * kRepeats);
+BENCHMARK(BM_QpRandomInstancesCold)->Iterations(kInstances* kRepeats);
+BENCHMARK(BM_QpRandomInstancesWarmFromSameProblem)->Iterations(kInstances* kRepeats);
+BENCHMARK(BM_QpTickSequencesCold)->Iterations(kInstances* kRepeats);
+BENCHMARK(BM_QpTickSequencesWarm)->Iterations(kInstances* kRepeats);
 
 }  // namespace
 }  // namespace stonewalk

@@ -1,5 +1,4 @@
 #include "control/step_barriers.h"
-#include "core/walking_terms.h"
 
 #include <gtest/gtest.h>
 
@@ -9,6 +8,8 @@
 #include <cstdio>
 #include <random>
 #include <stdexcept>
+
+#include "core/walking_terms.h"
 
 namespace stonewalk {
 namespace {

@@ -54,9 +54,22 @@ TEST(Csv, WriterRoundTripsNumbersExactlyEnough) {
 // with fprintf) and AsWritten is what a reader parses back, over random bit patterns
 // (normal, subnormal, huge, tiny) and the values a trace holds.
 TEST(Csv, WriterDigitsArePrintfsAndAsWrittenIsWhatTheReaderGets) {
-  std::vector<double> values = {0.0, -0.0, 1.0, -1.0, 0.001, 0.1, 0.5, 1e-5, 123456789.5,
-                                987654321.5, 1e21, 5e-324, 2.2250738585072014e-308,
-                                1.7976931348623157e308, 0.9999999995, 9.9999999950000004};
+  std::vector<double> values = {0.0,
+                                -0.0,
+                                1.0,
+                                -1.0,
+                                0.001,
+                                0.1,
+                                0.5,
+                                1e-5,
+                                123456789.5,
+                                987654321.5,
+                                1e21,
+                                5e-324,
+                                2.2250738585072014e-308,
+                                1.7976931348623157e308,
+                                0.9999999995,
+                                9.9999999950000004};
   std::mt19937_64 bits(12345);
   while (values.size() < 20000) {
     const std::uint64_t b = bits();
@@ -106,7 +119,8 @@ TEST(Csv, WriterOnAFullDiskThrowsWithTheSystemsReason) {
     w.close();
     FAIL() << "close() did not throw";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("cannot write /dev/full: "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("cannot write /dev/full: "), std::string::npos)
+        << e.what();
     EXPECT_NE(std::string(e.what()).find(std::strerror(ENOSPC)), std::string::npos) << e.what();
   }
 }

@@ -38,8 +38,7 @@ TEST(Scenario, BuiltinsMatchTheFilesUnderAssets) {
 }
 
 TEST(Scenario, PaperRangesOfTheBuiltinCases) {
-  const Scenario c1 = LoadScenario("case1"), c2 = LoadScenario("case2"),
-                 c3 = LoadScenario("case3");
+  const Scenario c1 = LoadScenario("case1"), c2 = LoadScenario("case2"), c3 = LoadScenario("case3");
   EXPECT_DOUBLE_EQ(c1.terrain.length.min, 0.22);
   EXPECT_DOUBLE_EQ(c1.terrain.length.max, 0.50);
   EXPECT_DOUBLE_EQ(c2.terrain.width.min, 0.12);
@@ -50,8 +49,8 @@ TEST(Scenario, PaperRangesOfTheBuiltinCases) {
 }
 
 TEST(Scenario, ExplicitTargetsSetTheStepCount) {
-  const Scenario s = ParseScenario("[terrain]\ntargets = [[0.22, 0.12], [0.5, 0.33], [0.3, 0.2]]\n",
-                                   "t.toml");
+  const Scenario s =
+      ParseScenario("[terrain]\ntargets = [[0.22, 0.12], [0.5, 0.33], [0.3, 0.2]]\n", "t.toml");
   ASSERT_EQ(s.terrain.targets.size(), 3u);
   EXPECT_EQ(s.walk.steps, 3);
   EXPECT_DOUBLE_EQ(s.terrain.targets[1][0], 0.5);
@@ -73,7 +72,8 @@ TEST(Scenario, ControllerReferenceIsPlannedUnlessGaitIsChosen) {
             ReferenceKind::kGait);
   EXPECT_EQ(ParseScenario("[controller]\nreference = \"planned\"\n", "a.toml").controller.reference,
             ReferenceKind::kPlanned);
-  for (const char* text : {"[controller]\nreference = \"hzd\"\n", "[controller]\nreference = 1\n"}) {
+  for (const char* text :
+       {"[controller]\nreference = \"hzd\"\n", "[controller]\nreference = 1\n"}) {
     const InputError e = ErrorOf(text);
     EXPECT_EQ(e.key(), "controller.reference") << text;
     EXPECT_EQ(e.line(), 2) << text;
@@ -85,7 +85,8 @@ TEST(Scenario, ControllerReferenceIsPlannedUnlessGaitIsChosen) {
   // planned reference with them.
   for (const std::string& name : BuiltinScenarioNames()) {
     const Scenario scenario = LoadScenario(name);
-    EXPECT_EQ(scenario.controller.reference, name == "flat" ? ReferenceKind::kLibrary : ReferenceKind::kPlanned)
+    EXPECT_EQ(scenario.controller.reference,
+              name == "flat" ? ReferenceKind::kLibrary : ReferenceKind::kPlanned)
         << name;
     EXPECT_EQ(scenario.controller.barriers, name != "flat") << name;
   }
@@ -107,9 +108,10 @@ TEST(Scenario, ControllerSwitchesAreBooleansAndTheLibraryNeedsItsReference) {
     EXPECT_EQ(e.key(), std::string("controller.") + key);
     EXPECT_EQ(e.line(), 2);
   }
-  EXPECT_EQ(ParseScenario("[controller]\nreference = \"library\"\nlibrary = \"l.json\"\n", "dir/a.toml")
-                .controller.library,
-            "dir/l.json");
+  EXPECT_EQ(
+      ParseScenario("[controller]\nreference = \"library\"\nlibrary = \"l.json\"\n", "dir/a.toml")
+          .controller.library,
+      "dir/l.json");
   const InputError e = ErrorOf("[controller]\nreference = \"gait\"\nlibrary = \"l.json\"\n");
   EXPECT_EQ(e.key(), "controller.library");
   EXPECT_EQ(e.line(), 3);
@@ -125,13 +127,14 @@ TEST(Scenario, LibraryAdditionsAreReadOnlyWithTheLibrary) {
   for (const char* key : {"phase_from_entry", "early_unload", "transition_blend"}) {
     // Each key flips its default.
     const bool value = std::string(key) != "phase_from_entry" ? false : true;
-    const std::string library = std::string("[controller]\nreference = \"library\"\n") + key + " = " +
-                                (value ? "true" : "false") + "\n";
+    const std::string library = std::string("[controller]\nreference = \"library\"\n") + key +
+                                " = " + (value ? "true" : "false") + "\n";
     const Scenario flipped = ParseScenario(library, "a.toml");
     EXPECT_EQ(flipped.controller.phase_from_entry, std::string(key) == "phase_from_entry");
     EXPECT_EQ(flipped.controller.early_unload, std::string(key) != "early_unload");
     EXPECT_EQ(flipped.controller.transition_blend, std::string(key) != "transition_blend");
-    const std::string gait = std::string("[controller]\nreference = \"gait\"\n") + key + " = false\n";
+    const std::string gait =
+        std::string("[controller]\nreference = \"gait\"\n") + key + " = false\n";
     const InputError e = ErrorOf(gait.c_str());
     EXPECT_EQ(e.key(), std::string("controller.") + key);
     EXPECT_EQ(e.line(), 3);
@@ -146,7 +149,8 @@ TEST(Scenario, ModelMismatchAndSensingKeys) {
   EXPECT_TRUE(plain.sensing.exact());
   const Scenario s = ParseScenario(
       "[model]\nmass_scale = 1.15\nfriction = 0.5\nspring_stiffness_scale = 0.7\n"
-      "torque_limit_scale = 0.8\n[sensing]\nlatency_ticks = 2\njoint_noise = 0.002\nimu_noise = 0.001\n",
+      "torque_limit_scale = 0.8\n[sensing]\nlatency_ticks = 2\njoint_noise = 0.002\nimu_noise = "
+      "0.001\n",
       "a.toml");
   EXPECT_EQ(s.model.mass_scale, 1.15);
   EXPECT_EQ(s.model.friction, 0.5);
@@ -179,11 +183,13 @@ TEST(Scenario, ControllerGaitFileIsReadFromTheScenarioDirectory) {
   const char* gait = "[controller]\nreference = \"gait\"\n";
   EXPECT_EQ(ParseScenario(std::string(gait) + "gait = \"g.json\"\n", "dir/a.toml").controller.gait,
             "dir/g.json");
-  EXPECT_EQ(ParseScenario(std::string(gait) + "gait = \"/abs/g.json\"\n", "dir/a.toml").controller.gait,
-            "/abs/g.json");
-  for (const std::string& text : {std::string(gait) + "gait = 3\n", std::string(gait) + "gait = \"\"\n",
-                                 std::string("[controller]\ngait = \"g.json\"\n"),
-                                 std::string("[controller]\nreference = \"planned\"\ngait = \"g.json\"\n")}) {
+  EXPECT_EQ(
+      ParseScenario(std::string(gait) + "gait = \"/abs/g.json\"\n", "dir/a.toml").controller.gait,
+      "/abs/g.json");
+  for (const std::string& text :
+       {std::string(gait) + "gait = 3\n", std::string(gait) + "gait = \"\"\n",
+        std::string("[controller]\ngait = \"g.json\"\n"),
+        std::string("[controller]\nreference = \"planned\"\ngait = \"g.json\"\n")}) {
     const InputError e = ErrorOf(text.c_str());
     EXPECT_EQ(e.key(), "controller.gait") << text;
     EXPECT_EQ(e.line(), text.find("reference") == std::string::npos ? 2 : 3) << text;

@@ -14,10 +14,9 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace stonewalk;
-  static const std::string path =
-      (std::filesystem::temp_directory_path() /
-       ("stonewalk_fuzz_" + std::to_string(getpid()) + ".csv"))
-          .string();
+  static const std::string path = (std::filesystem::temp_directory_path() /
+                                   ("stonewalk_fuzz_" + std::to_string(getpid()) + ".csv"))
+                                      .string();
   const std::string text(reinterpret_cast<const char*>(data), size);
   std::ofstream(path, std::ios::binary | std::ios::trunc) << text;
   try {

@@ -25,8 +25,7 @@ inline void Require(bool ok, const char* property, const std::string& detail = "
 }
 
 // Checks an InputError raised for `text` read as `file`.
-inline void CheckInputError(const InputError& e, const std::string& text,
-                            const std::string& file) {
+inline void CheckInputError(const InputError& e, const std::string& text, const std::string& file) {
   const std::string what = e.what();
   Require(what.find('\n') == std::string::npos, "message is one line", what);
   Require(what.size() < 2000, "message is bounded", what);

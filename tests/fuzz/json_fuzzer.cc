@@ -14,9 +14,9 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace stonewalk;
-  static const std::string base = (std::filesystem::temp_directory_path() /
-                                   ("stonewalk_fuzz_" + std::to_string(getpid())))
-                                      .string();
+  static const std::string base =
+      (std::filesystem::temp_directory_path() / ("stonewalk_fuzz_" + std::to_string(getpid())))
+          .string();
   static const std::string path = base + ".json", copy = base + ".copy.json";
   const std::string text(reinterpret_cast<const char*>(data), size);
   std::ofstream(path, std::ios::binary | std::ios::trunc) << text;

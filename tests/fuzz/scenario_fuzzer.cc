@@ -23,9 +23,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     fuzz::Require(finite_in(s.terrain.tolerance, 1e-4, 0.1), "tolerance in range");
     fuzz::Require(s.terrain.length.min <= s.terrain.length.max, "length range ordered");
     fuzz::Require(s.terrain.width.min <= s.terrain.width.max, "width range ordered");
-    fuzz::Require(s.terrain.targets.empty() ||
-                      static_cast<size_t>(s.walk.steps) == s.terrain.targets.size(),
-                  "targets set the steps");
+    fuzz::Require(
+        s.terrain.targets.empty() || static_cast<size_t>(s.walk.steps) == s.terrain.targets.size(),
+        "targets set the steps");
     for (const auto& t : s.terrain.targets) {
       fuzz::Require(std::isfinite(t[0]) && std::isfinite(t[1]), "targets finite");
     }

@@ -18,8 +18,9 @@ Eigen::VectorXd Defects(double t0, double h, F f, DF df, DDF ddf) {
   };
   Eigen::VectorXd out(4 * n);
   const double tm = t0 + 0.5 * h, t1 = t0 + h;
-  HermiteSimpsonDefects(h, sample(t0, f), sample(t0, df), sample(t0, ddf), sample(tm, f), sample(tm, df),
-                        sample(tm, ddf), sample(t1, f), sample(t1, df), sample(t1, ddf), out);
+  HermiteSimpsonDefects(h, sample(t0, f), sample(t0, df), sample(t0, ddf), sample(tm, f),
+                        sample(tm, df), sample(tm, ddf), sample(t1, f), sample(t1, df),
+                        sample(t1, ddf), out);
   return out;
 }
 
@@ -56,11 +57,14 @@ TEST(Collocation, AccelerationKinkSeesTheZigZagTheDefectsCannot) {
   // it was, and the kink is −3A/2.
   const double a = 40.0;
   Eigen::VectorXd plain(12), zigzag(12);
-  HermiteSimpsonDefects(h, at(t0, f), at(t0, df), at(t0, ddf), at(t0 + 0.5 * h, f), at(t0 + 0.5 * h, df),
-                        at(t0 + 0.5 * h, ddf), at(t0 + h, f), at(t0 + h, df), at(t0 + h, ddf), plain);
-  const Eigen::Vector3d up = Eigen::Vector3d::Constant(a), down = Eigen::Vector3d::Constant(-0.5 * a);
-  HermiteSimpsonDefects(h, at(t0, f), at(t0, df), at(t0, ddf) + up, at(t0 + 0.5 * h, f), at(t0 + 0.5 * h, df),
-                        at(t0 + 0.5 * h, ddf) + down, at(t0 + h, f), at(t0 + h, df), at(t0 + h, ddf) + up, zigzag);
+  HermiteSimpsonDefects(h, at(t0, f), at(t0, df), at(t0, ddf), at(t0 + 0.5 * h, f),
+                        at(t0 + 0.5 * h, df), at(t0 + 0.5 * h, ddf), at(t0 + h, f), at(t0 + h, df),
+                        at(t0 + h, ddf), plain);
+  const Eigen::Vector3d up = Eigen::Vector3d::Constant(a),
+                        down = Eigen::Vector3d::Constant(-0.5 * a);
+  HermiteSimpsonDefects(h, at(t0, f), at(t0, df), at(t0, ddf) + up, at(t0 + 0.5 * h, f),
+                        at(t0 + 0.5 * h, df), at(t0 + 0.5 * h, ddf) + down, at(t0 + h, f),
+                        at(t0 + h, df), at(t0 + h, ddf) + up, zigzag);
   EXPECT_LT((zigzag - plain).cwiseAbs().maxCoeff(), 1e-12);
   AccelerationKink(at(t0, ddf) + up, at(t0 + 0.5 * h, ddf) + down, at(t0 + h, ddf) + up, kink);
   EXPECT_NEAR(kink[1], -1.5 * a, 1e-12);

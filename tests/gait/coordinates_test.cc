@@ -84,7 +84,9 @@ TEST_F(GaitRobot, PlasticImpactStopsBothSolesAndLosesEnergy) {
   j << s.left_sole.jacobian, s.right_sole.jacobian;
   const ImpactResult impact = PlasticImpact(s.dynamics.M, j, s.qvel);
   EXPECT_LT((j * impact.qvel_plus).cwiseAbs().maxCoeff(), 1e-10);
-  EXPECT_LT((s.dynamics.M * (impact.qvel_plus - s.qvel) - j.transpose() * impact.impulse).cwiseAbs().maxCoeff(),
+  EXPECT_LT((s.dynamics.M * (impact.qvel_plus - s.qvel) - j.transpose() * impact.impulse)
+                .cwiseAbs()
+                .maxCoeff(),
             1e-9);
   const double before = 0.5 * s.qvel.dot(s.dynamics.M * s.qvel);
   const double after = 0.5 * impact.qvel_plus.dot(s.dynamics.M * impact.qvel_plus);
@@ -99,12 +101,12 @@ TEST_F(GaitRobot, OutputRatesAreTheTimeDerivativesOfTheOutputs) {
   const double dt = 1e-6;
   Eigen::VectorXd y, ydot, y_plus, y_minus, unused;
   const Coordinates plus = q_ + dt * rate_, minus = q_ - dt * rate_;
-  ActualOutputs(Domain::kSingleSupport, Foot::kLeft, leg, q_, rate_, robot.Evaluate(q_.data(), rate_.data()), &y,
-                &ydot);
-  ActualOutputs(Domain::kSingleSupport, Foot::kLeft, leg, plus, rate_, robot.Evaluate(plus.data(), rate_.data()),
-                &y_plus, &unused);
-  ActualOutputs(Domain::kSingleSupport, Foot::kLeft, leg, minus, rate_, robot.Evaluate(minus.data(), rate_.data()),
-                &y_minus, &unused);
+  ActualOutputs(Domain::kSingleSupport, Foot::kLeft, leg, q_, rate_,
+                robot.Evaluate(q_.data(), rate_.data()), &y, &ydot);
+  ActualOutputs(Domain::kSingleSupport, Foot::kLeft, leg, plus, rate_,
+                robot.Evaluate(plus.data(), rate_.data()), &y_plus, &unused);
+  ActualOutputs(Domain::kSingleSupport, Foot::kLeft, leg, minus, rate_,
+                robot.Evaluate(minus.data(), rate_.data()), &y_minus, &unused);
   EXPECT_EQ(y.size(), kSingleSupportOutputs);
   EXPECT_LT((ydot - (y_plus - y_minus) / (2 * dt)).cwiseAbs().maxCoeff(), 1e-7);
 }

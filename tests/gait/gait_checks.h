@@ -13,6 +13,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
@@ -20,7 +21,6 @@
 #include "model/joint_map.h"
 #include "model/model.h"
 #include "model/symmetry.h"
-#include <nlohmann/json.hpp>
 
 namespace stonewalk::test {
 
@@ -32,7 +32,7 @@ struct GaitTargets {
 
 // The bounds of models/durus/gait_config.toml that every node must keep.
 struct GaitBounds {
-  double torque = 250.0;           // [N·m]
+  double torque = 250.0;  // [N·m]
   double friction = 0.6;
   double cop_margin = 0.8;         // of the sole's half-sizes
   double yaw_moment = 0.05;        // [m]
@@ -42,11 +42,10 @@ struct GaitBounds {
 // The state a periodic gait must start from, given the state before its impact: the plastic
 // impact M (q̇⁺ − q̇⁻) = Jᵀ Λ with J q̇⁺ = 0 on both soles (`sole_jacobian` J, 12 × nv, and
 // `mass` M at q_minus), relabelled left <-> right and moved back by one step.
-inline std::pair<Eigen::VectorXd, Eigen::VectorXd> NextStepStart(const JointMap& map, const Eigen::MatrixXd& mass,
-                                                                 const Eigen::MatrixXd& sole_jacobian,
-                                                                 const Eigen::VectorXd& q_minus,
-                                                                 const Eigen::VectorXd& v_minus, double step_length,
-                                                                 double step_width) {
+inline std::pair<Eigen::VectorXd, Eigen::VectorXd> NextStepStart(
+    const JointMap& map, const Eigen::MatrixXd& mass, const Eigen::MatrixXd& sole_jacobian,
+    const Eigen::VectorXd& q_minus, const Eigen::VectorXd& v_minus, double step_length,
+    double step_width) {
   const Eigen::Index nv = mass.rows();
   Eigen::MatrixXd kkt = Eigen::MatrixXd::Zero(nv + 12, nv + 12);
   kkt << mass, -sole_jacobian.transpose(), sole_jacobian, Eigen::MatrixXd::Zero(12, 12);
@@ -181,7 +180,8 @@ class GaitChecks {
           if (lift_off && sole == 1) continue;  // ExpectTrailingSpringAtRestAtLiftOff
           const Eigen::Matrix<double, 6, 1> f = w.segment<6>(6 * sole);
           const double fz = f[2];
-          EXPECT_GE(fz, (ds && sole == 1 ? 0.0 : bounds.min_normal_force) - kTol) << "sole " << sole;
+          EXPECT_GE(fz, (ds && sole == 1 ? 0.0 : bounds.min_normal_force) - kTol)
+              << "sole " << sole;
           EXPECT_LE(std::abs(f[0]), bounds.friction * fz + kTol) << "sole " << sole;
           EXPECT_LE(std::abs(f[1]), bounds.friction * fz + kTol) << "sole " << sole;
           EXPECT_LE(std::abs(f[4]), cx * fz + kTol) << "sole " << sole;
@@ -208,7 +208,8 @@ class GaitChecks {
     Eigen::MatrixXd j(12, model_->nv);
     Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor> jp(3, model_->nv), jr(3, model_->nv);
     for (int foot = 0; foot < 2; ++foot) {
-      mj_jacSite(model_.get(), data_.get(), jp.data(), jr.data(), map_.sole_site[static_cast<size_t>(foot)]);
+      mj_jacSite(model_.get(), data_.get(), jp.data(), jr.data(),
+                 map_.sole_site[static_cast<size_t>(foot)]);
       j.middleRows<3>(6 * foot) = jp;
       j.middleRows<3>(6 * foot + 3) = jr;
     }
@@ -222,7 +223,8 @@ class GaitChecks {
     mj_kinematics(model_.get(), data_.get());
     const int site = map_.sole_site[static_cast<size_t>(foot)];
     if (rotation) {
-      *rotation = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(data_->site_xmat + 9 * site);
+      *rotation = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(data_->site_xmat +
+                                                                                 9 * site);
     }
     return Eigen::Map<const Eigen::Vector3d>(data_->site_xpos + 3 * site);
   }

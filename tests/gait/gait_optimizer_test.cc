@@ -9,8 +9,8 @@
 #include <cstdio>
 #include <thread>
 
-#include "gait_checks.h"
 #include "gait/gait_outputs.h"
+#include "gait_checks.h"
 #include "gait_files/gait_file.h"
 #include "model/model.h"
 #include "support/time_scale.h"
@@ -63,9 +63,9 @@ TEST(GaitOptimizer, CoarseMeshConvergesToAGaitThatPassesTheShippedFilesChecks) {
     SCOPED_TRACE("read back");
     const ModelPtr model = LoadModel(DefaultModelPath());
     const LegGeometry leg = ReadLegGeometry(model.get());
-    const GaitFile read = ParseGait(result.gait, "optimised gait", "",
-                                    {leg.foot_half_length, leg.foot_half_width}, model->nq,
-                                    model->nv);
+    const GaitFile read =
+        ParseGait(result.gait, "optimised gait", "", {leg.foot_half_length, leg.foot_half_width},
+                  model->nq, model->nv);
     EXPECT_EQ(read.step_length, result.gait["achieved"]["step_length"].get<double>());
     EXPECT_NEAR(read.step_length, targets.step_length, 1e-3);
     EXPECT_EQ(read.nodes[1].t.size(), result.gait["domains"]["ss"]["nodes"]["t"].size());

@@ -52,10 +52,12 @@ TEST_F(GaitProblemTest, SparseJacobianMatchesADirectionalCentralDifference) {
   const Eigen::VectorXd directional = (plus - minus) / (2 * eps);
   Eigen::VectorXd product = Eigen::VectorXd::Zero(p.num_constraints());
   for (int i = 0; i < p.num_nonzeros(); ++i) {
-    product[p.jacobian_rows()[static_cast<size_t>(i)]] += values[i] * d[p.jacobian_cols()[static_cast<size_t>(i)]];
+    product[p.jacobian_rows()[static_cast<size_t>(i)]] +=
+        values[i] * d[p.jacobian_cols()[static_cast<size_t>(i)]];
   }
   const double error = (product - directional).cwiseAbs().maxCoeff();
-  EXPECT_LT(error, 1e-5 * std::max(1.0, directional.cwiseAbs().maxCoeff())) << "max |Jd − Δg/2ε| = " << error;
+  EXPECT_LT(error, 1e-5 * std::max(1.0, directional.cwiseAbs().maxCoeff()))
+      << "max |Jd − Δg/2ε| = " << error;
 }
 
 TEST_F(GaitProblemTest, InitialGuessIsWithinBoundsAndCloseToPeriodic) {
@@ -98,7 +100,8 @@ TEST_F(GaitProblemTest, ObjectiveGradientMatchesCentralDifferences) {
     Eigen::VectorXd a = x, b = x;
     a[i] += h;
     b[i] -= h;
-    EXPECT_NEAR(grad[i], (p.Objective(a) - p.Objective(b)) / (2 * h), 1e-6 * std::max(1.0, std::abs(grad[i])));
+    EXPECT_NEAR(grad[i], (p.Objective(a) - p.Objective(b)) / (2 * h),
+                1e-6 * std::max(1.0, std::abs(grad[i])));
   }
 }
 
@@ -114,7 +117,8 @@ TEST(GaitProblemBounds, OrdinaryWalkBoundsFollowTheConfig) {
   config.bounds.joint_rate = 8.0;
   config.bounds.pelvis_vertical_rate = 0.3;
   const GaitProblem p(model.get(), config);
-  const double half_step = 0.5 * config.target.step_length, half_width = 0.5 * config.target.step_width;
+  const double half_step = 0.5 * config.target.step_length,
+               half_width = 0.5 * config.target.step_width;
   const int first = p.layout(Domain::kDoubleSupport).Node(0);
   const DomainLayout& ss = p.layout(Domain::kSingleSupport);
   const int last = ss.Node(ss.nodes - 1);

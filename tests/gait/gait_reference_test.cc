@@ -11,8 +11,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <functional>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -22,11 +22,11 @@
 #include "core/json_file.h"
 #include "gait/coordinates.h"
 #include "gait/gait_outputs.h"
+#include "gait_files/gait_file.h"
 #include "model/joint_map.h"
 #include "model/model.h"
-#include "model/symmetry.h"
-#include "gait_files/gait_file.h"
 #include "model/mujoco_adapter.h"
+#include "model/symmetry.h"
 #include "support/scratch.h"
 
 namespace stonewalk {
@@ -82,8 +82,8 @@ TEST_F(GaitReferenceTest, ControllerOutputsMatchTheOptimisersAtEveryNode) {
   int checked = 0;
   for (Domain domain : {Domain::kDoubleSupport, Domain::kSingleSupport}) {
     const auto d = static_cast<size_t>(domain);
-    const Domain gd = domain == Domain::kDoubleSupport ? Domain::kDoubleSupport
-                                                             : Domain::kSingleSupport;
+    const Domain gd =
+        domain == Domain::kDoubleSupport ? Domain::kDoubleSupport : Domain::kSingleSupport;
     const DomainReference& ref = gait.reference.domains[d];
     const Bezier curve(ref.alpha);
     const int n = OutputCount(domain);

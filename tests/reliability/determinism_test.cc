@@ -22,8 +22,8 @@ namespace fs = std::filesystem;
 const char* const kCompared[] = {"trace.csv", "steps.csv", "stones.json"};
 
 std::vector<std::string> RunArgs(const std::string& seed, const std::string& out) {
-  return {"run", "case3", "--seed", seed, "--steps", "1", "--no-video", "--no-report",
-          "--out", out};
+  return {"run", "case3",      "--seed",      seed,    "--steps",
+          "1",   "--no-video", "--no-report", "--out", out};
 }
 
 std::map<std::string, std::string> Hashes(const std::string& dir) {

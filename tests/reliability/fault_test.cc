@@ -28,10 +28,10 @@ class Faults : public ::testing::Test {
     root_ = ScratchDir("faults");
     const fs::path scenario = fs::path(root_) / "push.toml";
     std::ofstream(scenario) << "[walk]\nsteps = 2\n\n[[push]]\nt = " << kPushStart
-                            << "\nforce = [0, " << kPushForce << ", 0]\nduration = "
-                            << kPushDuration << "\n";
-    const Finished pushed = RunStonewalk({"run", scenario.string(), "--out", root_ + "/pushed",
-                                          "--no-video", "--no-report"});
+                            << "\nforce = [0, " << kPushForce
+                            << ", 0]\nduration = " << kPushDuration << "\n";
+    const Finished pushed = RunStonewalk(
+        {"run", scenario.string(), "--out", root_ + "/pushed", "--no-video", "--no-report"});
     pushed_status_ = pushed.status;
     const Finished calm = RunStonewalk(
         {"run", "flat", "--steps", "2", "--out", root_ + "/calm", "--no-video", "--no-report"});
@@ -103,7 +103,8 @@ TEST_F(Faults, JointLimitAndTippingAreEachReportedOnce) {
   // Reported once per step, however many ticks it lasts.
   std::set<std::string> seen;
   for (const auto& e : run["faults"]["events"]) {
-    const std::string key = e["kind"].get<std::string>() + "@" + std::to_string(e["step"].get<int>());
+    const std::string key =
+        e["kind"].get<std::string>() + "@" + std::to_string(e["step"].get<int>());
     EXPECT_TRUE(seen.insert(key).second) << "duplicate event " << key;
   }
 }

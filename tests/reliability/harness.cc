@@ -30,10 +30,10 @@ std::string StonewalkBinary() {
 Child Spawn(const std::vector<std::string>& args, const std::string& cwd) {
   static int serial = 0;
   Child child;
-  child.err_path = (fs::temp_directory_path() /
-                    ("stonewalk_reliab_err_" + std::to_string(getpid()) + "_" +
-                     std::to_string(serial++) + ".txt"))
-                       .string();
+  child.err_path =
+      (fs::temp_directory_path() / ("stonewalk_reliab_err_" + std::to_string(getpid()) + "_" +
+                                    std::to_string(serial++) + ".txt"))
+          .string();
   const std::string bin = StonewalkBinary();
   std::vector<std::string> argv_storage = {bin};
   argv_storage.insert(argv_storage.end(), args.begin(), args.end());

@@ -24,10 +24,10 @@ struct Child {
 Child Spawn(const std::vector<std::string>& args, const std::string& cwd = "");
 
 struct Finished {
-  int status = -1;      // exit status, or -1 when the child did not exit normally
-  int signal = 0;       // the signal that killed it, if any
-  std::string err;      // its stderr
-  double seconds = 0;   // from the call of Wait to the child's end
+  int status = -1;     // exit status, or -1 when the child did not exit normally
+  int signal = 0;      // the signal that killed it, if any
+  std::string err;     // its stderr
+  double seconds = 0;  // from the call of Wait to the child's end
 };
 
 // Waits for the child; kills it (SIGKILL) after `timeout_s` times TimeScale() and

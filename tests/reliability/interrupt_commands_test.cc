@@ -107,8 +107,8 @@ TEST_F(InterruptCommands, SnapshotKeepsTheEarlierSnapshots) {
   // Enough frames to take seconds.
   std::string times = "0";
   for (int i = 1; i <= 80; ++i) times += "," + std::to_string(i * 0.02);
-  const std::vector<std::string> args = {"snapshot", run_,     "--out",   out,     "--times",
-                                         times,      "--width", "1280", "--height", "720"};
+  const std::vector<std::string> args = {"snapshot", run_,      "--out", out,        "--times",
+                                         times,      "--width", "1280",  "--height", "720"};
   for (const int signal : {SIGINT, SIGTERM}) {
     SCOPED_TRACE(signal);
     InterruptWhenWorking(args, ReportedFrames, 0.1, signal, root_ + "/snapshots");
@@ -164,8 +164,8 @@ TEST_F(InterruptCommands, BenchStopsItsDemoChild) {
     }
     return false;
   };
-  InterruptWhenWorking({"bench", "--only", "demo", "--json", dir + "/bench.json"},
-                       demo_simulating, 0.5, SIGINT, dir);
+  InterruptWhenWorking({"bench", "--only", "demo", "--json", dir + "/bench.json"}, demo_simulating,
+                       0.5, SIGINT, dir);
   EXPECT_TRUE(fs::is_empty(dir));
   EXPECT_FALSE(fs::exists(BenchScratch(bench_pid)));
   ASSERT_GT(demo_pid, 0);

@@ -24,8 +24,8 @@ namespace fs = std::filesystem;
 void InterruptAndCheck(int signal_number, const std::string& name) {
   const std::string root = ScratchDir(name);
   const std::string out = (fs::path(root) / "run").string();
-  const Finished first = RunStonewalk(
-      {"run", "flat", "--steps", "1", "--no-video", "--no-report", "--out", out});
+  const Finished first =
+      RunStonewalk({"run", "flat", "--steps", "1", "--no-video", "--no-report", "--out", out});
   ASSERT_TRUE(first.status == 0 || first.status == 1) << first.err;
   const std::vector<std::string> before = Fingerprint(out);
 
@@ -60,8 +60,8 @@ TEST(Interrupt, SigtermKeepsTheEarlierRun) { InterruptAndCheck(SIGTERM, "sigterm
 TEST(Interrupt, SigkillLeavesTheEarlierRunAndTheNextRunCleansUp) {
   const std::string root = ScratchDir("sigkill");
   const std::string out = (fs::path(root) / "run").string();
-  const std::vector<std::string> quick = {"run", "flat", "--steps", "1", "--no-video",
-                                          "--no-report", "--out", out};
+  const std::vector<std::string> quick = {"run",        "flat",        "--steps", "1",
+                                          "--no-video", "--no-report", "--out",   out};
   ASSERT_LE(RunStonewalk(quick).status, 1);
   const std::vector<std::string> before = Fingerprint(out);
 

@@ -20,7 +20,7 @@ namespace stonewalk::reliability {
 namespace {
 namespace fs = std::filesystem;
 
-constexpr double kInjectAt = 0.3;        // [s]
+constexpr double kInjectAt = 0.3;         // [s]
 constexpr double kControlPeriod = 0.001;  // [s]
 
 std::string InjectionScenario(const std::string& dir, const std::string& name,
@@ -37,8 +37,8 @@ class NonFiniteState : public ::testing::Test {
     root_ = ScratchDir("non_finite");
     nan_ = RunStonewalk({"run", InjectionScenario(root_, "nan", "nan"), "--out", root_ + "/nan"});
     fs::create_directory(root_ + "/cwd");
-    huge_ = RunStonewalk({"run", InjectionScenario(root_, "huge", "1e12"), "--out",
-                          root_ + "/huge", "--no-video", "--no-report"},
+    huge_ = RunStonewalk({"run", InjectionScenario(root_, "huge", "1e12"), "--out", root_ + "/huge",
+                          "--no-video", "--no-report"},
                          120, root_ + "/cwd");
   }
   static void TearDownTestSuite() { fs::remove_all(root_); }
@@ -111,7 +111,8 @@ TEST_F(NonFiniteState, NanVelocityEndsTheRunWithItsTimeAndStep) {
 TEST_F(NonFiniteState, MujocoResetOfAHugeVelocityIsCaughtNotContinued) {
   EXPECT_EQ(huge_.status, 1) << huge_.err;
   const nlohmann::json run = ReadJson(root_ + "/huge/run.json");
-  const nlohmann::json fault = ExpectInjectedFault(run, "MuJoCo reset the simulation: bad qvel at 6");
+  const nlohmann::json fault =
+      ExpectInjectedFault(run, "MuJoCo reset the simulation: bad qvel at 6");
   ASSERT_FALSE(fault.is_null());
   // Not restarted from MuJoCo's reset state at time 0: the run's time is the fault's
   // and the trace's time only grows.
@@ -136,8 +137,7 @@ TEST_F(NonFiniteState, InjectionOutsideTheModelIsBadInput) {
   const Finished r = RunStonewalk({"run", InjectionScenario(root_, "outside", "nan", 23), "--out",
                                    out, "--no-video", "--no-report"});
   EXPECT_EQ(r.status, 2) << r.err;
-  EXPECT_NE(r.err.find("outside.toml: inject: qvel index 23 is outside 0..22"),
-            std::string::npos)
+  EXPECT_NE(r.err.find("outside.toml: inject: qvel index 23 is outside 0..22"), std::string::npos)
       << r.err;
   EXPECT_FALSE(fs::exists(out));
   EXPECT_EQ(CountLines(r.err), 1) << r.err;

@@ -13,8 +13,8 @@
 #include "render/frame_renderer.h"
 #include "render/replay.h"
 #include "render/run_files.h"
-#include "tests/render/render_fixture.h"
 #include "support/scratch.h"
+#include "tests/render/render_fixture.h"
 
 namespace stonewalk {
 namespace {

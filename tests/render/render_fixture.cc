@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/json_file.h"
+#include "core/walking_terms.h"
 #include "model/model.h"
 #include "model/scene.h"
 #include "run_files/run_json.h"
@@ -18,7 +19,6 @@
 #include "run_files/trace_csv.h"
 #include "terrain/course.h"
 #include "terrain/stones_mjcf.h"
-#include "core/walking_terms.h"
 
 namespace stonewalk::testing {
 namespace {

@@ -18,7 +18,8 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(VideoQuality, DecodedFramesMatchTheRenderedOnes) {
-  const fs::path dir = fs::temp_directory_path() / ("stonewalk-video-quality-" + std::to_string(getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("stonewalk-video-quality-" + std::to_string(getpid()));
   fs::remove_all(dir);
   testing::FixtureSpec spec;
   spec.duration = 2.0;
@@ -43,7 +44,8 @@ TEST(VideoQuality, DecodedFramesMatchTheRenderedOnes) {
   int decoded = 0;
   for (cv::Mat frame; capture.read(frame); ++decoded) {
     ASSERT_LT(decoded, summary.frames);
-    const FrameComparison c = CompareImages(frame, rendered[static_cast<size_t>(decoded)], thresholds);
+    const FrameComparison c =
+        CompareImages(frame, rendered[static_cast<size_t>(decoded)], thresholds);
     lowest = std::min(lowest, c.ssim);
     EXPECT_GE(c.ssim, 0.97) << "frame " << decoded;
   }

@@ -190,11 +190,13 @@ cv::Size DarkExtentAtTheMiddle(const cv::Mat& image, const cv::Rect2d& frame) {
                                  cv::Point(static_cast<int>(centre.x + 0.4 * frame.width),
                                            static_cast<int>(centre.y + 20))) &
                         cv::Rect(0, 0, image.cols, image.rows);
-  std::vector<bool> rows(static_cast<size_t>(band.height), false), cols(static_cast<size_t>(band.width), false);
+  std::vector<bool> rows(static_cast<size_t>(band.height), false),
+      cols(static_cast<size_t>(band.width), false);
   for (int r = 0; r < band.height; ++r) {
     for (int c = 0; c < band.width; ++c) {
       const cv::Vec3b px = image.at<cv::Vec3b>(band.y + r, band.x + c);
-      if (px[0] < 90 && px[1] < 90 && px[2] < 90) rows[static_cast<size_t>(r)] = cols[static_cast<size_t>(c)] = true;
+      if (px[0] < 90 && px[1] < 90 && px[2] < 90)
+        rows[static_cast<size_t>(r)] = cols[static_cast<size_t>(c)] = true;
     }
   }
   return {static_cast<int>(std::count(cols.begin(), cols.end(), true)),

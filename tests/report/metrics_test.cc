@@ -11,8 +11,8 @@
 #include <limits>
 #include <numeric>
 
-#include "report/run_data.h"
 #include "core/statistics.h"
+#include "report/run_data.h"
 #include "synthetic_run.h"
 
 namespace stonewalk {

@@ -7,13 +7,13 @@
 #include <sstream>
 
 #include "core/json_file.h"
+#include "core/walking_terms.h"
 #include "run_files/run_json.h"
 #include "run_files/run_paths.h"
 #include "run_files/steps_csv.h"
 #include "run_files/stones_json.h"
 #include "run_files/timing_csv.h"
 #include "run_files/trace_csv.h"
-#include "core/walking_terms.h"
 
 namespace stonewalk::testing {
 namespace {
@@ -60,9 +60,8 @@ Pose PoseAt(double t) {
 }
 
 // run.json with the fields the report reads.
-run_files::RunJsonFields RunFields(const std::string& status, const std::string& scenario,
-                                   int seed, const run_files::RunCounts& counts,
-                                   double simulate_wall_s) {
+run_files::RunJsonFields RunFields(const std::string& status, const std::string& scenario, int seed,
+                                   const run_files::RunCounts& counts, double simulate_wall_s) {
   run_files::RunJsonFields fields;
   fields.status = status;
   fields.scenario = scenario;

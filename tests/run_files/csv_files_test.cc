@@ -86,9 +86,9 @@ class CsvFilesTest : public ::testing::Test {
 TEST_F(CsvFilesTest, TraceColumnsAreTheDocumentedOrder) {
   const std::vector<std::string> columns = TraceColumns({2, 1, 1});
   const std::vector<std::string> expected = {
-      "t",  "domain", "stance", "tau", "qpos0", "qpos1", "qvel0", "ctrl0", "h1", "h2", "h3",
-      "h4", "B1",     "B2",     "B3",  "B4",    "V",     "delta", "delta_gamma", "qp_status",
-      "qp_us"};
+      "t",     "domain", "stance", "tau",   "qpos0",       "qpos1",     "qvel0",
+      "ctrl0", "h1",     "h2",     "h3",    "h4",          "B1",        "B2",
+      "B3",    "B4",     "V",      "delta", "delta_gamma", "qp_status", "qp_us"};
   EXPECT_EQ(columns, expected);
 }
 
@@ -146,8 +146,9 @@ TEST_F(CsvFilesTest, MalformedTraceNamesFileLineAndColumn) {
   const auto read = [&] { ReadTraceCsv(File("trace.csv")); };
 
   write();
-  std::string header = "t,domain,stance,tau,qpos0,qpos1,qpos2,qvel0,qvel1,ctrl0,h1,h2,hx,h4,B1,"
-                       "B2,B3,B4,V,delta,delta_gamma,qp_status,qp_us";
+  std::string header =
+      "t,domain,stance,tau,qpos0,qpos1,qpos2,qvel0,qvel1,ctrl0,h1,h2,hx,h4,B1,"
+      "B2,B3,B4,V,delta,delta_gamma,qp_status,qp_us";
   ReplaceLine(File("trace.csv"), 1, header);
   InputError error = ErrorOf(read);
   EXPECT_EQ(error.file(), File("trace.csv"));
@@ -155,15 +156,17 @@ TEST_F(CsvFilesTest, MalformedTraceNamesFileLineAndColumn) {
   EXPECT_EQ(error.key(), "h3");
 
   write();
-  ReplaceLine(File("trace.csv"), 3, "0.002,ss,left,0.5,0.25,abc,-4.5,inf,7,40,0.01,-0.002,nan,"
-                                    "0,1,2,3,4,0.75,0.001,0,infeasible,nan");
+  ReplaceLine(File("trace.csv"), 3,
+              "0.002,ss,left,0.5,0.25,abc,-4.5,inf,7,40,0.01,-0.002,nan,"
+              "0,1,2,3,4,0.75,0.001,0,infeasible,nan");
   error = ErrorOf(read);
   EXPECT_EQ(error.line(), 3);
   EXPECT_EQ(error.key(), "qpos1");
 
   write();
-  ReplaceLine(File("trace.csv"), 2, "0.001,xx,right,nan,0.125,-1.5,3e-07,1,-0.0625,-12.5,0.01,"
-                                    "-0.002,nan,0,1,2,3,4,0.75,nan,0,none,nan");
+  ReplaceLine(File("trace.csv"), 2,
+              "0.001,xx,right,nan,0.125,-1.5,3e-07,1,-0.0625,-12.5,0.01,"
+              "-0.002,nan,0,1,2,3,4,0.75,nan,0,none,nan");
   error = ErrorOf(read);
   EXPECT_EQ(error.line(), 2);
   EXPECT_EQ(error.key(), "domain");
@@ -171,8 +174,9 @@ TEST_F(CsvFilesTest, MalformedTraceNamesFileLineAndColumn) {
       << error.what();
 
   write();
-  ReplaceLine(File("trace.csv"), 3, "0.0005,ss,left,0.5,0.25,2.75,-4.5,inf,7,40,0.01,-0.002,"
-                                    "nan,0,1,2,3,4,0.75,0.001,0,infeasible,nan");
+  ReplaceLine(File("trace.csv"), 3,
+              "0.0005,ss,left,0.5,0.25,2.75,-4.5,inf,7,40,0.01,-0.002,"
+              "nan,0,1,2,3,4,0.75,0.001,0,infeasible,nan");
   error = ErrorOf(read);
   EXPECT_EQ(error.line(), 3);
   EXPECT_EQ(error.key(), "t");

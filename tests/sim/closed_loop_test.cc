@@ -19,8 +19,8 @@
 #include "control/virtual_constraints.h"
 #include "model/joint_map.h"
 #include "model/model.h"
-#include "sim/clf_qp_controller.h"
 #include "model/mujoco_adapter.h"
+#include "sim/clf_qp_controller.h"
 #include "weight_shift_loop.h"
 
 namespace stonewalk {
@@ -68,7 +68,8 @@ TEST(ClosedLoop, StandsShiftsWeightAndLiftsAFootWithClfQp) {
   const double end_time = 5.0;
 
   int failures = 0, ticks = 0, touchdowns = 0;
-  double max_torque = 0.0, max_torque_excess = 0.0, v_start = -1.0, v_peak = 0.0, v_end = 0.0, time_up = 0.0;
+  double max_torque = 0.0, max_torque_excess = 0.0, v_start = -1.0, v_peak = 0.0, v_end = 0.0,
+         time_up = 0.0;
   double min_pelvis = 1e9, max_left_tilt = 0.0, max_left_slip = 0.0, liftoff_time = -1.0;
   double late_v_max = 0.0;  // largest V over the last second
   bool up = true;
@@ -89,8 +90,8 @@ TEST(ClosedLoop, StandsShiftsWeightAndLiftsAFootWithClfQp) {
     const double pelvis_z = d->xpos[3 * map.pelvis_body + 2];
     min_pelvis = std::min(min_pelvis, pelvis_z);
     max_left_tilt = std::max(max_left_tilt, SoleTilt(d, left_site));
-    max_left_slip = std::max(
-        max_left_slip, (SolePosition(d, left_site) - left_start).head<2>().norm());
+    max_left_slip =
+        std::max(max_left_slip, (SolePosition(d, left_site) - left_start).head<2>().norm());
     if (pelvis_z < 0.8 || !OnlyFeetTouch(m, d, left_foot, right_foot)) {
       up = false;
       break;
@@ -108,7 +109,9 @@ TEST(ClosedLoop, StandsShiftsWeightAndLiftsAFootWithClfQp) {
       " slip max %.2f mm, min pelvis height %.3f m\n",
       time_up, end_time, ticks, failures, max_torque, liftoff_time, touchdowns, v_start, v_peak,
       v_end, late_v_max,
-      loop.controller().output_dynamics()->eta.segment(1, OutputCount(Domain::kSingleSupport))
+      loop.controller()
+          .output_dynamics()
+          ->eta.segment(1, OutputCount(Domain::kSingleSupport))
           .cwiseAbs()
           .maxCoeff(),
       1e3 * lift, right_force, max_left_tilt, 1e3 * max_left_slip, min_pelvis);
@@ -171,8 +174,8 @@ struct SingleSupportState {
     return single_support->Solve(state.dynamics, jacobian, jdot_qdot);
   }
   static const OutputDynamics& Track(const VirtualConstraints& constraints, const RobotState& state,
-                                     const ConstrainedDynamicsResult& dynamics, ActualOutputs* actual,
-                                     OutputTracker* tracker) {
+                                     const ConstrainedDynamicsResult& dynamics,
+                                     ActualOutputs* actual, OutputTracker* tracker) {
     constraints.Evaluate(state, Domain::kSingleSupport, Foot::kLeft, actual);
     return tracker->Update(Domain::kSingleSupport, true, state.time, 2.0, *actual, state.qvel,
                            dynamics);
@@ -200,8 +203,7 @@ TEST(ClfEcbfQp, BarrierClfAndContactRowsHoldAtTheQpSolution) {
 
   const Eigen::Matrix3d to_swing = SwingCoordinateMatrix(0.0, false);
   SwingKinematics swing(m->nu);
-  ComputeSwingKinematics(state.left_sole, state.right_sole, to_swing, state.qvel, dynamics,
-                         &swing);
+  ComputeSwingKinematics(state.left_sole, state.right_sole, to_swing, state.qvel, dynamics, &swing);
   StepWindow window;  // the nominal step ahead of the stance foot
   const StepBarriers barriers(window, SwingStart{swing.p.x(), swing.p.y()});
 
@@ -274,8 +276,8 @@ TEST(ClfEcbfQp, EcbfRowsBrakeASwingSoleHeadingForItsWindowEdge) {
   const BarrierCircle& o3 = barriers.circle(2);
   const double lf = 0.5 * (barriers.window().length_min + barriers.window().length_max);
   const double reach = o3.radius - h3;
-  swing.p = Eigen::Vector3d(lf, o3.center.y() + std::sqrt(reach * reach - std::pow(lf - o3.center.x(), 2)),
-                            0.02);
+  swing.p = Eigen::Vector3d(
+      lf, o3.center.y() + std::sqrt(reach * reach - std::pow(lf - o3.center.x(), 2)), 0.02);
   const StepBarrierValues at = barriers.Evaluate(swing.p);
   ASSERT_NEAR(at[2].value, h3, 1e-9);
   swing.p_dot = -speed * at[2].gradient.normalized();
@@ -310,10 +312,12 @@ TEST(ClfEcbfQp, EcbfRowsBrakeASwingSoleHeadingForItsWindowEdge) {
   EXPECT_GE(kept.delta_gamma, ecbf.gamma - ecbf.gamma_max - 1e-9);
   EXPECT_LE(kept.delta_gamma, ecbf.gamma + 1e-9);
   const double gamma = ecbf.gamma - kept.delta_gamma;
-  std::printf("h3 = %.3f m, B3 = %.3f m/s: Ḃ3 + γB3 = %.2f m/s² without the rows, %.2g with"
-              " them (δγ = %.2f /s, %d active)\n",
-              at[2].value, at[2].gradient.dot(swing.p_dot) + ecbf.beta * at[2].value, condition(2, free_u, ecbf.gamma),
-              condition(2, kept.u, gamma), kept.delta_gamma, kept.barriers_active);
+  std::printf(
+      "h3 = %.3f m, B3 = %.3f m/s: Ḃ3 + γB3 = %.2f m/s² without the rows, %.2g with"
+      " them (δγ = %.2f /s, %d active)\n",
+      at[2].value, at[2].gradient.dot(swing.p_dot) + ecbf.beta * at[2].value,
+      condition(2, free_u, ecbf.gamma), condition(2, kept.u, gamma), kept.delta_gamma,
+      kept.barriers_active);
   for (size_t i = 0; i < 4; ++i) {
     EXPECT_GE(condition(i, kept.u, gamma), -1e-6) << "Ḃ + γB of h" << i + 1;
   }
@@ -387,7 +391,8 @@ TEST(ClfEcbfQp, TrackedCentreOfPressureIsWhereTheSoleWrenchActs) {
   EXPECT_EQ(released.A.row(1 + kStanceKnee), outputs.A.row(1 + kStanceKnee));
 
   ClfEcbfQp qp(m->nu);
-  for (const Eigen::Vector2d& target : {Eigen::Vector2d(0.03, -0.01), Eigen::Vector2d(-0.04, 0.015)}) {
+  for (const Eigen::Vector2d& target :
+       {Eigen::Vector2d(0.03, -0.01), Eigen::Vector2d(-0.04, 0.015)}) {
     QpContacts contacts;
     contacts.feet = 1;
     contacts.rotation[0] = state.left_sole.rotation;
@@ -436,8 +441,8 @@ TEST(ClfEcbfQp, TrackedCentreOfPressureInDoubleSupportIsWhereBothSolesWrenchesAc
 
   ClfEcbfQp qp(m->nu);
   const Eigen::Vector3d left = state.left_sole.position, right = state.right_sole.position;
-  for (const Eigen::Vector2d& at : {Eigen::Vector2d(0.4, 0.02), Eigen::Vector2d(0.5, -0.03),
-                                    Eigen::Vector2d(0.6, 0.0)}) {
+  for (const Eigen::Vector2d& at :
+       {Eigen::Vector2d(0.4, 0.02), Eigen::Vector2d(0.5, -0.03), Eigen::Vector2d(0.6, 0.0)}) {
     // at: the share of the way from the left sole to the right, and a forward offset [m]
     const double share = at.x();
     const Eigen::Vector3d target =
@@ -525,10 +530,9 @@ TEST(VirtualConstraints, OutputJacobianAndJdotQdotMatchFiniteDifferences) {
     EXPECT_NEAR(at.hip_jacobian.dot(v), (hip_plus - minus.hip_position) / (2 * step), 1e-6);
     const Eigen::VectorXd numeric_jdot = (rate_plus - rate_minus) / (2 * step);
     const double jdot_scale = std::max(1.0, numeric_jdot.cwiseAbs().maxCoeff());
-    worst_jdot = std::max(worst_jdot, (at.jdot_qdot.head(at.count) - numeric_jdot)
-                                              .cwiseAbs()
-                                              .maxCoeff() /
-                                          jdot_scale);
+    worst_jdot =
+        std::max(worst_jdot,
+                 (at.jdot_qdot.head(at.count) - numeric_jdot).cwiseAbs().maxCoeff() / jdot_scale);
   }
   std::printf("virtual constraints: worst J q̇ error %.3g, worst J̇q̇ error %.3g (relative)\n",
               worst_jacobian, worst_jdot);
@@ -563,10 +567,9 @@ TEST(VirtualConstraints, RightStanceOutputsEqualMirroredLeftStanceOutputs) {
     if (j >= kLeftHipYaw && j < kRightHipYaw) image = static_cast<Joint>(j + kLegJointCount);
     if (j >= kRightHipYaw) image = static_cast<Joint>(j - kLegJointCount);
     const std::string name = kJointNames[static_cast<size_t>(j)];
-    const double sign = name.find("roll") != std::string::npos ||
-                                name.find("yaw") != std::string::npos
-                            ? -1.0
-                            : 1.0;
+    const double sign =
+        name.find("roll") != std::string::npos || name.find("yaw") != std::string::npos ? -1.0
+                                                                                        : 1.0;
     mirrored(map.qpos[static_cast<size_t>(image)]) = sign * q(map.qpos[static_cast<size_t>(joint)]);
   }
   mirrored(1) = -q(1);

@@ -1,7 +1,7 @@
 // The walking controller (sim/walking_controller.h) with its default, planned reference
 // in the run loop on the built-in `flat` course (whose own [controller] picks the gait:
-// tests/sim/gait_walk_test.cc), from the run's own files: gait initiation from standing on the platform
-// under the CLF-ECBF-QP lifts the left foot and lands it inside the window of stone 0; a
+// tests/sim/gait_walk_test.cc), from the run's own files: gait initiation from standing on the
+// platform under the CLF-ECBF-QP lifts the left foot and lands it inside the window of stone 0; a
 // two-step walk completes inside its windows with no QP failure; a 20-step walk keeps the
 // nominal gait's speed, step length and width and settles into a limit cycle;
 // a controller whose
@@ -22,11 +22,11 @@
 #include "core/json_file.h"
 #include "core/scenario.h"
 #include "model/model.h"
+#include "run_checks.h"
 #include "run_files/steps_csv.h"
 #include "run_files/trace_csv.h"
 #include "sim/run_loop.h"
 #include "sim/walking_controller.h"
-#include "run_checks.h"
 #include "support/scratch.h"
 
 namespace stonewalk {
@@ -79,16 +79,16 @@ TEST(WalkingController, StartsFromStandingAndLandsStepZeroInsideItsWindow) {
     v_max = std::max(v_max, trace.V[i]);
     min_pelvis = std::min(min_pelvis, trace.qpos_row(i)[2]);
   }
-  ASSERT_LT(liftoff, trace.rows()) << "the left foot never unloaded; run "
-                                   << outcome.summary.dump();
+  ASSERT_LT(liftoff, trace.rows())
+      << "the left foot never unloaded; run " << outcome.summary.dump();
   const double t_liftoff = trace.t[liftoff];
   const double length_error = steps[0].length_error;
   const double width_error = steps[0].width_error;
-  std::printf("start sequence: lift-off of the left foot at %.3f s, touchdown at %.3f s with"
-              " length error %+.1f mm, width error %+.1f mm; before it V max %.3g, QP failures"
-              " %d, min pelvis height %.3f m\n",
-              t_liftoff, t_touchdown, 1e3 * length_error, 1e3 * width_error, v_max, failures,
-              min_pelvis);
+  std::printf(
+      "start sequence: lift-off of the left foot at %.3f s, touchdown at %.3f s with"
+      " length error %+.1f mm, width error %+.1f mm; before it V max %.3g, QP failures"
+      " %d, min pelvis height %.3f m\n",
+      t_liftoff, t_touchdown, 1e3 * length_error, 1e3 * width_error, v_max, failures, min_pelvis);
   EXPECT_EQ(failures, 0);
   // The guard fires during the shift, not at once (the robot stood first).
   EXPECT_GT(t_liftoff, 0.3 * shift_time);

@@ -4,6 +4,8 @@
 // tolerance, since a blend of two orbits is not itself an orbit) whose outputs are
 // continuous from ds into ss; a step outside the grid and a malformed file are refused
 // with messages that name what is wrong.
+#include "gait_files/gait_library.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -12,13 +14,12 @@
 #include <string>
 
 #include "control/bezier.h"
-#include "gait/gait_checks.h"
 #include "core/error.h"
 #include "core/json_file.h"
+#include "gait/gait_checks.h"
 #include "model/joint_map.h"
 #include "model/model.h"
 #include "model/symmetry.h"
-#include "gait_files/gait_library.h"
 #include "support/scratch.h"
 
 namespace stonewalk {
@@ -46,9 +47,11 @@ class GaitLibraryTest : public ::testing::Test {
     Eigen::Map<Eigen::VectorXd>(data_->qpos, model_->nq) = qpos;
     mj_forward(model_.get(), data_.get());
     Eigen::MatrixXd j(12, model_->nv);
-    Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor> position(3, model_->nv), rotation(3, model_->nv);
+    Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor> position(3, model_->nv),
+        rotation(3, model_->nv);
     for (int foot = 0; foot < 2; ++foot) {
-      mj_jacSite(model_.get(), data_.get(), position.data(), rotation.data(), map_.sole_site[static_cast<size_t>(foot)]);
+      mj_jacSite(model_.get(), data_.get(), position.data(), rotation.data(),
+                 map_.sole_site[static_cast<size_t>(foot)]);
       j.middleRows<3>(6 * foot) = position;
       j.middleRows<3>(6 * foot + 3) = rotation;
     }
@@ -70,7 +73,8 @@ class GaitLibraryTest : public ::testing::Test {
     const Eigen::MatrixXd j = SoleJacobian(q_minus, &mass);
     const auto [q_next, v_next] =
         test::NextStepStart(map_, mass, j, q_minus, v_minus, gait.step_length, gait.step_width);
-    return {(q_next - ds.qpos.front()).cwiseAbs().maxCoeff(), (v_next - ds.qvel.front()).cwiseAbs().maxCoeff()};
+    return {(q_next - ds.qpos.front()).cwiseAbs().maxCoeff(),
+            (v_next - ds.qvel.front()).cwiseAbs().maxCoeff()};
   }
 
   ModelPtr model_;
@@ -95,8 +99,12 @@ TEST_F(GaitLibraryTest, InterpolatedGaitAtAGridNodeIsThatNodesGait) {
       const GaitFile& node = library_.at(i, j);
       const GaitFile gait = Interpolate(library_.step_lengths[i], library_.step_widths[j]);
       for (size_t d = 0; d < 2; ++d) {
-        EXPECT_LT((gait.reference.domains[d].alpha - node.reference.domains[d].alpha).cwiseAbs().maxCoeff(), 1e-12);
-        EXPECT_NEAR(gait.reference.domains[d].hip_start, node.reference.domains[d].hip_start, 1e-12);
+        EXPECT_LT((gait.reference.domains[d].alpha - node.reference.domains[d].alpha)
+                      .cwiseAbs()
+                      .maxCoeff(),
+                  1e-12);
+        EXPECT_NEAR(gait.reference.domains[d].hip_start, node.reference.domains[d].hip_start,
+                    1e-12);
         EXPECT_NEAR(gait.reference.domains[d].hip_end, node.reference.domains[d].hip_end, 1e-12);
         EXPECT_NEAR(gait.reference.domains[d].duration, node.reference.domains[d].duration, 1e-12);
         for (size_t k = 0; k < node.nodes[d].qpos.size(); ++k) {
@@ -126,7 +134,8 @@ TEST_F(GaitLibraryTest, EveryGridGaitKeepsItsSolesFlatAndLandsItsGridStep) {
     Eigen::Map<Eigen::VectorXd>(data_->qpos, model_->nq) = qpos;
     mj_kinematics(model_.get(), data_.get());
     const int site = map_.sole_site[static_cast<size_t>(foot)];
-    *rotation = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(data_->site_xmat + 9 * site);
+    *rotation =
+        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(data_->site_xmat + 9 * site);
     return Eigen::Vector3d(Eigen::Map<const Eigen::Vector3d>(data_->site_xpos + 3 * site));
   };
   for (size_t i = 0; i < library_.step_lengths.size(); ++i) {
@@ -175,7 +184,8 @@ TEST_F(GaitLibraryTest, MidpointGaitIsSmoothAndNearlyPeriodic) {
       const Eigen::VectorXd ds_end = ds_curve.Evaluate(1.0).value;
       const Eigen::VectorXd ss_start = ss_curve.Evaluate(0.0).value;
       // The ds outputs are the first rows of the ss ones (control/virtual_constraints.h).
-      EXPECT_LT((ds_end - ss_start.head(ds_end.size())).cwiseAbs().maxCoeff(), 1e-6) << length << " x " << width;
+      EXPECT_LT((ds_end - ss_start.head(ds_end.size())).cwiseAbs().maxCoeff(), 1e-6)
+          << length << " x " << width;
     }
   }
 }
@@ -187,7 +197,8 @@ TEST_F(GaitLibraryTest, StepOutsideTheGridIsRefused) {
     BlendFor(library_, library_.step_lengths.back() + 0.05, 0.24);
     FAIL() << "expected std::out_of_range";
   } catch (const std::out_of_range& e) {
-    EXPECT_NE(std::string(e.what()).find("outside the gait library"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("outside the gait library"), std::string::npos)
+        << e.what();
   }
 }
 

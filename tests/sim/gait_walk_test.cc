@@ -14,14 +14,14 @@
 
 #include "core/json_file.h"
 #include "core/scenario.h"
+#include "gait_files/gait_file.h"
 #include "model/joint_map.h"
 #include "model/model.h"
+#include "run_checks.h"
 #include "run_files/steps_csv.h"
 #include "run_files/trace_csv.h"
-#include "gait_files/gait_file.h"
 #include "sim/run_loop.h"
 #include "sim/walking_controller.h"
-#include "run_checks.h"
 #include "support/scratch.h"
 
 namespace stonewalk {
@@ -49,7 +49,8 @@ RunOutcome RunFlat(int steps, const char* name, const WalkingControllerSettings&
   RunSettings run_settings;
   run_settings.robot_xml = DefaultModelPath();
   *dir = test::FreshScratchDir(name);
-  return SimulateRun(scenario, run_settings, WalkingControllerFactory(scenario, settings), dir->string());
+  return SimulateRun(scenario, run_settings, WalkingControllerFactory(scenario, settings),
+                     dir->string());
 }
 
 TEST(GaitWalk, HandsOverToTheGaitsStateBasedPhaseAfterTheEntrySteps) {
@@ -77,7 +78,8 @@ TEST(GaitWalk, HandsOverToTheGaitsStateBasedPhaseAfterTheEntrySteps) {
     const Foot side = trace.stance[i] == "left" ? Foot::kLeft : Foot::kRight;
     const DomainReference& ref = gait.reference.domains[trace.domain[i] == "ds" ? 0 : 1];
     const auto angle = [&](LegJoint j) { return trace.qpos_row(i)[map.qpos[LegJointOf(side, j)]]; };
-    const double hip = legs.ankle * angle(kAnklePitch) + (legs.ankle + legs.calf) * angle(kKneePitch) +
+    const double hip = legs.ankle * angle(kAnklePitch) +
+                       (legs.ankle + legs.calf) * angle(kKneePitch) +
                        (legs.ankle + legs.calf + legs.thigh) * angle(kHipPitch);
     const double tau = std::clamp((hip - ref.hip_start) / (ref.hip_end - ref.hip_start), 0.0, 1.0);
     // trace.csv holds τ of the tick's state with 9 significant digits.

@@ -33,8 +33,8 @@ TEST(LibraryWalk, FlatWithoutBarriersLandsEveryStepInItsWindow) {
   RunSettings run_settings;
   run_settings.robot_xml = DefaultModelPath();
   const std::filesystem::path dir = test::FreshScratchDir("library-walk");
-  const RunOutcome outcome =
-      SimulateRun(scenario, run_settings, WalkingControllerFactory(scenario, settings), dir.string());
+  const RunOutcome outcome = SimulateRun(
+      scenario, run_settings, WalkingControllerFactory(scenario, settings), dir.string());
   const nlohmann::json& run = outcome.summary;
 
   EXPECT_EQ(run["status"], "completed") << run.dump();
@@ -83,8 +83,8 @@ TEST(LibraryWalk, EverySwingStartsAtItsOwnPhaseZeroOnVaryingSteps) {
   RunSettings run_settings;
   run_settings.robot_xml = DefaultModelPath();
   const std::filesystem::path dir = test::FreshScratchDir("library-phase");
-  const RunOutcome outcome =
-      SimulateRun(scenario, run_settings, WalkingControllerFactory(scenario, settings), dir.string());
+  const RunOutcome outcome = SimulateRun(
+      scenario, run_settings, WalkingControllerFactory(scenario, settings), dir.string());
   EXPECT_EQ(outcome.summary["status"], "completed") << outcome.summary.dump();
 
   const std::vector<run_files::StepRow> steps =

@@ -111,7 +111,8 @@ TEST_F(PlannedStepsTest, TheReferenceFromLaterOnIsTheRestOfThePlan) {
   const Bezier hip_a(full.hip_path), hip_b(tail.hip_path);
   for (double t : {elapsed, 0.1, 0.5, full.duration}) {
     const double s = t / full.duration, u = (t - elapsed) / tail.duration;
-    EXPECT_LT((a.Evaluate(s).value - b.Evaluate(u).value).cwiseAbs().maxCoeff(), 1e-12) << "t " << t;
+    EXPECT_LT((a.Evaluate(s).value - b.Evaluate(u).value).cwiseAbs().maxCoeff(), 1e-12)
+        << "t " << t;
     EXPECT_NEAR(hip_a.Evaluate(s).value[0], hip_b.Evaluate(u).value[0], 1e-12);
   }
   EXPECT_NEAR(tail.hip_start, hip_a.Evaluate(elapsed / full.duration).value[0], 1e-12);

@@ -26,7 +26,8 @@ TEST_P(SteppingStonesLong, ThirtyStepsLandOnTheirStones) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds21To30, SteppingStonesLong,
-                         ::testing::Combine(::testing::Values(std::string("case1"), std::string("case2"),
+                         ::testing::Combine(::testing::Values(std::string("case1"),
+                                                              std::string("case2"),
                                                               std::string("case3")),
                                             ::testing::Range(21, 31)),
                          [](const auto& info) {

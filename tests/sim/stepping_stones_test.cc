@@ -1,20 +1,20 @@
 // The walking controller on the paper's stepping-stone courses, from the run's
 // own files: the built-in case1 (length 22–50 cm), case2 (width 12–33 cm) and case3
 // (both), and explicit courses alternating the extremes of the width (12 ↔ 33 cm), the
-// length (22 ↔ 50 cm) and both together every step. Each must land every touchdown on its stone and inside its ±2.5 cm window, with
-// no QP failure, no QP torque past its limit and every barrier h ≥ −1e-3 m over the run
-// (run_checks.h). The random cases here take 12 steps on seed 1 (and 4); the
+// length (22 ↔ 50 cm) and both together every step. Each must land every touchdown on its stone and
+// inside its ±2.5 cm window, with no QP failure, no QP torque past its limit and every barrier h ≥
+// −1e-3 m over the run (run_checks.h). The random cases here take 12 steps on seed 1 (and 4); the
 // full 30 steps on seeds 21–30 are stepping_stones_long_test.cc (ctest label `long`). The
 // length alternations take all 30, since with the output convergence of earlier sessions
 // (ε 0.07) the 22 ↔ 50 cm one first missed at step 15.
 #include <gtest/gtest.h>
 
-#include <array>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -22,9 +22,9 @@
 #include "core/json_file.h"
 #include "core/scenario.h"
 #include "model/model.h"
+#include "run_checks.h"
 #include "sim/run_loop.h"
 #include "sim/walking_controller.h"
-#include "run_checks.h"
 
 namespace stonewalk {
 namespace {
@@ -45,8 +45,8 @@ nlohmann::json RunCourse(const Scenario& scenario, const WalkingControllerSettin
   RunSettings run_settings;
   run_settings.robot_xml = DefaultModelPath();
   const std::filesystem::path dir = test::FreshScratchDir("stones-" + name);
-  const RunOutcome outcome = SimulateRun(scenario, run_settings,
-                                         WalkingControllerFactory(scenario, settings), dir.string());
+  const RunOutcome outcome = SimulateRun(
+      scenario, run_settings, WalkingControllerFactory(scenario, settings), dir.string());
   std::filesystem::remove_all(dir);
   return outcome.summary;
 }
@@ -55,7 +55,8 @@ nlohmann::json RunCourse(const Scenario& scenario, const WalkingControllerSettin
 double LeastBarrier(const nlohmann::json& run) {
   double least = std::numeric_limits<double>::infinity();
   for (const char* h : {"h1", "h2", "h3", "h4"}) {
-    if (run["barrier_min"][h].is_number()) least = std::min(least, run["barrier_min"][h].get<double>());
+    if (run["barrier_min"][h].is_number())
+      least = std::min(least, run["barrier_min"][h].get<double>());
   }
   return least;
 }

@@ -16,7 +16,8 @@
 namespace stonewalk {
 namespace {
 
-ControllerSettingValue Number(const std::string& table, const std::string& key, double value, int line = 7) {
+ControllerSettingValue Number(const std::string& table, const std::string& key, double value,
+                              int line = 7) {
   ControllerSettingValue v;
   v.table = table;
   v.key = key;
@@ -59,7 +60,8 @@ TEST(WalkingSettings, EveryKeyReachesAFieldOfItsOwnAndRoundTrips) {
   std::vector<ControllerSettingValue> values;
   int n = 0;
   for (const ControllerSetting& s : ControllerSettingTable()) {
-    EXPECT_TRUE(fields.insert(s.field(settings)).second) << s.table << "." << s.key << " shares a field";
+    EXPECT_TRUE(fields.insert(s.field(settings)).second)
+        << s.table << "." << s.key << " shares a field";
     EXPECT_TRUE(names.insert(std::string(s.table) + "." + s.key).second) << "twice: " << s.key;
     ++n;
     if (s.kind == ControllerSetting::Kind::kBoolean) {
@@ -91,12 +93,15 @@ TEST(WalkingSettings, BadValuesNameTheFileLineAndKey) {
   EXPECT_NE(range.find("s.toml:7"), std::string::npos) << range;
   EXPECT_NE(range.find("controller.planned.samples"), std::string::npos) << range;
   EXPECT_NE(range.find("[8, 200]"), std::string::npos) << range;
-  EXPECT_NE(ErrorOf(Number("planned", "samples", 12.5)).find("expected an integer"), std::string::npos);
+  EXPECT_NE(ErrorOf(Number("planned", "samples", 12.5)).find("expected an integer"),
+            std::string::npos);
   const std::string key = ErrorOf(Number("planned", "swing_clearence", 0.07));
-  EXPECT_NE(key.find("controller.planned.swing_clearence: unknown key (did you mean swing_clearance?)"),
-            std::string::npos)
+  EXPECT_NE(
+      key.find("controller.planned.swing_clearence: unknown key (did you mean swing_clearance?)"),
+      std::string::npos)
       << key;
-  EXPECT_NE(ErrorOf(Number("plannd", "samples", 12)).find("controller.plannd: unknown table"), std::string::npos);
+  EXPECT_NE(ErrorOf(Number("plannd", "samples", 12)).find("controller.plannd: unknown table"),
+            std::string::npos);
   ControllerSettingValue flag = Number("gait", "hip_velocity", 1.0);
   EXPECT_NE(ErrorOf(flag).find("expected true or false"), std::string::npos);
 }
@@ -122,7 +127,9 @@ TEST(WalkingSettings, TheDocsListEveryKeyWithItsDefault) {
     if (value.is_boolean()) {
       EXPECT_EQ(text.substr(0, text.find(' ')), value.get<bool>() ? "true" : "false") << s.key;
     } else {
-      EXPECT_NEAR(std::stod(text), value.get<double>(), 1e-9 * (1.0 + std::abs(value.get<double>()))) << s.key;
+      EXPECT_NEAR(std::stod(text), value.get<double>(),
+                  1e-9 * (1.0 + std::abs(value.get<double>())))
+          << s.key;
     }
   }
   size_t rows = 0;

@@ -13,10 +13,10 @@
 #include "control/virtual_constraints.h"
 #include "model/joint_map.h"
 #include "model/model.h"
+#include "model/mujoco_adapter.h"
 #include "sim/clf_qp_controller.h"
 #include "sim/contact_monitor.h"
 #include "sim/hybrid_tracker.h"
-#include "model/mujoco_adapter.h"
 
 namespace stonewalk::testing {
 
@@ -51,7 +51,8 @@ class WeightShiftLoop {
 
   // One control tick: domain from the measured contact, the controller, then physics.
   HybridEvent Step(TickRecord* record) {
-    const HybridEvent event = tracker_.Update(data_->time, monitor_.Read(model_.get(), data_.get()));
+    const HybridEvent event =
+        tracker_.Update(data_->time, monitor_.Read(model_.get(), data_.get()));
     context_.domain = tracker_.domain();
     context_.stance = tracker_.stance();
     context_.domain_start_time = tracker_.domain_start_time();

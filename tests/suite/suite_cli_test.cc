@@ -32,7 +32,6 @@ using test::Scratch;
 using test::Shell;
 using test::Stonewalk;
 
-
 // Short runs: two steps of case1's stones at a small video size, and a run pushed over
 // sideways after its first touchdown.
 fs::path WriteMixedSuite(const fs::path& dir) {
@@ -230,8 +229,8 @@ TEST(SuiteCli, ProgressOnATerminalAndARunThatCannotBeWrittenIsAnError) {
   std::ofstream(out / "walk-s1002" / "notes.txt") << "mine\n";
   const fs::path typescript = dir / "typescript";
   const Command c =
-      Shell("script -qfec '" + test::StonewalkBin() + " suite " + suite.string() + " --out " + out.string() +
-            " --no-video --no-report --jobs 1' " + typescript.string());
+      Shell("script -qfec '" + test::StonewalkBin() + " suite " + suite.string() + " --out " +
+            out.string() + " --no-video --no-report --jobs 1' " + typescript.string());
   EXPECT_EQ(c.status, 3) << c.out << c.err;
   const std::string terminal = ReadText(typescript);
   EXPECT_NE(terminal.find("suite mixed: 0/3 runs done, 0 failed, ETA ?"), std::string::npos)

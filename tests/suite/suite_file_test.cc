@@ -63,7 +63,8 @@ TEST(SuiteFile, ComparisonSuiteCoversTheReadmeTable) {
     EXPECT_EQ(LoadScenario(run.scenario).walk.steps, 30) << run.scenario;
   }
   EXPECT_EQ(scenarios.size(), 15u);
-  EXPECT_EQ(LoadScenario(STONEWALK_SOURCE_DIR "/assets/eval/case2-library-nobarriers.toml").controller.barriers,
+  EXPECT_EQ(LoadScenario(STONEWALK_SOURCE_DIR "/assets/eval/case2-library-nobarriers.toml")
+                .controller.barriers,
             false);
 }
 

@@ -27,7 +27,8 @@ inline double TimeScale() {
 // "timeout N " to put before a shell command: N is `idle_seconds` times TimeScale(),
 // rounded up to whole seconds.
 inline std::string ShellTimeout(double idle_seconds) {
-  return "timeout " + std::to_string(static_cast<long>(std::ceil(idle_seconds * TimeScale()))) + " ";
+  return "timeout " + std::to_string(static_cast<long>(std::ceil(idle_seconds * TimeScale()))) +
+         " ";
 }
 
 }  // namespace stonewalk::test

@@ -15,16 +15,15 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/walking_terms.h"
 #include "paper_courses.h"
 #include "terrain/polygon.h"
-#include "core/walking_terms.h"
 
 namespace stonewalk::terrain {
 namespace {
 
 using testing::PaperCases;
 using testing::PaperSpec;
-
 
 // The sole rectangle (length along x after yaw) centred at `center`.
 Polygon Sole(const CourseSpec& spec, const Eigen::Vector2d& center, double yaw) {
