@@ -1,6 +1,6 @@
 // `stonewalk gait library`: the HZD gait optimisation (gait/gait_optimizer.h) over a grid of
 // step length × step width at one speed, each gait warm-started from a converged neighbour
-// (continuation). The controller interpolates the grid per step (sim/gait_library.h).
+// (continuation). The controller interpolates the grid per step (gait_files/gait_library.h).
 //
 // The config is a gait config (gait/gait_config.h, every table but [target]'s step) plus a
 // [library] table:

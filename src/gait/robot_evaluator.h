@@ -1,6 +1,6 @@
 // One thread's view of the robot for the gait optimiser: coordinates (gait/coordinates.h)
 // in, the same RobotState the controller reads out (M, H, B, sole frames with their
-// Jacobians and J̇q̇), computed by sim/mujoco_adapter.h from mj_fwdPosition and
+// Jacobians and J̇q̇), computed by model/mujoco_adapter.h from mj_fwdPosition and
 // mj_fwdVelocity. The model it is given must have contacts, joint limits and equality
 // constraints disabled (the optimiser imposes contacts as holonomic constraints and
 // limits as bounds); LoadGaitModel does that. The last evaluation is cached, so finite

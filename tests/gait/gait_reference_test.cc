@@ -1,4 +1,4 @@
-// The controller reads the shipped gait (sim/gait_file.h) with the outputs it was designed
+// The controller reads the shipped gait (gait_files/gait_file.h) with the outputs it was designed
 // on: at every collocation node of models/durus/gait_nominal.json the controller's
 // outputs (control/virtual_constraints.h) equal the optimiser's (gait/gait_outputs.h),
 // the swing-sole rows per metre of sole-point separation; δp_hip is the same; the

@@ -1,5 +1,5 @@
 // The shipped gait library (models/durus/gait_library.json) and its interpolation
-// (sim/gait_library.h): at a grid node the interpolated gait is that node's gait; halfway
+// (gait_files/gait_library.h): at a grid node the interpolated gait is that node's gait; halfway
 // between neighbours it is still a periodic orbit through the impact (within a stated
 // tolerance, since a blend of two orbits is not itself an orbit) whose outputs are
 // continuous from ds into ss; a step outside the grid and a malformed file are refused
