@@ -315,10 +315,10 @@ std::vector<ControllerSettingValue> ReadControllerSettings(const toml::table& co
       v.file = file;
       v.line = LineOf(value);
       if (value.is_boolean()) {
-        v.kind = ControllerSettingValue::Kind::kBoolean;
+        v.kind = SettingKind::kBoolean;
         v.boolean = *value.value<bool>();
       } else if (value.is_integer()) {
-        v.kind = ControllerSettingValue::Kind::kInteger;
+        v.kind = SettingKind::kInteger;
         v.number = static_cast<double>(*value.value<int64_t>());
       } else if (value.is_floating_point()) {
         v.number = *value.value<double>();

@@ -32,11 +32,14 @@ struct TerrainSettings {
   std::vector<std::array<double, 2>> targets;
 };
 
+// What a controller setting holds: a number, an integer or a boolean.
+enum class SettingKind { kNumber, kInteger, kBoolean };
+
 // One value of a [controller.<table>] table, as the scenario file gives it.
 struct ControllerSettingValue {
   std::string table;  // e.g. "planned"
   std::string key;    // e.g. "samples"
-  enum class Kind { kNumber, kInteger, kBoolean } kind = Kind::kNumber;
+  SettingKind kind = SettingKind::kNumber;
   double number = 0.0;  // kNumber and kInteger
   bool boolean = false;
   std::string file;

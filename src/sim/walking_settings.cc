@@ -28,7 +28,7 @@ WalkingControllerSettings DefaultWalkingControllerSettings() { return WalkingCon
 
 namespace {
 
-using Kind = ControllerSetting::Kind;
+using Kind = SettingKind;
 constexpr double kLarge = 1e6;
 using S = WalkingControllerSettings;
 
@@ -307,7 +307,7 @@ void ApplyControllerSettings(const std::vector<ControllerSettingValue>& values,
                            "; docs/controller_settings.md lists every key");
     }
     void* field = found->field(*settings);
-    using ValueKind = ControllerSettingValue::Kind;
+    using ValueKind = SettingKind;
     if (found->kind == Kind::kBoolean) {
       if (v.kind != ValueKind::kBoolean)
         throw InputError(v.file, v.line, name, "expected true or false");

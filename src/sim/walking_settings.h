@@ -114,7 +114,7 @@ WalkingControllerSettings DefaultWalkingControllerSettings();
 struct ControllerSetting {
   const char* table;
   const char* key;
-  enum class Kind { kNumber, kInteger, kBoolean } kind;
+  SettingKind kind;
   double min, max;  // the accepted range (numbers and integers)
   const char* meaning;
   void* (*field)(WalkingControllerSettings&);  // where it lives

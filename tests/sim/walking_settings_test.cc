@@ -21,7 +21,7 @@ ControllerSettingValue Number(const std::string& table, const std::string& key, 
   ControllerSettingValue v;
   v.table = table;
   v.key = key;
-  v.kind = ControllerSettingValue::Kind::kNumber;
+  v.kind = SettingKind::kNumber;
   v.number = value;
   v.file = "s.toml";
   v.line = line;
@@ -30,7 +30,7 @@ ControllerSettingValue Number(const std::string& table, const std::string& key, 
 
 ControllerSettingValue Integer(const std::string& table, const std::string& key, int value) {
   ControllerSettingValue v = Number(table, key, value);
-  v.kind = ControllerSettingValue::Kind::kInteger;
+  v.kind = SettingKind::kInteger;
   return v;
 }
 
@@ -64,12 +64,12 @@ TEST(WalkingSettings, EveryKeyReachesAFieldOfItsOwnAndRoundTrips) {
         << s.table << "." << s.key << " shares a field";
     EXPECT_TRUE(names.insert(std::string(s.table) + "." + s.key).second) << "twice: " << s.key;
     ++n;
-    if (s.kind == ControllerSetting::Kind::kBoolean) {
+    if (s.kind == SettingKind::kBoolean) {
       ControllerSettingValue v = Number(s.table, s.key, 0);
-      v.kind = ControllerSettingValue::Kind::kBoolean;
+      v.kind = SettingKind::kBoolean;
       v.boolean = true;
       values.push_back(v);
-    } else if (s.kind == ControllerSetting::Kind::kInteger) {
+    } else if (s.kind == SettingKind::kInteger) {
       values.push_back(Integer(s.table, s.key, static_cast<int>(s.min) + n % 3));
     } else {
       values.push_back(Number(s.table, s.key, s.min + (s.max - s.min) * (0.1 + 0.01 * (n % 50))));
@@ -79,7 +79,7 @@ TEST(WalkingSettings, EveryKeyReachesAFieldOfItsOwnAndRoundTrips) {
   const nlohmann::json j = ControllerSettingsJson(settings);
   for (const ControllerSettingValue& v : values) {
     const nlohmann::json& got = j[v.table][v.key];
-    if (v.kind == ControllerSettingValue::Kind::kBoolean) {
+    if (v.kind == SettingKind::kBoolean) {
       EXPECT_EQ(got.get<bool>(), true) << v.key;
     } else {
       EXPECT_DOUBLE_EQ(got.get<double>(), v.number) << v.table << "." << v.key;
