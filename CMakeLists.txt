@@ -15,7 +15,7 @@ endif()
 option(STONEWALK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(STONEWALK_TESTS "Build the tests" ON)
 
-# Every dependency is a Debian bookworm package (scripts/install-deps.sh).
+# Every dependency is a Debian bookworm package (.ci/install-deps.sh).
 find_package(mujoco 2.2 REQUIRED CONFIG)
 find_package(Eigen3 3.4 REQUIRED CONFIG)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio quality)
@@ -28,6 +28,8 @@ find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+# Video encoding (render/video_writer.cc): MP4 muxing, H.264 via libx264, BGR to YUV.
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libswscale libavutil)
 
 # Flags for the project's own targets only (not for imported ones).
 add_library(stonewalk_flags INTERFACE)

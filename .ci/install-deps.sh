@@ -9,7 +9,9 @@ packages=(
   libqhull-dev                        # MuJoCo's CMake config names its headers
   libosmesa6-dev                      # off-screen OpenGL for headless rendering
   libeigen3-dev                       # linear algebra
-  libopencv-dev                       # video encoding, image I/O, SSIM (contrib quality)
+  libopencv-dev                       # image I/O, SSIM (contrib quality), video decoding in tests
+  libavcodec-dev libavformat-dev      # video.mp4: H.264 encoding (libx264) and MP4 muxing
+  libswscale-dev libavutil-dev        # video.mp4: BGR to YUV 4:2:0, libav utilities
   libassimp-dev                       # mesh import/export (OBJ, STL, glTF)
   coinor-libipopt-dev                 # gait optimisation (NLP solver)
   libmgl-dev                          # MathGL plots (PNG/SVG)
