@@ -16,4 +16,4 @@ target_include_directories(stonewalk_render PUBLIC ${PROJECT_SOURCE_DIR} ${PROJE
 target_link_libraries(stonewalk_render
   PUBLIC mujoco::mujoco ${OpenCV_LIBS} stonewalk_core stonewalk_model stonewalk_run_files
          nlohmann_json::nlohmann_json
-  PRIVATE PkgConfig::OSMESA Threads::Threads stonewalk_flags)
+  PRIVATE PkgConfig::OSMESA PkgConfig::LIBAV Threads::Threads stonewalk_flags)

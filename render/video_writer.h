@@ -1,35 +1,46 @@
-// MP4 video encoding with OpenCV's VideoWriter (FFMPEG backend) and a two-thread
+// MP4 video encoding with libavformat, libavcodec and libswscale, and a two-thread
 // pipeline: the rendering thread (it owns the GL context) hands frames to an encoding
-// thread through a bounded queue, so memory stays flat and encoding overlaps rendering. H.264 ('avc1') is tried first; if the backend refuses
-// it the writer falls back to MPEG-4 Part 2 ('mp4v') and warns on stderr.
+// thread through a bounded queue, so memory stays flat and encoding overlaps rendering.
+// H.264 (libx264, 'avc1') is used when available; otherwise the writer falls back to
+// MPEG-4 Part 2 (libavcodec's mpeg4, 'mp4v') and warns on stderr.
 #pragma once
 
 #include <condition_variable>
 #include <deque>
 #include <exception>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <opencv2/core.hpp>
-#include <opencv2/videoio.hpp>
 #include <string>
 #include <thread>
 
 #include "render/run_media.h"
 
+struct AVCodecContext;
+struct AVFormatContext;
+struct AVFrame;
+struct AVPacket;
+struct AVStream;
+struct SwsContext;
+
 namespace stonewalk {
 
 class VideoEncoder {
  public:
-  // Opens `path` for width x height BGR frames at fps; throws std::runtime_error when
-  // no codec can be opened.
+  // Opens `path` (an MP4 file) for width x height BGR frames at fps; throws
+  // std::runtime_error, with libav's reason and the path, when it cannot.
   VideoEncoder(const std::string& path, int width, int height, double fps);
+  // Finishes the file if Close was not called (a failure is reported on stderr).
   ~VideoEncoder();
   VideoEncoder(const VideoEncoder&) = delete;
   VideoEncoder& operator=(const VideoEncoder&) = delete;
 
-  // Appends one frame; throws std::runtime_error on a size or type mismatch.
+  // Appends one frame; throws std::runtime_error on a size or type mismatch, after
+  // Close, or when encoding or writing fails.
   void Write(const cv::Mat& bgr);
-  // Finishes the file (also done by the destructor).
+  // Flushes the encoder, writes the trailer and closes the file, releasing the
+  // encoder's memory; later calls do nothing. Throws std::runtime_error on failure.
   void Close();
 
   // The fourcc in use: "avc1" or the fallback "mp4v".
@@ -37,11 +48,39 @@ class VideoEncoder {
   int frames_written() const { return frames_written_; }
 
  private:
-  cv::VideoWriter writer_;
-  std::string fourcc_;
+  // Frees each libav object with its own function (the file's I/O closed first).
+  struct LibavDeleter {
+    void operator()(AVFormatContext* format) const;
+    void operator()(AVCodecContext* codec) const;
+    void operator()(AVFrame* frame) const;
+    void operator()(AVPacket* packet) const;
+    void operator()(SwsContext* scaler) const;
+  };
+
+  void OpenContainer();
+  void OpenCodec(double fps);
+  int TryOpenCodec(const char* name, double fps);
+  void ConfigureCodec();
+  void AddStream();
+  void AllocateFrames();
+  void WriteHeader();
+  // Sends a frame (nullptr: the end of the stream) and writes the packets it yields.
+  void Encode(const AVFrame* frame);
+  void Check(int result, const char* call) const;
+  void Release();
+
+  std::string path_;
   int width_;
   int height_;
+  std::string fourcc_;
   int frames_written_ = 0;
+  bool open_ = false;
+  std::unique_ptr<AVFormatContext, LibavDeleter> format_;
+  std::unique_ptr<AVCodecContext, LibavDeleter> codec_;
+  std::unique_ptr<AVFrame, LibavDeleter> frame_;
+  std::unique_ptr<AVPacket, LibavDeleter> packet_;
+  std::unique_ptr<SwsContext, LibavDeleter> scaler_;
+  AVStream* stream_ = nullptr;  // owned by format_
 };
 
 // A first-in first-out queue of at most `capacity` items; Push blocks while full,
@@ -109,8 +148,7 @@ struct PipelineTiming {
 // encoded(count), when given, on the encoding thread after each frame.
 class EncodingThread {
  public:
-  EncodingThread(VideoEncoder& encoder, size_t capacity,
-                 std::function<void(int)> encoded = {});
+  EncodingThread(VideoEncoder& encoder, size_t capacity, std::function<void(int)> encoded = {});
   // Without Finish (an abandoned video): drops the queued frames and stops the thread.
   ~EncodingThread();
   EncodingThread(const EncodingThread&) = delete;
