@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <cstring>
 
+#include "core/walking_terms.h"
+
 namespace stonewalk {
 namespace {
 
@@ -82,7 +84,10 @@ void FaultMonitor::Check(const mjModel* m, const mjData* d, const ContactSummary
     }
     const int site = sole_site_[f];
     const mjtNum* position = d->site_xpos + 3 * site;
-    if (!load_anchor_[f]) load_anchor_[f] = std::array<double, 2>{position[0], position[1]};
+    const mjtNum* rot = d->site_xmat + 9 * site;
+    const double heading = std::atan2(rot[3], rot[0]);  // of the sole's x axis
+    if (!load_anchor_[f])
+      load_anchor_[f] = std::array<double, 3>{position[0], position[1], heading};
     const double slide =
         std::hypot(position[0] - (*load_anchor_[f])[0], position[1] - (*load_anchor_[f])[1]);
     max_slide_[f] = std::max(max_slide_[f], slide);
@@ -92,9 +97,16 @@ void FaultMonitor::Check(const mjModel* m, const mjData* d, const ContactSummary
       std::snprintf(detail, sizeof(detail), "%s sole slid %.1f mm", foot, 1000.0 * slide);
       Report("foot_slip", detail, t, step);
     }
-    const mjtNum* rot = d->site_xmat + 9 * site;
     const double tilt = std::acos(std::min(1.0, std::max(-1.0, rot[8])));  // z_site · z_world
     if (tilt > settings_.tip_angle) Report("foot_tip", foot, t, step);
+    const double turn = heading - (*load_anchor_[f])[2];
+    const double twist = std::abs(std::atan2(std::sin(turn), std::cos(turn)));
+    max_twist_[f] = std::max(max_twist_[f], twist);
+    if (twist > settings_.twist_angle) {
+      char detail[64];
+      std::snprintf(detail, sizeof(detail), "%s sole turned %.1f°", foot, twist * 180.0 / kPi);
+      Report("foot_twist", detail, t, step);
+    }
   }
 }
 
@@ -142,7 +154,8 @@ nlohmann::json FaultMonitor::ToJson() const {
   for (const auto& [kind, count] : tick_counts_) ticks[kind] = count;
   return {{"events", events},
           {"ticks", ticks},
-          {"max_stance_slide_m", {{"left", max_slide_[0]}, {"right", max_slide_[1]}}}};
+          {"max_stance_slide_m", {{"left", max_slide_[0]}, {"right", max_slide_[1]}}},
+          {"max_stance_twist_rad", {{"left", max_twist_[0]}, {"right", max_twist_[1]}}}};
 }
 
 }  // namespace stonewalk

@@ -28,13 +28,16 @@ struct FaultSettings {
   // landing sole moved at up to 0.36 m/s in its first 3 ms under load, and 0.3 mm in all.
   // Sole centres moved up to 8 mm on case1-3 where a sole tipped onto its edge.)
   double slip_distance = 0.01;
-  double tip_angle = 0.0873;   // stance sole tilt from its stone's normal, 5° [rad]
+  double tip_angle = 0.0873;  // stance sole tilt from its stone's normal, 5° [rad]
+  // A loaded sole that turns this far about the vertical [rad] from its heading when its
+  // load began twists on its stone (a planned walk turns a loaded sole by at most 0.005).
+  double twist_angle = 0.05;
   double loaded_force = 50.0;  // a foot carrying this much is a stance foot [N]
 };
 
 struct FaultEvent {
-  // qp_failure, joint_limit, spring_bottom_out, foot_slip, foot_tip, non_finite_torque,
-  // non_finite_state, push, injection
+  // qp_failure, joint_limit, spring_bottom_out, foot_slip, foot_tip, foot_twist,
+  // non_finite_torque, non_finite_state, push, injection
   std::string kind;
   double t = 0.0;  // first time in its step [s]
   int step = 0;
@@ -62,8 +65,9 @@ class FaultMonitor {
   void Record(const std::string& kind, const std::string& detail, double t, int step) {
     Report(kind, detail, t, step);
   }
-  // {"events": [...], "ticks": {kind: count}, "max_stance_slide_m": {left, right}}: the
-  // farthest each sole slid while loaded, over the run.
+  // {"events": [...], "ticks": {kind: count}, "max_stance_slide_m": {left, right},
+  // "max_stance_twist_rad": {left, right}}: the farthest each sole slid and turned about
+  // the vertical while loaded, over the run.
   nlohmann::json ToJson() const;
   const std::vector<FaultEvent>& events() const { return events_; }
 
@@ -72,10 +76,11 @@ class FaultMonitor {
 
   FaultSettings settings_;
   std::array<int, 2> sole_site_{-1, -1};
-  // Per foot: where the sole was when its load began (nullopt while unloaded) and the
-  // farthest it slid from there while loaded.
-  std::array<std::optional<std::array<double, 2>>, 2> load_anchor_;
+  // Per foot: where the sole was and its heading when its load began (x, y, yaw; nullopt
+  // while unloaded), and the farthest it slid and turned from there while loaded.
+  std::array<std::optional<std::array<double, 3>>, 2> load_anchor_;
   std::array<double, 2> max_slide_{0.0, 0.0};
+  std::array<double, 2> max_twist_{0.0, 0.0};
   std::vector<int> hinge_joints_;  // limited hinges (the motors' joints)
   std::vector<int> spring_joints_;
   std::array<int, 3> bad_state_warnings_{};  // MuJoCo's counts seen so far

@@ -144,6 +144,35 @@ TEST_F(NonFinite, LoadedSoleSlidingPastTheDistanceIsASlip) {
   EXPECT_EQ(faults.ToJson()["max_stance_slide_m"]["right"].get<double>(), 0.0);
 }
 
+// The whole robot turned by hand about the vertical (its base quaternion), the left sole
+// loaded throughout: 0.04 rad from its heading when its load began is no twist, 0.06 rad
+// is one; the right sole turned as much unloaded is not a stance twist.
+TEST_F(NonFinite, LoadedSoleTurningPastTheAngleIsATwist) {
+  FaultMonitor faults(m());
+  ContactSummary contacts;
+  contacts.feet[static_cast<size_t>(Foot::kLeft)].normal_force = 400.0;
+  StepContext context;
+  TickRecord record;
+  record.qp_status = "ok";
+  const auto check_at = [&](double yaw) {
+    d()->qpos[3] = std::cos(0.5 * yaw);
+    d()->qpos[4] = d()->qpos[5] = 0.0;
+    d()->qpos[6] = std::sin(0.5 * yaw);
+    mj_forward(m(), d());
+    faults.Check(m(), d(), contacts, context, record);
+  };
+  check_at(0.0);
+  check_at(0.04);
+  for (const FaultEvent& e : faults.events()) EXPECT_NE(e.kind, "foot_twist") << e.detail;
+  EXPECT_NEAR(faults.ToJson()["max_stance_twist_rad"]["left"].get<double>(), 0.04, 1e-6);
+  check_at(-0.06);
+  ASSERT_FALSE(faults.events().empty());
+  EXPECT_EQ(faults.events().back().kind, "foot_twist");
+  EXPECT_EQ(faults.events().back().detail, "left sole turned 3.4°");
+  EXPECT_NEAR(faults.ToJson()["max_stance_twist_rad"]["left"].get<double>(), 0.06, 1e-6);
+  EXPECT_EQ(faults.ToJson()["max_stance_twist_rad"]["right"].get<double>(), 0.0);
+}
+
 // Real contact: the standing robot on frictionless soles, pushed sideways with 100 N at
 // the pelvis, slides; the monitor sees the loaded soles go past 1 cm within 0.3 s.
 TEST_F(NonFinite, PushedRobotOnFrictionlessSolesSlips) {
