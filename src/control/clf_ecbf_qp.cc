@@ -60,7 +60,13 @@ SwingKinematics::SwingKinematics(int nu)
 void ComputeSwingKinematics(const SoleKinematics& stance, const SoleKinematics& swing,
                             const Eigen::Matrix3d& to_swing, const Eigen::VectorXd& qvel,
                             const ConstrainedDynamicsResult& dynamics, SwingKinematics* out) {
-  out->p = to_swing * (swing.position - stance.position);
+  ComputeSwingKinematics(stance.position, swing, to_swing, qvel, dynamics, out);
+}
+
+void ComputeSwingKinematics(const Eigen::Vector3d& origin, const SoleKinematics& swing,
+                            const Eigen::Matrix3d& to_swing, const Eigen::VectorXd& qvel,
+                            const ConstrainedDynamicsResult& dynamics, SwingKinematics* out) {
+  out->p = to_swing * (swing.position - origin);
   // The stance sole's velocity and acceleration are zero under its constraint.
   out->p_dot.noalias() = to_swing * (swing.jacobian.topRows<3>() * qvel);
   const Eigen::Vector3d swing_acc_drift =

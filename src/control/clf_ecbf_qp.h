@@ -94,6 +94,10 @@ struct SwingKinematics {
 void ComputeSwingKinematics(const SoleKinematics& stance, const SoleKinematics& swing,
                             const Eigen::Matrix3d& to_swing, const Eigen::VectorXd& qvel,
                             const ConstrainedDynamicsResult& dynamics, SwingKinematics* out);
+// The same about a fixed origin (world) instead of the stance sole centre.
+void ComputeSwingKinematics(const Eigen::Vector3d& origin, const SoleKinematics& swing,
+                            const Eigen::Matrix3d& to_swing, const Eigen::VectorXd& qvel,
+                            const ConstrainedDynamicsResult& dynamics, SwingKinematics* out);
 
 // The feet on the ground, in the order of λ's 6-blocks.
 struct QpContacts {

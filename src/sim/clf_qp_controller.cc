@@ -117,8 +117,12 @@ void ClfQpController::UpdateSwingAndBarriers(const StepContext& context, bool en
                                              const ConstrainedDynamicsResult& dynamics) {
   // Swing coordinates and, once per step, the barriers of eqs. (31), (36).
   const double stance_yaw = std::atan2(stance_sole.rotation(1, 0), stance_sole.rotation(0, 0));
-  const Eigen::Matrix3d to_swing = SwingCoordinateMatrix(stance_yaw, stance == Foot::kRight);
-  ComputeSwingKinematics(stance_sole, swing_sole, to_swing, state_.qvel, dynamics, &swing_);
+  if (entering || !settings_.barrier_frame_at_entry) {
+    barrier_origin_ = stance_sole.position;
+    barrier_yaw_ = stance_yaw;
+  }
+  const Eigen::Matrix3d to_swing = SwingCoordinateMatrix(barrier_yaw_, stance == Foot::kRight);
+  ComputeSwingKinematics(barrier_origin_, swing_sole, to_swing, state_.qvel, dynamics, &swing_);
   if (entering) BuildStepBarriers(context, stance_sole, to_swing);
 }
 

@@ -48,6 +48,10 @@ struct ClfQpControllerSettings {
   // centre a few millimetres up (tilted by a degree), where the O2 dome is a few
   // millimetres shorter (eq. (31)).
   double window_margin = 0.0;
+  // The barriers' swing coordinates keep the stance sole's centre and heading of the
+  // domain's entry, so that the window stays on its stone when the loaded sole turns or
+  // slides; false: they move with the stance sole at every tick.
+  bool barrier_frame_at_entry = false;
   double cop_weight = 1.0;  // SetCopTarget's cost weight, per (N·m)²
   // In single support the QP keeps the swing leg's six joints this far [rad] inside
   // their model ranges (ClfEcbfQp's joint-limit barriers); negative: no such rows.
@@ -78,6 +82,8 @@ class ClfQpController : public Controller {
 
   // Whether the single-support domains entered from now on have the step barriers.
   void SetStepBarriers(bool on) { settings_.step_barriers = on; }
+  // ClfQpControllerSettings::barrier_frame_at_entry from the next domain's entry on.
+  void SetBarrierFrameAtEntry(bool on) { settings_.barrier_frame_at_entry = on; }
   // The ECBF poles and the barriers' geometry; the geometry applies from the next
   // single support on (its barriers are built when it begins).
   void SetBarrierTuning(const EcbfParams& ecbf, const StepBarrierParams& geometry) {
@@ -135,6 +141,9 @@ class ClfQpController : public Controller {
   ClfEcbfQp qp_;
   SwingKinematics swing_;
   std::optional<StepBarriers> barriers_;
+  // barrier_frame_at_entry: the stance sole's centre and heading at the domain's entry.
+  Eigen::Vector3d barrier_origin_ = Eigen::Vector3d::Zero();
+  double barrier_yaw_ = 0.0;
   bool barrier_rows_ = false;  // barriers_ enter the QP (else only their values are recorded)
   const OutputDynamics* output_dynamics_ = nullptr;
   std::optional<Eigen::Vector2d> cop_target_;

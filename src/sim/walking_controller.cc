@@ -182,8 +182,10 @@ void WalkingController::UpdateBarriers() {
     StepBarrierParams geometry = settings_.controller.barrier_params;
     geometry.start_margin = settings_.gait_barrier_start_margin;
     controller_.SetBarrierTuning(settings_.gait_ecbf, geometry);
+    controller_.SetBarrierFrameAtEntry(settings_.gait_barrier_frame_at_entry);
   } else {
     controller_.SetBarrierTuning(settings_.controller.qp.ecbf, settings_.controller.barrier_params);
+    controller_.SetBarrierFrameAtEntry(settings_.controller.barrier_frame_at_entry);
   }
 }
 

@@ -44,7 +44,11 @@ struct WalkingControllerSettings {
   // steps (an optimised swing approaches the barriers faster than a planned one).
   EcbfParams gait_ecbf{40.0, 40.0};
   double gait_barrier_start_margin = 0.03;  // [m], StepBarrierParams::start_margin
-  double gait_underrun = 0.3;               // DomainReference::underrun of both gait domains
+  // The gait steps' barriers in the frame of the stance sole at the domain's entry
+  // (ClfQpControllerSettings::barrier_frame_at_entry): a gait step's loaded sole can turn
+  // on its stone by 0.1-0.4 rad (docs/gait_library.md); the planned steps' frame moves.
+  bool gait_barrier_frame_at_entry = true;
+  double gait_underrun = 0.3;  // DomainReference::underrun of both gait domains
   // The swing landing moves by the stone's miss plus these shares (x, y) of the ξ error,
   // through the end coefficients of the swing slope and leg roll (PlaceSwing).
   Eigen::Vector2d gait_placement_gain{0.2, 0.15};

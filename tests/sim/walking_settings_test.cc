@@ -102,7 +102,7 @@ TEST(WalkingSettings, BadValuesNameTheFileLineAndKey) {
       << key;
   EXPECT_NE(ErrorOf(Number("plannd", "samples", 12)).find("controller.plannd: unknown table"),
             std::string::npos);
-  ControllerSettingValue flag = Number("gait", "hip_velocity", 1.0);
+  ControllerSettingValue flag = Number("hzd", "hip_velocity", 1.0);
   EXPECT_NE(ErrorOf(flag).find("expected true or false"), std::string::npos);
 }
 
@@ -135,6 +135,30 @@ TEST(WalkingSettings, TheDocsListEveryKeyWithItsDefault) {
   size_t rows = 0;
   for (const auto& [t, keys] : listed) rows += keys.size();
   EXPECT_EQ(rows, count) << "the docs list keys the table does not have";
+}
+
+// Every table can be written in a scenario file beside the [controller] switches (a table
+// named like a switch, as `barriers` once was, could not): its first key at its default,
+// with `barriers = false` set too, parses and applies.
+TEST(WalkingSettings, EveryTableIsWritableBesideTheControllerSwitches) {
+  const nlohmann::json defaults = ControllerSettingsJson(WalkingControllerSettings{});
+  std::set<std::string> tables;
+  for (const ControllerSetting& s : ControllerSettingTable()) {
+    if (!tables.insert(s.table).second) continue;
+    const nlohmann::json& value = defaults[s.table][s.key];
+    std::ostringstream text;
+    text << "[controller]\nbarriers = false\n[controller." << s.table << "]\n"
+         << s.key << " = "
+         << (value.is_boolean() ? (value.get<bool>() ? "true" : "false") : value.dump()) << "\n";
+    WalkingControllerSettings settings;
+    Scenario scenario;
+    ASSERT_NO_THROW(scenario = ParseScenario(text.str(), "s.toml")) << text.str();
+    EXPECT_FALSE(scenario.controller.barriers) << s.table;
+    ASSERT_EQ(scenario.controller.settings.size(), 1u) << s.table;
+    ASSERT_NO_THROW(ApplyControllerSettings(scenario.controller.settings, &settings)) << s.table;
+    EXPECT_EQ(ControllerSettingsJson(settings)[s.table][s.key], value) << s.table << "." << s.key;
+  }
+  EXPECT_GE(tables.size(), 4u);
 }
 
 }  // namespace
