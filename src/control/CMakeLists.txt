@@ -1,6 +1,6 @@
 # Control maths: Bézier virtual constraints, CARE, RES-CLF, ECBF rows, step barriers, the
-# pendulum step planner, the constrained dynamics, the contact rows, the dense QP solver
-# and the CLF-ECBF-QP. Eigen only: never includes mujoco.h.
+# pendulum step planner and its push bound, the constrained dynamics, the contact rows, the
+# dense QP solver and the CLF-ECBF-QP. Eigen only: never includes mujoco.h.
 add_library(stonewalk_control STATIC
   bezier.cc
   care.cc
@@ -10,6 +10,7 @@ add_library(stonewalk_control STATIC
   constrained_dynamics.cc
   contact_constraints.cc
   lip_step_planner.cc
+  push_bound.cc
   qp.cc
   step_barriers.cc
   virtual_constraints.cc)
