@@ -1,6 +1,7 @@
 # Suites of runs: the suite file, the pass verdict, summary.json and the pages made
-# from it (summary.csv, junit.xml, index.html).
+# from it (summary.csv, junit.xml, index.html); the edge search of `stonewalk robustness`.
 add_library(stonewalk_suite STATIC
+  envelope_search.cc
   run_verdict.cc
   suite_file.cc
   suite_pages.cc
