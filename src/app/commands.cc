@@ -116,6 +116,7 @@ int RunCommand(const RunCommandOptions& options) {
     }
     scenario.walk.steps = *options.steps;
   }
+  if (options.adjust) options.adjust(&scenario);
   const std::string out = options.out.empty() ? "output/" + scenario.name : options.out;
   // Before anything is written: a bad gait file (reference = "gait") is exit 2.
   const ControllerFactory controller = DefaultController(scenario);

@@ -31,6 +31,9 @@ struct RunCommandOptions {
   // No progress or phase lines on stderr and no result line on stdout (a suite reports
   // its runs itself).
   bool quiet = false;
+  // When set, changes the loaded scenario (after --seed and --steps) before it runs, e.g.
+  // a push or a mismatch `stonewalk robustness` tries; its values are not checked again.
+  std::function<void(Scenario*)> adjust;
 };
 
 // How one of RunAll's runs ended: RunCommand's exit status (3 with the message of an
@@ -46,6 +49,9 @@ struct RunResult {
 ControllerFactory DefaultController(const Scenario& scenario);
 
 int RunCommand(const RunCommandOptions& options);
+
+// --seed as a whole decimal number from 0 to 2^63 − 1; else InputError naming --seed.
+std::uint64_t ParseSeed(const std::string& text);
 int DemoCommand(const std::string& out_dir);
 
 // Runs every run with `jobs` worker threads taking them in order, one video at a time
