@@ -14,11 +14,12 @@ using CommandAction = std::function<int()>;
 
 // Each registers its subcommands on `app`; the one the user picks stores its
 // action in *selected (from a CLI11 callback, i.e. after its options are parsed).
-void AddRunCommands(CLI::App& app, CommandAction* selected);     // run, demo
-void AddRenderCommands(CLI::App& app, CommandAction* selected);  // render, snapshot
-void AddReportCommands(CLI::App& app, CommandAction* selected);  // report
-void AddGaitCommands(CLI::App& app, CommandAction* selected);    // gait optimize
-void AddBenchCommands(CLI::App& app, CommandAction* selected);   // bench
-void AddSuiteCommands(CLI::App& app, CommandAction* selected);   // suite, suite merge
+void AddRunCommands(CLI::App& app, CommandAction* selected);         // run, demo
+void AddRenderCommands(CLI::App& app, CommandAction* selected);      // render, snapshot
+void AddReportCommands(CLI::App& app, CommandAction* selected);      // report
+void AddGaitCommands(CLI::App& app, CommandAction* selected);        // gait optimize
+void AddBenchCommands(CLI::App& app, CommandAction* selected);       // bench
+void AddSuiteCommands(CLI::App& app, CommandAction* selected);       // suite, suite merge
+void AddRobustnessCommands(CLI::App& app, CommandAction* selected);  // robustness
 
 }  // namespace stonewalk

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   AddGaitCommands(app, &selected);
   AddBenchCommands(app, &selected);
   AddSuiteCommands(app, &selected);
+  AddRobustnessCommands(app, &selected);
 
   InstallInterruptHandlers();
   InstallMujocoMessageHandlers();
