@@ -42,7 +42,9 @@ TEST(RobustnessCli, TinyPushGridWritesAnEnvelopeOneNewtonSecondWide) {
   EXPECT_GE(survived, 0.0);
   EXPECT_LE(survived, 60.0);
   EXPECT_EQ(survived, std::round(survived));
-  if (!push["failed_Ns"].is_null()) EXPECT_EQ(push["failed_Ns"].get<double>(), survived + 1.0);
+  if (!push["failed_Ns"].is_null()) {
+    EXPECT_EQ(push["failed_Ns"].get<double>(), survived + 1.0);
+  }
   // The bound: a forward push stopped by CoP (±8 cm), ±2.5 cm of window and the step
   // timing changes the centre of mass's speed by J/m; the pendulum can take up less than
   // ω·(a + w + what timing adds) ≈ 3.2 s⁻¹ × 0.5 m here, and more than nothing.
