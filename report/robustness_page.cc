@@ -43,11 +43,11 @@ std::string Num(double value, const char* format = "%.1f") {
   return text;
 }
 
-// A ring step of 1, 2 or 5 × 10^n giving 3 to 6 rings up to `radius`.
+// A ring step of 1, 2, 2.5 or 5 × 10^n giving 4 to 7 rings up to `radius`.
 double RingStep(double radius) {
-  const double raw = radius / 4.0;
+  const double raw = radius / 5.0;
   const double decade = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+  for (double m : {1.0, 2.0, 2.5, 5.0, 10.0}) {
     if (m * decade >= raw) return m * decade;
   }
   return 10.0 * decade;

@@ -10,8 +10,13 @@ Edge FindEdge(const EdgeSearch& search, const std::function<bool(double)>& passe
   const double span = std::abs(search.limit - search.from);
   const double sign = search.limit >= search.from ? 1.0 : -1.0;
   const long n_limit = std::max(1L, std::lround(std::ceil(span / search.resolution - 1e-9)));
+  // On the resolution's grid when `from` is (1 − 54·0.01 is 0.45999999999999996, not 0.46).
+  const double steps_from = search.from / search.resolution;
+  const bool on_grid = std::abs(steps_from - std::round(steps_from)) < 1e-9;
   const auto value = [&](long n) {
-    return n >= n_limit ? search.limit : search.from + sign * n * search.resolution;
+    if (n >= n_limit) return search.limit;
+    const double v = search.from + sign * n * search.resolution;
+    return on_grid ? std::round(v / search.resolution) * search.resolution : v;
   };
   Edge edge;
   edge.passed = search.from;
