@@ -59,7 +59,17 @@ struct RobustnessOptions {
   unsigned jobs = 1;
   std::string only;               // "", "push" or "mismatch"
   std::vector<std::string> keys;  // the mismatch keys searched; empty: all
+  bool keep_runs = false;         // keep every run directory under DIR/cases
 };
+
+// The unit vector of a push direction [deg], exact along the axes: cos 90° is 6e-17 in
+// floating point, and near the edge a run is sensitive enough that a 7e-15 N force across
+// a sideways push of 110 N turned a pass into a fall.
+Eigen::Vector2d DirectionOf(double degrees) {
+  const double angle = degrees * kPi / 180.0;
+  const auto exact = [](double v) { return std::abs(v) < 1e-12 ? 0.0 : v; };
+  return {exact(std::cos(angle)), exact(std::sin(angle))};
+}
 
 InputError Bad(const std::string& key, const std::string& what) {
   return InputError("<command line>", 0, key, what);
@@ -198,7 +208,7 @@ bool Passes(const RobustnessOptions& options, std::uint64_t seed, const std::str
   } catch (const std::exception& e) {
     if (reason) *reason = e.what();
   }
-  if (reason == nullptr) {
+  if (reason == nullptr && !options.keep_runs) {
     std::error_code ec;
     fs::remove_all(dir, ec);
   }
@@ -315,7 +325,7 @@ int RobustnessCommand(const RobustnessOptions& options) {
       c.passed = Passes(options, c.seed, dir, nullptr, &c.reason);
       if (c.passed) c = ReadSeedCourse(dir, options.push_step, c);
       std::error_code ec;
-      fs::remove_all(dir, ec);
+      if (!options.keep_runs) fs::remove_all(dir, ec);
       nominal_progress.Done("seed " + std::to_string(c.seed) + ": " +
                             (c.passed ? "passes" : "FAILS, " + c.reason));
     });
@@ -347,8 +357,7 @@ int RobustnessCommand(const RobustnessOptions& options) {
           push.steps = courses[i].steps;
           push.elapsed = phase * courses[i].ss_duration;
           push.duration = options.push_duration;
-          const double angle = cell.direction_deg * kPi / 180.0;
-          push.direction = {std::cos(angle), std::sin(angle)};
+          push.direction = DirectionOf(cell.direction_deg);
           cell.bound = MaxRecoverableImpulse(pendulum, push);
           cells.push_back(cell);
         }
@@ -372,7 +381,7 @@ int RobustnessCommand(const RobustnessOptions& options) {
     tasks.push_back([&] {
       const SeedCourse& course = courses[cell.seed];
       const double t = course.ss_start + cell.phase * course.ss_duration;
-      const double angle = cell.direction_deg * kPi / 180.0;
+      const Eigen::Vector2d direction = DirectionOf(cell.direction_deg);
       EdgeSearch search{0.0, options.max_impulse, 1.0,
                         std::clamp(std::round(cell.bound.impulse), 4.0, options.max_impulse)};
       cell.edge = FindEdge(search, [&](double impulse) {
@@ -385,7 +394,7 @@ int RobustnessCommand(const RobustnessOptions& options) {
         return Passes(options, course.seed, dir, [&](Scenario* s) {
           const double force = impulse / options.push_duration;
           s->pushes.push_back(
-              {t, {force * std::cos(angle), force * std::sin(angle), 0.0}, options.push_duration});
+              {t, {force * direction.x(), force * direction.y(), 0.0}, options.push_duration});
         });
       });
       progress.Done("seed " + std::to_string(course.seed) +
@@ -481,7 +490,7 @@ int RobustnessCommand(const RobustnessOptions& options) {
   doc["runs"] = runs.load();
   doc["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::error_code ec;
-  fs::remove_all(cases, ec);
+  if (!options.keep_runs) fs::remove_all(cases, ec);
   doc = SummariseRobustness(doc);
   WriteJson((fs::path(staged.path()) / "robustness.json").string(), doc);
   WriteRobustnessPage(staged.path(), doc);
@@ -525,6 +534,8 @@ void AddRobustnessCommands(CLI::App& app, CommandAction* selected) {
   cmd->add_option("--jobs,--workers", o->jobs, "runs at a time (default 1)")
       ->check(CLI::Range(1u, 256u));
   cmd->add_option("--only", o->only, "push or mismatch: only that part");
+  cmd->add_flag("--keep-runs", o->keep_runs,
+                "keep every run's directory in DIR/cases/ (no video or report; large)");
   cmd->add_option("--keys", o->keys, "only these mismatch keys, e.g. model.friction (default all)")
       ->delimiter(',');
   cmd->callback([=] { *selected = [o] { return RobustnessCommand(*o); }; });
