@@ -6,13 +6,12 @@
 // [sensing] key how far below and above nominal it may go and still pass. A run passes as
 // a suite's does (suite/run_verdict.h). Everything is written into DIR.partial-<pid> and
 // renamed into place at the end.
-#include <unistd.h>
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <memory>
 #include <mutex>
@@ -215,16 +214,21 @@ bool Passes(const RobustnessOptions& options, std::uint64_t seed, const std::str
   return passed;
 }
 
-// The workers: each takes the next task and runs it; calls to `done` are serialised.
+// The workers: each takes the next task and runs it. An exception (an interrupt too) stops
+// the others taking new tasks and is thrown again once all have joined.
 void RunTasks(std::vector<std::function<void()>>& tasks, unsigned jobs) {
   std::atomic<size_t> next{0};
-  std::atomic<bool> interrupted{false};
+  std::atomic<bool> stop{false};
+  std::mutex mutex;
+  std::exception_ptr first;
   const auto worker = [&] {
-    for (size_t i = next++; i < tasks.size() && !interrupted; i = next++) {
+    for (size_t i = next++; i < tasks.size() && !stop; i = next++) {
       try {
         tasks[i]();
-      } catch (const Interrupted&) {
-        interrupted = true;
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(mutex);
+        if (!first) first = std::current_exception();
+        stop = true;
       }
     }
   };
@@ -233,7 +237,7 @@ void RunTasks(std::vector<std::function<void()>>& tasks, unsigned jobs) {
   for (size_t w = 0; w < count; ++w) workers.emplace_back(worker);
   for (auto& t : workers) t.join();
   ThrowIfInterrupted();
-  if (interrupted) throw Interrupted();
+  if (first) std::rethrow_exception(first);
 }
 
 class Progress {
