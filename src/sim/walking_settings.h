@@ -42,7 +42,7 @@ struct WalkingControllerSettings {
   bool gait_step_barriers = false;  // the gait steps have the step barriers h1..h4
   // The ECBF poles β, γd (eqs. (15), (24)) and the barriers' lift-off margin on the gait
   // steps (an optimised swing approaches the barriers faster than a planned one).
-  EcbfParams gait_ecbf{40.0, 40.0};
+  EcbfParams gait_ecbf{80.0, 80.0};
   double gait_barrier_start_margin = 0.03;  // [m], StepBarrierParams::start_margin
   // The gait steps' barriers in the frame of the stance sole at the domain's entry
   // (ClfQpControllerSettings::barrier_frame_at_entry): a gait step's loaded sole can turn
