@@ -4,6 +4,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 add_library(stonewalk_report STATIC
   figures.cc
   html_report.cc
+  mathgl_output.cc
   metrics.cc
   robustness_page.cc
   run_data.cc)

@@ -1,7 +1,6 @@
 #include "report/figures.h"
 
 #include <mgl2/mgl.h>
-#include <omp.h>
 
 #include <algorithm>
 #include <cctype>
@@ -18,6 +17,7 @@
 
 #include "core/interrupt.h"
 #include "core/statistics.h"
+#include "report/mathgl_output.h"
 
 namespace stonewalk {
 namespace {
@@ -101,38 +101,6 @@ std::unique_ptr<mglGraph> NewGraph() {
   return std::make_unique<mglGraph>(0, kWidth, kHeight);
 }
 
-// MathGL draws in OpenMP loops whose idle workers spin, costing more CPU than they
-// save on these plots; while one of these lives, this thread's OpenMP team is one
-// thread, and the previous size comes back for the rest of the program.
-class SingleThreadedOpenMp {
- public:
-  SingleThreadedOpenMp() : previous_(omp_get_max_threads()) { omp_set_num_threads(1); }
-  ~SingleThreadedOpenMp() { omp_set_num_threads(previous_); }
-  SingleThreadedOpenMp(const SingleThreadedOpenMp&) = delete;
-  SingleThreadedOpenMp& operator=(const SingleThreadedOpenMp&) = delete;
-
- private:
-  int previous_;
-};
-
-// MathGL stamps every SVG with the time it was written; without the stamp the same run
-// gives byte-identical figures.
-void RemoveCreationDate(const std::string& svg_path) {
-  std::string text;
-  {
-    std::ifstream in(svg_path, std::ios::binary);
-    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
-  const size_t begin = text.find("<!--CreationDate:");
-  if (begin == std::string::npos) return;
-  size_t end = text.find("-->", begin);
-  if (end == std::string::npos) return;
-  end += 3;
-  if (end < text.size() && text[end] == '\n') ++end;
-  text.erase(begin, end - begin);
-  std::ofstream(svg_path, std::ios::binary | std::ios::trunc) << text;
-}
-
 // Creating an mglGraph loads its font (about 0.2 s of CPU), so the figures of one
 // WriteFigures share one graph, reset, resized and cleared for each figure. It goes
 // when they are written: with its canvas it holds about 60 MB, which a process writing
@@ -173,19 +141,7 @@ class Canvas {
 
   mglGraph& graph() { return graph_; }
 
-  void Save(const std::string& stem) {
-    const std::string svg = stem + ".svg";
-    const std::string png = stem + ".png";
-    graph_.WriteSVG(svg.c_str());
-    RemoveCreationDate(svg);
-    graph_.WritePNG(png.c_str(), "", false);
-    for (const auto& path : {svg, png}) {
-      std::error_code ec;
-      if (!fs::is_regular_file(path, ec) || fs::file_size(path, ec) == 0) {
-        throw std::runtime_error("MathGL could not write " + path);
-      }
-    }
-  }
+  void Save(const std::string& stem) { SaveMathGlFigure(graph_, stem); }
 
  private:
   SingleThreadedOpenMp single_thread_;  // before the graphs: set before any drawing

@@ -1,7 +1,6 @@
 #include "report/robustness_page.h"
 
 #include <mgl2/mgl.h>
-#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -14,6 +13,7 @@
 #include <stdexcept>
 
 #include "core/markup.h"
+#include "report/mathgl_output.h"
 
 namespace stonewalk {
 namespace {
@@ -53,27 +53,12 @@ double RingStep(double radius) {
   return 10.0 * decade;
 }
 
-// MathGL stamps each SVG with the time it was written; without it equal data give equal bytes.
-void RemoveCreationDate(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  in.close();
-  const size_t begin = text.find("<!--CreationDate:");
-  if (begin == std::string::npos) return;
-  const size_t end = text.find("-->", begin);
-  if (end == std::string::npos) return;
-  text.erase(begin, end + 3 - begin + (end + 3 < text.size() && text[end + 3] == '\n'));
-  std::ofstream(path, std::ios::binary | std::ios::trunc) << text;
-}
-
-void WriteFileAtomically(const fs::path& path, const std::string& text) {
-  const fs::path staging = path.string() + ".partial";
-  {
-    std::ofstream out(staging, std::ios::binary);
-    out << text;
-    if (!out.flush()) throw std::runtime_error("cannot write " + staging.string());
-  }
-  fs::rename(staging, path);
+// The page goes into the command's staged directory (core/run_directory.h), which is
+// renamed only once everything is written.
+void WriteTextFile(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  if (!out.flush()) throw std::runtime_error("cannot write " + path.string());
 }
 
 }  // namespace
@@ -170,8 +155,7 @@ void PlotRobustnessEnvelope(const std::vector<double>& directions_deg,
   }
   const double step = RingStep(radius);
   radius = std::ceil(radius / step) * step;
-  const int previous_threads = omp_get_max_threads();
-  omp_set_num_threads(1);  // MathGL's idle OpenMP workers would spin
+  const SingleThreadedOpenMp single_thread;
   mgl_set_num_thr(1);
   {
     // 4:3, the rings round: x spans 3.45 and y 2.6 radii, the legend right of the rings.
@@ -228,18 +212,8 @@ void PlotRobustnessEnvelope(const std::vector<double>& directions_deg,
       }
     }
     graph.Legend(3, "#", "size -0.9");
-    const std::string svg = stem + ".svg", png = stem + ".png";
-    graph.WriteSVG(svg.c_str());
-    RemoveCreationDate(svg);
-    graph.WritePNG(png.c_str(), "", false);
-    for (const auto& path : {svg, png}) {
-      std::error_code ec;
-      if (!fs::is_regular_file(path, ec) || fs::file_size(path, ec) == 0) {
-        throw std::runtime_error("MathGL could not write " + path);
-      }
-    }
+    SaveMathGlFigure(graph, stem);
   }
-  omp_set_num_threads(previous_threads);
 }
 
 void WriteRobustnessPage(const std::string& dir, const json& doc) {
@@ -345,7 +319,7 @@ void WriteRobustnessPage(const std::string& dir, const json& doc) {
     html += "</table>\n";
   }
   html += "<p><a href=\"robustness.json\">robustness.json</a></p>\n</body></html>\n";
-  WriteFileAtomically(fs::path(dir) / "index.html", html);
+  WriteTextFile(fs::path(dir) / "index.html", html);
 }
 
 }  // namespace stonewalk
