@@ -17,6 +17,8 @@ ClfQpController::ClfQpController(const mjModel* m, const GaitReference& referenc
       single_support_(m->nv, m->nu, 7),
       single_support_jacobian_(Eigen::MatrixXd::Zero(7, m->nv)),
       single_support_jdot_qdot_(Eigen::VectorXd::Zero(7)),
+      damped_stance_(m->nv),
+      damped_swing_(m->nv),
       qp_(m->nu, settings.qp),
       swing_(m->nu),
       free_com_outputs_{OutputDynamics(OutputCount(Domain::kDoubleSupport), m->nu),
@@ -38,6 +40,7 @@ void ClfQpController::Tick(const mjData* d, const StepContext& context, TickReco
   const SoleKinematics& swing_sole = stance == Foot::kLeft ? state_.right_sole : state_.left_sole;
   const ConstrainedDynamicsResult& dynamics =
       SolveConstrainedDynamics(single, stance, stance_sole, swing_sole);
+  constrained_dynamics_ = &dynamics;
   const OutputDynamics* outputs = TrackOutputs(domain, stance, entering, context, dynamics);
   record.tau = outputs->tau;
 
@@ -81,8 +84,15 @@ bool ClfQpController::NoteDomainEntry(const StepContext& context) {
   return entering;
 }
 
+void ClfQpController::AddStanceDamping(const SoleKinematics& sole,
+                                       Eigen::Ref<Eigen::Matrix<double, 6, 1>> jdot_qdot) const {
+  // J q̈ + J̇q̇ = −k [v; ω]: the constraint's J̇q̇ term carries k J q̇.
+  jdot_qdot.noalias() += settings_.stance_damping * (sole.jacobian * state_.qvel);
+}
+
 const ConstrainedDynamicsResult& ClfQpController::SolveConstrainedDynamics(
     bool single, Foot stance, const SoleKinematics& stance_sole, const SoleKinematics& swing_sole) {
+  const bool damped = settings_.stance_damping > 0.0;
   // Single support holds the stance sole and the swing spring on its stop (7 rows).
   if (single) {
     single_support_jacobian_.topRows<6>() = stance_sole.jacobian;
@@ -90,10 +100,16 @@ const ConstrainedDynamicsResult& ClfQpController::SolveConstrainedDynamics(
     single_support_jacobian_(6, constraints_.joint_map().dof[LegJointOf(Other(stance), kSpring)]) =
         1.0;
     single_support_jdot_qdot_.head<6>() = stance_sole.jdot_qdot;
+    if (damped) AddStanceDamping(stance_sole, single_support_jdot_qdot_.head<6>());
+    return single_support_.Solve(state_.dynamics, single_support_jacobian_,
+                                 single_support_jdot_qdot_);
   }
-  return single ? single_support_.Solve(state_.dynamics, single_support_jacobian_,
-                                        single_support_jdot_qdot_)
-                : double_support_.Solve(state_.dynamics, stance_sole, swing_sole);
+  if (!damped) return double_support_.Solve(state_.dynamics, stance_sole, swing_sole);
+  damped_stance_ = stance_sole;
+  damped_swing_ = swing_sole;
+  AddStanceDamping(stance_sole, damped_stance_.jdot_qdot);
+  AddStanceDamping(swing_sole, damped_swing_.jdot_qdot);
+  return double_support_.Solve(state_.dynamics, damped_stance_, damped_swing_);
 }
 
 const OutputDynamics* ClfQpController::TrackOutputs(Domain domain, Foot stance, bool entering,

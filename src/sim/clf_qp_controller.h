@@ -52,6 +52,10 @@ struct ClfQpControllerSettings {
   // domain's entry, so that the window stays on its stone when the loaded sole turns or
   // slides; false: they move with the stance sole at every tick.
   bool barrier_frame_at_entry = false;
+  // The held soles' holonomic constraints ask for [a; α] = −k [v; ω] instead of 0 (a
+  // contact task with velocity damping), so that a sole that has begun to tip, turn or slide
+  // on its stone is brought to rest rather than left moving [1/s]; 0: J q̈ + J̇q̇ = 0.
+  double stance_damping = 0.0;
   double cop_weight = 1.0;  // SetCopTarget's cost weight, per (N·m)²
   // In single support the QP keeps the swing leg's six joints this far [rad] inside
   // their model ranges (ClfEcbfQp's joint-limit barriers); negative: no such rows.
@@ -84,6 +88,8 @@ class ClfQpController : public Controller {
   void SetStepBarriers(bool on) { settings_.step_barriers = on; }
   // ClfQpControllerSettings::barrier_frame_at_entry from the next domain's entry on.
   void SetBarrierFrameAtEntry(bool on) { settings_.barrier_frame_at_entry = on; }
+  // ClfQpControllerSettings::stance_damping from the next tick on.
+  void SetStanceDamping(double rate) { settings_.stance_damping = rate; }
   // The ECBF poles and the barriers' geometry; the geometry applies from the next
   // single support on (its barriers are built when it begins).
   void SetBarrierTuning(const EcbfParams& ecbf, const StepBarrierParams& geometry) {
@@ -100,11 +106,17 @@ class ClfQpController : public Controller {
   const RobotState& state() const { return state_; }
   // η, A, L²f and the desired outputs of the last tick (nullptr before the first).
   const OutputDynamics* output_dynamics() const { return output_dynamics_; }
+  // The last tick's q̈ and λ affine in u under the held soles' constraints (nullptr before
+  // the first tick).
+  const ConstrainedDynamicsResult* constrained_dynamics() const { return constrained_dynamics_; }
 
  private:
   // Whether this tick begins a domain (a new domain, stance or start time); remembers it.
   bool NoteDomainEntry(const StepContext& context);
   // q̈ and λ affine in u under the domain's holonomic constraints.
+  // Adds the stance_damping term to a held sole's J̇q̇.
+  void AddStanceDamping(const SoleKinematics& sole,
+                        Eigen::Ref<Eigen::Matrix<double, 6, 1>> jdot_qdot) const;
   const ConstrainedDynamicsResult& SolveConstrainedDynamics(bool single, Foot stance,
                                                             const SoleKinematics& stance_sole,
                                                             const SoleKinematics& swing_sole);
@@ -136,8 +148,9 @@ class ClfQpController : public Controller {
   OutputTracker tracker_;
   ConstrainedDynamics double_support_;
   ConstrainedDynamics single_support_;
-  Eigen::MatrixXd single_support_jacobian_;   // 7 × nv: stance sole, swing spring
-  Eigen::VectorXd single_support_jdot_qdot_;  // 7
+  Eigen::MatrixXd single_support_jacobian_;      // 7 × nv: stance sole, swing spring
+  Eigen::VectorXd single_support_jdot_qdot_;     // 7
+  SoleKinematics damped_stance_, damped_swing_;  // double support with stance_damping
   ClfEcbfQp qp_;
   SwingKinematics swing_;
   std::optional<StepBarriers> barriers_;
@@ -146,6 +159,7 @@ class ClfQpController : public Controller {
   double barrier_yaw_ = 0.0;
   bool barrier_rows_ = false;  // barriers_ enter the QP (else only their values are recorded)
   const OutputDynamics* output_dynamics_ = nullptr;
+  const ConstrainedDynamicsResult* constrained_dynamics_ = nullptr;
   std::optional<Eigen::Vector2d> cop_target_;
   std::array<OutputDynamics, 2> free_com_outputs_;  // by domain, without the SetCopTarget rows
   std::array<std::array<double, 2>, kJointCount> joint_range_;  // model range less the inset

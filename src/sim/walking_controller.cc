@@ -181,11 +181,14 @@ void WalkingController::UpdateBarriers() {
   if (gait_barrier_tuning_) {
     StepBarrierParams geometry = settings_.controller.barrier_params;
     geometry.start_margin = settings_.gait_barrier_start_margin;
+    geometry.width_min_radius = settings_.gait_barrier_width_min_radius;
     controller_.SetBarrierTuning(settings_.gait_ecbf, geometry);
     controller_.SetBarrierFrameAtEntry(settings_.gait_barrier_frame_at_entry);
+    controller_.SetStanceDamping(settings_.gait_stance_damping);
   } else {
     controller_.SetBarrierTuning(settings_.controller.qp.ecbf, settings_.controller.barrier_params);
     controller_.SetBarrierFrameAtEntry(settings_.controller.barrier_frame_at_entry);
+    controller_.SetStanceDamping(settings_.controller.stance_damping);
   }
 }
 

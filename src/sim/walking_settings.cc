@@ -91,7 +91,11 @@ std::vector<ControllerSetting> MakeTable() {
       {"qp", "cop_weight", Kind::kNumber, 0.0, kLarge,
        "the centre-of-pressure target's cost weight, per (N·m)²",
        [](S& s) -> void* { return &s.controller.cop_weight; }},
-      // [controller.barriers]: the step barriers h1..h4 (control/step_barriers.h, control/cbf.h).
+      {"qp", "stance_damping", Kind::kNumber, 0.0, 1000.0,
+       "the planned steps' stance soles are brought to rest at this rate [1/s]; 0: held at zero "
+       "acceleration",
+       [](S& s) -> void* { return &s.controller.stance_damping; }},
+      // [controller.ecbf]: the step barriers h1..h4 (control/step_barriers.h, control/cbf.h).
       {"ecbf", "beta", Kind::kNumber, 0.0, 1000.0, "β of eq. (15) [1/s], planned steps",
        [](S& s) -> void* { return &s.controller.qp.ecbf.beta; }},
       {"ecbf", "gamma", Kind::kNumber, 0.0, 1000.0, "γd of eq. (25) [1/s], planned steps",
@@ -225,9 +229,16 @@ std::vector<ControllerSetting> MakeTable() {
       {"hzd", "barrier_frame_at_entry", Kind::kBoolean, 0, 1,
        "the gait steps' barriers keep the stance sole's place and heading of lift-off",
        [](S& s) -> void* { return &s.gait_barrier_frame_at_entry; }},
+      {"hzd", "stance_damping", Kind::kNumber, 0.0, 1000.0,
+       "the gait steps' stance soles are brought to rest at this rate [1/s]; 0: held at zero "
+       "acceleration",
+       [](S& s) -> void* { return &s.gait_stance_damping; }},
       {"hzd", "barrier_start_margin", Kind::kNumber, 0.0, 1.0,
        "O3, O4 pass this far from the lift-off point on the gait steps [m]",
        [](S& s) -> void* { return &s.gait_barrier_start_margin; }},
+      {"hzd", "width_min_radius", Kind::kNumber, 0.01, 100.0,
+       "the largest R4 on the gait steps [m]",
+       [](S& s) -> void* { return &s.gait_barrier_width_min_radius; }},
       {"hzd", "underrun", Kind::kNumber, 0.0, 1.0,
        "how far behind τ = 0 the curves go back along their start tangents",
        [](S& s) -> void* { return &s.gait_underrun; }},

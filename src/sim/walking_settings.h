@@ -32,7 +32,7 @@ struct WalkingControllerSettings {
   int gait_entry_steps = 2;          // planned steps from standing before the gait [≥ 1]
   // The rate k [1/s] of the ξ feedback on the centre of pressure about the gait's nominal
   // ξ(τ); 0 tracks every output (pure HZD tracking).
-  double gait_dcm_feedback_rate = 6.0;
+  double gait_dcm_feedback_rate = 12.0;
   // This long [s] after a touchdown the entry blend takes its offsets again (MuJoCo's soft
   // impact goes on for some milliseconds after the detection); 0: no.
   double gait_impact_settle = 0.008;
@@ -44,10 +44,16 @@ struct WalkingControllerSettings {
   // steps (an optimised swing approaches the barriers faster than a planned one).
   EcbfParams gait_ecbf{80.0, 80.0};
   double gait_barrier_start_margin = 0.03;  // [m], StepBarrierParams::start_margin
+  // [m], StepBarrierParams::width_min_radius: a smaller O4 lets an optimised swing, which
+  // first moves in towards the stance sole, widen late.
+  double gait_barrier_width_min_radius = 0.2;
   // The gait steps' barriers in the frame of the stance sole at the domain's entry
   // (ClfQpControllerSettings::barrier_frame_at_entry): a gait step's loaded sole can turn
   // on its stone by 0.1-0.4 rad (docs/gait_library.md); the planned steps' frame moves.
   bool gait_barrier_frame_at_entry = true;
+  // ClfQpControllerSettings::stance_damping on the gait steps [1/s]: their loaded soles
+  // tip and turn on their stones (docs/gait_library.md).
+  double gait_stance_damping = 30.0;
   double gait_underrun = 0.3;  // DomainReference::underrun of both gait domains
   // The swing landing moves by the stone's miss plus these shares (x, y) of the ξ error,
   // through the end coefficients of the swing slope and leg roll (PlaceSwing).

@@ -10,7 +10,7 @@ stonewalk_test(adapter_tests
 # The CLF-ECBF-QP controller in closed loop on the DURUS model (closed_loop_tests) and
 # the timing of one control tick (control_tick_benchmark, reports only).
 stonewalk_test(closed_loop_tests
-  SOURCES closed_loop_test.cc barrier_frame_test.cc
+  SOURCES closed_loop_test.cc barrier_frame_test.cc stance_damping_test.cc
   LIBS stonewalk_sim stonewalk_control stonewalk_model)
 
 find_package(benchmark REQUIRED CONFIG)
