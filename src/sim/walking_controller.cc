@@ -7,12 +7,26 @@
 #include "model/joint_map.h"
 
 namespace stonewalk {
+namespace {
+
+// The QP controller's settings: in the gait modes (their planned entry steps too) the
+// centre of pressure may go gait_cop_half_width across the sole.
+ClfQpControllerSettings QpControllerSettings(const WalkingControllerSettings& settings) {
+  ClfQpControllerSettings qp = settings.controller;
+  if (settings.reference != ReferenceKind::kPlanned) {
+    qp.qp.contact.cop_half_width = settings.gait_cop_half_width;
+  }
+  return qp;
+}
+
+}  // namespace
+
 WalkingController::WalkingController(const mjModel* m, const WalkingControllerSettings& settings)
     : model_(m),
       settings_(settings),
       // The QP controller is sized from a reference; this all-zero one is replaced on the
       // first tick.
-      controller_(m, ZeroPlannedReference(), settings.controller),
+      controller_(m, ZeroPlannedReference(), QpControllerSettings(settings)),
       adapter_(m),
       state_(adapter_.MakeState()),
       constraints_(MakeJointMap(m), settings.controller.legs),

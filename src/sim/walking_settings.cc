@@ -239,6 +239,10 @@ std::vector<ControllerSetting> MakeTable() {
       {"hzd", "width_min_radius", Kind::kNumber, 0.01, 100.0,
        "the largest R4 on the gait steps [m]",
        [](S& s) -> void* { return &s.gait_barrier_width_min_radius; }},
+      {"hzd", "cop_half_width", Kind::kNumber, 0.0, 0.1,
+       "the QP's bound on the centre of pressure across the sole in the gait modes, their "
+       "planned entry steps too (in place of qp.cop_half_width) [m]",
+       [](S& s) -> void* { return &s.gait_cop_half_width; }},
       {"hzd", "underrun", Kind::kNumber, 0.0, 1.0,
        "how far behind τ = 0 the curves go back along their start tangents",
        [](S& s) -> void* { return &s.gait_underrun; }},

@@ -47,6 +47,9 @@ struct WalkingControllerSettings {
   // [m], StepBarrierParams::width_min_radius: a smaller O4 lets an optimised swing, which
   // first moves in towards the stance sole, widen late.
   double gait_barrier_width_min_radius = 0.2;
+  // [m]: in the gait modes (their planned entry steps too) in place of the QP's
+  // cop_half_width, so that the ξ feedback reaches further across the 5 cm half-width sole.
+  double gait_cop_half_width = 0.045;
   // The gait steps' barriers in the frame of the stance sole at the domain's entry
   // (ClfQpControllerSettings::barrier_frame_at_entry): a gait step's loaded sole can turn
   // on its stone by 0.1-0.4 rad (docs/gait_library.md); the planned steps' frame moves.
