@@ -113,10 +113,10 @@ class ClfQpController : public Controller {
  private:
   // Whether this tick begins a domain (a new domain, stance or start time); remembers it.
   bool NoteDomainEntry(const StepContext& context);
-  // q̈ and λ affine in u under the domain's holonomic constraints.
   // Adds the stance_damping term to a held sole's J̇q̇.
   void AddStanceDamping(const SoleKinematics& sole,
                         Eigen::Ref<Eigen::Matrix<double, 6, 1>> jdot_qdot) const;
+  // q̈ and λ affine in u under the domain's holonomic constraints.
   const ConstrainedDynamicsResult& SolveConstrainedDynamics(bool single, Foot stance,
                                                             const SoleKinematics& stance_sole,
                                                             const SoleKinematics& swing_sole);

@@ -16,6 +16,7 @@
 #include "model/model.h"
 #include "sim/clf_qp_controller.h"
 #include "sim/planned_steps.h"
+#include "support/rigid_turn.h"
 
 namespace stonewalk {
 namespace {
@@ -56,12 +57,8 @@ TurnedTicks TickTurningTheRobot(bool frame_at_entry, double turn) {
   out.before = record.h;
 
   // Turn the free body about the vertical through the stance sole centre.
-  const Eigen::AngleAxisd spin(turn, Eigen::Vector3d::UnitZ());
-  Eigen::Map<Eigen::Vector3d> root(d->qpos);
-  root = out.stance + spin * (Eigen::Vector3d(root) - out.stance);
-  Eigen::Quaterniond q(d->qpos[3], d->qpos[4], d->qpos[5], d->qpos[6]);
-  q = Eigen::Quaterniond(spin) * q;
-  d->qpos[3] = q.w(), d->qpos[4] = q.x(), d->qpos[5] = q.y(), d->qpos[6] = q.z();
+  test::TurnFreeBodyAbout(d, out.stance,
+                          Eigen::Quaterniond(Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ())));
   d->time += 0.001;
   mj_forward(m, d);
   out.swing_after = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * swing_site);

@@ -12,6 +12,7 @@
 #include "model/model.h"
 #include "sim/clf_qp_controller.h"
 #include "sim/planned_steps.h"
+#include "support/rigid_turn.h"
 
 namespace stonewalk {
 namespace {
@@ -35,12 +36,10 @@ SoleAccelerations TickOnATurningSole(double damping) {
   const JointMap map = MakeJointMap(m);
   const Eigen::Vector3d sole =
       Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * map.sole(Foot::kLeft));
-  const Eigen::AngleAxisd tip(kTip, Eigen::Vector3d::UnitX());
-  Eigen::Map<Eigen::Vector3d> root(d->qpos);
-  root = sole + tip * (Eigen::Vector3d(root) - sole);
-  Eigen::Quaterniond q(d->qpos[3], d->qpos[4], d->qpos[5], d->qpos[6]);
-  q = Eigen::Quaterniond(tip) * q;
-  d->qpos[3] = q.w(), d->qpos[4] = q.x(), d->qpos[5] = q.y(), d->qpos[6] = q.z();
+  test::TurnFreeBodyAbout(d, sole,
+                          Eigen::Quaterniond(Eigen::AngleAxisd(kTip, Eigen::Vector3d::UnitX())));
+  const Eigen::Map<const Eigen::Vector3d> root(d->qpos);
+  const Eigen::Quaterniond q(d->qpos[3], d->qpos[4], d->qpos[5], d->qpos[6]);
   const Eigen::Vector3d omega_world(0.4, -0.3, 0.5);
   Eigen::Map<Eigen::Vector3d>(d->qvel) =
       Eigen::Vector3d(0.1, 0.0, 0.0) + omega_world.cross(Eigen::Vector3d(root) - sole);
