@@ -2,6 +2,7 @@
 # from its files. OpenMP only to keep MathGL's OpenMP drawing loops on one thread.
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 add_library(stonewalk_report STATIC
+  comparison_table.cc
   figures.cc
   html_report.cc
   mathgl_output.cc

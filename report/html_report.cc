@@ -12,6 +12,7 @@
 #include "core/markup.h"
 #include "core/run_directory.h"
 #include "core/statistics.h"
+#include "report/comparison_table.h"
 #include "report/figures.h"
 #include "report/metrics.h"
 #include "report/run_data.h"
@@ -218,8 +219,23 @@ std::string CmRange(double lo, double hi) {
   return Format("%.1f", lo * 100.0) + "&ndash;" + Format("%.1f cm", hi * 100.0);
 }
 
+// The controllers compared on the held-out seeds, from the shipped suite totals.
+std::string ComparisonSection(const std::string& comparison_csv) {
+  std::string html =
+      "<h2>Controllers compared</h2>\n<p>The runs above are one seed each. This table is "
+      "<code>stonewalk suite assets/eval/comparison.toml</code> on the held-out seeds (never "
+      "used in tuning), 30 steps a run; a run passes when it completes, every touchdown is on "
+      "its stone and within tolerance, no QP fails and every barrier minimum is at least "
+      "&minus;1 mm. The suite's <code>scenarios.csv</code> is shipped as "
+      "<code>assets/eval/comparison_scenarios.csv</code>.</p>\n";
+  if (!IsFile(comparison_csv)) {
+    return html + "<p>(" + EscapeMarkup(comparison_csv) + " is missing.)</p>\n";
+  }
+  return html + ComparisonTableHtml(ReadScenarioTotals(comparison_csv));
+}
+
 std::string IndexHtml(const fs::path& out_dir, const std::vector<std::string>& run_dirs,
-                      const std::vector<RunMetrics>& metrics) {
+                      const std::vector<RunMetrics>& metrics, const std::string& comparison) {
   std::ostringstream html;
   html << PageStart("stonewalk demo");
   html << "<h1>stonewalk demo</h1>\n<p>DURUS-like humanoid on stepping stones with the "
@@ -255,7 +271,8 @@ std::string IndexHtml(const fs::path& out_dir, const std::vector<std::string>& r
          << "</td><td>" << Microseconds(m.qp_us_median) << " / " << Microseconds(m.qp_us_p99)
          << "</td></tr>\n";
   }
-  html << "</table>\n<h2>Barriers of each run</h2>\n<div class=\"thumbs\">\n";
+  html << "</table>\n" << comparison;
+  html << "<h2>Barriers of each run</h2>\n<div class=\"thumbs\">\n";
   for (size_t i = 0; i < run_dirs.size(); ++i) {
     const fs::path barriers = fs::path(run_dirs[i]) / "figures" / "barriers.png";
     if (!IsFile(barriers)) continue;
@@ -285,13 +302,15 @@ void WriteRunReport(const std::string& run_dir) {
   report.Commit();
 }
 
-void WriteDemoIndex(const std::string& out_dir, const std::vector<std::string>& run_names) {
+void WriteDemoIndex(const std::string& out_dir, const std::vector<std::string>& run_names,
+                    const std::string& comparison_csv) {
   std::vector<std::string> run_dirs;
   for (const auto& name : run_names) run_dirs.push_back((fs::path(out_dir) / name).string());
   std::vector<RunMetrics> metrics;
   for (const auto& run_dir : run_dirs) metrics.push_back(ComputeMetrics(ReadRunData(run_dir)));
+  const std::string comparison = ComparisonSection(comparison_csv);
   StagedFile index(fs::path(out_dir) / "index.html");
-  index.Write(IndexHtml(out_dir, run_dirs, metrics));
+  index.Write(IndexHtml(out_dir, run_dirs, metrics, comparison));
   index.Commit();
 }
 

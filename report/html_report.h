@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "report/comparison_table.h"
+
 namespace stonewalk {
 
 // Writes run_dir/figures/ (SVG and PNG of every figure) and run_dir/report.html from
@@ -16,9 +18,12 @@ namespace stonewalk {
 void WriteRunReport(const std::string& run_dir);
 
 // Writes out_dir/index.html linking each run's report.html, with a summary table
-// next to the paper's ranges and results (docs/method.md §1). Run i is the directory
-// out_dir/run_names[i] (e.g. "flat", "case1"); an absolute name is used as it is.
-// Reads only the runs' files; throws InputError like WriteRunReport for any of them.
-void WriteDemoIndex(const std::string& out_dir, const std::vector<std::string>& run_names);
+// next to the paper's ranges and results (docs/method.md §1), and the controllers
+// compared on the held-out seeds from `comparison_csv` (a suite's scenarios.csv; a note
+// in its place when the file is missing). Run i is the directory out_dir/run_names[i]
+// (e.g. "flat", "case1"); an absolute name is used as it is. Throws InputError like
+// WriteRunReport for any run's files, and for a malformed comparison_csv.
+void WriteDemoIndex(const std::string& out_dir, const std::vector<std::string>& run_names,
+                    const std::string& comparison_csv = DefaultComparisonPath());
 
 }  // namespace stonewalk

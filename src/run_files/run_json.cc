@@ -25,6 +25,8 @@ constexpr const char* kFailure = "failure";
 constexpr const char* kFaults = "faults";
 constexpr const char* kFaultEvents = "events";
 constexpr const char* kTimings = "timings";
+constexpr const char* kBarrierActivity = "barrier_activity";
+constexpr const char* kEffort = "effort";
 constexpr std::array<const char*, 4> kBarrierNames = {"h1", "h2", "h3", "h4"};
 
 // A value of the document with its key path, for errors that name it.
@@ -163,6 +165,16 @@ int RunJson::qp_failures() const { return Node(document_, "", file_)[kQp][kQpFai
 
 double RunJson::simulated_time_s() const {
   return Node(document_, "", file_)[kSimulatedTime].Number();
+}
+
+BarrierActivity RunJson::barrier_activity() const {
+  const Node activity = Node(document_, "", file_)[kBarrierActivity];
+  return {activity["single_support_ticks"].Integer(), activity["active_ticks"].Integer()};
+}
+
+RunEffort RunJson::effort() const {
+  const Node effort = Node(document_, "", file_)[kEffort];
+  return {effort["mean_torque_norm"].Number(), effort["cost_of_transport"].Number()};
 }
 
 std::optional<RunFailure> RunJson::failure() const {

@@ -1,7 +1,8 @@
 // run.json: the run's summary. The run writes many statistics; the fields that render,
 // report and suite read back are written and read here, with their keys in one place:
 // status, scenario, seed, vd, render, counts, barrier_min, qp.failures, simulated_time_s,
-// failure and timings, and read: faults.events (which the fault monitor writes).
+// failure and timings, and read: faults.events (which the fault monitor writes),
+// barrier_activity and effort (sim/tick_statistics writes them).
 #pragma once
 
 #include <array>
@@ -45,6 +46,18 @@ struct FaultRecord {
   double t = 0.0;  // [s]
 };
 
+// run.json "barrier_activity": single-support ticks, and those with a binding barrier row.
+struct BarrierActivity {
+  int single_support_ticks = 0;
+  int active_ticks = 0;
+};
+
+// run.json "effort".
+struct RunEffort {
+  double mean_torque_norm = 0.0;   // mean ‖u‖ over the ticks [N·m]
+  double cost_of_transport = 0.0;  // motor work / (weight × distance walked)
+};
+
 // The fields of run.json that the readers need, as the run writes them.
 struct RunJsonFields {
   std::string status;  // completed, fell, missed_stone, timeout
@@ -86,6 +99,8 @@ class RunJson {
   double simulated_time_s() const;
   std::optional<RunFailure> failure() const;
   std::vector<FaultRecord> fault_events() const;  // "faults"."events"
+  BarrierActivity barrier_activity() const;
+  RunEffort effort() const;
   // Every number under "timings", nested keys joined with '.', in file (key) order.
   std::vector<std::pair<std::string, double>> timings() const;
 

@@ -186,6 +186,20 @@ std::string SummaryCsv(const nlohmann::json& summary) {
   return csv.str();
 }
 
+std::string ScenariosCsv(const nlohmann::json& summary) {
+  std::ostringstream csv;
+  csv << "scenario,runs,passed,touchdowns,within_tolerance,barrier_min,barrier_active_fraction,"
+         "mean_torque_norm,cost_of_transport,seed_first,seed_last\n";
+  for (const auto& [name, s] : summary["totals"]["scenarios"].items()) {
+    csv << CsvField(name) << "," << Text(s["runs"]) << "," << Text(s["passed"]) << ","
+        << Text(s["touchdowns"]) << "," << Text(s["within_tolerance"]) << ","
+        << Number(s["barrier_min"]) << "," << Number(s["barrier_active_fraction"]) << ","
+        << Number(s["mean_torque_norm"]) << "," << Number(s["cost_of_transport"]) << ","
+        << Text(s["seed_range"][0]) << "," << Text(s["seed_range"][1]) << "\n";
+  }
+  return csv.str();
+}
+
 std::string JunitXml(const nlohmann::json& summary) {
   const nlohmann::json& totals = summary["totals"];
   const std::string suite = summary["suite"].get<std::string>();
@@ -286,7 +300,7 @@ std::string SuiteIndexHtml(const nlohmann::json& summary) {
     html << "</td></tr>\n";
   }
   html << "</table>\n<p>summary.json, summary.csv and junit.xml beside this page hold the same "
-          "runs.</p>\n</body>\n</html>\n";
+          "runs; scenarios.csv their totals per scenario.</p>\n</body>\n</html>\n";
   return html.str();
 }
 
@@ -294,6 +308,7 @@ void WriteSuitePages(const std::string& out_dir, const nlohmann::json& summary) 
   const fs::path dir(out_dir);
   WriteJson((dir / "summary.json").string(), summary);
   WriteFileAtomically(dir / "summary.csv", SummaryCsv(summary));
+  WriteFileAtomically(dir / "scenarios.csv", ScenariosCsv(summary));
   WriteFileAtomically(dir / "junit.xml", JunitXml(summary));
   WriteFileAtomically(dir / "index.html", SuiteIndexHtml(summary));
 }

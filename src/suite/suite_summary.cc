@@ -34,6 +34,58 @@ bool IsFile(const fs::path& path) {
   return fs::is_regular_file(path, ec);
 }
 
+// One scenario's runs pooled: counts summed, the lowest barrier minimum, the barrier-active
+// share over all their single-support ticks, and the per-run effort figures averaged.
+struct ScenarioTotals {
+  int runs = 0, passed = 0;
+  long touchdowns = 0, within_tolerance = 0;
+  long single_support_ticks = 0, active_ticks = 0;
+  double barrier_min = NAN;  // fmin skips the runs without an active barrier (NaN)
+  double torque_norm_sum = 0.0, cost_of_transport_sum = 0.0;
+  int effort_runs = 0;
+  std::int64_t seed_first = 0, seed_last = 0;
+
+  void Add(const nlohmann::json& e) {
+    const std::int64_t seed = e["seed"].get<std::int64_t>();
+    seed_first = runs == 0 ? seed : std::min(seed_first, seed);
+    seed_last = runs == 0 ? seed : std::max(seed_last, seed);
+    ++runs;
+    passed += e["passed"].get<bool>();
+    touchdowns += e["touchdowns"].get<long>();
+    within_tolerance += e["within_tolerance"].get<long>();
+    if (e["barrier_min"].is_number())
+      barrier_min = std::fmin(barrier_min, e["barrier_min"].get<double>());
+    // Summaries written before these keys existed (a merge of old shards) have neither.
+    const nlohmann::json activity = e.value("barrier_activity", nlohmann::json::object());
+    single_support_ticks += activity.value("single_support_ticks", 0L);
+    active_ticks += activity.value("active_ticks", 0L);
+    const nlohmann::json effort = e.value("effort", nlohmann::json(nullptr));
+    if (effort.is_object()) {
+      torque_norm_sum += effort["mean_torque_norm"].get<double>();
+      cost_of_transport_sum += effort["cost_of_transport"].get<double>();
+      ++effort_runs;
+    }
+  }
+
+  nlohmann::json Json() const {
+    const auto mean = [&](double sum) {
+      return effort_runs > 0 ? nlohmann::json(sum / effort_runs) : nlohmann::json(nullptr);
+    };
+    return {{"runs", runs},
+            {"passed", passed},
+            {"touchdowns", touchdowns},
+            {"within_tolerance", within_tolerance},
+            {"barrier_min", NumberOrNull(barrier_min)},
+            {"barrier_active_fraction",
+             single_support_ticks > 0
+                 ? nlohmann::json(static_cast<double>(active_ticks) / single_support_ticks)
+                 : nlohmann::json(nullptr)},
+            {"mean_torque_norm", mean(torque_norm_sum)},
+            {"cost_of_transport", mean(cost_of_transport_sum)},
+            {"seed_range", {seed_first, seed_last}}};
+  }
+};
+
 }  // namespace
 
 nlohmann::json RunEntry(const SuiteRun& run, const std::string& run_dir, double wall_s) {
@@ -65,6 +117,12 @@ nlohmann::json RunEntry(const SuiteRun& run, const std::string& run_dir, double 
   entry["placement_error_max"] = {{"length", NumberOrNull(length_max)},
                                   {"width", NumberOrNull(width_max)}};
   entry["simulated_time_s"] = summary.simulated_time_s();
+  const run_files::BarrierActivity activity = summary.barrier_activity();
+  entry["barrier_activity"] = {{"single_support_ticks", activity.single_support_ticks},
+                               {"active_ticks", activity.active_ticks}};
+  const run_files::RunEffort effort = summary.effort();
+  entry["effort"] = {{"mean_torque_norm", effort.mean_torque_norm},
+                     {"cost_of_transport", effort.cost_of_transport}};
   entry["failure"] =
       verdict.passed
           ? nlohmann::json(nullptr)
@@ -91,6 +149,8 @@ nlohmann::json ErrorEntry(const SuiteRun& run, const std::string& error, double 
   entry["barrier_min"] = nullptr;
   entry["placement_error_max"] = {{"length", nullptr}, {"width", nullptr}};
   entry["simulated_time_s"] = 0.0;
+  entry["barrier_activity"] = {{"single_support_ticks", 0}, {"active_ticks", 0}};
+  entry["effort"] = nullptr;  // no run: left out of the scenario's means
   entry["failure"] = {{"reason", "internal error: " + error}, {"step", nullptr}, {"t", nullptr}};
   entry["files"] = {{"report", false}, {"video", false}, {"strip", false}};
   return entry;
@@ -104,7 +164,7 @@ nlohmann::json SuiteSummary(const Suite& suite, const std::optional<Shard>& shar
   int passed = 0, errors = 0;
   long touchdowns = 0, within = 0;
   double wall = 0.0;
-  std::map<std::string, std::pair<int, int>> per_scenario;  // runs, passed
+  std::map<std::string, ScenarioTotals> per_scenario;
   for (const nlohmann::json& e : entries) {
     const bool ok = e["passed"].get<bool>();
     passed += ok;
@@ -112,14 +172,10 @@ nlohmann::json SuiteSummary(const Suite& suite, const std::optional<Shard>& shar
     touchdowns += e["touchdowns"].get<long>();
     within += e["within_tolerance"].get<long>();
     wall += e["wall_s"].get<double>();
-    auto& [runs, scenario_passed] = per_scenario[e["scenario"].get<std::string>()];
-    ++runs;
-    scenario_passed += ok;
+    per_scenario[e["scenario"].get<std::string>()].Add(e);
   }
   nlohmann::json scenarios = nlohmann::json::object();
-  for (const auto& [name, counts] : per_scenario) {
-    scenarios[name] = {{"runs", counts.first}, {"passed", counts.second}};
-  }
+  for (const auto& [name, totals] : per_scenario) scenarios[name] = totals.Json();
   const int runs = static_cast<int>(entries.size());
   return {{"format", kSuiteSummaryFormat},
           {"suite", suite.name},

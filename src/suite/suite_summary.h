@@ -1,7 +1,9 @@
 // summary.json of a suite: one entry per run (name, scenario, seed, status, passed,
-// touchdowns, within tolerance, barrier minimum, failure reason/step/time, wall time)
-// and the totals. The entries come from the run directories alone, so shards run
-// anywhere merge into the summary one unsharded run writes (wall times aside).
+// touchdowns, within tolerance, barrier minimum and activity, effort, failure
+// reason/step/time, wall time) and the totals, overall and per scenario (runs, passed,
+// touchdowns inside, the lowest barrier, the barrier-active share, mean ‖u‖ and cost of
+// transport, the seed range). The entries come from the run directories alone, so shards
+// run anywhere merge into the summary one unsharded run writes (wall times aside).
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -138,6 +138,37 @@ TEST(SuiteCli, OneToppledRunFailsTheSuiteAndEveryOutputSaysWhere) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4);
   EXPECT_NE(csv.find("topple-s5,topple,5,fell,false"), std::string::npos) << csv;
 
+  // The walk scenario's totals pool its two runs' run.json: touchdowns summed, the
+  // barrier-active share over all their single-support ticks, ‖u‖ and CoT averaged.
+  const nlohmann::json& walk = summary["totals"]["scenarios"]["walk"];
+  long single_support = 0, active = 0;
+  double torque = 0.0, cot = 0.0;
+  for (const char* name : {"walk-s1001", "walk-s1002"}) {
+    const run_files::RunJson run = run_files::RunJson::Read((out / name / "run.json").string());
+    single_support += run.barrier_activity().single_support_ticks;
+    active += run.barrier_activity().active_ticks;
+    torque += run.effort().mean_torque_norm / 2.0;
+    cot += run.effort().cost_of_transport / 2.0;
+  }
+  ASSERT_GT(single_support, 0);
+  ASSERT_GT(torque, 10.0);  // a walking robot's motors carry tens of N·m at least
+  EXPECT_EQ(walk["runs"], 2);
+  EXPECT_EQ(walk["passed"], 2);
+  EXPECT_EQ(walk["touchdowns"], 4);
+  EXPECT_EQ(walk["within_tolerance"], 4);
+  EXPECT_NEAR(walk["barrier_active_fraction"].get<double>(),
+              static_cast<double>(active) / single_support, 1e-12);
+  EXPECT_NEAR(walk["mean_torque_norm"].get<double>(), torque, 1e-9 * torque);
+  EXPECT_NEAR(walk["cost_of_transport"].get<double>(), cot, 1e-9 * std::max(cot, 1e-3));
+  EXPECT_EQ(walk["seed_range"], nlohmann::json({1001, 1002}));
+  EXPECT_EQ(summary["totals"]["scenarios"]["topple"]["passed"], 0);
+
+  // scenarios.csv: a header and a row per scenario, with the same totals.
+  const std::string scenarios = ReadText(out / "scenarios.csv");
+  EXPECT_EQ(std::count(scenarios.begin(), scenarios.end(), '\n'), 3) << scenarios;
+  EXPECT_NE(scenarios.find("\ntopple,1,0,"), std::string::npos) << scenarios;
+  EXPECT_NE(scenarios.find("\nwalk,2,2,4,4,"), std::string::npos) << scenarios;
+
   // index.html in headless Chromium: every strip thumbnail loads, and it screenshots.
   if (!fs::exists(kChromium)) GTEST_SKIP() << kChromium << " is not installed";
   const fs::path page = out / "index.html";
