@@ -111,8 +111,8 @@ std::string ComparisonTableHtml(const std::vector<ScenarioTotalsRow>& rows) {
                      return ControllerRank(a) < ControllerRank(b);
                    });
   std::ostringstream html;
-  html << "<table id=\"comparison\">\n<caption>Seeds " << seed_first << "&ndash;" << seed_last
-       << ", " << runs_min;
+  html << "<table id=\"comparison\">\n<caption style=\"text-align:left\">Seeds " << seed_first
+       << "&ndash;" << seed_last << ", " << runs_min;
   if (runs_max != runs_min) html << "&ndash;" << runs_max;
   html << " runs per cell. pass: runs passing; inside: touchdowns within tolerance; min h: the "
           "lowest barrier value [mm]; active: share of single-support ticks with a binding "

@@ -89,7 +89,8 @@ const std::set<std::string> kBoundKeys = {"torque",
                                           "pelvis_lateral_band",
                                           "max_normal_force",
                                           "joint_rate",
-                                          "pelvis_vertical_rate"};
+                                          "pelvis_vertical_rate",
+                                          "pelvis_height_max"};
 
 void ReadBounds(const Table& t, BoundSettings* bounds) {
   BoundSettings& s = *bounds;
@@ -110,6 +111,7 @@ void ReadBounds(const Table& t, BoundSettings* bounds) {
   t.Number("max_normal_force", 100.0, 5000.0, &s.max_normal_force);
   t.Number("joint_rate", 0.5, 20.0, &s.joint_rate);
   t.Number("pelvis_vertical_rate", 0.01, 20.0, &s.pelvis_vertical_rate);
+  t.Number("pelvis_height_max", 0.6, 1.3, &s.pelvis_height_max);
 }
 
 }  // namespace

@@ -46,6 +46,7 @@ struct BoundSettings {
   double max_normal_force = kNoBound;     // per sole in contact, every node [N]
   double joint_rate = 20.0;               // |q̇| of the actuated joints [rad/s]
   double pelvis_vertical_rate = 20.0;     // |ż_pelvis| [m/s]
+  double pelvis_height_max = kNoBound;    // pelvis origin above the stance sole, every node [m]
 };
 
 struct CostSettings {

@@ -125,7 +125,7 @@ void GaitProblem::AddDomainVariables(Domain domain, int intervals, double durati
       if (i == 1)
         lo = -0.5 * step_width - b.pelvis_lateral_band,
         hi = -0.5 * step_width + b.pelvis_lateral_band;
-      if (i == 2) lo = 0.5, hi = 1.3;
+      if (i == 2) lo = 0.5, hi = std::min(1.3, b.pelvis_height_max);
       if (i >= kBaseRoll && i <= kBaseYaw) lo = -torso, hi = torso;
       if (i == kBaseYaw) lo = std::max(lo, -b.pelvis_yaw), hi = std::min(hi, b.pelvis_yaw);
       if (i >= kFirstJoint) {

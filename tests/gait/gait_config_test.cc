@@ -47,13 +47,18 @@ TEST(GaitConfig, OrdinaryWalkBoundsAreOffUnlessSet) {
   EXPECT_TRUE(std::isinf(unset.bounds.waist_angle));
   EXPECT_TRUE(std::isinf(unset.bounds.pelvis_forward_band));
   EXPECT_TRUE(std::isinf(unset.bounds.max_normal_force));
-  const GaitConfig set = LoadGaitConfig(WriteTemp(
-      "gait_set.toml",
-      "[bounds]\nwaist_angle = 0.05\npelvis_forward_band = 0.03\nmax_normal_force = 1200\n"));
+  EXPECT_TRUE(std::isinf(unset.bounds.pelvis_height_max));
+  const GaitConfig set = LoadGaitConfig(
+      WriteTemp("gait_set.toml",
+                "[bounds]\nwaist_angle = 0.05\npelvis_forward_band = 0.03\nmax_normal_force = "
+                "1200\npelvis_height_max = 0.96\n"));
+  EXPECT_DOUBLE_EQ(set.bounds.pelvis_height_max, 0.96);
   EXPECT_DOUBLE_EQ(set.bounds.waist_angle, 0.05);
   EXPECT_DOUBLE_EQ(set.bounds.pelvis_forward_band, 0.03);
   EXPECT_DOUBLE_EQ(set.bounds.max_normal_force, 1200.0);
   EXPECT_THROW(LoadGaitConfig(WriteTemp("gait_waist.toml", "[bounds]\nwaist_angle = 0\n")),
+               InputError);
+  EXPECT_THROW(LoadGaitConfig(WriteTemp("gait_tall.toml", "[bounds]\npelvis_height_max = 2\n")),
                InputError);
 }
 

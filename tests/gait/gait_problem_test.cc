@@ -116,6 +116,7 @@ TEST(GaitProblemBounds, OrdinaryWalkBoundsFollowTheConfig) {
   config.bounds.pelvis_yaw = 0.02;
   config.bounds.joint_rate = 8.0;
   config.bounds.pelvis_vertical_rate = 0.3;
+  config.bounds.pelvis_height_max = 0.96;
   const GaitProblem p(model.get(), config);
   const double half_step = 0.5 * config.target.step_length,
                half_width = 0.5 * config.target.step_width;
@@ -129,6 +130,8 @@ TEST(GaitProblemBounds, OrdinaryWalkBoundsFollowTheConfig) {
   EXPECT_NEAR(p.lower()[last + 1], -half_width - 0.04, 1e-12);
   EXPECT_NEAR(p.upper()[last + 1], -half_width + 0.04, 1e-12);
   EXPECT_DOUBLE_EQ(p.upper()[last + kBaseYaw], 0.02);
+  EXPECT_DOUBLE_EQ(p.upper()[first + 2], 0.96);  // pelvis height, every node
+  EXPECT_DOUBLE_EQ(p.upper()[last + 2], 0.96);
   for (Joint joint : {kWaistYaw, kWaistRoll, kWaistPitch}) {
     EXPECT_DOUBLE_EQ(p.lower()[last + CoordinateOf(joint)], -0.05);
     EXPECT_DOUBLE_EQ(p.upper()[last + CoordinateOf(joint)], 0.05);
