@@ -34,9 +34,10 @@ struct FrameSettings {
   bool skybox = true;
   // Vertical field of view of the free camera, degrees.
   double fovy_deg = 45.0;
-  // Side of the square shadow map, pixels (4096 costs ~30 % more per frame in
-  // llvmpipe and looks the same at 1280 x 720).
-  int shadow_map_size = 2048;
+  // Side of the square shadow map, pixels: 1024 renders 7-8 % more frames per second
+  // than 2048 in llvmpipe (4096 costs ~30 % more) and looks the same at 1280 x 720
+  // (docs/performance.md).
+  int shadow_map_size = 1024;
   // Half-width of the square region, centred on the camera's target, that receives
   // the key light's shadows, metres (sets vis.map.shadowclip of the copy).
   double shadow_half_width = 4.0;
