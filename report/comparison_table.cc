@@ -27,13 +27,6 @@ constexpr ControllerLabel kControllers[] = {
     {"library-nofeedback", "library without the added feedback"},
 };
 
-std::string Format(const char* format, double value) {
-  if (!std::isfinite(value)) return "&mdash;";
-  char text[64];
-  std::snprintf(text, sizeof text, format, value);
-  return text;
-}
-
 std::string ControllerLabelFor(const std::string& controller) {
   for (const ControllerLabel& c : kControllers) {
     if (controller == c.name) return c.label;
@@ -137,10 +130,10 @@ std::string ComparisonTableHtml(const std::vector<ScenarioTotalsRow>& rows) {
       }
       const ScenarioTotalsRow& r = *it->second;
       html << "<td>" << r.passed << "/" << r.runs << "</td><td>" << r.within_tolerance << "/"
-           << r.touchdowns << "</td><td>" << Format("%.1f", r.barrier_min * 1000.0) << "</td><td>"
-           << Format("%.2f", r.barrier_active_fraction) << "</td><td>"
-           << Format("%.0f", r.mean_torque_norm) << "</td><td>"
-           << Format("%.2f", r.cost_of_transport) << "</td>";
+           << r.touchdowns << "</td><td>" << FormatOrDash("%.1f", r.barrier_min * 1000.0)
+           << "</td><td>" << FormatOrDash("%.2f", r.barrier_active_fraction) << "</td><td>"
+           << FormatOrDash("%.0f", r.mean_torque_norm) << "</td><td>"
+           << FormatOrDash("%.2f", r.cost_of_transport) << "</td>";
     }
     html << "</tr>\n";
   }

@@ -22,18 +22,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Format(const char* format, double value) {
-  if (!std::isfinite(value)) return "&mdash;";
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, format, value);
-  return buffer;
-}
+std::string Centimetres(double metres) { return FormatOrDash("%.2f cm", metres * 100.0); }
 
-std::string Centimetres(double metres) { return Format("%.2f cm", metres * 100.0); }
+std::string Microseconds(double us) { return FormatOrDash("%.1f &micro;s", us); }
 
-std::string Microseconds(double us) { return Format("%.1f &micro;s", us); }
-
-std::string Percent(double fraction) { return Format("%.0f %%", fraction * 100.0); }
+std::string Percent(double fraction) { return FormatOrDash("%.0f %%", fraction * 100.0); }
 
 // A file written beside its destination and renamed over it on Commit(); removed
 // if never committed.
@@ -129,7 +122,7 @@ std::string MetricsTable(const RunMetrics& m) {
       Microseconds(m.qp_us_median) + " / " + Microseconds(m.qp_us_p99) + " / " +
           Microseconds(m.qp_us_max));
   for (const auto& [phase, seconds] : m.wall_times_s) {
-    Row(html, "wall time: " + EscapeMarkup(phase), Format("%.2f s", seconds));
+    Row(html, "wall time: " + EscapeMarkup(phase), FormatOrDash("%.2f s", seconds));
   }
   html << "</table>\n";
   return html.str();
@@ -216,7 +209,7 @@ PaperCase PaperCaseFor(const std::string& scenario) {
 
 std::string CmRange(double lo, double hi) {
   if (!std::isfinite(lo)) return "&mdash;";
-  return Format("%.1f", lo * 100.0) + "&ndash;" + Format("%.1f cm", hi * 100.0);
+  return FormatOrDash("%.1f", lo * 100.0) + "&ndash;" + FormatOrDash("%.1f cm", hi * 100.0);
 }
 
 // The controllers compared on the held-out seeds, from the shipped suite totals.
@@ -265,7 +258,7 @@ std::string IndexHtml(const fs::path& out_dir, const std::vector<std::string>& r
          << CmRange(m.target_width_min, m.target_width_max) << "</td><td>" << paper.result
          << "</td><td>" << m.steps << " / " << m.planned_steps << "</td><td class=\""
          << StatusClass(m.status) << "\">" << EscapeMarkup(m.status) << "</td><td>"
-         << Format("%.2f", min_h * 100.0) << "</td><td>" << BarrierVerdict(m) << "</td><td>"
+         << FormatOrDash("%.2f", min_h * 100.0) << "</td><td>" << BarrierVerdict(m) << "</td><td>"
          << Centimetres(m.length_error_max) << " / " << Centimetres(m.width_error_max)
          << "</td><td>" << Percent(m.within_tolerance_fraction) << "</td><td>" << m.qp_failures
          << "</td><td>" << Microseconds(m.qp_us_median) << " / " << Microseconds(m.qp_us_p99)

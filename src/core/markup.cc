@@ -1,5 +1,8 @@
 #include "core/markup.h"
 
+#include <cmath>
+#include <cstdio>
+
 namespace stonewalk {
 
 std::string EscapeMarkup(const std::string& text) {
@@ -43,6 +46,13 @@ const char* ImageLoadProbeScript() {
          "  document.body.setAttribute('data-images-failed', String(failed));\n"
          "});\n"
          "</script>\n";
+}
+
+std::string FormatOrDash(const char* format, double value) {
+  if (!std::isfinite(value)) return "&mdash;";
+  char text[64];
+  std::snprintf(text, sizeof text, format, value);
+  return text;
 }
 
 }  // namespace stonewalk

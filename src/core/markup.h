@@ -15,4 +15,8 @@ std::string EscapeMarkup(const std::string& text);
 // tests read back).
 const char* ImageLoadProbeScript();
 
+// `value` printed with a printf `format` for a page's table cell, or "&mdash;" when it is
+// not finite (a figure the run did not have).
+std::string FormatOrDash(const char* format, double value);
+
 }  // namespace stonewalk
