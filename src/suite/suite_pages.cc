@@ -260,6 +260,23 @@ std::string SuiteIndexHtml(const nlohmann::json& summary) {
           "its stone and within tolerance, no QP fails and every barrier minimum is at least "
        << Number(kBarrierFloor * 1000.0, "%.0f") << " mm.</p>\n";
   html << "<h2>Pass rate per scenario</h2>\n" << PassRateSvg(totals["scenarios"]);
+  html << "<table id=\"scenarios\">\n<tr><th>scenario</th><th>runs passing</th><th>touchdowns "
+          "within tolerance</th><th>min barrier (mm)</th><th>barrier-active share of single "
+          "support</th><th>mean &#8214;u&#8214; (N&middot;m)</th><th>cost of transport</th>"
+          "<th>seeds</th></tr>\n";
+  for (const auto& [name, t] : totals["scenarios"].items()) {
+    const auto cell = [](const nlohmann::json& v, const char* format, double scale = 1.0) {
+      return v.is_number() ? Number(v.get<double>() * scale, format) : std::string("&mdash;");
+    };
+    html << "<tr><td>" << EscapeMarkup(name) << "</td><td>" << Text(t["passed"]) << " / "
+         << Text(t["runs"]) << "</td><td>" << Text(t["within_tolerance"]) << " / "
+         << Text(t["touchdowns"]) << "</td><td>" << cell(t["barrier_min"], "%.1f", 1000.0)
+         << "</td><td>" << cell(t["barrier_active_fraction"], "%.2f") << "</td><td>"
+         << cell(t["mean_torque_norm"], "%.0f") << "</td><td>"
+         << cell(t["cost_of_transport"], "%.2f") << "</td><td>" << Text(t["seed_range"][0])
+         << "&ndash;" << Text(t["seed_range"][1]) << "</td></tr>\n";
+  }
+  html << "</table>\n";
   html << "<h2>Placement error per run</h2>\n" << PlacementErrorSvg(summary["runs"]);
   html << "<h2>Runs</h2>\n<table id=\"runs\">\n<tr><th>run</th><th>result</th><th>touchdowns on "
           "stone / within tolerance / planned</th><th>min barrier (mm)</th><th>max |error| "

@@ -1,9 +1,9 @@
 // The files a suite writes beside its run directories, all made from summary.json
 // alone (so `suite merge` writes the same ones): summary.json, summary.csv (a row per
-// run), scenarios.csv (a row per scenario: its totals in summary.json), junit.xml (a testcase per
-// run; a failing run has a failure element with its reason, step and time) and index.html
-// (pass/fail table with strip thumbnails, links to each run's report and video, and the pass-rate
-// and placement-error figures).
+// run), scenarios.csv (a row per scenario: its totals in summary.json), junit.xml (a
+// testcase per run; a failing run has a failure element with its reason, step and time)
+// and index.html (pass/fail table with strip thumbnails, links to each run's report and
+// video, the pass-rate and placement-error figures, and the scenarios' totals).
 #pragma once
 
 #include <nlohmann/json.hpp>

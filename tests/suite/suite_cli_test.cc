@@ -175,6 +175,7 @@ TEST(SuiteCli, OneToppledRunFailsTheSuiteAndEveryOutputSaysWhere) {
   const std::string html = ReadText(page);
   EXPECT_NE(html.find("href=\"walk-s1001/report.html\""), std::string::npos);
   EXPECT_NE(html.find("href=\"topple-s5/video.mp4\""), std::string::npos);
+  EXPECT_NE(html.find("<tr><td>walk</td><td>2 / 2</td><td>4 / 4</td>"), std::string::npos);
   const fs::path profile = dir / "profile";
   const Command dom = Shell(ChromiumCommand(profile, "--dump-dom", page));
   ASSERT_EQ(dom.status, 0) << dom.err;
