@@ -85,8 +85,14 @@ GaitSteps::GaitSteps(const mjModel* m, const WalkingControllerSettings& settings
   gait_step_ = balance.step;
   gait_omega_ = std::sqrt(-m->opt.gravity[2] / mean_height);
   placed_ = gait_->reference;
-  // The entry steps' posture (EntryPosture): kGait's first node's.
-  if (settings_.reference == ReferenceKind::kLibrary) return;
+  // The entry steps' posture (EntryPosture): kGait's first node's; kLibrary's pelvis height
+  // from the settings.
+  if (settings_.reference == ReferenceKind::kLibrary) {
+    if (settings_.gait_entry_pelvis_height > 0.0)
+      entry_posture_ =
+          std::array<double, 2>{settings_.gait_entry_pelvis_height, settings_.waist_pitch};
+    return;
+  }
   const JointMap& map = constraints_.joint_map();
   const mjData* s = com_.data();
   const GaitNodes& ds = gait_->nodes[static_cast<size_t>(Domain::kDoubleSupport)];

@@ -42,9 +42,9 @@ class GaitSteps {
   bool library() const { return library_.has_value(); }
   // kGait: the posture the planned entry steps take on so that the gait's first domain
   // starts near its own orbit: the pelvis height above the sole and the waist pitch at
-  // the gait's first node. kLibrary keeps the planned posture: the library's gaits carry
-  // the pelvis 5.5 cm higher (1.005 m above the sole against 0.95), and planned steps in
-  // that posture missed the first stones (docs/gait_library.md). nullopt then.
+  // the gait's first node. kLibrary: the pelvis at gait_entry_pelvis_height (the library's
+  // gaits carry it at about 1.005 m above the sole, the planned steps at 0.95), the planned
+  // waist pitch; nullopt (the planned posture) when that setting is 0.
   std::optional<std::array<double, 2>> EntryPosture() const { return entry_posture_; }
 
   // Whether the domain being entered tracks the gait.

@@ -30,7 +30,8 @@ WalkingController::WalkingController(const mjModel* m, const WalkingControllerSe
       adapter_(m),
       state_(adapter_.MakeState()),
       constraints_(MakeJointMap(m), settings.controller.legs),
-      planned_(m, settings, constraints_) {
+      planned_(m, settings, constraints_),
+      planned_posture_{settings.pelvis_height, settings.waist_pitch} {
   if (settings.reference == ReferenceKind::kGait || settings.reference == ReferenceKind::kLibrary) {
     gait_.emplace(m, settings, constraints_);
     if (const auto posture = gait_->EntryPosture()) {
@@ -90,6 +91,10 @@ void WalkingController::UpdatePhase(const mjData* d, const StepContext& context)
       EnterPhase(Phase::kGait, d->time, stance, context);
       controller_.SetReference(gait_->StartDomain(state_, domain, stance));
     } else {
+      // The library's stop stands in the planned posture: in the entry steps' (1 m) a trailing
+      // sole rolled to its stop and slid 11.5 mm on flat, seed 22 (docs/gait_library.md).
+      if (context.course_done && gait_ && gait_->library())
+        planned_.SetPosture(planned_posture_[0], planned_posture_[1]);
       EnterPhase(single ? Phase::kSwing : Phase::kLoad, d->time, stance, context);
     }
   } else if ((phase_ == Phase::kStart || phase_ == Phase::kLoad) && !context.course_done &&

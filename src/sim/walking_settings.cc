@@ -214,6 +214,9 @@ std::vector<ControllerSetting> MakeTable() {
       // [controller.hzd]: the optimised gaits (sim/gait_steps.h).
       {"hzd", "entry_steps", Kind::kInteger, 1, 100, "planned steps from standing before the gait",
        [](S& s) -> void* { return &s.gait_entry_steps; }},
+      {"hzd", "entry_pelvis_height", Kind::kNumber, 0.0, 1.1,
+       "library: the pelvis height of the planned entry steps [m]; 0: planned.pelvis_height",
+       [](S& s) -> void* { return &s.gait_entry_pelvis_height; }},
       {"hzd", "dcm_feedback_rate", Kind::kNumber, 0.0, 100.0,
        "ξ feedback rate about the gait's nominal ξ [1/s]; 0: pure tracking",
        [](S& s) -> void* { return &s.gait_dcm_feedback_rate; }},

@@ -58,6 +58,8 @@ struct WalkingControllerSettings {
   // tip and turn on their stones (docs/gait_library.md).
   double gait_stance_damping = 30.0;
   double gait_underrun = 0.3;  // DomainReference::underrun of both gait domains
+  // kLibrary: the pelvis height of the planned entry steps [m]; 0: the planned pelvis_height.
+  double gait_entry_pelvis_height = 1.0;
   // The swing landing moves by the stone's miss plus these shares (x, y) of the ξ error,
   // through the end coefficients of the swing slope and leg roll (PlaceSwing).
   Eigen::Vector2d gait_placement_gain{0.2, 0.15};
