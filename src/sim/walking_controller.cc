@@ -91,8 +91,8 @@ void WalkingController::UpdatePhase(const mjData* d, const StepContext& context)
       EnterPhase(Phase::kGait, d->time, stance, context);
       controller_.SetReference(gait_->StartDomain(state_, domain, stance));
     } else {
-      // The library's stop stands in the planned posture: in the entry steps' (1 m) a trailing
-      // sole rolled to its stop and slid 11.5 mm on flat, seed 22 (docs/gait_library.md).
+      // The stop after a library walk stands in the planned steps' own posture, not the
+      // entry steps' (docs/gait_library.md, fifth round).
       if (context.course_done && gait_ && gait_->library())
         planned_.SetPosture(planned_posture_[0], planned_posture_[1]);
       EnterPhase(single ? Phase::kSwing : Phase::kLoad, d->time, stance, context);

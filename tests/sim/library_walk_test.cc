@@ -2,8 +2,8 @@
 // loop on the built-in `flat` course with the step barriers off: after the planned entry
 // steps every step tracks the gait interpolated from the shipped library for it, and the
 // run completes with every touchdown on its stone and within ±2.5 cm of its target and
-// no QP failure. (With the barriers on, the library's swings and the ECBF rows conflict
-// and the robot misses a stone within a few steps: README, Status.)
+// no QP failure. The entry steps carry the pelvis at the gaits' height, the stop after the
+// last stone at the planned steps' own.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -62,6 +62,20 @@ TEST(LibraryWalk, FlatWithoutBarriersLandsEveryStepInItsWindow) {
   for (size_t i = entry; i <= last; ++i) distance += steps[i].length;
   const double time = steps[last].t - steps[entry - 1].t;
   EXPECT_NEAR(distance / time, 0.6, 0.1);
+
+  // The entry steps' single supports carry the pelvis at gait_entry_pelvis_height above the
+  // stance sole (the stones' tops are at z = 0 on flat), and the stop after the last stone
+  // ends in the planned steps' own posture.
+  const run_files::TraceData trace = run_files::ReadTraceCsv((dir / "trace.csv").string());
+  ASSERT_GT(trace.rows(), 100u);
+  int entry_ticks = 0;
+  for (size_t i = 0; i < trace.rows(); ++i) {
+    if (trace.t[i] > steps[entry - 1].t || trace.t[i] < 0.5 || trace.domain[i] != "ss") continue;
+    EXPECT_NEAR(trace.qpos_row(i)[2], settings.gait_entry_pelvis_height, 0.01) << trace.t[i];
+    ++entry_ticks;
+  }
+  EXPECT_GT(entry_ticks, 200);
+  EXPECT_NEAR(trace.qpos_row(trace.rows() - 1)[2], settings.pelvis_height, 0.01);
 }
 
 // On case-1 steps (22-50 cm, barriers off, a tuning seed) with gait_phase_from_entry every
