@@ -45,13 +45,12 @@ int ControllerRank(const std::string& controller) {
 
 std::vector<ScenarioTotalsRow> ReadScenarioTotals(const std::string& path) {
   const CsvTable table = ReadCsv(path);
-  const int scenario = table.column("scenario");
-  const auto column = [&](const char* name) { return table.column(name); };
-  const int runs = column("runs"), passed = column("passed"), touchdowns = column("touchdowns"),
-            within = column("within_tolerance"), barrier_min = column("barrier_min"),
-            active = column("barrier_active_fraction"), torque = column("mean_torque_norm"),
-            cot = column("cost_of_transport"), seed_first = column("seed_first"),
-            seed_last = column("seed_last");
+  const int scenario = table.column("scenario"), runs = table.column("runs"),
+            passed = table.column("passed"), touchdowns = table.column("touchdowns"),
+            within = table.column("within_tolerance"), barrier_min = table.column("barrier_min"),
+            active = table.column("barrier_active_fraction"),
+            torque = table.column("mean_torque_norm"), cot = table.column("cost_of_transport"),
+            seed_first = table.column("seed_first"), seed_last = table.column("seed_last");
   std::vector<ScenarioTotalsRow> rows;
   for (size_t i = 0; i < table.rows.size(); ++i) {
     // An empty field is a value the suite did not have (no barrier was ever active).

@@ -17,8 +17,8 @@ ClfQpController::ClfQpController(const mjModel* m, const GaitReference& referenc
       single_support_(m->nv, m->nu, 7),
       single_support_jacobian_(Eigen::MatrixXd::Zero(7, m->nv)),
       single_support_jdot_qdot_(Eigen::VectorXd::Zero(7)),
-      damped_stance_(m->nv),
-      damped_swing_(m->nv),
+      double_support_jacobian_(Eigen::MatrixXd::Zero(12, m->nv)),
+      double_support_jdot_qdot_(Eigen::VectorXd::Zero(12)),
       qp_(m->nu, settings.qp),
       swing_(m->nu),
       free_com_outputs_{OutputDynamics(OutputCount(Domain::kDoubleSupport), m->nu),
@@ -105,11 +105,15 @@ const ConstrainedDynamicsResult& ClfQpController::SolveConstrainedDynamics(
                                  single_support_jdot_qdot_);
   }
   if (!damped) return double_support_.Solve(state_.dynamics, stance_sole, swing_sole);
-  damped_stance_ = stance_sole;
-  damped_swing_ = swing_sole;
-  AddStanceDamping(stance_sole, damped_stance_.jdot_qdot);
-  AddStanceDamping(swing_sole, damped_swing_.jdot_qdot);
-  return double_support_.Solve(state_.dynamics, damped_stance_, damped_swing_);
+  // Both soles held (12 rows), each with its damping term.
+  double_support_jacobian_.topRows<6>() = stance_sole.jacobian;
+  double_support_jacobian_.bottomRows<6>() = swing_sole.jacobian;
+  double_support_jdot_qdot_.head<6>() = stance_sole.jdot_qdot;
+  double_support_jdot_qdot_.tail<6>() = swing_sole.jdot_qdot;
+  AddStanceDamping(stance_sole, double_support_jdot_qdot_.head<6>());
+  AddStanceDamping(swing_sole, double_support_jdot_qdot_.tail<6>());
+  return double_support_.Solve(state_.dynamics, double_support_jacobian_,
+                               double_support_jdot_qdot_);
 }
 
 const OutputDynamics* ClfQpController::TrackOutputs(Domain domain, Foot stance, bool entering,

@@ -148,9 +148,10 @@ class ClfQpController : public Controller {
   OutputTracker tracker_;
   ConstrainedDynamics double_support_;
   ConstrainedDynamics single_support_;
-  Eigen::MatrixXd single_support_jacobian_;      // 7 × nv: stance sole, swing spring
-  Eigen::VectorXd single_support_jdot_qdot_;     // 7
-  SoleKinematics damped_stance_, damped_swing_;  // double support with stance_damping
+  Eigen::MatrixXd single_support_jacobian_;   // 7 × nv: stance sole, swing spring
+  Eigen::VectorXd single_support_jdot_qdot_;  // 7
+  Eigen::MatrixXd double_support_jacobian_;   // 12 × nv: both soles, with stance_damping
+  Eigen::VectorXd double_support_jdot_qdot_;  // 12
   ClfEcbfQp qp_;
   SwingKinematics swing_;
   std::optional<StepBarriers> barriers_;
