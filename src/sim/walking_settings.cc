@@ -12,6 +12,7 @@ namespace stonewalk {
 ClfQpControllerSettings WalkingQpSettings() {
   ClfQpControllerSettings settings;
   settings.qp.epsilon = 0.045;
+  settings.qp.contact.yaw_moment_arm = 0.04;
   settings.barrier_params.length_dome_depth = 0.6;
   settings.window_margin = 0.005;
   settings.joint_limit_inset = 0.0;

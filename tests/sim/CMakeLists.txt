@@ -61,7 +61,7 @@ stonewalk_test(planned_steps_tests
 # (walking_settings_tests).
 stonewalk_test(walking_settings_tests
   SOURCES walking_settings_test.cc
-  LIBS stonewalk_sim stonewalk_core)
+  LIBS stonewalk_sim stonewalk_model stonewalk_core)
 
 # The fault monitor's non-finite checks on the DURUS model.
 stonewalk_test(fault_monitor_tests

@@ -97,6 +97,17 @@ TEST(SteppingStones, Case3LengthAndWidthVary) {
   ExpectEveryStepOnItsStone(LoadScenario("case3"), "case3");
 }
 
+// A lighter torso than the controller's model (mass_scale 0.85) on case3's seed 15: with the
+// stance sole's yaw moment held to 0.02·f_z the yaw rows bound in most ticks and this walk
+// missed its stone at step 10; at the default 0.04·f_z (inside the sole's friction) it
+// passes.
+TEST(SteppingStones, Case3WithALighterTorsoThanTheModel) {
+  Scenario scenario = LoadScenario("case3");
+  scenario.terrain.seed = 15;
+  scenario.model.mass_scale = 0.85;
+  ExpectEveryStepOnItsStone(scenario, "case3-mass085");
+}
+
 // Early in the swing, knee bent and hip still back, a world-flat swing sole needs the
 // ankle at its −0.8 rad pitch stop; the toe-down swing sole keeps it off. On this
 // course (seed 4) a flat swing sole reached the stop at steps 5, 10 and 11.

@@ -6,12 +6,14 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <regex>
 #include <set>
 #include <sstream>
 
 #include "core/error.h"
+#include "model/model.h"
 
 namespace stonewalk {
 namespace {
@@ -51,6 +53,33 @@ TEST(WalkingSettings, TheDefaultsAreTheStructsOwn) {
   EXPECT_EQ(a, b);
   EXPECT_DOUBLE_EQ(a["qp"]["epsilon"].get<double>(), 0.045);
   EXPECT_DOUBLE_EQ(a["planned"]["single_support"].get<double>(), 0.55);
+}
+
+// The QP's bound on a stance sole's yaw moment, |m_z| ≤ c·f_z, must be a moment the ground
+// can give: sliding friction μ·f_z spread evenly over the flat sole resists a turn about its
+// centre with μ·f_z times the mean distance of the sole's area from that centre. With the
+// QP's own friction margin μ = 0.6 the default c = 0.04 m lies just inside it (0.041 m for
+// the 0.24 × 0.10 m box); the model's friction is 1.
+TEST(WalkingSettings, TheYawMomentBoundIsATurnTheSolesFrictionCanResist) {
+  const ModelPtr model = LoadModel(DefaultModelPath());
+  const int foot = mj_name2id(model.get(), mjOBJ_GEOM, "left_foot");
+  ASSERT_GE(foot, 0);
+  const double half_length = model->geom_size[3 * foot],
+               half_width = model->geom_size[3 * foot + 1];
+  constexpr int kCells = 400;  // midpoint rule over the sole
+  double distance_sum = 0.0;
+  for (int i = 0; i < kCells; ++i) {
+    for (int j = 0; j < kCells; ++j) {
+      const double x = ((i + 0.5) / kCells - 0.5) * 2.0 * half_length;
+      const double y = ((j + 0.5) / kCells - 0.5) * 2.0 * half_width;
+      distance_sum += std::hypot(x, y);
+    }
+  }
+  const double mean_distance = distance_sum / (kCells * kCells);
+  EXPECT_NEAR(mean_distance, 0.0684, 5e-4);
+  const ContactLimits& limits = DefaultWalkingControllerSettings().controller.qp.contact;
+  EXPECT_LE(limits.yaw_moment_arm, limits.friction * mean_distance);
+  EXPECT_LE(limits.friction, model->geom_friction[3 * foot]);
 }
 
 TEST(WalkingSettings, EveryKeyReachesAFieldOfItsOwnAndRoundTrips) {
