@@ -1,7 +1,7 @@
 // The walking controller's settings table (sim/walking_settings.h): every key reaches a
 // field of its own, a value round-trips through run.json's form, bad values are refused
-// with the file, line and key, and docs/controller_settings.md lists every key with its
-// default.
+// with the file, line and key, docs/controller_settings.md lists every key with its
+// default, and the QP's yaw moment bound is one the sole's friction can give.
 #include "sim/walking_settings.h"
 
 #include <gtest/gtest.h>
