@@ -51,6 +51,8 @@ PlannedSteps::PlannedSteps(const mjModel* m, const WalkingControllerSettings& se
                            const VirtualConstraints& constraints)
     : model_(m),
       settings_(settings),
+      steps_posture_{settings.pelvis_height, settings.waist_pitch},
+      stop_posture_(steps_posture_),
       constraints_(constraints),
       solver_(m, constraints, settings.ik_iterations, settings.joint_limit_margin),
       com_(m, constraints.joint_map().pelvis_body),
@@ -78,9 +80,9 @@ PlannedSteps::PlannedSteps(const mjModel* m, const WalkingControllerSettings& se
   full_load_compression_ = mj_getTotalmass(m) * -m->opt.gravity[2] / m->jnt_stiffness[spring];
 }
 
-void PlannedSteps::SetPosture(double pelvis_height, double waist_pitch) {
-  settings_.pelvis_height = pelvis_height;
-  settings_.waist_pitch = waist_pitch;
+void PlannedSteps::SetPosture(const Posture& steps, const Posture& stop) {
+  steps_posture_ = steps;
+  stop_posture_ = stop;
 }
 
 void PlannedSteps::BeginPlan(const RobotState& state, Foot stance, const StepContext& context,
@@ -90,6 +92,9 @@ void PlannedSteps::BeginPlan(const RobotState& state, Foot stance, const StepCon
   work_ = 0;
   stance_ = stance;
   motion_ = motion;
+  const Posture& posture = context.course_done ? stop_posture_ : steps_posture_;
+  pelvis_height_ = posture[0];
+  waist_pitch_ = posture[1];
 }
 
 void PlannedSteps::BeginStart(const RobotState& state, Foot stance, const StepContext& context) {
@@ -132,8 +137,8 @@ PoseTarget PlannedSteps::StartTarget(double t) const {
   target.swing_position = s.swing_position;
   target.swing_rotation = s.swing_rotation;
   target.com = com.position + s.p;
-  target.pelvis_height = s.start_height + MinimumJerk(t / (first + second)) *
-                                              (settings_.pelvis_height - s.start_height);
+  target.pelvis_height =
+      s.start_height + MinimumJerk(t / (first + second)) * (pelvis_height_ - s.start_height);
   target.spring[static_cast<size_t>(stance_)] = share * full_load_compression_;
   target.spring[static_cast<size_t>(Other(stance_))] = (1.0 - share) * full_load_compression_;
   return target;
@@ -188,7 +193,7 @@ PoseTarget PlannedSteps::SwingTarget(double t) const {
   pose.swing_rotation =
       m.rotation * Eigen::AngleAxisd(toe_down, Eigen::Vector3d::UnitY()).toRotationMatrix();
   pose.com = m.p + com_path_[static_cast<size_t>(std::lround(t / m.dt))].position;
-  pose.pelvis_height = settings_.pelvis_height;
+  pose.pelvis_height = pelvis_height_;
   pose.spring[static_cast<size_t>(stance_)] = full_load_compression_;
   pose.spring[static_cast<size_t>(Other(stance_))] = 0.0;
   return pose;
@@ -288,7 +293,7 @@ PoseTarget PlannedSteps::LoadTarget(double t) const {
   target.swing_position = l.rear_position;
   target.swing_rotation = l.rear_rotation;
   target.com = PropagateLip(l.gait, l.start, l.zmp_start, l.zmp_rate, t).position;
-  target.pelvis_height = settings_.pelvis_height;
+  target.pelvis_height = pelvis_height_;
   target.spring[static_cast<size_t>(stance_)] =
       l.front_spring + s * (full_load_compression_ - l.front_spring);
   target.spring[static_cast<size_t>(Other(stance_))] = (1.0 - s) * l.rear_spring;
@@ -303,7 +308,7 @@ PoseTarget PlannedSteps::StopTarget(double t) const {
   target.swing_position = l.rear_position;
   target.swing_rotation = l.rear_rotation;
   target.com = l.start.position + sigma * (l.middle - l.start.position);
-  target.pelvis_height = settings_.pelvis_height;
+  target.pelvis_height = pelvis_height_;
   target.spring[static_cast<size_t>(stance_)] = l.front_spring + sigma * (half - l.front_spring);
   target.spring[static_cast<size_t>(Other(stance_))] =
       l.rear_spring + sigma * (half - l.rear_spring);
@@ -326,7 +331,7 @@ PoseTarget PlannedSteps::Target(double t) const {
       target = StopTarget(t);
       break;
   }
-  target.waist_pitch = settings_.waist_pitch;
+  target.waist_pitch = waist_pitch_;
   return target;
 }
 
@@ -369,7 +374,7 @@ bool PlannedSteps::Advance(int budget) {
     pose_open_ = false;
     if (with_shift_)
       poses_.col(sample_) = Eigen::Map<const Eigen::VectorXd>(solver_.qpos(), model_->nq);
-    SetWaistOutputs(settings_.waist_pitch, &pose.value);
+    SetWaistOutputs(waist_pitch_, &pose.value);
     const int rows = OutputCount(domain_);
     values_[static_cast<size_t>(domain_)].col(sample_).head(rows) = pose.value.head(rows);
     values_[static_cast<size_t>(domain_)](rows, sample_) = pose.hip;

@@ -53,8 +53,11 @@ class PlannedSteps {
   PlannedSteps(const mjModel* m, const WalkingControllerSettings& settings,
                const VirtualConstraints& constraints);
 
-  // The poses' pelvis height above the stance sole [m] and waist pitch [rad].
-  void SetPosture(double pelvis_height, double waist_pitch);
+  // The poses' posture, pelvis height above the stance sole [m] and waist pitch [rad]:
+  // `steps` for the plans of the walk, `stop` for those after the last stone (the
+  // settings' pelvis_height and waist_pitch for both until set).
+  using Posture = std::array<double, 2>;
+  void SetPosture(const Posture& steps, const Posture& stop);
 
   // Begin the plan of a domain starting now, from `state` measured now (copied).
   void BeginStart(const RobotState& state, Foot stance, const StepContext& context);
@@ -123,6 +126,8 @@ class PlannedSteps {
 
   const mjModel* model_;
   WalkingControllerSettings settings_;
+  Posture steps_posture_, stop_posture_;
+  double pelvis_height_ = 0.0, waist_pitch_ = 0.0;  // the plan in progress's posture
   VirtualConstraints constraints_;
   PoseSolver solver_;
   CentreOfMass com_;

@@ -30,14 +30,16 @@ WalkingController::WalkingController(const mjModel* m, const WalkingControllerSe
       adapter_(m),
       state_(adapter_.MakeState()),
       constraints_(MakeJointMap(m), settings.controller.legs),
-      planned_(m, settings, constraints_),
-      planned_posture_{settings.pelvis_height, settings.waist_pitch} {
+      planned_(m, settings, constraints_) {
   if (settings.reference == ReferenceKind::kGait || settings.reference == ReferenceKind::kLibrary) {
     gait_.emplace(m, settings, constraints_);
     if (const auto posture = gait_->EntryPosture()) {
       settings_.pelvis_height = (*posture)[0];
       settings_.waist_pitch = (*posture)[1];
-      planned_.SetPosture(settings_.pelvis_height, settings_.waist_pitch);
+      // The stop after a library walk stands in the planned steps' own posture, not the
+      // entry steps' (docs/gait_library.md, fifth round); after the single gait in its own.
+      const PlannedSteps::Posture planned{settings.pelvis_height, settings.waist_pitch};
+      planned_.SetPosture(*posture, gait_->library() ? planned : *posture);
     }
   }
 }
@@ -91,10 +93,6 @@ void WalkingController::UpdatePhase(const mjData* d, const StepContext& context)
       EnterPhase(Phase::kGait, d->time, stance, context);
       controller_.SetReference(gait_->StartDomain(state_, domain, stance));
     } else {
-      // The stop after a library walk stands in the planned steps' own posture, not the
-      // entry steps' (docs/gait_library.md, fifth round).
-      if (context.course_done && gait_ && gait_->library())
-        planned_.SetPosture(planned_posture_[0], planned_posture_[1]);
       EnterPhase(single ? Phase::kSwing : Phase::kLoad, d->time, stance, context);
     }
   } else if ((phase_ == Phase::kStart || phase_ == Phase::kLoad) && !context.course_done &&

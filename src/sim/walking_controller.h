@@ -25,7 +25,6 @@
 
 #include <mujoco/mujoco.h>
 
-#include <array>
 #include <optional>
 #include <string>
 
@@ -86,9 +85,6 @@ class WalkingController : public Controller {
   VirtualConstraints constraints_;
   PlannedSteps planned_;
   std::optional<GaitSteps> gait_;
-  // The planned steps' own posture (pelvis height, waist pitch), for the stop after a gait
-  // walk whose entry steps took the gaits' posture.
-  std::array<double, 2> planned_posture_;
   Phase phase_ = Phase::kStart;
   double phase_start_ = 0.0;          // when the phase (and its plan's time) began [s]
   double reference_start_ = 0.0;      // when the QP's reference began (its domain entry) [s]

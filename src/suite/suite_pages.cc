@@ -266,7 +266,7 @@ std::string SuiteIndexHtml(const nlohmann::json& summary) {
           "<th>seeds</th></tr>\n";
   for (const auto& [name, t] : totals["scenarios"].items()) {
     const auto cell = [](const nlohmann::json& v, const char* format, double scale = 1.0) {
-      return v.is_number() ? Number(v.get<double>() * scale, format) : std::string("&mdash;");
+      return FormatOrDash(format, v.is_number() ? v.get<double>() * scale : NAN);
     };
     html << "<tr><td>" << EscapeMarkup(name) << "</td><td>" << Text(t["passed"]) << " / "
          << Text(t["runs"]) << "</td><td>" << Text(t["within_tolerance"]) << " / "
