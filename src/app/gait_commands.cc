@@ -162,6 +162,7 @@ class LibraryBuild {
           warm->solved_config = nodes_[static_cast<size_t>(from)].config;
           node.from = nodes_[static_cast<size_t>(from)].key;
         }
+        node.offered = from;
         node.neighbour = node.from;
         if (!config_.continuation && !node.from_neighbour) node.from = "the walking pattern";
         std::fprintf(stderr, "gait library: gait %d of %zu, %s m, from %s\n", k + 1, nodes_.size(),
@@ -225,10 +226,22 @@ class LibraryBuild {
     std::string neighbour;                    // the solved neighbour offered as a start
     // Without continuation: the walking pattern's start failed, so try a neighbour's.
     bool from_neighbour = false;
+    int offered = -1;           // the neighbour (node index) offered as its start, or -1
+    std::vector<size_t> tried;  // neighbours whose solutions this node started from
   };
 
   static double Seconds(std::chrono::steady_clock::time_point since) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+  }
+
+  // A neighbour of node k that is solved, or may still be, and has not been k's start.
+  bool HasUntriedNeighbour(size_t k) const {
+    for (size_t j = 0; j < nodes_.size(); ++j) {
+      if (j == k || !Adjacent(j, k) || nodes_[j].state == State::kRejected) continue;
+      if (std::find(nodes_[k].tried.begin(), nodes_[k].tried.end(), j) == nodes_[k].tried.end())
+        return true;
+    }
+    return false;
   }
 
   bool Adjacent(size_t a, size_t b) const {
@@ -296,7 +309,9 @@ class LibraryBuild {
       bool waiting = false;
       for (size_t j = 0; j < nodes_.size(); ++j) {
         if (j == k || !Adjacent(j, k)) continue;
-        if (nodes_[j].state == State::kSolved && nodes_[j].solution)
+        const bool tried = std::find(nodes_[k].tried.begin(), nodes_[k].tried.end(), j) !=
+                           nodes_[k].tried.end();
+        if (nodes_[j].state == State::kSolved && nodes_[j].solution && !tried)
           return {static_cast<int>(k), static_cast<int>(j)};
         // Without continuation a node still waits for a neighbour (its fallback start).
         if (nodes_[j].state == State::kPending || nodes_[j].state == State::kRunning)
@@ -338,7 +353,18 @@ class LibraryBuild {
       std::string start = continue_from_neighbour ? node.from : "the walking pattern";
       gait::GaitResult result;
       if (continue_from_neighbour) {
-        result = gait::OptimizeGait(node.config, progress, warm);
+        try {
+          result = gait::OptimizeGait(node.config, progress, warm);
+        } catch (const std::runtime_error& e) {
+          // The neighbour's solution shifted by the patterns' difference needs this node's
+          // pattern; where its inverse kinematics fails, the neighbour's solution as it is.
+          if (!warm->solved_config) throw;
+          std::fprintf(stderr, "gait library: gait %d: %s; from %s's solution unshifted\n", k + 1,
+                       e.what(), node.from.c_str());
+          gait::WarmStart unshifted = *warm;
+          unshifted.solved_config.reset();
+          result = gait::OptimizeGait(node.config, progress, &unshifted);
+        }
       } else {
         try {
           result = gait::OptimizeGait(node.config, progress, nullptr);
@@ -431,6 +457,8 @@ class LibraryBuild {
       return true;
     }
     node.from = r["start"].get<std::string>();
+    if (node.offered >= 0 && node.from.rfind("the walking pattern", 0) != 0)
+      node.tried.push_back(static_cast<size_t>(node.offered));
     const auto vector = [](const nlohmann::json& j) {
       const std::vector<double> v = j.get<std::vector<double>>();
       return Eigen::VectorXd(
@@ -470,6 +498,11 @@ class LibraryBuild {
     } else if (!config_.continuation && !node.from_neighbour &&
                node.from == "the walking pattern") {
       // Solved again from a converged neighbour (when one is, or becomes, available).
+      node.state = State::kPending;
+      node.from_neighbour = true;
+      node.reason = reason;
+    } else if (!config_.continuation && HasUntriedNeighbour(static_cast<size_t>(k))) {
+      // Failed from one neighbour's solution: once more from another's.
       node.state = State::kPending;
       node.from_neighbour = true;
       node.reason = reason;

@@ -61,6 +61,13 @@ class Table {
     *out = *node->value<bool>();
   }
 
+  // Rejects `key` (present in the table) with `what` unless `ok`.
+  void Require(bool ok, const char* key, const std::string& what) const {
+    if (ok) return;
+    const toml::node* node = table_.get(key);
+    throw InputError(file_, node ? LineOf(*node) : 0, name_ + "." + key, what);
+  }
+
   [[noreturn]] void Fail(const toml::node& node, const std::string& key,
                          const std::string& what) const {
     throw InputError(file_, LineOf(node), name_ + "." + key, what);
@@ -84,13 +91,15 @@ const std::set<std::string> kBoundKeys = {"torque",
                                           "swing_clearance",
                                           "hip_velocity_band",
                                           "pelvis_yaw",
+                                          "pelvis_pitch",
                                           "waist_angle",
                                           "pelvis_forward_band",
                                           "pelvis_lateral_band",
                                           "max_normal_force",
                                           "joint_rate",
                                           "pelvis_vertical_rate",
-                                          "pelvis_height_max"};
+                                          "pelvis_height_max",
+                                          "pelvis_height_min"};
 
 void ReadBounds(const Table& t, BoundSettings* bounds) {
   BoundSettings& s = *bounds;
@@ -105,6 +114,7 @@ void ReadBounds(const Table& t, BoundSettings* bounds) {
   t.Number("swing_clearance", 0.0, 0.3, &s.swing_clearance);
   t.Number("hip_velocity_band", 0.01, 2.0, &s.hip_velocity_band);
   t.Number("pelvis_yaw", 0.001, 1.0, &s.pelvis_yaw);
+  t.Number("pelvis_pitch", 0.001, 1.0, &s.pelvis_pitch);
   t.Number("waist_angle", 0.001, 1.0, &s.waist_angle);
   t.Number("pelvis_forward_band", 0.01, 1.0, &s.pelvis_forward_band);
   t.Number("pelvis_lateral_band", 0.01, 1.0, &s.pelvis_lateral_band);
@@ -112,6 +122,9 @@ void ReadBounds(const Table& t, BoundSettings* bounds) {
   t.Number("joint_rate", 0.5, 20.0, &s.joint_rate);
   t.Number("pelvis_vertical_rate", 0.01, 20.0, &s.pelvis_vertical_rate);
   t.Number("pelvis_height_max", 0.6, 1.3, &s.pelvis_height_max);
+  t.Number("pelvis_height_min", 0.5, 1.3, &s.pelvis_height_min);
+  t.Require(s.pelvis_height_min < s.pelvis_height_max, "pelvis_height_min",
+            "must be below pelvis_height_max");
 }
 
 }  // namespace

@@ -39,6 +39,7 @@ struct BoundSettings {
   double hip_velocity_band = 0.3;  // |δṗ_hip − vd| at every node [m/s]
   // Bounds that keep the orbit an ordinary walk; absent from a file (infinite) they are off.
   double pelvis_yaw = kNoBound;   // |pelvis yaw|, where tighter than torso_angle [rad]
+  double pelvis_pitch = kNoBound;  // |pelvis pitch|, where tighter than torso_angle [rad]
   double waist_angle = kNoBound;  // |waist yaw|, |roll|, |pitch|, inside the joint ranges [rad]
   double pelvis_forward_band =
       kNoBound;  // |x_pelvis − (−L/2 + vd·t)| from the stance sole, t from ds start [m]
@@ -47,6 +48,7 @@ struct BoundSettings {
   double joint_rate = 20.0;               // |q̇| of the actuated joints [rad/s]
   double pelvis_vertical_rate = 20.0;     // |ż_pelvis| [m/s]
   double pelvis_height_max = kNoBound;    // pelvis origin above the stance sole, every node [m]
+  double pelvis_height_min = -kNoBound;   // the same from below [m]
 };
 
 struct CostSettings {

@@ -221,13 +221,15 @@ nlohmann::json SettingsJson(const GaitConfig& c) {
     const char* key;
     double value, unset;
   } optional[] = {{"pelvis_yaw", c.bounds.pelvis_yaw, off.pelvis_yaw},
+                  {"pelvis_pitch", c.bounds.pelvis_pitch, off.pelvis_pitch},
                   {"waist_angle", c.bounds.waist_angle, off.waist_angle},
                   {"pelvis_forward_band", c.bounds.pelvis_forward_band, off.pelvis_forward_band},
                   {"pelvis_lateral_band", c.bounds.pelvis_lateral_band, off.pelvis_lateral_band},
                   {"max_normal_force", c.bounds.max_normal_force, off.max_normal_force},
                   {"joint_rate", c.bounds.joint_rate, off.joint_rate},
                   {"pelvis_vertical_rate", c.bounds.pelvis_vertical_rate, off.pelvis_vertical_rate},
-                  {"pelvis_height_max", c.bounds.pelvis_height_max, off.pelvis_height_max}};
+                  {"pelvis_height_max", c.bounds.pelvis_height_max, off.pelvis_height_max},
+                  {"pelvis_height_min", c.bounds.pelvis_height_min, off.pelvis_height_min}};
   for (const auto& bound : optional) {
     if (bound.value != bound.unset) settings["bounds"][bound.key] = bound.value;
   }

@@ -125,9 +125,10 @@ void GaitProblem::AddDomainVariables(Domain domain, int intervals, double durati
       if (i == 1)
         lo = -0.5 * step_width - b.pelvis_lateral_band,
         hi = -0.5 * step_width + b.pelvis_lateral_band;
-      if (i == 2) lo = 0.5, hi = std::min(1.3, b.pelvis_height_max);
+      if (i == 2) lo = std::max(0.5, b.pelvis_height_min), hi = std::min(1.3, b.pelvis_height_max);
       if (i >= kBaseRoll && i <= kBaseYaw) lo = -torso, hi = torso;
       if (i == kBaseYaw) lo = std::max(lo, -b.pelvis_yaw), hi = std::min(hi, b.pelvis_yaw);
+      if (i == kBasePitch) lo = std::max(lo, -b.pelvis_pitch), hi = std::min(hi, b.pelvis_pitch);
       if (i >= kFirstJoint) {
         const int joint = mj_name2id(model_, mjOBJ_JOINT, kJointNames[i - kFirstJoint]);
         lo = model_->jnt_range[2 * joint];

@@ -48,11 +48,15 @@ TEST(GaitConfig, OrdinaryWalkBoundsAreOffUnlessSet) {
   EXPECT_TRUE(std::isinf(unset.bounds.pelvis_forward_band));
   EXPECT_TRUE(std::isinf(unset.bounds.max_normal_force));
   EXPECT_TRUE(std::isinf(unset.bounds.pelvis_height_max));
+  EXPECT_TRUE(std::isinf(unset.bounds.pelvis_height_min));
+  EXPECT_TRUE(std::isinf(unset.bounds.pelvis_pitch));
   const GaitConfig set = LoadGaitConfig(
       WriteTemp("gait_set.toml",
                 "[bounds]\nwaist_angle = 0.05\npelvis_forward_band = 0.03\nmax_normal_force = "
-                "1200\npelvis_height_max = 0.96\n"));
+                "1200\npelvis_height_max = 0.96\npelvis_height_min = 0.94\npelvis_pitch = 0.03\n"));
   EXPECT_DOUBLE_EQ(set.bounds.pelvis_height_max, 0.96);
+  EXPECT_DOUBLE_EQ(set.bounds.pelvis_height_min, 0.94);
+  EXPECT_DOUBLE_EQ(set.bounds.pelvis_pitch, 0.03);
   EXPECT_DOUBLE_EQ(set.bounds.waist_angle, 0.05);
   EXPECT_DOUBLE_EQ(set.bounds.pelvis_forward_band, 0.03);
   EXPECT_DOUBLE_EQ(set.bounds.max_normal_force, 1200.0);
@@ -60,6 +64,14 @@ TEST(GaitConfig, OrdinaryWalkBoundsAreOffUnlessSet) {
                InputError);
   EXPECT_THROW(LoadGaitConfig(WriteTemp("gait_tall.toml", "[bounds]\npelvis_height_max = 2\n")),
                InputError);
+  try {
+    LoadGaitConfig(WriteTemp("gait_band.toml",
+                             "[bounds]\npelvis_height_max = 0.95\npelvis_height_min = 0.96\n"));
+    ADD_FAILURE() << "an empty height band was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "bounds.pelvis_height_min");
+    EXPECT_EQ(e.line(), 3);
+  }
 }
 
 }  // namespace

@@ -117,6 +117,8 @@ TEST(GaitProblemBounds, OrdinaryWalkBoundsFollowTheConfig) {
   config.bounds.joint_rate = 8.0;
   config.bounds.pelvis_vertical_rate = 0.3;
   config.bounds.pelvis_height_max = 0.96;
+  config.bounds.pelvis_height_min = 0.94;
+  config.bounds.pelvis_pitch = 0.03;
   const GaitProblem p(model.get(), config);
   const double half_step = 0.5 * config.target.step_length,
                half_width = 0.5 * config.target.step_width;
@@ -132,6 +134,11 @@ TEST(GaitProblemBounds, OrdinaryWalkBoundsFollowTheConfig) {
   EXPECT_DOUBLE_EQ(p.upper()[last + kBaseYaw], 0.02);
   EXPECT_DOUBLE_EQ(p.upper()[first + 2], 0.96);  // pelvis height, every node
   EXPECT_DOUBLE_EQ(p.upper()[last + 2], 0.96);
+  EXPECT_DOUBLE_EQ(p.lower()[first + 2], 0.94);
+  EXPECT_DOUBLE_EQ(p.lower()[last + 2], 0.94);
+  EXPECT_DOUBLE_EQ(p.lower()[last + kBasePitch], -0.03);
+  EXPECT_DOUBLE_EQ(p.upper()[last + kBasePitch], 0.03);
+  EXPECT_DOUBLE_EQ(p.upper()[last + kBaseRoll], config.bounds.torso_angle);  // roll keeps its own
   for (Joint joint : {kWaistYaw, kWaistRoll, kWaistPitch}) {
     EXPECT_DOUBLE_EQ(p.lower()[last + CoordinateOf(joint)], -0.05);
     EXPECT_DOUBLE_EQ(p.upper()[last + CoordinateOf(joint)], 0.05);
