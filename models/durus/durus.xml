@@ -40,14 +40,14 @@
   the durus_meshes tool); the composer writes them inline.
 
   Integrator: Euler, which already treats joint damping (including the spring's
-  1200 N.s/m) implicitly; timestep 0.5 ms (2 kHz physics); pyramidal cones and the
+  1200 N.s/m) implicitly; timestep 1 ms (one physics step per control tick); pyramidal cones and the
   Newton solver (50 iterations, tolerance 1e-10) for stiff, repeatable contact;
   multiccd so a box sole on a convex mesh stone gets several contact points. The
   <visual> settings, light, camera and colours only affect rendering.
 -->
 <mujoco model="durus">
   <compiler angle="radian" meshdir="../../assets/meshes" inertiafromgeom="false"/>
-  <option timestep="0.0005" integrator="Euler" cone="pyramidal" solver="Newton"
+  <option timestep="0.001" integrator="Euler" cone="pyramidal" solver="Newton"
           iterations="50" tolerance="1e-10">
     <!-- several contact points between a box sole and a convex mesh stone (not one) -->
     <flag multiccd="enable"/>

@@ -309,8 +309,8 @@ class LibraryBuild {
       bool waiting = false;
       for (size_t j = 0; j < nodes_.size(); ++j) {
         if (j == k || !Adjacent(j, k)) continue;
-        const bool tried = std::find(nodes_[k].tried.begin(), nodes_[k].tried.end(), j) !=
-                           nodes_[k].tried.end();
+        const bool tried =
+            std::find(nodes_[k].tried.begin(), nodes_[k].tried.end(), j) != nodes_[k].tried.end();
         if (nodes_[j].state == State::kSolved && nodes_[j].solution && !tried)
           return {static_cast<int>(k), static_cast<int>(j)};
         // Without continuation a node still waits for a neighbour (its fallback start).

@@ -38,9 +38,9 @@ struct BoundSettings {
   double swing_clearance = 0.05;   // swing sole height at mid-swing, profile (4σ(1−σ))² [m]
   double hip_velocity_band = 0.3;  // |δṗ_hip − vd| at every node [m/s]
   // Bounds that keep the orbit an ordinary walk; absent from a file (infinite) they are off.
-  double pelvis_yaw = kNoBound;   // |pelvis yaw|, where tighter than torso_angle [rad]
+  double pelvis_yaw = kNoBound;    // |pelvis yaw|, where tighter than torso_angle [rad]
   double pelvis_pitch = kNoBound;  // |pelvis pitch|, where tighter than torso_angle [rad]
-  double waist_angle = kNoBound;  // |waist yaw|, |roll|, |pitch|, inside the joint ranges [rad]
+  double waist_angle = kNoBound;   // |waist yaw|, |roll|, |pitch|, inside the joint ranges [rad]
   double pelvis_forward_band =
       kNoBound;  // |x_pelvis − (−L/2 + vd·t)| from the stance sole, t from ds start [m]
   double pelvis_lateral_band = kNoBound;  // |y_pelvis + W/2| from the stance sole [m]

@@ -102,7 +102,7 @@ MjcfFragments StonesToMjcf(const Course& course) {
 std::string CourseToMjcf(const Course& course) {
   const MjcfFragments fragments = StonesToMjcf(course);
   return "<mujoco model=\"stonewalk_course\">\n"
-         "  <option timestep=\"0.0005\">\n"
+         "  <option timestep=\"0.001\">\n"
          "    <flag multiccd=\"enable\"/>\n"
          "  </option>\n"
          "  <asset>\n" +

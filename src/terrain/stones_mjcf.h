@@ -19,8 +19,8 @@ struct MjcfFragments {
 
 MjcfFragments StonesToMjcf(const Course& course);
 
-// A complete <mujoco> document holding only the terrain (timestep 0.5 ms, multiccd on
-// so flat boxes get several contacts on a mesh top, one light).
+// A complete <mujoco> document holding only the terrain (timestep 1 ms, as the robot model;
+// multiccd on so flat boxes get several contacts on a mesh top, one light).
 std::string CourseToMjcf(const Course& course);
 
 // Triangulated closed prism from `bottom_z` to `top_z` under a counter-clockwise

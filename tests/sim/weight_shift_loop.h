@@ -2,7 +2,7 @@
 // DURUS model on its own floor from keyframe `stand`, the CLF-ECBF-QP controller with the
 // hand-made weight-shift reference (left stance), domains from measured contact through
 // the run loop's ContactMonitor and HybridTracker, 1 kHz control, physics at the
-// model's 0.5 ms step.
+// model's 1 ms step.
 #pragma once
 
 #include <mujoco/mujoco.h>
