@@ -85,6 +85,7 @@ ControllerFactory DefaultController(const Scenario& scenario) {
   settings.gait_phase_from_entry = scenario.controller.phase_from_entry;
   settings.gait_early_unload = scenario.controller.early_unload;
   settings.gait_transition_blend = scenario.controller.transition_blend;
+  settings.gait_monotone_phase = scenario.controller.monotone_phase;
   // The [controller.<table>] values last: each sets its setting whatever the switches say.
   ApplyControllerSettings(scenario.controller.settings, &settings);
   return WalkingControllerFactory(scenario, settings);

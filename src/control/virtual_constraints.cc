@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -299,6 +300,7 @@ const OutputDynamics& OutputTracker::Update(Domain domain, bool entering, double
   const int n2 = OutputCount(domain);
   OutputDynamics& o = out_[d];
   const DomainReference& ref = reference_.domains[d];
+  if (entering) tau_reached_[static_cast<size_t>(d)] = -std::numeric_limits<double>::infinity();
   const Phase phase = EvaluatePhase(d, ref, n2, time, domain_start, actual, qvel);
   o.tau = phase.tau;
   SetEffectiveJacobian(n2, phase, actual);
@@ -333,10 +335,17 @@ OutputTracker::Phase OutputTracker::EvaluatePhase(int d, const DomainReference& 
                                                   const Eigen::VectorXd& qvel) {
   // Phase τ and τ̇; τ̈ = J_τ q̈ for the state-based phase (linear in q).
   double tau_raw = 0.0, tau_dot = 0.0, phase_gain = 0.0;
+  bool held_back = false;  // monotone_phase: the hip is behind the furthest τ reached
   if (reference_.phase == PhaseSource::kHipPosition) {
     phase_gain = 1.0 / (ref.hip_end - ref.hip_start);
     tau_raw = (actual.hip_position - ref.hip_start) * phase_gain;
     tau_dot = actual.hip_jacobian.dot(qvel) * phase_gain;
+    double& reached = tau_reached_[static_cast<size_t>(d)];
+    if (reference_.monotone_phase && tau_raw < reached) {
+      tau_raw = reached;
+      held_back = true;
+    }
+    reached = std::max(reached, tau_raw);
   } else {
     tau_raw = (time - domain_start) / ref.duration;
     tau_dot = 1.0 / ref.duration;
@@ -352,6 +361,12 @@ OutputTracker::Phase OutputTracker::EvaluatePhase(int d, const DomainReference& 
     hip_tau_dot = 0.0;
   } else if (tau != tau_raw) {  // past either end the desired outputs hold their end values
     bez_.head(n2) += (tau_raw > 1.0 ? ref.overrun : -underrun) * bez1_.head(n2);
+    bez1_.setZero();
+    bez2_.setZero();
+    tau_dot = hip_tau_dot = 0.0;
+    phase_gain = 0.0;
+  }
+  if (held_back) {  // held where the hip was furthest, at rest
     bez1_.setZero();
     bez2_.setZero();
     tau_dot = hip_tau_dot = 0.0;

@@ -141,6 +141,10 @@ struct GaitReference {
   // k·(δp_hip^d − δp_hip) with k this gain [1/s], so a standing robot does not drift and a
   // moving hip follows its desired path (y1 stays relative degree 1).
   double hip_position_gain = 2.0;
+  // PhaseSource::kHipPosition only: within a domain τ never goes back. Where δp_hip falls
+  // behind the furthest point of the domain it reached, the desired outputs hold there at
+  // rest (τ̇ = 0) until the hip passes it again.
+  bool monotone_phase = false;
 };
 
 // Throws std::invalid_argument when a domain has the wrong number of rows, not 8
@@ -259,6 +263,9 @@ class OutputTracker {
   bool velocity_active_ = false;
   double blend_time_;
   std::array<OutputDynamics, 2> out_;
+  // By Domain: the furthest τ (before saturation) reached since the domain's entry, for
+  // GaitReference::monotone_phase.
+  std::array<double, 2> tau_reached_{};
   // Entry offset o(t) = w(t − t0)·(o0 + ȯ0 (t − t0)), w a quintic from 1 to 0.
   double blend_start_ = 0.0;
   Eigen::Matrix<double, kOutputRowCount, 1> offset0_, offset_rate0_;

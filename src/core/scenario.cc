@@ -401,7 +401,8 @@ void ReadRender(const toml::table& render, const std::string& file, Scenario* s)
 void ReadController(const toml::table& table, const std::string& file, Scenario* s) {
   std::set<std::string> known{"reference",        "gait",         "library",
                               "barriers",         "dcm_feedback", "swing_placement",
-                              "phase_from_entry", "early_unload", "transition_blend"};
+                              "phase_from_entry", "early_unload", "transition_blend",
+                              "monotone_phase"};
   for (const auto& [name, node] : table) {
     if (node.is_table()) known.insert(std::string(name.str()));
   }
@@ -443,7 +444,8 @@ void ReadController(const toml::table& table, const std::string& file, Scenario*
   read_bool("dcm_feedback", &controller.dcm_feedback);
   read_bool("swing_placement", &controller.swing_placement);
   // The library's additions are read only with its reference.
-  for (const char* key : {"phase_from_entry", "early_unload", "transition_blend"}) {
+  for (const char* key :
+       {"phase_from_entry", "early_unload", "transition_blend", "monotone_phase"}) {
     if (const toml::node* node = r.find(key);
         node && controller.reference != ReferenceKind::kLibrary) {
       r.fail(*node, key, "read only with reference = \"library\"");
@@ -452,6 +454,7 @@ void ReadController(const toml::table& table, const std::string& file, Scenario*
   read_bool("phase_from_entry", &controller.phase_from_entry);
   read_bool("early_unload", &controller.early_unload);
   read_bool("transition_blend", &controller.transition_blend);
+  read_bool("monotone_phase", &controller.monotone_phase);
 }
 
 // [model]: the simulated robot's mismatch from the controller's model.

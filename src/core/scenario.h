@@ -65,12 +65,15 @@ struct ControllerChoice {
   // "library" only (an error with another reference): phase_from_entry: each gait
   // domain's τ runs from the δp_hip measured when it begins; early_unload: the swing
   // begins once the hip has passed the double support's end; transition_blend: each swing
-  // goes from the gait of the step just made to the gait of the step ahead.
+  // goes from the gait of the step just made to the gait of the step ahead; monotone_phase:
+  // within a domain τ never goes back (where δp_hip falls behind the furthest τ reached,
+  // the desired outputs hold there).
   bool dcm_feedback = true;
   bool swing_placement = true;
   bool phase_from_entry = false;
   bool early_unload = true;
   bool transition_blend = true;
+  bool monotone_phase = false;
   // The keys of the [controller.<table>] tables, in file order: each sets one of the
   // walking controller's settings (docs/controller_settings.md). Their names and ranges
   // are checked where the settings are made (ApplyControllerSettings), not here.

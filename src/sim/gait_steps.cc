@@ -85,6 +85,7 @@ GaitSteps::GaitSteps(const mjModel* m, const WalkingControllerSettings& settings
   gait_step_ = balance.step;
   gait_omega_ = std::sqrt(-m->opt.gravity[2] / mean_height);
   placed_ = gait_->reference;
+  placed_.monotone_phase = library_.has_value() && settings_.gait_monotone_phase;
   // The entry steps' posture (EntryPosture): kGait's first node's; kLibrary's pelvis height
   // from the settings.
   if (settings_.reference == ReferenceKind::kLibrary) {

@@ -103,6 +103,7 @@ nlohmann::json ScenarioChoicesJson(const Scenario& scenario) {
     j["additions"]["phase_from_entry"] = controller.phase_from_entry;
     j["additions"]["early_unload"] = controller.early_unload;
     j["additions"]["transition_blend"] = controller.transition_blend;
+    j["additions"]["monotone_phase"] = controller.monotone_phase;
   }
   j["model"] = {{"mass_scale", scenario.model.mass_scale},
                 {"friction", scenario.model.friction},

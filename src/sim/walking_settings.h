@@ -65,6 +65,7 @@ struct WalkingControllerSettings {
   Eigen::Vector2d gait_placement_gain{0.2, 0.15};
   // kLibrary: each gait domain's τ runs from the δp_hip measured when it begins.
   bool gait_phase_from_entry = false;
+  bool gait_monotone_phase = false;  // library: τ never goes back within a domain
   // kLibrary: each swing goes from the gait of the step just made to the gait of the step
   // ahead (Bézier coefficient j takes the share 0, 0, 0.2, …, 1, 1 of the latter).
   bool gait_transition_blend = true;

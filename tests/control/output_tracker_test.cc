@@ -6,7 +6,8 @@
 // go on along the curves' end tangents and then hold; with a state-based phase and an
 // underrun, a hip behind τ = 0 follows the start tangents back, at a rate continuous
 // across τ = 0. With a state-based phase and a desired hip velocity v(τ)
-// (DomainReference::hip_velocity) y1 = δṗ_hip − v(τ).
+// (DomainReference::hip_velocity) y1 = δṗ_hip − v(τ). With a monotone phase, τ holds where
+// the hip was furthest in the domain while it falls back.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -274,6 +275,64 @@ TEST(OutputTracker, SetReferenceOfTheSameSizesDoesNotAllocate) {
   bad.domains[0].alpha(2, 3) = std::nan("");
   EXPECT_THROW(tracker.SetReference(bad), std::invalid_argument);
   EXPECT_EQ(tracker.reference().domains[0].alpha, next.domains[0].alpha);
+}
+
+TEST(OutputTracker, AMonotonePhaseHoldsWhereTheHipWasFurthest) {
+  const double hip_start = -0.2, span = 0.3, hip_rate = 0.6;  // τ̇ = 2 /s when moving
+  GaitReference reference;
+  reference.phase = PhaseSource::kHipPosition;
+  reference.monotone_phase = true;
+  DomainReference& single = reference.domains[static_cast<size_t>(Domain::kSingleSupport)];
+  for (DomainReference& d : reference.domains) {
+    d.hip_start = hip_start;
+    d.hip_end = hip_start + span;
+  }
+  reference.domains[0].alpha = Eigen::MatrixXd::Zero(OutputCount(Domain::kDoubleSupport), 8);
+  single.alpha.resize(OutputCount(Domain::kSingleSupport), 8);
+  for (int i = 0; i < single.alpha.rows(); ++i) {
+    for (int j = 0; j < 8; ++j) single.alpha(i, j) = 0.05 * (i + 1) * j - 0.02 * j * j;
+  }
+  OutputTracker tracker(reference, kNv, kNu, 0.1);
+  ActualOutputs actual(kNv);
+  actual.count = OutputCount(Domain::kSingleSupport);
+  actual.hip_jacobian(0) = 1.0;
+  Eigen::VectorXd qvel = Eigen::VectorXd::Zero(kNv);
+  const ConstrainedDynamicsResult dynamics = StillDynamics();
+  const int n2 = actual.count;
+  const Bezier curves(single.alpha);
+  const auto at = [&](double tau, double rate, bool entering = false) -> const OutputDynamics& {
+    actual.hip_position = hip_start + tau * span;
+    qvel(0) = rate;
+    // Past the entry blend (0.1 s), so the outputs are the curves' alone.
+    return tracker.Update(Domain::kSingleSupport, entering, entering ? 0.0 : 1.0, 0.0, actual, qvel,
+                          dynamics);
+  };
+  at(0.2, hip_rate, true);
+  EXPECT_NEAR(at(0.6, hip_rate).tau, 0.6, 1e-12);
+  // The hip falls back to τ = 0.4 (moving backwards): the outputs stay at b(0.6), at rest,
+  // and the phase drops out of the effective Jacobian (the output rows' gain is the actual
+  // outputs' alone, here zero).
+  const OutputDynamics& back = at(0.4, -hip_rate);
+  EXPECT_NEAR(back.tau, 0.6, 1e-12);
+  const BezierValue furthest = curves.Evaluate(0.6);
+  for (int i = 0; i < n2; ++i) {
+    EXPECT_NEAR(back.desired(i), furthest.value(i), 1e-12) << i;
+    EXPECT_NEAR(back.eta(1 + n2 + i), 0.0, 1e-12) << i;
+  }
+  // Past the furthest point again it moves on at b′(τ)·τ̇.
+  const OutputDynamics& ahead = at(0.7, hip_rate);
+  EXPECT_NEAR(ahead.tau, 0.7, 1e-12);
+  const BezierValue now = curves.Evaluate(0.7);
+  for (int i = 0; i < n2; ++i) {
+    EXPECT_NEAR(ahead.eta(1 + n2 + i), -now.first(i) * hip_rate / span, 1e-9) << i;
+  }
+  // A new domain starts afresh; without the setting τ follows the hip back.
+  EXPECT_NEAR(at(0.3, hip_rate, true).tau, 0.3, 1e-12);
+  reference.monotone_phase = false;
+  tracker.SetReference(reference);
+  at(0.2, hip_rate, true);
+  at(0.6, hip_rate);
+  EXPECT_NEAR(at(0.4, -hip_rate).tau, 0.4, 1e-12);
 }
 
 }  // namespace

@@ -81,14 +81,14 @@ TEST(Scenario, ControllerReferenceIsPlannedUnlessGaitIsChosen) {
   EXPECT_EQ(ErrorOf("[controller]\nrefrence = \"gait\"\n").key(), "controller.refrence");
   EXPECT_EQ(ParseScenario("[controller]\nreference = \"library\"\n", "a.toml").controller.reference,
             ReferenceKind::kLibrary);
-  // `flat` walks on the gait library without barriers; the stepping-stone cases on the
-  // planned reference with them.
+  // `flat` walks on the gait library, the stepping-stone cases on the planned reference;
+  // all with the step barriers.
   for (const std::string& name : BuiltinScenarioNames()) {
     const Scenario scenario = LoadScenario(name);
     EXPECT_EQ(scenario.controller.reference,
               name == "flat" ? ReferenceKind::kLibrary : ReferenceKind::kPlanned)
         << name;
-    EXPECT_EQ(scenario.controller.barriers, name != "flat") << name;
+    EXPECT_TRUE(scenario.controller.barriers) << name;
   }
 }
 
@@ -117,22 +117,29 @@ TEST(Scenario, ControllerSwitchesAreBooleansAndTheLibraryNeedsItsReference) {
   EXPECT_EQ(e.line(), 3);
 }
 
-// The library's additions have their defaults (phase_from_entry off, the others on),
-// switch one by one, and are refused with another reference (they do nothing there).
+// The library's additions have their defaults (phase_from_entry and monotone_phase off,
+// the others on), switch one by one, and are refused with another reference (they do
+// nothing there).
 TEST(Scenario, LibraryAdditionsAreReadOnlyWithTheLibrary) {
   const Scenario on = ParseScenario("[controller]\nreference = \"library\"\n", "a.toml");
   EXPECT_FALSE(on.controller.phase_from_entry);
   EXPECT_TRUE(on.controller.early_unload);
   EXPECT_TRUE(on.controller.transition_blend);
-  for (const char* key : {"phase_from_entry", "early_unload", "transition_blend"}) {
+  EXPECT_FALSE(on.controller.monotone_phase);
+  const auto off_by_default = [](const std::string& key) {
+    return key == "phase_from_entry" || key == "monotone_phase";
+  };
+  for (const char* key :
+       {"phase_from_entry", "early_unload", "transition_blend", "monotone_phase"}) {
     // Each key flips its default.
-    const bool value = std::string(key) != "phase_from_entry" ? false : true;
+    const bool value = off_by_default(key);
     const std::string library = std::string("[controller]\nreference = \"library\"\n") + key +
                                 " = " + (value ? "true" : "false") + "\n";
     const Scenario flipped = ParseScenario(library, "a.toml");
     EXPECT_EQ(flipped.controller.phase_from_entry, std::string(key) == "phase_from_entry");
     EXPECT_EQ(flipped.controller.early_unload, std::string(key) != "early_unload");
     EXPECT_EQ(flipped.controller.transition_blend, std::string(key) != "transition_blend");
+    EXPECT_EQ(flipped.controller.monotone_phase, std::string(key) == "monotone_phase");
     const std::string gait =
         std::string("[controller]\nreference = \"gait\"\n") + key + " = false\n";
     const InputError e = ErrorOf(gait.c_str());
