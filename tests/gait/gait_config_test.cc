@@ -8,12 +8,14 @@
 #include <string>
 
 #include "core/error.h"
+#include "support/scratch.h"
 
 namespace stonewalk::gait {
 namespace {
 
+// A scratch file of this test process (support/scratch.h).
 std::string WriteTemp(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + name;
+  const std::string path = test::ScratchPath(name).string();
   std::ofstream(path) << text;
   return path;
 }
