@@ -282,7 +282,7 @@ std::string IndexHtml(const fs::path& out_dir, const std::vector<std::string>& r
 
 }  // namespace
 
-void WriteRunReport(const std::string& run_dir) {
+void WriteRunReport(const std::string& run_dir, bool media_to_come) {
   const fs::path dir(run_dir);
   const RunData run = ReadRunData(run_dir);
   const RunMetrics metrics = ComputeMetrics(run);
@@ -290,7 +290,8 @@ void WriteRunReport(const std::string& run_dir) {
   StagedDirectory figures((dir / "figures").string());
   WriteFigures(run.figures, figures.path());
   StagedFile report(dir / "report.html");
-  report.Write(RunReportHtml(metrics, IsFile(dir / "strip.png"), IsFile(dir / "video.mp4")));
+  report.Write(RunReportHtml(metrics, media_to_come || IsFile(dir / "strip.png"),
+                             media_to_come || IsFile(dir / "video.mp4")));
   figures.Commit();
   report.Commit();
 }

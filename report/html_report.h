@@ -13,9 +13,11 @@
 namespace stonewalk {
 
 // Writes run_dir/figures/ (SVG and PNG of every figure) and run_dir/report.html from
-// the run's trace.csv, steps.csv, stones.json and run.json. Throws InputError on a
-// missing or malformed input file.
-void WriteRunReport(const std::string& run_dir);
+// the run's trace.csv, steps.csv, stones.json and run.json. The page shows strip.png and
+// video.mp4 where they exist, or, with `media_to_come`, where the caller writes them
+// before the run directory is complete. Throws InputError on a missing or malformed input
+// file.
+void WriteRunReport(const std::string& run_dir, bool media_to_come = false);
 
 // Writes out_dir/index.html linking each run's report.html, with a summary table
 // next to the paper's ranges and results (docs/method.md §1), and the controllers

@@ -143,27 +143,33 @@ int RunCommand(const RunCommandOptions& options) {
   ReturnFreedMemory();
   if (settings.progress) std::fputc('\n', stderr);
   ThrowIfInterrupted();
+  const auto write_report = [&](bool media_to_come) {
+    if (!options.quiet) {
+      std::fprintf(stderr, "%s: writing figures and report.html\n", scenario.name.c_str());
+    }
+    WriteRunReport(staged.path(), media_to_come);
+    ReturnFreedMemory();
+  };
   if (media) {
     if (!options.quiet) {
       std::fprintf(stderr, "%s: finishing video.mp4 and strip.png\n", scenario.name.c_str());
     }
     media->Finish();
   } else if (options.video) {
+    // The report first, while another run may hold the video turn; it links the video and
+    // strip written next (the run directory is complete only at its commit).
+    if (options.report) write_report(true);
     video_turn = TakeVideoTurn(options.video_turn);
     ThrowIfInterrupted();  // the run holding the turn before may have stopped on a signal
     WriteRunVideo(dir, dir + "/video.mp4",
                   options.quiet ? nullptr : StderrFrameProgress(scenario.name + " video"));
-    WriteStrip(dir, dir + "/strip.png");
   }
   if (options.video) ReturnFreedMemory();
   if (video_turn.owns_lock()) video_turn.unlock();
-  if (options.report) {
-    if (!options.quiet) {
-      std::fprintf(stderr, "%s: writing figures and report.html\n", scenario.name.c_str());
-    }
-    WriteRunReport(staged.path());
-    ReturnFreedMemory();
-  }
+  // The strip after the turn: its renderer is small beside a video's, and the next run's
+  // video need not wait for it.
+  if (options.video && !media) WriteStrip(dir, dir + "/strip.png");
+  if (options.report && (media || !options.video)) write_report(false);
   staged.Commit();
   const auto& counts = outcome.summary["counts"];
   if (!options.quiet) {
