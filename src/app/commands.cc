@@ -143,6 +143,7 @@ int RunCommand(const RunCommandOptions& options) {
   ReturnFreedMemory();
   if (settings.progress) std::fputc('\n', stderr);
   ThrowIfInterrupted();
+  bool report_written = false;
   const auto write_report = [&](bool media_to_come) {
     if (!options.quiet) {
       std::fprintf(stderr, "%s: writing figures and report.html\n", scenario.name.c_str());
@@ -158,7 +159,10 @@ int RunCommand(const RunCommandOptions& options) {
   } else if (options.video) {
     // The report first, while another run may hold the video turn; it links the video and
     // strip written next (the run directory is complete only at its commit).
-    if (options.report) write_report(true);
+    if (options.report) {
+      write_report(true);
+      report_written = true;
+    }
     video_turn = TakeVideoTurn(options.video_turn);
     ThrowIfInterrupted();  // the run holding the turn before may have stopped on a signal
     WriteRunVideo(dir, dir + "/video.mp4",
@@ -169,7 +173,7 @@ int RunCommand(const RunCommandOptions& options) {
   // The strip after the turn: its renderer is small beside a video's, and the next run's
   // video need not wait for it.
   if (options.video && !media) WriteStrip(dir, dir + "/strip.png");
-  if (options.report && (media || !options.video)) write_report(false);
+  if (options.report && !report_written) write_report(false);
   staged.Commit();
   const auto& counts = outcome.summary["counts"];
   if (!options.quiet) {

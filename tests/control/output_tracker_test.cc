@@ -45,6 +45,24 @@ ConstrainedDynamicsResult StillDynamics() {
   return dynamics;
 }
 
+// A state-based reference: both domains' phase over [hip_start, hip_start + span], zero
+// double-support curves, and single-support curves with distinct, curved rows.
+GaitReference HipPhaseReference(double hip_start, double span) {
+  GaitReference reference;
+  reference.phase = PhaseSource::kHipPosition;
+  for (DomainReference& d : reference.domains) {
+    d.hip_start = hip_start;
+    d.hip_end = hip_start + span;
+  }
+  reference.domains[0].alpha = Eigen::MatrixXd::Zero(OutputCount(Domain::kDoubleSupport), 8);
+  Eigen::MatrixXd& alpha = reference.domains[static_cast<size_t>(Domain::kSingleSupport)].alpha;
+  alpha.resize(OutputCount(Domain::kSingleSupport), 8);
+  for (int i = 0; i < alpha.rows(); ++i) {
+    for (int j = 0; j < 8; ++j) alpha(i, j) = 0.1 * (i + 1) * j - 0.03 * j * j + 0.01 * i;
+  }
+  return reference;
+}
+
 TEST(OutputTracker, VelocityOutputFollowsTheHipPath) {
   const double duration = 0.5, t = 0.2, hip = -0.03, hip_rate = 0.55, hip_acc = 1.5;
   const GaitReference reference = HipPathReference(duration);
@@ -173,18 +191,8 @@ TEST(OutputTracker, PastTheEndTheOutputsGoOnAlongTheEndTangentsForTheOverrun) {
 
 TEST(OutputTracker, BeforeTheStartAStateBasedPhaseGoesBackAlongTheStartTangents) {
   const double hip_start = -0.35, span = 0.25, underrun = 0.2, hip_rate = 0.5;
-  GaitReference reference;
-  reference.phase = PhaseSource::kHipPosition;
+  GaitReference reference = HipPhaseReference(hip_start, span);
   DomainReference& single = reference.domains[static_cast<size_t>(Domain::kSingleSupport)];
-  for (DomainReference& d : reference.domains) {
-    d.hip_start = hip_start;
-    d.hip_end = hip_start + span;
-  }
-  reference.domains[0].alpha = Eigen::MatrixXd::Zero(OutputCount(Domain::kDoubleSupport), 8);
-  single.alpha.resize(OutputCount(Domain::kSingleSupport), 8);
-  for (int i = 0; i < single.alpha.rows(); ++i) {
-    for (int j = 0; j < 8; ++j) single.alpha(i, j) = 0.1 * (i + 1) * j - 0.03 * j * j + 0.01 * i;
-  }
   single.underrun = underrun;
   EXPECT_NO_THROW(ValidateGaitReference(reference));
   OutputTracker tracker(reference, kNv, kNu, 0.1);
@@ -279,19 +287,9 @@ TEST(OutputTracker, SetReferenceOfTheSameSizesDoesNotAllocate) {
 
 TEST(OutputTracker, AMonotonePhaseHoldsWhereTheHipWasFurthest) {
   const double hip_start = -0.2, span = 0.3, hip_rate = 0.6;  // τ̇ = 2 /s when moving
-  GaitReference reference;
-  reference.phase = PhaseSource::kHipPosition;
+  GaitReference reference = HipPhaseReference(hip_start, span);
   reference.monotone_phase = true;
-  DomainReference& single = reference.domains[static_cast<size_t>(Domain::kSingleSupport)];
-  for (DomainReference& d : reference.domains) {
-    d.hip_start = hip_start;
-    d.hip_end = hip_start + span;
-  }
-  reference.domains[0].alpha = Eigen::MatrixXd::Zero(OutputCount(Domain::kDoubleSupport), 8);
-  single.alpha.resize(OutputCount(Domain::kSingleSupport), 8);
-  for (int i = 0; i < single.alpha.rows(); ++i) {
-    for (int j = 0; j < 8; ++j) single.alpha(i, j) = 0.05 * (i + 1) * j - 0.02 * j * j;
-  }
+  const DomainReference& single = reference.domains[static_cast<size_t>(Domain::kSingleSupport)];
   OutputTracker tracker(reference, kNv, kNu, 0.1);
   ActualOutputs actual(kNv);
   actual.count = OutputCount(Domain::kSingleSupport);
