@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
 
@@ -66,7 +65,6 @@ FrameRenderer::FrameRenderer(const mjModel* model, int width, int height,
                              "x" + std::to_string(height));
   }
   rgb_.resize(static_cast<size_t>(width) * static_cast<size_t>(height) * 3);
-  depth_.resize(static_cast<size_t>(width) * static_cast<size_t>(height));
 }
 
 FrameRenderer::~FrameRenderer() {
@@ -109,61 +107,76 @@ void FrameRenderer::AddKeyLight(const mjvCamera& camera) {
   light.castshadow = settings_.shadows;
 }
 
-void FrameRenderer::DrawAndRead(bool read_depth) {
+void FrameRenderer::DrawAndRead() {
   gl_.MakeCurrent();
   mjr_setBuffer(mjFB_OFFSCREEN, &context_);
   const mjrRect viewport{0, 0, width_, height_};
   mjr_render(viewport, &scene_, &context_);
-  mjr_readPixels(rgb_.data(), read_depth ? depth_.data() : nullptr, viewport, &context_);
+  mjr_readPixels(rgb_.data(), nullptr, viewport, &context_);
 }
 
 cv::Mat FrameRenderer::Render() {
-  if (has_skybox_) {
-    // Read BGR straight from the offscreen framebuffer (bound by mjr_setBuffer, single
-    // sampled): no colour conversion on the way to OpenCV.
-    gl_.MakeCurrent();
-    mjr_setBuffer(mjFB_OFFSCREEN, &context_);
-    mjr_render(mjrRect{0, 0, width_, height_}, &scene_, &context_);
-    cv::Mat bottom_up(height_, width_, CV_8UC3, rgb_.data());
-    glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    glReadPixels(0, 0, width_, height_, GL_BGR, GL_UNSIGNED_BYTE, bottom_up.data);
-    cv::Mat bgr;
-    cv::flip(bottom_up, bgr, 0);
-    return bgr;
-  }
-  DrawAndRead(true);
-  FillSkyWhereEmpty();
+  // Read BGR straight from the offscreen framebuffer (bound by mjr_setBuffer, single
+  // sampled): no colour conversion on the way to OpenCV.
+  gl_.MakeCurrent();
+  mjr_setBuffer(mjFB_OFFSCREEN, &context_);
+  mjr_render(mjrRect{0, 0, width_, height_}, &scene_, &context_);
+  if (!has_skybox_) DrawSkyBehindScene();
+  cv::Mat bottom_up(height_, width_, CV_8UC3, rgb_.data());
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, width_, height_, GL_BGR, GL_UNSIGNED_BYTE, bottom_up.data);
   // OpenGL rows run bottom-up; images run top-down.
-  const cv::Mat bottom_up(height_, width_, CV_8UC3, rgb_.data());
   cv::Mat bgr;
   cv::flip(bottom_up, bgr, 0);
-  cv::cvtColor(bgr, bgr, cv::COLOR_RGB2BGR);
   return bgr;
 }
 
-void FrameRenderer::FillSkyWhereEmpty() {
-  // Depth 1 is the far plane: nothing was drawn there.
-  for (int row = 0; row < height_; ++row) {
-    // Row 0 of the GL buffer is the bottom of the image.
-    const float up = static_cast<float>(row) / static_cast<float>(std::max(1, height_ - 1));
-    const cv::Vec3f bgr = kSkyHorizon * (1.0f - up) + kSkyTop * up;
-    const unsigned char rgb[3] = {static_cast<unsigned char>(bgr[2]),
-                                  static_cast<unsigned char>(bgr[1]),
-                                  static_cast<unsigned char>(bgr[0])};
-    for (int col = 0; col < width_; ++col) {
-      const size_t index =
-          static_cast<size_t>(row) * static_cast<size_t>(width_) + static_cast<size_t>(col);
-      if (depth_[index] < 1.0f) continue;
-      for (int c = 0; c < 3; ++c) rgb_[3 * index + static_cast<size_t>(c)] = rgb[c];
-    }
-  }
+void FrameRenderer::DrawSkyBehindScene() {
+  // A screen-filling quad on the far plane (window depth 1, where the depth buffer was
+  // cleared): it covers exactly the pixels nothing was drawn on, as the GPU's depth test
+  // decides, so no depth read-back. Colours interpolate from horizon (bottom) to top.
+  glPushAttrib(GL_ALL_ATTRIB_BITS);
+  glMatrixMode(GL_PROJECTION);
+  glPushMatrix();
+  glLoadIdentity();
+  glMatrixMode(GL_MODELVIEW);
+  glPushMatrix();
+  glLoadIdentity();
+  glViewport(0, 0, width_, height_);
+  glDisable(GL_LIGHTING);
+  glDisable(GL_TEXTURE_2D);
+  glDisable(GL_BLEND);
+  glDisable(GL_FOG);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_STENCIL_TEST);
+  glDisable(GL_SCISSOR_TEST);
+  for (int plane = 0; plane < 6; ++plane) glDisable(GL_CLIP_PLANE0 + plane);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  glDepthMask(GL_FALSE);
+  glShadeModel(GL_SMOOTH);
+  glBegin(GL_QUADS);
+  glColor3ub(static_cast<GLubyte>(kSkyHorizon[2]), static_cast<GLubyte>(kSkyHorizon[1]),
+             static_cast<GLubyte>(kSkyHorizon[0]));
+  glVertex3f(-1.0f, -1.0f, 1.0f);
+  glVertex3f(1.0f, -1.0f, 1.0f);
+  glColor3ub(static_cast<GLubyte>(kSkyTop[2]), static_cast<GLubyte>(kSkyTop[1]),
+             static_cast<GLubyte>(kSkyTop[0]));
+  glVertex3f(1.0f, 1.0f, 1.0f);
+  glVertex3f(-1.0f, 1.0f, 1.0f);
+  glEnd();
+  glMatrixMode(GL_PROJECTION);
+  glPopMatrix();
+  glMatrixMode(GL_MODELVIEW);
+  glPopMatrix();
+  glPopAttrib();
 }
 
 cv::Mat FrameRenderer::RenderGeomIds() {
   // With mjRND_IDCOLOR each abstract geom is drawn flat in colour segid + 1 (24 bits).
   scene_.flags[mjRND_SEGMENT] = 1;
   scene_.flags[mjRND_IDCOLOR] = 1;
-  DrawAndRead(false);
+  DrawAndRead();
   scene_.flags[mjRND_SEGMENT] = 0;
   scene_.flags[mjRND_IDCOLOR] = 0;
 

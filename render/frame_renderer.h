@@ -88,9 +88,9 @@ class FrameRenderer {
     void operator()(mjData* data) const { mj_deleteData(data); }
   };
 
-  void DrawAndRead(bool read_depth);
+  void DrawAndRead();
   void AddKeyLight(const mjvCamera& camera);
-  void FillSkyWhereEmpty();
+  void DrawSkyBehindScene();
 
   int width_;
   int height_;
@@ -103,7 +103,6 @@ class FrameRenderer {
   mjvOption option_;
   mjrContext context_;
   std::vector<unsigned char> rgb_;
-  std::vector<float> depth_;
 };
 
 }  // namespace stonewalk

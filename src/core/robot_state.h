@@ -73,8 +73,6 @@ struct RobotState {
   FrameKinematics pelvis;     // pelvis body frame (the free joint's frame)
   FrameKinematics left_hip;   // origin: hip pitch joint anchor; axes: the thigh's
   FrameKinematics right_hip;  // origin: hip pitch joint anchor; axes: the thigh's
-  ContactWrench left_contact;
-  ContactWrench right_contact;
 };
 
 }  // namespace stonewalk

@@ -42,8 +42,6 @@ void MujocoAdapter::Update(const mjData* data, RobotState* state) {
   state->qvel = Eigen::Map<const Eigen::VectorXd>(data->qvel, nv);
   ComputeDynamics(data, &state->dynamics);
   ComputeKinematics(data, state);
-  ComputeContactWrench(data, left_sole_site_, &state->left_contact);
-  ComputeContactWrench(data, right_sole_site_, &state->right_contact);
 }
 
 void MujocoAdapter::ComputeDynamics(const mjData* data, RobotDynamics* dynamics) const {

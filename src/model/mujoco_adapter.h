@@ -24,14 +24,16 @@ class MujocoAdapter {
   // A state sized for this model (allocates; call once, then reuse it with Update).
   RobotState MakeState() const;
 
-  // Fills every field of *state from data. Requires mj_forward (or mj_fwdPosition and
-  // mj_fwdVelocity, plus mj_fwdConstraint for the contact wrenches) to have run.
+  // Fills every field of *state from data. Requires the position and velocity stages
+  // (mj_step1, or mj_fwdPosition and mj_fwdVelocity) to have run.
   void Update(const mjData* data, RobotState* state);
 
   // The parts of Update, for callers that need only some of it.
   void ComputeDynamics(const mjData* data, RobotDynamics* dynamics) const;
   void ComputeKinematics(const mjData* data, RobotState* state);
-  // The world's wrench on the body carrying the site, in the site frame about its origin.
+  // The world's wrench on the body carrying the site, in the site frame about its origin,
+  // from data's last constraint solve (after mj_forward or mj_step2; after mj_step1 the
+  // contacts are new and their forces not yet solved).
   void ComputeContactWrench(const mjData* data, int site, ContactWrench* wrench) const;
 
   int left_sole_site() const { return left_sole_site_; }

@@ -193,9 +193,12 @@ TEST_P(AdapterTest, ContactWrenchDynamicsReproduceConstraintForce) {
   model_->opt.disableflags |= mjDSBL_LIMIT;
   testing::SetStandingState(model_.get(), data_.get(), 0.002);
   adapter_->Update(data_.get(), &state_);
+  ContactWrench left, right;
+  adapter_->ComputeContactWrench(data_.get(), adapter_->left_sole_site(), &left);
+  adapter_->ComputeContactWrench(data_.get(), adapter_->right_sole_site(), &right);
   Eigen::VectorXd generalized = Eigen::VectorXd::Zero(model_->nv);
-  for (const auto& [sole, contact] : {std::pair{&state_.left_sole, &state_.left_contact},
-                                      std::pair{&state_.right_sole, &state_.right_contact}}) {
+  for (const auto& [sole, contact] :
+       {std::pair{&state_.left_sole, &left}, std::pair{&state_.right_sole, &right}}) {
     EXPECT_EQ(contact->contacts, 4);
     EXPECT_GT(contact->force.z(), 0.0);
     Eigen::Matrix<double, 6, 1> world;
@@ -207,8 +210,7 @@ TEST_P(AdapterTest, ContactWrenchDynamicsReproduceConstraintForce) {
   EXPECT_LT(error, 1e-9);
   ExpectNoWarnings();
   std::printf("[%s] contact wrench vs qfrc_constraint relative error %.3g (Fz %.1f + %.1f N)\n",
-              GetParam().c_str(), error, state_.left_contact.force.z(),
-              state_.right_contact.force.z());
+              GetParam().c_str(), error, left.force.z(), right.force.z());
 }
 
 // Random joint velocities and the base velocity that keeps `sole` still: J_base v_b =
