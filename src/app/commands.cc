@@ -86,6 +86,7 @@ ControllerFactory DefaultController(const Scenario& scenario) {
   settings.gait_early_unload = scenario.controller.early_unload;
   settings.gait_transition_blend = scenario.controller.transition_blend;
   settings.gait_monotone_phase = scenario.controller.monotone_phase;
+  settings.gait_step_preview = scenario.controller.step_preview;
   // The [controller.<table>] values last: each sets its setting whatever the switches say.
   ApplyControllerSettings(scenario.controller.settings, &settings);
   return WalkingControllerFactory(scenario, settings);

@@ -402,7 +402,7 @@ void ReadController(const toml::table& table, const std::string& file, Scenario*
   std::set<std::string> known{"reference",        "gait",         "library",
                               "barriers",         "dcm_feedback", "swing_placement",
                               "phase_from_entry", "early_unload", "transition_blend",
-                              "monotone_phase"};
+                              "monotone_phase",   "step_preview"};
   for (const auto& [name, node] : table) {
     if (node.is_table()) known.insert(std::string(name.str()));
   }
@@ -445,7 +445,7 @@ void ReadController(const toml::table& table, const std::string& file, Scenario*
   read_bool("swing_placement", &controller.swing_placement);
   // The library's additions are read only with its reference.
   for (const char* key :
-       {"phase_from_entry", "early_unload", "transition_blend", "monotone_phase"}) {
+       {"phase_from_entry", "early_unload", "transition_blend", "monotone_phase", "step_preview"}) {
     if (const toml::node* node = r.find(key);
         node && controller.reference != ReferenceKind::kLibrary) {
       r.fail(*node, key, "read only with reference = \"library\"");
@@ -455,6 +455,7 @@ void ReadController(const toml::table& table, const std::string& file, Scenario*
   read_bool("early_unload", &controller.early_unload);
   read_bool("transition_blend", &controller.transition_blend);
   read_bool("monotone_phase", &controller.monotone_phase);
+  read_bool("step_preview", &controller.step_preview);
 }
 
 // [model]: the simulated robot's mismatch from the controller's model.

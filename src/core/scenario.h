@@ -67,13 +67,15 @@ struct ControllerChoice {
   // begins once the hip has passed the double support's end; transition_blend: each swing
   // goes from the gait of the step just made to the gait of the step ahead; monotone_phase:
   // within a domain τ never goes back (where δp_hip falls behind the furthest τ reached,
-  // the desired outputs hold there).
+  // the desired outputs hold there); step_preview: each single support steers ξ across
+  // toward what the next step's width asks for at its impact (one step of preview).
   bool dcm_feedback = true;
   bool swing_placement = true;
   bool phase_from_entry = false;
   bool early_unload = true;
   bool transition_blend = true;
   bool monotone_phase = false;
+  bool step_preview = true;
   // The keys of the [controller.<table>] tables, in file order: each sets one of the
   // walking controller's settings (docs/controller_settings.md). Their names and ranges
   // are checked where the settings are made (ApplyControllerSettings), not here.

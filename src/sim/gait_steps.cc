@@ -82,6 +82,8 @@ GaitSteps::GaitSteps(const mjModel* m, const WalkingControllerSettings& settings
   MeasureGaitBalance(*gait_, &balance, &mean_height);
   gait_balance_ = balance.domains;
   balance_last_ = balance.domains;
+  preview_now_ = balance.domains;
+  preview_next_ = balance.domains;
   gait_step_ = balance.step;
   gait_omega_ = std::sqrt(-m->opt.gravity[2] / mean_height);
   placed_ = gait_->reference;
@@ -234,8 +236,33 @@ void GaitSteps::SelectStepGait(const RobotState& state, Foot stance, const StepC
       b.cop[k] = (1.0 - w) * a.cop[k] + w * b.cop[k];
     }
   }
+  SetStepPreview(context, ahead.x(), mirror);
   placed_.domains = gait_->reference.domains;
   placed_.vd = gait_->reference.vd;
+}
+
+void GaitSteps::SetStepPreview(const StepContext& context, double length, double mirror) {
+  preview_shift_.setZero();
+  const Eigen::Vector2d from = previous_target_.value_or(origin_);
+  previous_target_ = context.target;
+  if (!settings_.gait_step_preview || !context.has_next_target) return;
+  // Widths stone to stone: this step's from the last step's target (at the first gait
+  // step, from the stance sole), the next one's from this target, the other foot standing.
+  const auto width = [&](double y) {
+    return std::clamp(y, library_->step_widths.front(), library_->step_widths.back());
+  };
+  const double width_now = width(-mirror * (context.target - from).y());
+  const double width_next = width(mirror * (context.next_target - context.target).y());
+  const Eigen::Vector2d step_now =
+      BlendBalance(BlendFor(*library_, length, width_now), &preview_now_);
+  const Eigen::Vector2d step_next =
+      BlendBalance(BlendFor(*library_, length, width_next), &preview_next_);
+  // ξ at the single support's end (τ = 1) relative to the landing sole, in the tables'
+  // left-stance frame: the next width's gait against this width's. Across only: along the
+  // step the library's gaits differ node to node by more than the steps ask for.
+  const size_t ss = static_cast<size_t>(Domain::kSingleSupport);
+  preview_shift_.y() =
+      (preview_next_[ss].dcm.back() - step_next).y() - (preview_now_[ss].dcm.back() - step_now).y();
 }
 
 double GaitSteps::HipPosition(const double* qpos, Foot stance) const {
@@ -261,7 +288,10 @@ Eigen::Vector2d GaitSteps::BalanceCop(const mjData* d, Domain domain, Foot stanc
   const double w = std::clamp((tau - b.tau[k]) / std::max(b.tau[k + 1] - b.tau[k], 1e-9), 0.0, 1.0);
   const double mirror = stance == Foot::kLeft ? 1.0 : -1.0;  // the nodes are left stance
   const Eigen::Vector2d flip(1.0, mirror);
-  const Eigen::Vector2d dcm = flip.cwiseProduct((1.0 - w) * b.dcm[k] + w * b.dcm[k + 1]);
+  // Single support: the step preview's shift comes in with τ.
+  const double preview = domain == Domain::kSingleSupport ? std::clamp(tau, 0.0, 1.0) : 0.0;
+  const Eigen::Vector2d dcm =
+      flip.cwiseProduct((1.0 - w) * b.dcm[k] + w * b.dcm[k + 1] + preview * preview_shift_);
   const Eigen::Vector2d cop = flip.cwiseProduct((1.0 - w) * b.cop[k] + w * b.cop[k + 1]);
   double height = 0.0;
   const ComState com = com_.Measure(d->qpos, d->qvel, &height);

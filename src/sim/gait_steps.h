@@ -66,6 +66,9 @@ class GaitSteps {
   double HipPosition(const double* qpos, Foot stance) const;
   // The hip's δp_hip at the end of the step's double support.
   double DoubleSupportHipEnd() const;
+  // gait_step_preview: the shift of this step's single-support nominal ξ at τ = 1 (the
+  // tables' left-stance frame, across only; zero without a next stone or the setting).
+  const Eigen::Vector2d& preview_shift() const { return preview_shift_; }
 
  private:
   struct NominalBalance {
@@ -86,6 +89,9 @@ class GaitSteps {
   // kLibrary: the gait and its balance for the step from the stance sole to the target
   // (clamped into the library's grid).
   void SelectStepGait(const RobotState& state, Foot stance, const StepContext& context);
+  // kLibrary, gait_step_preview: preview_shift_ for the step of `length` (mirror: +1 for a
+  // left stance, −1 for a right one).
+  void SetStepPreview(const StepContext& context, double length, double mirror);
 
   const mjModel* model_;
   WalkingControllerSettings settings_;
@@ -102,6 +108,12 @@ class GaitSteps {
   // gait_transition_blend: the gait of the last step and its balance.
   std::optional<GaitFile> gait_last_;
   std::array<NominalBalance, 2> balance_last_;
+  // gait_step_preview: the balance of this step's length at this step's and at the next
+  // step's width, the last step's target, and the shift of the single support's nominal ξ
+  // at τ = 1 (left-stance frame; across only).
+  std::array<NominalBalance, 2> preview_now_, preview_next_;
+  std::optional<Eigen::Vector2d> previous_target_;
+  Eigen::Vector2d preview_shift_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d library_step_ = Eigen::Vector2d::Zero();  // (length, width) [m]
   double gait_omega_ = 0.0;  // √(g/z0), z0 the nodes' mean centre-of-mass height [1/s]
   Eigen::Vector2d origin_ = Eigen::Vector2d::Zero();     // stance sole centre at the step's entry

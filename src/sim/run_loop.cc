@@ -104,6 +104,7 @@ nlohmann::json ScenarioChoicesJson(const Scenario& scenario) {
     j["additions"]["early_unload"] = controller.early_unload;
     j["additions"]["transition_blend"] = controller.transition_blend;
     j["additions"]["monotone_phase"] = controller.monotone_phase;
+    j["additions"]["step_preview"] = controller.step_preview;
   }
   j["model"] = {{"mass_scale", scenario.model.mass_scale},
                 {"friction", scenario.model.friction},

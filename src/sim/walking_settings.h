@@ -66,6 +66,11 @@ struct WalkingControllerSettings {
   // kLibrary: each gait domain's τ runs from the δp_hip measured when it begins.
   bool gait_phase_from_entry = false;
   bool gait_monotone_phase = false;  // library: τ never goes back within a domain
+  // kLibrary: one step of preview. Each single support steers ξ (the centre-of-pressure
+  // feedback's target) across toward where the next step's gait has it at its impact,
+  // relative to the landing sole: of the gait for this step's length and the next step's
+  // width, against this step's (widths stone to stone).
+  bool gait_step_preview = true;
   // kLibrary: each swing goes from the gait of the step just made to the gait of the step
   // ahead (Bézier coefficient j takes the share 0, 0, 0.2, …, 1, 1 of the latter).
   bool gait_transition_blend = true;

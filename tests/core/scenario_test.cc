@@ -126,11 +126,12 @@ TEST(Scenario, LibraryAdditionsAreReadOnlyWithTheLibrary) {
   EXPECT_TRUE(on.controller.early_unload);
   EXPECT_TRUE(on.controller.transition_blend);
   EXPECT_FALSE(on.controller.monotone_phase);
+  EXPECT_TRUE(on.controller.step_preview);
   const auto off_by_default = [](const std::string& key) {
     return key == "phase_from_entry" || key == "monotone_phase";
   };
   for (const char* key :
-       {"phase_from_entry", "early_unload", "transition_blend", "monotone_phase"}) {
+       {"phase_from_entry", "early_unload", "transition_blend", "monotone_phase", "step_preview"}) {
     // Each key flips its default.
     const bool value = off_by_default(key);
     const std::string library = std::string("[controller]\nreference = \"library\"\n") + key +
@@ -140,6 +141,7 @@ TEST(Scenario, LibraryAdditionsAreReadOnlyWithTheLibrary) {
     EXPECT_EQ(flipped.controller.early_unload, std::string(key) != "early_unload");
     EXPECT_EQ(flipped.controller.transition_blend, std::string(key) != "transition_blend");
     EXPECT_EQ(flipped.controller.monotone_phase, std::string(key) == "monotone_phase");
+    EXPECT_EQ(flipped.controller.step_preview, std::string(key) != "step_preview");
     const std::string gait =
         std::string("[controller]\nreference = \"gait\"\n") + key + " = false\n";
     const InputError e = ErrorOf(gait.c_str());

@@ -47,6 +47,10 @@ stonewalk_test(gait_walk_tests
 stonewalk_test(gait_library_tests
   SOURCES gait_library_test.cc
   LIBS stonewalk_sim stonewalk_control stonewalk_model stonewalk_core)
+# The library's one step of preview across (sim/gait_steps.h).
+stonewalk_test(step_preview_tests
+  SOURCES step_preview_test.cc
+  LIBS stonewalk_sim stonewalk_control stonewalk_model stonewalk_core)
 stonewalk_test(library_walk_tests
   SOURCES library_walk_test.cc
   LIBS stonewalk_sim stonewalk_control stonewalk_model stonewalk_core)
