@@ -11,7 +11,8 @@
 //
 // Library: at the start of every gait step (the double support after a touchdown) the
 // gait is interpolated for the step from the stance sole to the target; its swing starts
-// on the gait of the step just made (`gait_transition_blend`).
+// on the gait of the step just made (`gait_transition_blend`), and its ξ target moves across
+// toward what the next step's width asks for at impact (`gait_step_preview`).
 #pragma once
 
 #include <mujoco/mujoco.h>
