@@ -185,21 +185,21 @@ Eigen::Vector2d GaitSteps::BlendBalance(const GaitBlend& blend,
   return step;
 }
 
+Eigen::Vector2d GaitSteps::GridStep(const Eigen::Vector2d& step, double mirror) const {
+  return Eigen::Vector2d(
+      std::clamp(step.x(), library_->step_lengths.front(), library_->step_lengths.back()),
+      std::clamp(-mirror * step.y(), library_->step_widths.front(), library_->step_widths.back()));
+}
+
 void GaitSteps::SelectStepGait(const RobotState& state, Foot stance, const StepContext& context) {
   const double mirror = stance == Foot::kLeft ? 1.0 : -1.0;
-  const auto clamped = [&](const Eigen::Vector2d& step) {
-    return Eigen::Vector2d(
-        std::clamp(step.x(), library_->step_lengths.front(), library_->step_lengths.back()),
-        std::clamp(-mirror * step.y(), library_->step_widths.front(),
-                   library_->step_widths.back()));
-  };
   // The step just made, from the rear sole to the new stance sole (its width is toward the
   // new stance side: the y mirror of a step from this stance).
   const SoleKinematics& sole = stance == Foot::kLeft ? state.left_sole : state.right_sole;
   const SoleKinematics& rear = stance == Foot::kLeft ? state.right_sole : state.left_sole;
   const Eigen::Vector2d made_step = sole.position.head<2>() - rear.position.head<2>();
-  const Eigen::Vector2d made = clamped(Eigen::Vector2d(made_step.x(), -made_step.y()));
-  const Eigen::Vector2d ahead = clamped(context.target - origin_);
+  const Eigen::Vector2d made = GridStep(Eigen::Vector2d(made_step.x(), -made_step.y()), mirror);
+  const Eigen::Vector2d ahead = GridStep(context.target - origin_, mirror);
   library_step_ = ahead;
   const GaitBlend blend = BlendFor(*library_, ahead.x(), ahead.y());
   InterpolateGait(*library_, blend, &*gait_);
@@ -248,11 +248,8 @@ void GaitSteps::SetStepPreview(const StepContext& context, double length, double
   if (!settings_.gait_step_preview || !context.has_next_target) return;
   // Widths stone to stone: this step's from the last step's target (at the first gait
   // step, from the stance sole), the next one's from this target, the other foot standing.
-  const auto width = [&](double y) {
-    return std::clamp(y, library_->step_widths.front(), library_->step_widths.back());
-  };
-  const double width_now = width(-mirror * (context.target - from).y());
-  const double width_next = width(mirror * (context.next_target - context.target).y());
+  const double width_now = GridStep(context.target - from, mirror).y();
+  const double width_next = GridStep(context.next_target - context.target, -mirror).y();
   const Eigen::Vector2d step_now =
       BlendBalance(BlendFor(*library_, length, width_now), &preview_now_);
   const Eigen::Vector2d step_next =

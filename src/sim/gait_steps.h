@@ -87,6 +87,9 @@ class GaitSteps {
   // Blends the balance tables of `blend` into *balance (sizes kept) and returns their step.
   Eigen::Vector2d BlendBalance(const GaitBlend& blend,
                                std::array<NominalBalance, 2>* balance) const;
+  // kLibrary: a world step from a stance of `mirror` (+1 left, −1 right) as the library's
+  // (length, width), clamped into its grid.
+  Eigen::Vector2d GridStep(const Eigen::Vector2d& step, double mirror) const;
   // kLibrary: the gait and its balance for the step from the stance sole to the target
   // (clamped into the library's grid).
   void SelectStepGait(const RobotState& state, Foot stance, const StepContext& context);
